@@ -1,0 +1,257 @@
+//! Evaluation of the compiled tape: point values, analytic gradients,
+//! batches over slices, and conservative bounds over boxes.
+
+use crate::compile::{combine, Item, Nary, Op, Tape};
+use crate::{ops, Aabb, Field, Interval, Potential, Primitive, Skeleton};
+use glam::DVec3;
+
+impl Field {
+    /// Field value at `x`.
+    #[inline]
+    pub fn value(&self, x: DVec3) -> f64 {
+        self.tape.value(self.tape.root, x)
+    }
+
+    /// Analytic gradient at `x`.
+    pub fn gradient(&self, x: DVec3) -> DVec3 {
+        self.tape.value_gradient(self.tape.root, x).1
+    }
+
+    /// Value and analytic gradient at `x`.
+    pub fn value_and_gradient(&self, x: DVec3) -> (f64, DVec3) {
+        self.tape.value_gradient(self.tape.root, x)
+    }
+
+    /// Values at many points: `out[i] = value(points[i])`, bit for bit.
+    ///
+    /// Panics if the slices differ in length (a programming error, not a
+    /// data error).
+    pub fn values(&self, points: &[DVec3], out: &mut [f64]) {
+        assert_eq!(points.len(), out.len(), "points and out differ in length");
+        self.tape.values(self.tape.root, points, out);
+    }
+
+    /// A conservative bound of the field over a box: every value at a point
+    /// of the box lies in it.
+    pub fn bound(&self, b: &Aabb) -> Interval {
+        self.tape.bound(self.tape.root, b)
+    }
+}
+
+impl Tape {
+    #[inline]
+    fn item_value(&self, it: Item, x: DVec3) -> f64 {
+        match it {
+            Item::Prim(i) => self.prims[i as usize].value(x),
+            Item::Node(i) => self.value(i, x),
+        }
+    }
+
+    pub(crate) fn value(&self, id: u32, x: DVec3) -> f64 {
+        match &self.nodes[id as usize].op {
+            Op::Const(c) => *c,
+            Op::Nary {
+                kind, start, end, ..
+            } => {
+                let items = &self.items[*start as usize..*end as usize];
+                combine(
+                    *kind,
+                    items.iter().map(|&it| self.item_value(it, x)),
+                    self.iso,
+                )
+            }
+            Op::Transform { inv, child, .. } => self.value(*child, inv.transform_point3(x)),
+            Op::Warp { warp, child } => self.value(*child, warp.inverse(x)),
+        }
+    }
+
+    fn item_value_gradient(&self, it: Item, x: DVec3) -> (f64, DVec3) {
+        match it {
+            Item::Prim(i) => {
+                let p = &self.prims[i as usize];
+                (p.value(x), p.gradient(x))
+            }
+            Item::Node(i) => self.value_gradient(i, x),
+        }
+    }
+
+    pub(crate) fn value_gradient(&self, id: u32, x: DVec3) -> (f64, DVec3) {
+        match &self.nodes[id as usize].op {
+            Op::Const(c) => (*c, DVec3::ZERO),
+            Op::Nary {
+                kind, start, end, ..
+            } => {
+                let items = &self.items[*start as usize..*end as usize];
+                let vg: Vec<(f64, DVec3)> = items
+                    .iter()
+                    .map(|&it| self.item_value_gradient(it, x))
+                    .collect();
+                let v = combine(*kind, vg.iter().map(|p| p.0), self.iso);
+                let g = match kind {
+                    Nary::Blend => vg.iter().fold(DVec3::ZERO, |g, p| g + p.1),
+                    Nary::Union | Nary::Intersection => {
+                        // The child that attains the max / min.
+                        vg.iter().find(|p| p.0 == v).map_or(DVec3::ZERO, |p| p.1)
+                    }
+                    Nary::Difference => {
+                        if vg[0].0 == v {
+                            vg[0].1
+                        } else {
+                            let iso2 = 2.0 * self.iso;
+                            vg[1..]
+                                .iter()
+                                .find(|p| iso2 - p.0 == v)
+                                .map_or(DVec3::ZERO, |p| -p.1)
+                        }
+                    }
+                    Nary::SmoothUnion(n) => ops::smooth_union_gradient(&vg, *n),
+                };
+                (v, g)
+            }
+            Op::Transform {
+                inv, grad, child, ..
+            } => {
+                let (v, g) = self.value_gradient(*child, inv.transform_point3(x));
+                (v, *grad * g)
+            }
+            Op::Warp { warp, child } => {
+                let (v, g) = self.value_gradient(*child, warp.inverse(x));
+                (v, warp.inverse_jacobian(x).transpose() * g)
+            }
+        }
+    }
+
+    pub(crate) fn values(&self, id: u32, pts: &[DVec3], out: &mut [f64]) {
+        match &self.nodes[id as usize].op {
+            Op::Const(c) => out.fill(*c),
+            Op::Nary {
+                kind, start, end, ..
+            } => {
+                let items = &self.items[*start as usize..*end as usize];
+                let mut tmp = Vec::new();
+                match kind {
+                    Nary::Blend => {
+                        out.fill(0.0);
+                        for &it in items {
+                            match it {
+                                Item::Prim(i) => add_prim_values(&self.prims[i as usize], pts, out),
+                                Item::Node(i) => {
+                                    tmp.resize(pts.len(), 0.0);
+                                    self.values(i, pts, &mut tmp);
+                                    out.iter_mut().zip(&tmp).for_each(|(o, v)| *o += v);
+                                }
+                            }
+                        }
+                    }
+                    Nary::SmoothUnion(n) => {
+                        out.fill(0.0);
+                        tmp.resize(pts.len(), 0.0);
+                        for &it in items {
+                            self.item_values(it, pts, &mut tmp);
+                            out.iter_mut()
+                                .zip(&tmp)
+                                .for_each(|(o, v)| *o += v.max(0.0).powf(*n));
+                        }
+                        out.iter_mut().for_each(|o| *o = o.powf(1.0 / n));
+                    }
+                    _ => {
+                        self.item_values(items[0], pts, out);
+                        tmp.resize(pts.len(), 0.0);
+                        let iso2 = 2.0 * self.iso;
+                        for &it in &items[1..] {
+                            self.item_values(it, pts, &mut tmp);
+                            let z = out.iter_mut().zip(&tmp);
+                            match kind {
+                                Nary::Union => z.for_each(|(o, v)| *o = o.max(*v)),
+                                Nary::Intersection => z.for_each(|(o, v)| *o = o.min(*v)),
+                                _ => z.for_each(|(o, v)| *o = o.min(iso2 - v)),
+                            }
+                        }
+                    }
+                }
+            }
+            Op::Transform { inv, child, .. } => {
+                let local: Vec<DVec3> = pts.iter().map(|p| inv.transform_point3(*p)).collect();
+                self.values(*child, &local, out);
+            }
+            Op::Warp { warp, child } => {
+                let local: Vec<DVec3> = pts.iter().map(|p| warp.inverse(*p)).collect();
+                self.values(*child, &local, out);
+            }
+        }
+    }
+
+    fn item_values(&self, it: Item, pts: &[DVec3], out: &mut [f64]) {
+        match it {
+            Item::Prim(i) => {
+                out.fill(0.0);
+                let p = &self.prims[i as usize];
+                out.iter_mut().zip(pts).for_each(|(o, x)| *o = p.value(*x));
+            }
+            Item::Node(i) => self.values(i, pts, out),
+        }
+    }
+
+    fn item_bound(&self, it: Item, b: &Aabb) -> Interval {
+        match it {
+            Item::Prim(i) => {
+                if self.prim_support[i as usize].intersects(b) {
+                    self.prims[i as usize].bound(b)
+                } else {
+                    Interval::point(0.0)
+                }
+            }
+            Item::Node(i) => self.bound(i, b),
+        }
+    }
+
+    pub(crate) fn bound(&self, id: u32, b: &Aabb) -> Interval {
+        let node = &self.nodes[id as usize];
+        if !node.support.intersects(b) {
+            return Interval::point(node.outside);
+        }
+        match &node.op {
+            Op::Const(c) => Interval::point(*c),
+            Op::Nary {
+                kind, start, end, ..
+            } => {
+                let items = &self.items[*start as usize..*end as usize];
+                let it = items.iter().map(|&i| self.item_bound(i, b));
+                match kind {
+                    Nary::Blend => it.fold(Interval::point(0.0), Interval::add),
+                    Nary::Union => ops::bound_max(it),
+                    Nary::Intersection => ops::bound_min(it),
+                    Nary::Difference => ops::bound_difference(it, self.iso),
+                    Nary::SmoothUnion(n) => ops::bound_smooth_union(it, *n),
+                }
+            }
+            Op::Transform { inv, child, .. } => self.bound(*child, &b.transform(inv)),
+            Op::Warp { warp, child } => self.bound(*child, &warp.inverse_box(b)),
+        }
+    }
+}
+
+/// `out[i] += prim.value(pts[i])`, with the common point + quartic case
+/// written out so that the loop vectorises. Same arithmetic as
+/// [`Primitive::value`], so the same bits.
+fn add_prim_values(p: &Primitive, pts: &[DVec3], out: &mut [f64]) {
+    let k = p.inv_radius_squared();
+    let s = p.strength;
+    match (&p.skeleton, p.potential) {
+        (Skeleton::Point { center }, Potential::Quartic) => {
+            let c = *center;
+            for (o, x) in out.iter_mut().zip(pts) {
+                let q = (*x - c).length_squared() * k;
+                if q < 1.0 {
+                    let t = 1.0 - q;
+                    *o += s * (t * t);
+                }
+            }
+        }
+        _ => {
+            for (o, x) in out.iter_mut().zip(pts) {
+                *o += p.value(*x);
+            }
+        }
+    }
+}

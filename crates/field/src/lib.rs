@@ -1,0 +1,44 @@
+//! # blobtree-field
+//!
+//! The BlobTree model and its evaluation.
+//!
+//! - [`BlobTree`] / [`Node`] / [`Primitive`] are the authoring form: plain,
+//!   serde-able data that scene files map onto.
+//! - [`Field::compile`] validates a tree and flattens it into an immutable
+//!   tape (`Send + Sync`, cheap to clone) that evaluates values, analytic
+//!   gradients, batches and conservative interval bounds.
+//! - [`Field::prune`] restricts a field to a box using an obvhs BVH over
+//!   the primitives' supports: the evaluation cost per point becomes the
+//!   number of primitives that reach the box, not the total.
+//! - [`Reference`] walks the tree directly; it is what the compiled form is
+//!   tested against.
+//!
+//! The surface is `F(x) = iso`, inside where `F > iso`.
+
+mod aabb;
+mod bvh;
+mod compile;
+mod eval;
+mod interval;
+pub mod ops;
+mod potential;
+mod primitive;
+mod prune;
+mod reference;
+mod skeleton;
+mod tree;
+mod validate;
+mod warp;
+
+pub use aabb::Aabb;
+pub use compile::{CompileError, Field};
+pub use interval::Interval;
+pub use potential::{Potential, ALL_POTENTIALS, INVERSE_SQUARE_Q_MIN};
+pub use reference::Reference;
+pub use skeleton::Skeleton;
+pub use tree::{BlobTree, Node, Primitive, Transform, TreeStats, MAX_DEPTH};
+pub use validate::ModelError;
+pub use warp::Warp;
+
+// The facade and downstream crates name glam types in this API.
+pub use glam;

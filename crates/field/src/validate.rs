@@ -1,0 +1,297 @@
+//! Semantic checks of a tree, run before any work. Each error names the
+//! path to the offending value, e.g. `tree.children[3].radius`.
+
+use crate::{BlobTree, Node, Primitive, Skeleton, MAX_DEPTH};
+use glam::DVec3;
+
+/// A semantic error in a model, located by its path.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{path}: {message}")]
+pub struct ModelError {
+    /// Path to the bad value, e.g. `tree.children[3].radius`.
+    pub path: String,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+fn err(path: &str, field: &str, message: impl Into<String>) -> ModelError {
+    ModelError {
+        path: if field.is_empty() {
+            path.to_string()
+        } else {
+            format!("{path}.{field}")
+        },
+        message: message.into(),
+    }
+}
+
+fn finite(path: &str, field: &str, v: f64) -> Result<(), ModelError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(err(
+            path,
+            field,
+            format!("expected a finite number, got {v}"),
+        ))
+    }
+}
+
+fn finite3(path: &str, field: &str, v: DVec3) -> Result<(), ModelError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(err(
+            path,
+            field,
+            format!("expected finite coordinates, got {v}"),
+        ))
+    }
+}
+
+fn positive(path: &str, field: &str, v: f64) -> Result<(), ModelError> {
+    finite(path, field, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(err(path, field, format!("expected a value > 0, got {v}")))
+    }
+}
+
+impl BlobTree {
+    /// Checks the whole tree; paths start at `base` (the scene uses `tree`).
+    pub fn validate_at(&self, base: &str) -> Result<(), ModelError> {
+        if !self.iso.is_finite() {
+            return Err(ModelError {
+                path: "iso".into(),
+                message: format!("expected a finite number, got {}", self.iso),
+            });
+        }
+        validate_node(&self.root, base, 1)
+    }
+
+    /// Calls `f` with the path of every primitive (shared subtrees once per use).
+    pub fn for_each_primitive(&self, base: &str, f: &mut dyn FnMut(&str, &Primitive)) {
+        each_prim(&self.root, base, 1, f);
+    }
+}
+
+fn each_prim(n: &Node, path: &str, depth: usize, f: &mut dyn FnMut(&str, &Primitive)) {
+    if depth > MAX_DEPTH {
+        return;
+    }
+    match n {
+        Node::Primitive(p) => f(path, p),
+        Node::Transform { child, .. } | Node::Warp { child, .. } => {
+            each_prim(child, &format!("{path}.child"), depth + 1, f)
+        }
+        _ => {
+            for (i, c) in n.children().into_iter().enumerate() {
+                each_prim(c, &format!("{path}.children[{i}]"), depth + 1, f);
+            }
+        }
+    }
+}
+
+fn validate_node(n: &Node, path: &str, depth: usize) -> Result<(), ModelError> {
+    if depth > MAX_DEPTH {
+        return Err(err(
+            path,
+            "",
+            format!("nesting deeper than the limit of {MAX_DEPTH} levels"),
+        ));
+    }
+    match n {
+        Node::Primitive(p) => validate_primitive(p, path),
+        Node::Blend { children }
+        | Node::Union { children }
+        | Node::Intersection { children }
+        | Node::Difference { children }
+        | Node::SmoothUnion { children, .. } => {
+            if let Node::SmoothUnion { n: e, .. } = n {
+                finite(path, "n", *e)?;
+                if *e < 1.0 {
+                    return Err(err(
+                        path,
+                        "n",
+                        format!("expected an exponent >= 1, got {e}"),
+                    ));
+                }
+            }
+            if children.is_empty() {
+                return Err(err(
+                    path,
+                    "children",
+                    format!("empty {}: expected at least one child", n.kind()),
+                ));
+            }
+            for (i, c) in children.iter().enumerate() {
+                validate_node(c, &format!("{path}.children[{i}]"), depth + 1)?;
+            }
+            Ok(())
+        }
+        Node::Transform { transform, child } => {
+            let tp = format!("{path}.transform");
+            if let Some(m) = transform.matrix {
+                if m.iter().any(|v| !v.is_finite()) {
+                    return Err(err(&tp, "matrix", "expected finite matrix entries"));
+                }
+                let d = crate::Transform::default();
+                if transform.translate != d.translate
+                    || transform.rotate != d.rotate
+                    || transform.scale != d.scale
+                {
+                    return Err(err(
+                        &tp,
+                        "matrix",
+                        "give either matrix or translate/rotate/scale, not both",
+                    ));
+                }
+            }
+            finite3(&tp, "translate", transform.translate)?;
+            finite3(&tp, "rotate", transform.rotate)?;
+            finite3(&tp, "scale", transform.scale)?;
+            let a = transform.to_affine();
+            let det = a.matrix3.determinant();
+            let size = a
+                .matrix3
+                .to_cols_array()
+                .iter()
+                .map(|v| v.abs())
+                .fold(0.0, f64::max);
+            if !(det.abs() > 1e-12 * size * size * size) {
+                return Err(err(
+                    &tp,
+                    "",
+                    format!("singular transform (determinant {det:e}): expected an invertible map"),
+                ));
+            }
+            validate_node(child, &format!("{path}.child"), depth + 1)
+        }
+        Node::Warp { warp, child } => {
+            if let Some(m) = warp.parameter_error() {
+                return Err(err(path, "warp", m));
+            }
+            validate_node(child, &format!("{path}.child"), depth + 1)
+        }
+    }
+}
+
+fn validate_primitive(p: &Primitive, path: &str) -> Result<(), ModelError> {
+    positive(path, "radius", p.radius)?;
+    finite(path, "strength", p.strength)?;
+    if let Some(m) = p.potential.parameter_error() {
+        return Err(err(path, "potential", m));
+    }
+    let sp = format!("{path}.skeleton");
+    match &p.skeleton {
+        Skeleton::Point { center } => finite3(&sp, "center", *center),
+        Skeleton::Segment { a, b } => {
+            finite3(&sp, "a", *a)?;
+            finite3(&sp, "b", *b)
+        }
+        Skeleton::Triangle { a, b, c } => {
+            finite3(&sp, "a", *a)?;
+            finite3(&sp, "b", *b)?;
+            finite3(&sp, "c", *c)?;
+            let area2 = (*b - *a).cross(*c - *a).length();
+            let scale = (*b - *a).length_squared().max((*c - *a).length_squared());
+            if !(area2 > 1e-12 * scale) {
+                return Err(err(
+                    &sp,
+                    "",
+                    "degenerate triangle: its corners are collinear",
+                ));
+            }
+            Ok(())
+        }
+        Skeleton::Polygon { vertices } => validate_polygon(&sp, vertices),
+        Skeleton::Disc {
+            center,
+            normal,
+            radius,
+        }
+        | Skeleton::Circle {
+            center,
+            normal,
+            radius,
+        } => {
+            finite3(&sp, "center", *center)?;
+            nonzero(&sp, "normal", *normal)?;
+            positive(&sp, "radius", *radius)
+        }
+        Skeleton::Ellipsoid { center, axes } => {
+            finite3(&sp, "center", *center)?;
+            finite3(&sp, "axes", *axes)?;
+            if axes.min_element() <= 0.0 {
+                return Err(err(
+                    &sp,
+                    "axes",
+                    format!("expected every axis > 0, got {axes}"),
+                ));
+            }
+            Ok(())
+        }
+        Skeleton::Plane { point, normal } => {
+            finite3(&sp, "point", *point)?;
+            nonzero(&sp, "normal", *normal)
+        }
+        Skeleton::Box { min, max } => {
+            finite3(&sp, "min", *min)?;
+            finite3(&sp, "max", *max)?;
+            if min.cmpgt(*max).any() {
+                return Err(err(
+                    &sp,
+                    "max",
+                    format!("expected max >= min, got min {min}, max {max}"),
+                ));
+            }
+            Ok(())
+        }
+    }
+}
+
+fn nonzero(path: &str, field: &str, v: DVec3) -> Result<(), ModelError> {
+    finite3(path, field, v)?;
+    if v.length_squared() > 0.0 {
+        Ok(())
+    } else {
+        Err(err(path, field, "expected a non-zero vector"))
+    }
+}
+
+fn validate_polygon(sp: &str, v: &[DVec3]) -> Result<(), ModelError> {
+    if v.len() < 3 {
+        return Err(err(
+            sp,
+            "vertices",
+            format!("expected at least 3 vertices, got {}", v.len()),
+        ));
+    }
+    for (i, p) in v.iter().enumerate() {
+        finite3(sp, &format!("vertices[{i}]"), *p)?;
+    }
+    let n = crate::skeleton::polygon_normal(v);
+    let size = Aabb::from_points(v.iter().copied()).size().max_element();
+    if !(n.length() > 1e-12 * size * size) {
+        return Err(err(sp, "vertices", "degenerate polygon: zero area"));
+    }
+    let n = n.normalize();
+    for (i, p) in v.iter().enumerate() {
+        if n.dot(*p - v[0]).abs() > 1e-9 * size {
+            return Err(err(sp, &format!("vertices[{i}]"), "polygon is not planar"));
+        }
+        let a = v[(i + 1) % v.len()] - *p;
+        let b = v[(i + 2) % v.len()] - v[(i + 1) % v.len()];
+        if a.cross(b).dot(n) < -1e-12 * size * size {
+            return Err(err(
+                sp,
+                &format!("vertices[{}]", (i + 1) % v.len()),
+                "polygon is not convex",
+            ));
+        }
+    }
+    Ok(())
+}
+
+use crate::Aabb;

@@ -1,0 +1,268 @@
+//! Random models for the conformance suite: every skeleton × potential
+//! pair and every node type, from a fixed seed.
+#![allow(dead_code)]
+
+use blobtree_field::{
+    BlobTree, Node, Potential, Primitive, Skeleton, Transform, Warp, ALL_POTENTIALS,
+};
+use glam::DVec3;
+use std::sync::Arc;
+
+/// SplitMix64: tiny, deterministic, good enough for test inputs.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E3779B97F4A7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58476D1CE4E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D049BB133111EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.unit()
+    }
+    pub fn vec(&mut self, h: f64) -> DVec3 {
+        DVec3::new(self.range(-h, h), self.range(-h, h), self.range(-h, h))
+    }
+    pub fn unit_vec(&mut self) -> DVec3 {
+        loop {
+            let v = self.vec(1.0);
+            if v.length_squared() > 0.01 && v.length_squared() <= 1.0 {
+                return v.normalize();
+            }
+        }
+    }
+}
+
+pub const SKELETON_KINDS: [&str; 9] = [
+    "point",
+    "segment",
+    "triangle",
+    "polygon",
+    "disc",
+    "circle",
+    "ellipsoid",
+    "plane",
+    "box",
+];
+
+pub fn skeleton(kind: &str, r: &mut Rng) -> Skeleton {
+    let c = r.vec(1.0);
+    match kind {
+        "point" => Skeleton::Point { center: c },
+        "segment" => Skeleton::Segment {
+            a: c,
+            b: c + r.vec(1.0),
+        },
+        "triangle" => Skeleton::Triangle {
+            a: c,
+            b: c + r.vec(1.0),
+            c: c + r.vec(1.0),
+        },
+        "polygon" => {
+            // A regular-ish convex polygon in a random plane.
+            let n = r.unit_vec();
+            let u = n.any_orthonormal_vector();
+            let v = n.cross(u);
+            let k = 3 + (r.next_u64() % 4) as usize;
+            let rad = r.range(0.3, 0.9);
+            let vertices = (0..k)
+                .map(|i| {
+                    let a = i as f64 / k as f64 * std::f64::consts::TAU;
+                    c + (u * a.cos() + v * a.sin()) * rad
+                })
+                .collect();
+            Skeleton::Polygon { vertices }
+        }
+        "disc" => Skeleton::Disc {
+            center: c,
+            normal: r.unit_vec() * r.range(0.5, 2.0),
+            radius: r.range(0.2, 0.8),
+        },
+        "circle" => Skeleton::Circle {
+            center: c,
+            normal: r.unit_vec(),
+            radius: r.range(0.2, 0.8),
+        },
+        "ellipsoid" => Skeleton::Ellipsoid {
+            center: c,
+            axes: DVec3::new(r.range(0.5, 2.0), r.range(0.5, 2.0), r.range(0.5, 2.0)),
+        },
+        "plane" => Skeleton::Plane {
+            point: c * 0.3,
+            normal: r.unit_vec(),
+        },
+        "box" => Skeleton::Box {
+            min: c,
+            max: c + DVec3::new(r.range(0.0, 1.0), r.range(0.0, 1.0), r.range(0.0, 1.0)),
+        },
+        _ => unreachable!("unknown skeleton kind {kind}"),
+    }
+}
+
+pub fn primitive(kind: &str, pot: Potential, r: &mut Rng) -> Primitive {
+    let strength = if r.unit() < 0.25 {
+        -r.range(0.2, 0.8)
+    } else {
+        r.range(0.5, 1.5)
+    };
+    Primitive {
+        skeleton: skeleton(kind, r),
+        potential: pot,
+        radius: r.range(0.6, 1.6),
+        strength,
+        material: None,
+    }
+}
+
+pub fn random_primitive(r: &mut Rng) -> Primitive {
+    let kind = SKELETON_KINDS[(r.next_u64() % 9) as usize];
+    let pot = ALL_POTENTIALS[(r.next_u64() % 7) as usize];
+    primitive(kind, pot, r)
+}
+
+/// A blend of three primitives of one skeleton × potential pair.
+pub fn pair_model(kind: &str, pot: Potential, r: &mut Rng) -> BlobTree {
+    BlobTree {
+        root: Node::Blend {
+            children: (0..3)
+                .map(|_| Node::Primitive(primitive(kind, pot, r)))
+                .collect(),
+        },
+        iso: 0.3,
+    }
+}
+
+fn blend(r: &mut Rng, n: usize) -> Node {
+    Node::Blend {
+        children: (0..n)
+            .map(|_| Node::Primitive(random_primitive(r)))
+            .collect(),
+    }
+}
+
+pub const NODE_KINDS: [&str; 10] = [
+    "blend",
+    "blend-many",
+    "union",
+    "union-many",
+    "intersection",
+    "difference",
+    "smooth-union",
+    "transform-instanced",
+    "warp-twist",
+    "warp-taper-bend",
+];
+
+/// A model exercising one node type.
+pub fn node_model(kind: &str, r: &mut Rng) -> BlobTree {
+    let root = match kind {
+        "blend" => blend(r, 4),
+        "blend-many" => {
+            // Enough compact primitives that the BVH path is taken.
+            let children = (0..60)
+                .map(|_| {
+                    let mut p = random_primitive(r);
+                    if p.potential.support().is_none() {
+                        p.potential = Potential::Quartic;
+                    }
+                    if matches!(p.skeleton, Skeleton::Plane { .. }) {
+                        p.skeleton = Skeleton::Point { center: r.vec(1.0) };
+                    }
+                    p.radius *= 0.4;
+                    Node::Primitive(p)
+                })
+                .collect();
+            Node::Blend { children }
+        }
+        "union" => Node::Union {
+            children: vec![
+                blend(r, 2),
+                blend(r, 2),
+                Node::Primitive(random_primitive(r)),
+            ],
+        },
+        "union-many" => Node::Union {
+            children: (0..24)
+                .map(|i| {
+                    let mut p = random_primitive(r);
+                    p.potential = Potential::Wyvill;
+                    p.skeleton = Skeleton::Point { center: r.vec(1.5) };
+                    p.radius = 0.5;
+                    if i == 5 {
+                        // A child whose value outside its support is not 0.
+                        Node::Difference {
+                            children: vec![
+                                Node::Primitive(p.clone()),
+                                Node::Primitive(random_primitive(r)),
+                            ],
+                        }
+                    } else {
+                        Node::Primitive(p)
+                    }
+                })
+                .collect(),
+        },
+        "intersection" => Node::Intersection {
+            children: vec![blend(r, 2), blend(r, 3)],
+        },
+        "difference" => Node::Difference {
+            children: vec![
+                blend(r, 3),
+                blend(r, 1),
+                Node::Primitive(random_primitive(r)),
+            ],
+        },
+        "smooth-union" => Node::SmoothUnion {
+            n: r.range(1.0, 8.0),
+            children: vec![blend(r, 2), blend(r, 2)],
+        },
+        "transform-instanced" => {
+            let shared = Arc::new(blend(r, 3));
+            Node::Blend {
+                children: (0..4)
+                    .map(|_| Node::Transform {
+                        transform: Transform {
+                            translate: r.vec(1.0),
+                            rotate: r.vec(180.0),
+                            scale: DVec3::new(
+                                r.range(0.5, 1.5),
+                                r.range(0.5, 1.5),
+                                r.range(0.5, 1.5),
+                            ),
+                            matrix: None,
+                        },
+                        child: shared.clone(),
+                    })
+                    .collect(),
+            }
+        }
+        "warp-twist" => Node::Warp {
+            warp: Warp::Twist {
+                rate: r.range(-1.5, 1.5),
+            },
+            child: Arc::new(blend(r, 3)),
+        },
+        "warp-taper-bend" => Node::Warp {
+            warp: Warp::Bend {
+                rate: r.range(0.1, 0.6),
+            },
+            child: Arc::new(Node::Warp {
+                warp: Warp::Taper {
+                    y0: -1.0,
+                    y1: 1.0,
+                    s0: r.range(0.5, 1.5),
+                    s1: r.range(0.5, 1.5),
+                },
+                child: Arc::new(blend(r, 3)),
+            }),
+        },
+        _ => unreachable!("unknown node kind {kind}"),
+    };
+    BlobTree { root, iso: 0.3 }
+}
