@@ -1,1 +1,19 @@
+//! # blobtree-scene
+//!
+//! The scene file: a camera, lights, named materials, the BlobTree, its iso
+//! value and mesh settings, in RON (JSON is accepted through the same serde
+//! types). Parsing errors name the file, line and column; semantic errors
+//! name the path to the bad value (`tree.children[3].radius`). Validation
+//! runs before any work.
 
+mod builtin;
+mod error;
+mod file;
+mod locate;
+mod scene;
+mod validate;
+
+pub use builtin::{builtin, default_scene, BUILTIN_NAMES};
+pub use error::SceneError;
+pub use file::{load, parse, Format};
+pub use scene::{Camera, Light, Material, MeshSettings, Scene, DEFAULT_MATERIAL, MAX_RESOLUTION};

@@ -1,0 +1,98 @@
+//! Reading scene files: RON or JSON into the same types, with errors that
+//! point at the line and column.
+
+use crate::{validate, Scene, SceneError};
+use ron::extensions::Extensions;
+use std::path::Path;
+
+/// The syntax of a scene file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Rusty Object Notation (the native format).
+    Ron,
+    /// JSON, through the same types.
+    Json,
+}
+
+impl Format {
+    /// JSON for `.json` files, else RON.
+    pub fn from_path(path: &Path) -> Format {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if e.eq_ignore_ascii_case("json") => Format::Json,
+            _ => Format::Ron,
+        }
+    }
+}
+
+/// Reads, parses and validates a scene file.
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        file: file.clone(),
+        source,
+    })?;
+    parse(&text, Format::from_path(path), &file)
+}
+
+/// Parses and validates scene text; `file` names it in errors.
+pub fn parse(text: &str, format: Format, file: &str) -> Result<Scene, SceneError> {
+    let scene: Scene = match format {
+        Format::Ron => ron::Options::default()
+            .with_default_extension(Extensions::UNWRAP_VARIANT_NEWTYPES | Extensions::IMPLICIT_SOME)
+            .with_recursion_limit(RECURSION_LIMIT)
+            .from_str(text)
+            .map_err(|e| {
+                let (line, column) = skip_blanks(text, e.span.start.line, e.span.start.col);
+                SceneError::Parse {
+                    file: file.to_string(),
+                    line,
+                    column,
+                    message: e.code.to_string(),
+                }
+            })?,
+        Format::Json => serde_json::from_str(text).map_err(|e| SceneError::Parse {
+            file: file.to_string(),
+            line: e.line(),
+            column: e.column(),
+            message: strip_json_position(&e.to_string()),
+        })?,
+    };
+    validate::validate(&scene).map_err(|e| {
+        let (line, column) = crate::locate::locate(text, &e.path);
+        SceneError::Invalid {
+            file: file.to_string(),
+            line,
+            column,
+            path: e.path,
+            message: e.message,
+        }
+    })?;
+    Ok(scene)
+}
+
+/// Nesting the RON parser accepts: well above what a tree of
+/// [`blobtree_field::MAX_DEPTH`] levels needs, so that validation gives the
+/// clearer error, yet far from the stack's limit.
+const RECURSION_LIMIT: usize = 512;
+
+/// ron may point at the blank before a value; move to the value itself.
+fn skip_blanks(text: &str, line: usize, col: usize) -> (usize, usize) {
+    let Some(l) = text.lines().nth(line.saturating_sub(1)) else {
+        return (line, col);
+    };
+    let rest = l.chars().skip(col.saturating_sub(1));
+    let blanks = rest.take_while(|c| c.is_whitespace()).count();
+    if col - 1 + blanks < l.chars().count() {
+        (line, col + blanks)
+    } else {
+        (line, col)
+    }
+}
+
+/// serde_json appends " at line L column C"; the error carries them apart.
+fn strip_json_position(s: &str) -> String {
+    match s.rfind(" at line ") {
+        Some(i) => s[..i].to_string(),
+        None => s.to_string(),
+    }
+}

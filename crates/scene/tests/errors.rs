@@ -1,0 +1,275 @@
+//! Every class of bad scene input gives an error that names the file, the
+//! line and column, and what was expected.
+
+use blobtree_scene::{load, parse, Format, SceneError};
+
+const BASE: &str = r#"(
+    camera: (position: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), fov: 40.0),
+    materials: { "red": (color: (1.0, 0.0, 0.0)) },
+    iso: 0.5,
+    tree: Blend(children: [
+        Primitive(skeleton: Point(center: (0.0, 0.0, 0.0)), potential: Quartic, radius: 1.0),
+        Primitive(skeleton: Point(center: (1.0, 0.0, 0.0)), potential: Quartic, radius: 1.0, material: "red"),
+    ]),
+)"#;
+
+/// 1-based line and column of the first occurrence of `needle`.
+fn pos(text: &str, needle: &str) -> (usize, usize) {
+    let i = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("{needle} not in text"));
+    let before = &text[..i];
+    let line = before.matches('\n').count() + 1;
+    let col = i - before.rfind('\n').map_or(0, |n| n + 1) + 1;
+    (line, col)
+}
+
+/// `BASE` with the `nth` occurrence of `from` replaced by `to`.
+fn edit(from: &str, to: &str, nth: usize) -> String {
+    let at = BASE.match_indices(from).nth(nth).expect("edit target").0;
+    format!("{}{}{}", &BASE[..at], to, &BASE[at + from.len()..])
+}
+
+fn parse_err(text: &str) -> (usize, usize, String) {
+    match parse(text, Format::Ron, "bad.ron").unwrap_err() {
+        e @ SceneError::Parse { .. } => {
+            let shown = e.to_string();
+            let SceneError::Parse {
+                file,
+                line,
+                column,
+                message,
+            } = e
+            else {
+                unreachable!()
+            };
+            assert_eq!(file, "bad.ron");
+            assert!(
+                shown.starts_with(&format!("bad.ron:{line}:{column}: ")),
+                "{shown}"
+            );
+            (line, column, message)
+        }
+        e => panic!("expected a parse error, got {e}"),
+    }
+}
+
+fn invalid(text: &str) -> (usize, usize, String, String) {
+    match parse(text, Format::Ron, "bad.ron").unwrap_err() {
+        SceneError::Invalid {
+            file,
+            line,
+            column,
+            path,
+            message,
+        } => {
+            assert_eq!(file, "bad.ron");
+            (line, column, path, message)
+        }
+        e => panic!("expected a semantic error, got {e}"),
+    }
+}
+
+#[test]
+fn base_scene_is_valid() {
+    parse(BASE, Format::Ron, "base.ron").unwrap();
+}
+
+#[test]
+fn syntax_error_is_located() {
+    let t = edit("iso: 0.5,", "iso: 0.5", 0);
+    let (line, col, msg) = parse_err(&t);
+    assert_eq!((line, col), pos(&t, "tree:"));
+    assert!(msg.contains("comma"), "{msg}");
+}
+
+#[test]
+fn unknown_field_is_an_error() {
+    let t = edit("fov: 40.0", "fov: 40.0, zoom: 2.0", 0);
+    let (line, col, msg) = parse_err(&t);
+    assert_eq!(line, pos(&t, "zoom").0);
+    assert!(col >= pos(&t, "zoom").1, "{col}");
+    assert!(
+        msg.contains("zoom") && msg.contains("expected one of"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn wrong_type_is_located() {
+    let t = edit("radius: 1.0", "radius: \"big\"", 1);
+    let (line, col, msg) = parse_err(&t);
+    assert_eq!((line, col), pos(&t, "\"big\""));
+    assert!(msg.to_lowercase().contains("expected float"), "{msg}");
+}
+
+#[test]
+fn unknown_variant_lists_the_expected_ones() {
+    let t = edit("Quartic", "Quadric", 0);
+    let (line, _, msg) = parse_err(&t);
+    assert_eq!(line, pos(&t, "Quadric").0);
+    assert!(msg.contains("Quadric") && msg.contains("Wyvill"), "{msg}");
+}
+
+#[test]
+fn missing_field_is_named() {
+    let t = edit("look_at: (0.0, 0.0, 0.0), ", "", 0);
+    let (line, _, msg) = parse_err(&t);
+    assert_eq!(line, 2);
+    assert!(msg.contains("look_at"), "{msg}");
+}
+
+#[test]
+fn json_errors_are_located_too() {
+    let t = "{\n  \"camera\": {\"position\": [0, 0, 5], \"look_at\": [0, 0, 0], \"fov\": 40, \"bogus\": 1}\n}";
+    match parse(t, Format::Json, "bad.json").unwrap_err() {
+        SceneError::Parse {
+            file,
+            line,
+            column,
+            message,
+        } => {
+            assert_eq!(file, "bad.json");
+            assert_eq!(line, 2);
+            assert!(column >= pos(t, "\"bogus\"").1, "{column}");
+            assert!(
+                message.contains("bogus") && message.contains("expected one of"),
+                "{message}"
+            );
+        }
+        e => panic!("{e}"),
+    }
+}
+
+#[test]
+fn json_scene_parses_through_the_same_types() {
+    let t = r#"{"camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40}, "iso": 0.5,
+      "tree": {"Blend": {"children": [{"Primitive": {"skeleton": {"Point": {"center": [0, 0, 0]}},
+      "potential": "Quartic", "radius": -1.0}}]}}}"#;
+    match parse(t, Format::Json, "neg.json").unwrap_err() {
+        SceneError::Invalid {
+            line, column, path, ..
+        } => {
+            assert_eq!(path, "tree.children[0].radius");
+            assert_eq!((line, column), pos(t, "-1.0"));
+        }
+        e => panic!("{e}"),
+    }
+}
+
+#[test]
+fn nan_and_infinity_are_refused() {
+    let t = edit(
+        "(1.0, 0.0, 0.0)), potential",
+        "(1.0, NaN, 0.0)), potential",
+        0,
+    );
+    let (line, col, path, msg) = invalid(&t);
+    assert_eq!(path, "tree.children[1].skeleton.center");
+    assert_eq!((line, col), pos(&t, "(1.0, NaN"));
+    assert!(msg.contains("finite"), "{msg}");
+    let t = edit("iso: 0.5", "iso: inf", 0);
+    let (line, col, path, _) = invalid(&t);
+    assert_eq!(path, "iso");
+    assert_eq!((line, col), pos(&t, "inf"));
+}
+
+#[test]
+fn non_positive_radius_is_refused() {
+    let t = edit("radius: 1.0", "radius: -2.0", 1);
+    let (line, col, path, msg) = invalid(&t);
+    assert_eq!(path, "tree.children[1].radius");
+    assert_eq!((line, col), pos(&t, "-2.0"));
+    assert_eq!(msg, "expected a value > 0, got -2");
+    let t = edit("radius: 1.0", "radius: 0.0", 0);
+    assert_eq!(invalid(&t).2, "tree.children[0].radius");
+}
+
+#[test]
+fn empty_blend_is_refused() {
+    let t = BASE.replace(
+        "Primitive(skeleton: Point(center: (0.0, 0.0, 0.0)), potential: Quartic, radius: 1.0),",
+        "Union(children: []),",
+    );
+    let (line, col, path, msg) = invalid(&t);
+    assert_eq!(path, "tree.children[0].children");
+    assert_eq!((line, col), pos(&t, "[]"));
+    assert!(msg.contains("empty union"), "{msg}");
+}
+
+#[test]
+fn singular_transform_is_refused() {
+    let t = BASE.replace(
+        "Primitive(skeleton: Point(center: (0.0, 0.0, 0.0)), potential: Quartic, radius: 1.0),",
+        "Transform(transform: (scale: (1.0, 0.0, 1.0)), child: Primitive(skeleton: Point(center: (0.0, 0.0, 0.0)), potential: Quartic, radius: 1.0)),",
+    );
+    let (line, col, path, msg) = invalid(&t);
+    assert_eq!(path, "tree.children[0].transform");
+    assert_eq!((line, col), pos(&t, "(scale:"));
+    assert!(msg.contains("singular"), "{msg}");
+}
+
+#[test]
+fn unknown_material_is_refused() {
+    let t = edit("material: \"red\"", "material: \"blue\"", 0);
+    let (line, col, path, msg) = invalid(&t);
+    assert_eq!(path, "tree.children[1].material");
+    assert_eq!((line, col), pos(&t, "\"blue\""));
+    assert!(
+        msg.contains("unknown material `blue`") && msg.contains("red"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn nesting_deeper_than_the_limit_is_refused() {
+    let depth = blobtree_field::MAX_DEPTH + 1;
+    let mut tree = String::from(
+        "Primitive(skeleton: Point(center: (0.0, 0.0, 0.0)), potential: Quartic, radius: 1.0)",
+    );
+    for _ in 1..depth {
+        tree = format!("Union(children: [{tree}])");
+    }
+    let t = format!(
+        "(camera: (position: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), fov: 40.0), iso: 0.5,\n tree: {tree})"
+    );
+    let (line, _, path, msg) = invalid(&t);
+    assert!(path.starts_with("tree.children[0].children[0]"), "{path}");
+    assert_eq!(path.matches("children[0]").count(), depth - 1);
+    assert_eq!(line, 2);
+    assert!(msg.contains("deeper than the limit of 64"), "{msg}");
+}
+
+#[test]
+fn bad_camera_and_mesh_settings_are_refused() {
+    let t = edit("fov: 40.0", "fov: 200.0", 0);
+    assert_eq!(invalid(&t).2, "camera.fov");
+    let t = edit("iso: 0.5,", "iso: 0.5, mesh: (resolution: 100000),", 0);
+    let (_, _, path, msg) = invalid(&t);
+    assert_eq!(path, "mesh.resolution");
+    assert!(msg.contains("4096"), "{msg}");
+}
+
+#[test]
+fn missing_file_names_the_file() {
+    let e = load(std::path::Path::new("/nonexistent/scene.ron")).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("/nonexistent/scene.ron: cannot read"),
+        "{e}"
+    );
+}
+
+#[test]
+fn builtin_default_scene_is_valid_and_varied() {
+    let s = blobtree_scene::default_scene();
+    let stats = s.blob_tree().stats();
+    assert!(stats.skeletons.len() >= 5, "{:?}", stats.skeletons);
+    assert!(s.materials.len() >= 4);
+    let mut negative = 0;
+    s.blob_tree().for_each_primitive("tree", &mut |_, p| {
+        negative += usize::from(p.strength < 0.0)
+    });
+    assert!(negative >= 1);
+    blobtree_field::Field::compile(&s.blob_tree()).unwrap();
+}
