@@ -1,1 +1,49 @@
-fn main() {}
+//! `blobtree`: trace, mesh and inspect BlobTree scenes.
+
+mod info;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// BlobTree implicit modelling: inspect blob scenes (render and mesh come
+/// with the tracer and the polygonizer).
+#[derive(Parser)]
+#[command(name = "blobtree", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print primitive counts, tree depth, surface bounds and field range.
+    Info {
+        /// Scene file (.ron or .json); the built-in default scene when absent.
+        scene: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Info { scene } => info::run(scene.as_deref()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Loads a scene file, or the built-in default when no path is given.
+pub(crate) fn load_scene(
+    path: Option<&std::path::Path>,
+) -> anyhow::Result<(String, blobtree_scene::Scene)> {
+    match path {
+        Some(p) => Ok((p.display().to_string(), blobtree_scene::load(p)?)),
+        None => Ok(("<builtin:default>".into(), blobtree_scene::default_scene())),
+    }
+}

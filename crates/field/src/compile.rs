@@ -33,6 +33,9 @@ pub(crate) enum Nary {
     SmoothUnion(f64),
 }
 
+// Transforms carry their matrices inline: nodes are few, and the hot path
+// avoids a pointer chase.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 pub(crate) enum Op {
     Const(f64),
@@ -146,6 +149,24 @@ impl Field {
     /// The field's value outside [`Field::support`].
     pub fn outside(&self) -> f64 {
         self.tape.nodes[self.tape.root as usize].outside
+    }
+
+    /// The primitives of a field that is a plain sum of point primitives,
+    /// in order; `None` for any other shape of tape.
+    pub(crate) fn point_primitives(&self) -> Option<&[Primitive]> {
+        let t = &self.tape;
+        let Op::Nary { kind: Nary::Blend, start, end, .. } = t.nodes[t.root as usize].op else {
+            return None;
+        };
+        let items = &t.items[start as usize..end as usize];
+        // Pruned and compiled tapes list a root blend's primitives in order.
+        let all = items
+            .iter()
+            .enumerate()
+            .all(|(k, it)| *it == Item::Prim(k as u32))
+            && items.len() == t.prims.len()
+            && t.prims.iter().all(|p| matches!(p.skeleton, crate::Skeleton::Point { .. }));
+        all.then_some(&t.prims[..])
     }
 
     /// `Some(c)` when the field is the constant `c` everywhere.

@@ -218,7 +218,7 @@ impl Tape {
                 let items = &self.items[*start as usize..*end as usize];
                 let it = items.iter().map(|&i| self.item_bound(i, b));
                 match kind {
-                    Nary::Blend => it.fold(Interval::point(0.0), Interval::add),
+                    Nary::Blend => it.fold(Interval::point(0.0), |s, v| s + v),
                     Nary::Union => ops::bound_max(it),
                     Nary::Intersection => ops::bound_min(it),
                     Nary::Difference => ops::bound_difference(it, self.iso),

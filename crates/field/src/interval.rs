@@ -30,15 +30,6 @@ impl Interval {
         self.hi - self.lo
     }
 
-    /// Sum of intervals, widened by one ulp-scale margin each side so that
-    /// rounding in the evaluator never escapes the bound.
-    pub fn add(self, o: Interval) -> Interval {
-        Interval {
-            lo: widen_down(self.lo + o.lo),
-            hi: widen_up(self.hi + o.hi),
-        }
-    }
-
     /// Scaled by a constant (sign-aware).
     pub fn scale(self, s: f64) -> Interval {
         let a = self.lo * s;
@@ -82,6 +73,18 @@ impl Interval {
     }
 }
 
+impl std::ops::Add for Interval {
+    type Output = Interval;
+    /// Sum of intervals, widened by an ulp-scale margin each side so that
+    /// rounding in the evaluator never escapes the bound.
+    fn add(self, o: Interval) -> Interval {
+        Interval {
+            lo: widen_down(self.lo + o.lo),
+            hi: widen_up(self.hi + o.hi),
+        }
+    }
+}
+
 /// One relative ulp-ish step toward -inf; keeps bounds conservative under
 /// the evaluator's own rounding.
 pub(crate) fn widen_down(x: f64) -> f64 {
@@ -109,7 +112,7 @@ mod tests {
     fn arithmetic_is_conservative() {
         let a = Interval::new(-1.0, 2.0);
         let b = Interval::new(0.5, 0.75);
-        let s = a.add(b);
+        let s = a + b;
         assert!(s.lo <= -0.5 && s.hi >= 2.75);
         let n = a.scale(-2.0);
         assert!(n.lo <= -4.0 && n.hi >= 2.0);

@@ -77,7 +77,7 @@ fn prune_node(t: &Tape, id: u32, region: &Aabb, b: &mut Builder, scratch: &mut V
                 let e = match items[off as usize] {
                     Item::Prim(i) => {
                         let s = t.prim_support[i as usize];
-                        if s.intersects(region) {
+                        if s.intersects(region) && reaches(&t.prims[i as usize], region) {
                             Entry::Item(b.prim(t.prims[i as usize].clone(), Some(s)))
                         } else {
                             Entry::Const(0.0)
@@ -95,6 +95,19 @@ fn prune_node(t: &Tape, id: u32, region: &Aabb, b: &mut Builder, scratch: &mut V
             }
             *scratch = cand;
             finish(*kind, entries, t.iso, b)
+        }
+    }
+}
+
+/// False when the primitive is exactly zero on the whole region: its
+/// distance bound keeps q = d²/R² above the support with a margin that
+/// rounding cannot cross (the AABB test alone keeps a box's corners).
+fn reaches(p: &crate::Primitive, region: &Aabb) -> bool {
+    match p.potential.support() {
+        None => true,
+        Some(r) => {
+            let lo = p.skeleton.distance_squared_bound(region).lo * p.inv_radius_squared();
+            lo < r * r * (1.0 + 1e-9)
         }
     }
 }

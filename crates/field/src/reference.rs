@@ -65,7 +65,7 @@ fn bound(n: &Node, b: &Aabb, iso: f64) -> Interval {
         Node::Primitive(p) => p.bound(b),
         Node::Blend { children } => children
             .iter()
-            .fold(Interval::point(0.0), |s, c| s.add(bound(c, b, iso))),
+            .fold(Interval::point(0.0), |s, c| s + bound(c, b, iso)),
         Node::Union { children } => ops::bound_max(children.iter().map(|c| bound(c, b, iso))),
         Node::Intersection { children } => {
             ops::bound_min(children.iter().map(|c| bound(c, b, iso)))

@@ -192,7 +192,7 @@ pub struct TreeStats {
     pub nodes: BTreeMap<&'static str, usize>,
     /// Deepest nesting (a lone primitive has depth 1).
     pub depth: usize,
-    /// Distinct shared subtrees (each `Arc` counted once).
+    /// Subtrees used by more than one transform or warp (instanced).
     pub shared_subtrees: usize,
 }
 
@@ -200,9 +200,9 @@ impl BlobTree {
     /// Counts by kind and the depth of the tree.
     pub fn stats(&self) -> TreeStats {
         let mut s = TreeStats::default();
-        let mut seen = std::collections::HashSet::new();
+        let mut seen = std::collections::HashMap::new();
         walk(&self.root, 1, &mut s, &mut seen);
-        s.shared_subtrees = seen.len();
+        s.shared_subtrees = seen.values().filter(|&&uses| uses > 1).count();
         s
     }
 }
@@ -211,7 +211,7 @@ fn walk(
     n: &Node,
     depth: usize,
     s: &mut TreeStats,
-    seen: &mut std::collections::HashSet<*const Node>,
+    seen: &mut std::collections::HashMap<*const Node, usize>,
 ) {
     s.depth = s.depth.max(depth);
     if depth > MAX_DEPTH {
@@ -225,9 +225,7 @@ fn walk(
         _ => *s.nodes.entry(n.kind()).or_default() += 1,
     }
     if let Node::Transform { child, .. } | Node::Warp { child, .. } = n {
-        if Arc::strong_count(child) > 1 {
-            seen.insert(Arc::as_ptr(child));
-        }
+        *seen.entry(Arc::as_ptr(child)).or_default() += 1;
     }
     for c in n.children() {
         walk(c, depth + 1, s, seen);

@@ -159,7 +159,7 @@ fn validate_node(n: &Node, path: &str, depth: usize) -> Result<(), ModelError> {
                 .iter()
                 .map(|v| v.abs())
                 .fold(0.0, f64::max);
-            if !(det.abs() > 1e-12 * size * size * size) {
+            if det.abs() <= 1e-12 * size * size * size {
                 return Err(err(
                     &tp,
                     "",
@@ -196,7 +196,7 @@ fn validate_primitive(p: &Primitive, path: &str) -> Result<(), ModelError> {
             finite3(&sp, "c", *c)?;
             let area2 = (*b - *a).cross(*c - *a).length();
             let scale = (*b - *a).length_squared().max((*c - *a).length_squared());
-            if !(area2 > 1e-12 * scale) {
+            if area2 <= 1e-12 * scale {
                 return Err(err(
                     &sp,
                     "",
@@ -273,7 +273,7 @@ fn validate_polygon(sp: &str, v: &[DVec3]) -> Result<(), ModelError> {
     }
     let n = crate::skeleton::polygon_normal(v);
     let size = Aabb::from_points(v.iter().copied()).size().max_element();
-    if !(n.length() > 1e-12 * size * size) {
+    if n.length() <= 1e-12 * size * size {
         return Err(err(sp, "vertices", "degenerate polygon: zero area"));
     }
     let n = n.normalize();

@@ -1,0 +1,78 @@
+//! The `blobtree` binary as a user runs it.
+
+use std::process::Command;
+
+fn blobtree(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_blobtree"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .output()
+        .expect("the binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn info_on_the_default_scene() {
+    let (code, out, err) = blobtree(&["info"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("scene: <builtin:default>"), "{out}");
+    assert!(
+        out.contains("by skeleton:") && out.contains("ellipsoid 3"),
+        "{out}"
+    );
+    assert!(out.contains("depth: 4"), "{out}");
+    assert!(out.contains("surface bounds:"), "{out}");
+    assert!(out.contains("field over surface bounds: sampled"), "{out}");
+}
+
+#[test]
+fn info_on_a_data_scene() {
+    let (code, out, err) = blobtree(&["info", "data/scenes/blobs_N100.ron"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("primitives: 100"), "{out}");
+    assert!(out.contains("by potential: quartic 100"), "{out}");
+}
+
+#[test]
+fn help_works_for_every_subcommand() {
+    for args in [vec!["--help"], vec!["info", "--help"], vec!["help", "info"]] {
+        let (code, out, _) = blobtree(&args);
+        assert_eq!(code, 0, "{args:?}");
+        assert!(out.contains("Usage:"), "{args:?}: {out}");
+    }
+}
+
+#[test]
+fn bad_input_exits_2_with_a_located_message() {
+    let dir = std::env::temp_dir().join(format!("blobtree-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.ron");
+    std::fs::write(
+        &bad,
+        "(camera: (position: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), fov: 40.0), iso: 0.5,\n tree: Primitive(skeleton: Point(center: (0.0, 0.0, 0.0)), potential: Quartic, radius: -1.0))",
+    )
+    .unwrap();
+    let (code, out, err) = blobtree(&["info", bad.to_str().unwrap()]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains("bad.ron:2:") && err.contains("tree.radius") && err.contains("> 0"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("panicked") && !err.contains("backtrace"),
+        "{err}"
+    );
+    let (code, _, err) = blobtree(&["info", "/no/such/scene.ron"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("error: /no/such/scene.ron: cannot read"),
+        "{err}"
+    );
+    let (code, _, err) = blobtree(&["info", "--bogus"]);
+    assert_eq!(code, 2, "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

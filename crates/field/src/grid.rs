@@ -1,0 +1,242 @@
+//! Sampling a regular grid with hierarchical pruning: each block of the
+//! grid is evaluated against only the primitives whose support meets it,
+//! and blocks no primitive reaches are filled with a constant.
+
+use crate::{Aabb, Field};
+use glam::{DVec3, UVec3};
+
+/// A regular grid of sample points `origin + step · (i, j, k)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    /// The sample at index (0, 0, 0).
+    pub origin: DVec3,
+    /// Spacing per axis.
+    pub step: DVec3,
+    /// Samples per axis.
+    pub dims: UVec3,
+}
+
+impl Grid {
+    /// A grid of `n` samples along the longest side of `b` (at least 2),
+    /// with equal spacing on every axis, covering `b`.
+    pub fn covering(b: &Aabb, n: u32) -> Grid {
+        let n = n.max(2);
+        let h = b.size().max_element() / f64::from(n - 1);
+        let dims = (b.size() / h).round().as_uvec3() + UVec3::ONE;
+        Grid {
+            origin: b.min,
+            step: DVec3::splat(h),
+            dims: dims.max(UVec3::splat(2)),
+        }
+    }
+
+    /// Total number of samples.
+    pub fn len(&self) -> usize {
+        self.dims.x as usize * self.dims.y as usize * self.dims.z as usize
+    }
+
+    /// True for a grid without samples.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The sample point at index (i, j, k).
+    #[inline]
+    pub fn point(&self, i: u32, j: u32, k: u32) -> DVec3 {
+        self.origin + self.step * DVec3::new(f64::from(i), f64::from(j), f64::from(k))
+    }
+
+    /// Linear index of (i, j, k): x fastest.
+    #[inline]
+    pub fn index(&self, i: u32, j: u32, k: u32) -> usize {
+        i as usize + self.dims.x as usize * (j as usize + self.dims.y as usize * k as usize)
+    }
+
+    /// The box spanned by the samples with indices in `[lo, hi)`.
+    fn block_box(&self, lo: UVec3, hi: UVec3) -> Aabb {
+        Aabb::new(
+            self.point(lo.x, lo.y, lo.z),
+            self.point(hi.x - 1, hi.y - 1, hi.z - 1),
+        )
+    }
+}
+
+/// Blocks at or below this many samples are evaluated as one batch.
+const LEAF_SAMPLES: u32 = 512;
+
+impl Field {
+    /// Values at every point of `grid`, x fastest: `out[grid.index(i, j, k)]
+    /// = value(grid.point(i, j, k))`, bit for bit, at the cost of pruned
+    /// evaluation. Panics if `out.len() != grid.len()`.
+    pub fn values_on_grid(&self, grid: &Grid, out: &mut [f64]) {
+        assert_eq!(out.len(), grid.len(), "output length differs from the grid's");
+        let mut scratch = Scratch::default();
+        fill(self, grid, UVec3::ZERO, grid.dims, out, &mut scratch);
+    }
+}
+
+#[derive(Default)]
+struct Scratch {
+    pts: Vec<DVec3>,
+    vals: Vec<f64>,
+    dx2: Vec<f64>,
+    dy2: Vec<f64>,
+    dz2: Vec<f64>,
+}
+
+/// A block whose field is a plain sum of point primitives: on a grid the
+/// squared distance separates, d² = (dx² + dy²) + dz², with the same
+/// operations in the same order as [`crate::Primitive::value`], so the same
+/// bits, at two additions per sample and primitive.
+fn separable_points(
+    prims: &[crate::Primitive],
+    g: &Grid,
+    lo: UVec3,
+    hi: UVec3,
+    out: &mut [f64],
+    s: &mut Scratch,
+) {
+    let nx = (hi.x - lo.x) as usize;
+    for k in lo.z..hi.z {
+        for j in lo.y..hi.y {
+            let row = g.index(lo.x, j, k);
+            out[row..row + nx].fill(0.0);
+        }
+    }
+    for p in prims {
+        let crate::Skeleton::Point { center: c } = p.skeleton else {
+            unreachable!("point_primitives returns points only")
+        };
+        let axis = |v: &mut Vec<f64>, a: u32, b: u32, o: f64, h: f64, c: f64| {
+            v.clear();
+            v.extend((a..b).map(|i| {
+                let d = (o + h * f64::from(i)) - c;
+                d * d
+            }));
+        };
+        axis(&mut s.dx2, lo.x, hi.x, g.origin.x, g.step.x, c.x);
+        axis(&mut s.dy2, lo.y, hi.y, g.origin.y, g.step.y, c.y);
+        axis(&mut s.dz2, lo.z, hi.z, g.origin.z, g.step.z, c.z);
+        let kr = p.inv_radius_squared();
+        let st = p.strength;
+        let quartic = p.potential == crate::Potential::Quartic;
+        for (kk, dz2) in s.dz2.iter().enumerate() {
+            for (jj, dy2) in s.dy2.iter().enumerate() {
+                let row = g.index(lo.x, lo.y + jj as u32, lo.z + kk as u32);
+                let o = &mut out[row..row + nx];
+                if quartic {
+                    for (o, dx2) in o.iter_mut().zip(&s.dx2) {
+                        let q = ((dx2 + dy2) + dz2) * kr;
+                        let t = (1.0 - q).max(0.0);
+                        *o += st * (t * t);
+                    }
+                } else {
+                    for (o, dx2) in o.iter_mut().zip(&s.dx2) {
+                        *o += st * p.potential.value_q(((dx2 + dy2) + dz2) * kr);
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn fill(f: &Field, g: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64], s: &mut Scratch) {
+    let view = f.prune(&g.block_box(lo, hi));
+    let n = hi - lo;
+    if let Some(c) = view.as_constant() {
+        for k in lo.z..hi.z {
+            for j in lo.y..hi.y {
+                let row = g.index(lo.x, j, k);
+                out[row..row + n.x as usize].fill(c);
+            }
+        }
+        return;
+    }
+    if n.x * n.y * n.z <= LEAF_SAMPLES || n.max_element() == 1 {
+        if let Some(points) = view.point_primitives() {
+            separable_points(points, g, lo, hi, out, s);
+            return;
+        }
+        s.pts.clear();
+        for k in lo.z..hi.z {
+            for j in lo.y..hi.y {
+                for i in lo.x..hi.x {
+                    s.pts.push(g.point(i, j, k));
+                }
+            }
+        }
+        s.vals.resize(s.pts.len(), 0.0);
+        view.values(&s.pts, &mut s.vals);
+        let mut v = s.vals.iter();
+        for k in lo.z..hi.z {
+            for j in lo.y..hi.y {
+                let row = g.index(lo.x, j, k);
+                for o in &mut out[row..row + n.x as usize] {
+                    *o = *v.next().expect("one value per point");
+                }
+            }
+        }
+        return;
+    }
+    // Split the longest axes in half.
+    let mid = lo + n / 2;
+    let split = n.cmpge(UVec3::splat(2).max(n.max_element().div_ceil(2) * UVec3::ONE));
+    for oct in 0..8u32 {
+        let mut a = lo;
+        let mut b = hi;
+        let mut skip = false;
+        for axis in 0..3 {
+            let upper = oct & (1 << axis) != 0;
+            if split.test(axis) {
+                if upper {
+                    a[axis] = mid[axis];
+                } else {
+                    b[axis] = mid[axis];
+                }
+            } else if upper {
+                skip = true;
+            }
+        }
+        if !skip {
+            fill(&view, g, a, b, out, s);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BlobTree, Node, Potential, Primitive, Skeleton};
+
+    #[test]
+    fn grid_values_equal_point_values() {
+        let mut children = Vec::new();
+        for i in 0..40 {
+            let t = i as f64;
+            children.push(Node::Primitive(Primitive {
+                skeleton: Skeleton::Point {
+                    center: DVec3::new((t * 0.37).sin() * 3.0, (t * 0.71).cos() * 3.0, (t * 1.3).sin() * 3.0),
+                },
+                potential: if i % 3 == 0 { Potential::Wyvill } else { Potential::Quartic },
+                radius: 0.8 + (i % 5) as f64 * 0.2,
+                strength: if i % 10 == 7 { -0.6 } else { 1.0 },
+                material: None,
+            }));
+        }
+        let f = Field::compile(&BlobTree { root: Node::Blend { children }, iso: 0.5 }).unwrap();
+        let g = Grid::covering(&Aabb::new(DVec3::splat(-4.5), DVec3::new(4.5, 4.0, 3.0)), 37);
+        let mut out = vec![f64::NAN; g.len()];
+        f.values_on_grid(&g, &mut out);
+        let mut nonzero = 0;
+        for k in 0..g.dims.z {
+            for j in 0..g.dims.y {
+                for i in 0..g.dims.x {
+                    let v = out[g.index(i, j, k)];
+                    assert_eq!(v.to_bits(), f.value(g.point(i, j, k)).to_bits(), "({i}, {j}, {k})");
+                    nonzero += usize::from(v != 0.0);
+                }
+            }
+        }
+        assert!(nonzero > g.len() / 10);
+    }
+}

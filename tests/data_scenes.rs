@@ -1,0 +1,126 @@
+//! Every scene in data/scenes loads, validates and compiles, and together
+//! they use every skeleton, potential and node type.
+
+use blobtree::glam::DVec3;
+use blobtree::{Field, Reference};
+use std::collections::BTreeSet;
+use std::path::Path;
+
+fn scenes() -> Vec<std::path::PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenes");
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron" || e == "json"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn data_scenes_load_compile_and_cover_every_kind() {
+    let mut skeletons = BTreeSet::new();
+    let mut potentials = BTreeSet::new();
+    let mut nodes = BTreeSet::new();
+    let mut warps = BTreeSet::new();
+    let files = scenes();
+    assert!(files.len() >= 3, "{files:?}");
+    for path in &files {
+        let scene = blobtree::scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+        let tree = scene.blob_tree();
+        let field = Field::compile(&tree).unwrap();
+        let stats = tree.stats();
+        skeletons.extend(stats.skeletons.keys().copied());
+        potentials.extend(stats.potentials.keys().copied());
+        nodes.extend(stats.nodes.keys().copied());
+        collect_warps(&tree.root, &mut warps);
+        // The compiled field agrees with the reference walk on the scene.
+        let reference = Reference::new(&tree);
+        let b = scene.mesh.bounds.unwrap_or(field.support());
+        for i in 0..200 {
+            let t = DVec3::new(
+                (i % 7) as f64 / 6.0,
+                (i % 11) as f64 / 10.0,
+                (i % 13) as f64 / 12.0,
+            );
+            let p = b.min + t * b.size();
+            assert_eq!(
+                field.value(p),
+                reference.value(p),
+                "{} at {p}",
+                path.display()
+            );
+        }
+    }
+    let want = |xs: &[&str]| xs.iter().map(|s| s.to_string()).collect::<BTreeSet<_>>();
+    let got = |s: &BTreeSet<&str>| s.iter().map(|s| s.to_string()).collect::<BTreeSet<_>>();
+    assert_eq!(
+        got(&skeletons),
+        want(&[
+            "box",
+            "circle",
+            "disc",
+            "ellipsoid",
+            "plane",
+            "point",
+            "polygon",
+            "segment",
+            "triangle"
+        ])
+    );
+    assert_eq!(
+        got(&potentials),
+        want(&[
+            "gaussian",
+            "inverse-square",
+            "nishimura",
+            "quartic",
+            "rational",
+            "sextic",
+            "wyvill"
+        ])
+    );
+    assert_eq!(
+        got(&nodes),
+        want(&[
+            "blend",
+            "difference",
+            "intersection",
+            "smooth-union",
+            "transform",
+            "union",
+            "warp"
+        ])
+    );
+    assert_eq!(got(&warps), want(&["bend", "taper", "twist"]));
+}
+
+fn collect_warps(n: &blobtree::Node, out: &mut BTreeSet<&'static str>) {
+    if let blobtree::Node::Warp { warp, .. } = n {
+        out.insert(warp.kind());
+    }
+    for c in n.children() {
+        collect_warps(c, out);
+    }
+}
+
+#[test]
+fn the_benchmark_scene_matches_its_peer_definition() {
+    // blobs_N1000: 1000 points, quartic potential, iso 0.5, every 10th
+    // component (i % 10 == 7) negative, as the peer harness generates it.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenes/blobs_N1000.ron");
+    let scene = blobtree::scene::load(&path).unwrap();
+    assert_eq!(scene.iso, 0.5);
+    let blobtree::Node::Blend { children } = &scene.tree else {
+        panic!("a blend")
+    };
+    assert_eq!(children.len(), 1000);
+    for (i, c) in children.iter().enumerate() {
+        let blobtree::Node::Primitive(p) = c else {
+            panic!("a primitive")
+        };
+        assert_eq!(p.potential, blobtree::Potential::Quartic);
+        assert_eq!(p.strength < 0.0, i % 10 == 7, "component {i}");
+        assert!((0.9..=1.6).contains(&p.radius));
+    }
+}
