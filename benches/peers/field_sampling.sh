@@ -13,5 +13,5 @@ export RAYON_NUM_THREADS=1 OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 cargo bench --bench field_eval -- pruned_grid brute_force
 tmp=$(mktemp -d)
 cp -r "$peers"/. "$tmp"/
-python3 "$tmp/mc_peers.py" --reps 5 --sizes 1000 --res 128 --no-brute | grep -E "sampled|blobs_N1000"
+env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE python3 "$tmp/mc_peers.py" --reps 5 --sizes 1000 --res 128 --no-brute | grep -E "sampled|blobs_N1000"
 rm -rf "$tmp"
