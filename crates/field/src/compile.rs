@@ -155,7 +155,13 @@ impl Field {
     /// in order; `None` for any other shape of tape.
     pub(crate) fn point_primitives(&self) -> Option<&[Primitive]> {
         let t = &self.tape;
-        let Op::Nary { kind: Nary::Blend, start, end, .. } = t.nodes[t.root as usize].op else {
+        let Op::Nary {
+            kind: Nary::Blend,
+            start,
+            end,
+            ..
+        } = t.nodes[t.root as usize].op
+        else {
             return None;
         };
         let items = &t.items[start as usize..end as usize];
@@ -165,7 +171,9 @@ impl Field {
             .enumerate()
             .all(|(k, it)| *it == Item::Prim(k as u32))
             && items.len() == t.prims.len()
-            && t.prims.iter().all(|p| matches!(p.skeleton, crate::Skeleton::Point { .. }));
+            && t.prims
+                .iter()
+                .all(|p| matches!(p.skeleton, crate::Skeleton::Point { .. }));
         all.then_some(&t.prims[..])
     }
 

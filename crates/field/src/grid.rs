@@ -69,7 +69,11 @@ impl Field {
     /// = value(grid.point(i, j, k))`, bit for bit, at the cost of pruned
     /// evaluation. Panics if `out.len() != grid.len()`.
     pub fn values_on_grid(&self, grid: &Grid, out: &mut [f64]) {
-        assert_eq!(out.len(), grid.len(), "output length differs from the grid's");
+        assert_eq!(
+            out.len(),
+            grid.len(),
+            "output length differs from the grid's"
+        );
         let mut scratch = Scratch::default();
         fill(self, grid, UVec3::ZERO, grid.dims, out, &mut scratch);
     }
@@ -215,16 +219,31 @@ mod tests {
             let t = i as f64;
             children.push(Node::Primitive(Primitive {
                 skeleton: Skeleton::Point {
-                    center: DVec3::new((t * 0.37).sin() * 3.0, (t * 0.71).cos() * 3.0, (t * 1.3).sin() * 3.0),
+                    center: DVec3::new(
+                        (t * 0.37).sin() * 3.0,
+                        (t * 0.71).cos() * 3.0,
+                        (t * 1.3).sin() * 3.0,
+                    ),
                 },
-                potential: if i % 3 == 0 { Potential::Wyvill } else { Potential::Quartic },
+                potential: if i % 3 == 0 {
+                    Potential::Wyvill
+                } else {
+                    Potential::Quartic
+                },
                 radius: 0.8 + (i % 5) as f64 * 0.2,
                 strength: if i % 10 == 7 { -0.6 } else { 1.0 },
                 material: None,
             }));
         }
-        let f = Field::compile(&BlobTree { root: Node::Blend { children }, iso: 0.5 }).unwrap();
-        let g = Grid::covering(&Aabb::new(DVec3::splat(-4.5), DVec3::new(4.5, 4.0, 3.0)), 37);
+        let f = Field::compile(&BlobTree {
+            root: Node::Blend { children },
+            iso: 0.5,
+        })
+        .unwrap();
+        let g = Grid::covering(
+            &Aabb::new(DVec3::splat(-4.5), DVec3::new(4.5, 4.0, 3.0)),
+            37,
+        );
         let mut out = vec![f64::NAN; g.len()];
         f.values_on_grid(&g, &mut out);
         let mut nonzero = 0;
@@ -232,7 +251,11 @@ mod tests {
             for j in 0..g.dims.y {
                 for i in 0..g.dims.x {
                     let v = out[g.index(i, j, k)];
-                    assert_eq!(v.to_bits(), f.value(g.point(i, j, k)).to_bits(), "({i}, {j}, {k})");
+                    assert_eq!(
+                        v.to_bits(),
+                        f.value(g.point(i, j, k)).to_bits(),
+                        "({i}, {j}, {k})"
+                    );
                     nonzero += usize::from(v != 0.0);
                 }
             }

@@ -96,6 +96,19 @@ fn unknown_field_is_an_error() {
 }
 
 #[test]
+fn unknown_field_in_a_skeleton_is_an_error() {
+    let t = edit(
+        "center: (1.0, 0.0, 0.0)",
+        "center: (1.0, 0.0, 0.0), size: 2.0",
+        0,
+    );
+    let (line, col, msg) = parse_err(&t);
+    assert_eq!(line, pos(&t, "size").0);
+    assert!(col >= pos(&t, "size").1, "{col}");
+    assert!(msg.contains("size") && msg.contains("center"), "{msg}");
+}
+
+#[test]
 fn wrong_type_is_located() {
     let t = edit("radius: 1.0", "radius: \"big\"", 1);
     let (line, col, msg) = parse_err(&t);
