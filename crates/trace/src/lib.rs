@@ -1,0 +1,5 @@
+//! # blobtree-trace
+//!
+//! Ray tracing of BlobTree surfaces.
+
+pub mod roots;

@@ -1,0 +1,97 @@
+//! Root refinement for general functions and polynomial polishing.
+
+use super::eval_deriv;
+
+/// Newton steps on the polynomial from `x`, kept only while they reduce
+/// the residual (so a root is never made worse).
+pub fn newton_polish(c: &[f64], mut x: f64) -> f64 {
+    let (mut px, _) = eval_deriv(c, x);
+    for _ in 0..8 {
+        let (p, d) = eval_deriv(c, x);
+        if d == 0.0 || p == 0.0 {
+            break;
+        }
+        let nx = x - p / d;
+        let (np, _) = eval_deriv(c, nx);
+        if !(np.abs() < px.abs()) {
+            break;
+        }
+        x = nx;
+        px = np;
+    }
+    x
+}
+
+/// Bisection of a sign change of `f` on `[a, b]` down to `tol` or until
+/// the midpoint stops moving.
+pub fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> f64 {
+    let mut fa = f(a);
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if (b - a).abs() <= tol || m == a || m == b {
+            return m;
+        }
+        let fm = f(m);
+        if fm == 0.0 {
+            return m;
+        }
+        if (fm < 0.0) == (fa < 0.0) {
+            a = m;
+            fa = fm;
+        } else {
+            b = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// Regula falsi with the Illinois modification on a sign change of `f` on
+/// `[a, b]`, falling back to bisection steps when it stalls. Returns the
+/// root to within `tol`.
+pub fn regula_falsi(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> f64 {
+    let (mut fa, mut fb) = (f(a), f(b));
+    if fa == 0.0 {
+        return a;
+    }
+    if fb == 0.0 {
+        return b;
+    }
+    let mut side = 0i8;
+    for i in 0..200 {
+        if (b - a).abs() <= tol {
+            break;
+        }
+        let mut x = (a * fb - b * fa) / (fb - fa);
+        // Every fourth step bisect, guaranteeing linear convergence.
+        if !(x > a.min(b) && x < a.max(b)) || i % 4 == 3 {
+            x = 0.5 * (a + b);
+        }
+        let fx = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx < 0.0) == (fb < 0.0) {
+            b = x;
+            fb = fx;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = x;
+            fa = fx;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+        if x == a && x == b {
+            break;
+        }
+    }
+    if fa.abs() < fb.abs() {
+        a
+    } else {
+        b
+    }
+}

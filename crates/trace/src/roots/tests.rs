@@ -1,0 +1,122 @@
+use super::*;
+use proptest::prelude::*;
+
+fn assert_roots(found: &[f64], want: &[f64], tol: f64) {
+    for w in want {
+        assert!(
+            found
+                .iter()
+                .any(|f| (f - w).abs() <= tol * w.abs().max(1e-300)),
+            "root {w} not found in {found:?}"
+        );
+    }
+}
+
+#[test]
+fn closed_forms_on_known_polynomials() {
+    assert_eq!(quadratic(1.0, -3.0, 2.0), vec![1.0, 2.0]);
+    // Cancellation-prone: roots 1e-8 and 1e8.
+    let r = quadratic(1.0, -(1e8 + 1e-8), 1.0);
+    assert!(
+        (r[0] - 1e-8).abs() < 1e-22 && (r[1] - 1e8).abs() < 1e-6,
+        "{r:?}"
+    );
+    let c = from_roots(&[-2.0, 0.5, 3.0], 2.0);
+    assert_roots(&cubic(&c), &[-2.0, 0.5, 3.0], 1e-12);
+    let c = from_roots(&[-1.5, 0.25, 2.0, 7.0], -3.0);
+    assert_roots(&quartic(&c), &[-1.5, 0.25, 2.0, 7.0], 1e-10);
+    // Quartic with a complex pair.
+    let c = with_complex_pair(&from_roots(&[1.0, 4.0], 1.0), 2.0, 3.0);
+    let r = real_roots(&c, -10.0, 10.0);
+    assert_eq!(r.len(), 2, "{r:?}");
+    assert_roots(&r, &[1.0, 4.0], 1e-12);
+}
+
+#[test]
+fn laguerre_degree_seven() {
+    let want = [-3.0, -1.0, 0.5, 2.0, 2.5, 8.0, 11.0];
+    let c = from_roots(&want, 0.7);
+    let z = laguerre_all(&c);
+    assert_eq!(z.len(), 7);
+    assert_roots(&real_roots(&c, -20.0, 20.0), &want, 1e-10);
+}
+
+#[test]
+fn sturm_counts_distinct_roots() {
+    let c = from_roots(&[-1.0, 1.0, 1.0, 3.0], 1.0);
+    assert_eq!(sturm_count(&c, -5.0, 5.0), 3);
+    assert_eq!(sturm_count(&c, 0.0, 2.0), 1);
+    assert_eq!(sturm_count(&c, 3.5, 9.0), 0);
+}
+
+#[test]
+fn span_limits_are_respected() {
+    let c = from_roots(&[0.1, 0.5, 0.9, 1.5], 1.0);
+    assert_eq!(real_roots(&c, 0.0, 1.0).len(), 3);
+    assert_eq!(real_roots(&c, 0.2, 0.8).len(), 1);
+}
+
+#[test]
+fn general_refiners_find_sign_changes() {
+    let f = |x: f64| x.cos() - x;
+    let r = 0.739_085_133_215_160_6;
+    assert!((bisect(f, 0.0, 1.0, 1e-15) - r).abs() < 1e-14);
+    assert!((regula_falsi(f, 0.0, 1.0, 1e-15) - r).abs() < 1e-14);
+    let g = |x: f64| (x - 2.0).powi(3) * 1e-3;
+    assert!((regula_falsi(g, 0.0, 5.0, 1e-13) - 2.0).abs() < 1e-9);
+}
+
+/// A set of real roots with the structures the issue names.
+fn root_set() -> impl Strategy<Value = (Vec<f64>, usize)> {
+    let mag = prop_oneof![
+        // Spread over six orders of magnitude.
+        (1e-3f64..1e3, any::<bool>()).prop_map(|(m, s)| if s { m } else { -m }),
+        -10.0f64..10.0,
+    ];
+    (prop::collection::vec(mag, 1..=8), 0usize..4, 0usize..3).prop_map(|(mut r, pairs, mode)| {
+        r.retain(|x| x.abs() >= 1e-3);
+        if r.is_empty() {
+            r.push(1.5);
+        }
+        match mode {
+            // A double root.
+            1 => r.push(r[0]),
+            // A cluster.
+            2 => r.push(r[0] * (1.0 + 1e-6)),
+            _ => {}
+        }
+        r.truncate(10);
+        (r, pairs)
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Every real root is found to 1e-9 relative, or it is ill-conditioned
+    /// by the stated criterion (κ · ε > 1e-10).
+    #[test]
+    fn finds_every_real_root((roots, pairs) in root_set(), lead in 0.1f64..10.0, re in -5.0f64..5.0, im in 0.1f64..5.0) {
+        let mut c = from_roots(&roots, lead);
+        let mut pairs = pairs;
+        while pairs > 0 && c.len() + 2 <= 11 {
+            c = with_complex_pair(&c, re * pairs as f64, im);
+            pairs -= 1;
+        }
+        let bound = roots.iter().fold(0.0f64, |m, r| m.max(r.abs())) * 1.5 + 1.0;
+        let found = real_roots(&c, -bound, bound);
+        for r in &roots {
+            if is_ill_conditioned(&c, *r) {
+                continue;
+            }
+            let ok = found.iter().any(|f| (f - r).abs() <= 1e-9 * r.abs());
+            prop_assert!(ok, "root {} (κ = {:e}) not found in {:?} for roots {:?}", r, condition(&c, *r), found, roots);
+        }
+        // No spurious roots: each found root is near a true one or is an
+        // ill-conditioned neighbour of one.
+        for f in &found {
+            let near = roots.iter().any(|r| (f - r).abs() <= 1e-6 * r.abs().max(1.0) || is_ill_conditioned(&c, *r));
+            prop_assert!(near, "spurious root {} for {:?}", f, roots);
+        }
+    }
+}
