@@ -1,7 +1,7 @@
 //! Real roots of polynomials and of general functions.
 //!
-//! Polynomials are coefficient slices, lowest degree first: `c[0] + c[1] x
-//! + c[2] x² + …`. [`real_roots`] is the entry point: closed forms below
+//! Polynomials are coefficient slices, lowest degree first:
+//! `c[0] + c[1] x + c[2] x² + …`. [`real_roots`] is the entry point: closed forms below
 //! degree 5, Laguerre's method above, every root polished by Newton on the
 //! original polynomial, and the count certified by a Sturm sequence (with
 //! Sturm isolation as the fallback), so no real root in the span is missed.
@@ -64,7 +64,8 @@ pub fn condition(c: &[f64], r: f64) -> f64 {
 
 /// True when double precision cannot promise 1e-9 relative accuracy.
 pub fn is_ill_conditioned(c: &[f64], r: f64) -> bool {
-    !(condition(c, r) * f64::EPSILON <= ILL_CONDITIONED)
+    let k = condition(c, r);
+    k.is_nan() || k * f64::EPSILON > ILL_CONDITIONED
 }
 
 /// Every real root of `c` in `[a, b]`, ascending, each once (a multiple

@@ -13,7 +13,7 @@ pub fn newton_polish(c: &[f64], mut x: f64) -> f64 {
         }
         let nx = x - p / d;
         let (np, _) = eval_deriv(c, nx);
-        if !(np.abs() < px.abs()) {
+        if np.abs() >= px.abs() || np.is_nan() {
             break;
         }
         x = nx;
@@ -63,7 +63,8 @@ pub fn regula_falsi(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) ->
         }
         let mut x = (a * fb - b * fa) / (fb - fa);
         // Every fourth step bisect, guaranteeing linear convergence.
-        if !(x > a.min(b) && x < a.max(b)) || i % 4 == 3 {
+        let inside = x > a.min(b) && x < a.max(b);
+        if !inside || i % 4 == 3 {
             x = 0.5 * (a + b);
         }
         let fx = f(x);
