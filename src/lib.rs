@@ -35,3 +35,4 @@ pub use blobtree_field::{
     Reference, Skeleton, Transform, Warp,
 };
 pub use blobtree_scene as scene;
+pub use blobtree_trace as trace;

@@ -1,13 +1,13 @@
 //! `blobtree`: trace, mesh and inspect BlobTree scenes.
 
 mod info;
+mod render;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// BlobTree implicit modelling: inspect blob scenes (render and mesh come
-/// with the tracer and the polygonizer).
+/// BlobTree implicit modelling: trace and inspect blob scenes.
 #[derive(Parser)]
 #[command(name = "blobtree", version, about, long_about = None)]
 struct Cli {
@@ -17,6 +17,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Trace a scene to a PNG image.
+    Render(render::Args),
     /// Print primitive counts, tree depth, surface bounds and field range.
     Info {
         /// Scene file (.ron or .json); the built-in default scene when absent.
@@ -28,6 +30,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info { scene } => info::run(scene.as_deref()),
+        Command::Render(a) => render::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -213,6 +213,23 @@ impl Tape {
         match &node.op {
             Op::Const(c) => Interval::point(*c),
             Op::Nary {
+                kind,
+                start,
+                end,
+                bvh: Some(h),
+            } if *kind == Nary::Blend => {
+                // Large blends: only the items the BVH finds can be non-zero.
+                let items = &self.items[*start as usize..*end as usize];
+                let h = &self.bvhs[*h as usize];
+                let mut cand = Vec::new();
+                h.query(b, &mut cand);
+                cand.extend_from_slice(&h.always);
+                cand.sort_unstable();
+                cand.iter()
+                    .map(|&o| self.item_bound(items[o as usize], b))
+                    .fold(Interval::point(0.0), |s, v| s + v)
+            }
+            Op::Nary {
                 kind, start, end, ..
             } => {
                 let items = &self.items[*start as usize..*end as usize];
@@ -252,6 +269,59 @@ fn add_prim_values(p: &Primitive, pts: &[DVec3], out: &mut [f64]) {
             for (o, x) in out.iter_mut().zip(pts) {
                 *o += p.value(*x);
             }
+        }
+    }
+}
+
+impl Field {
+    /// Calls `f` with each primitive whose support holds `x` and its
+    /// contribution there (in the primitive's own, possibly transformed,
+    /// space). Used to blend materials by contribution. Inner nodes other
+    /// than blends report all of their children.
+    pub fn contributions(&self, x: DVec3, f: &mut dyn FnMut(&Primitive, f64)) {
+        self.tape.contributions(self.tape.root, x, f);
+    }
+}
+
+impl Tape {
+    fn contributions(&self, id: u32, x: DVec3, f: &mut dyn FnMut(&Primitive, f64)) {
+        let node = &self.nodes[id as usize];
+        if !node.support.contains(x) {
+            return;
+        }
+        match &node.op {
+            Op::Const(_) => {}
+            Op::Nary {
+                start, end, bvh, ..
+            } => {
+                let items = &self.items[*start as usize..*end as usize];
+                let mut visit = |it: Item| match it {
+                    Item::Prim(i) => {
+                        if self.prim_support[i as usize].contains(x) {
+                            let p = &self.prims[i as usize];
+                            f(p, p.value(x));
+                        }
+                    }
+                    Item::Node(i) => self.contributions(i, x, f),
+                };
+                match bvh {
+                    Some(h) => {
+                        let h = &self.bvhs[*h as usize];
+                        let mut cand = Vec::new();
+                        h.query(&Aabb::new(x, x), &mut cand);
+                        cand.extend_from_slice(&h.always);
+                        cand.sort_unstable();
+                        for off in cand {
+                            visit(items[off as usize]);
+                        }
+                    }
+                    None => items.iter().for_each(|&it| visit(it)),
+                }
+            }
+            Op::Transform { inv, child, .. } => {
+                self.contributions(*child, inv.transform_point3(x), f)
+            }
+            Op::Warp { warp, child } => self.contributions(*child, warp.inverse(x), f),
         }
     }
 }

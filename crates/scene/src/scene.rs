@@ -2,6 +2,7 @@
 //! tracer crate takes them over.
 
 use blobtree_field::{Aabb, BlobTree, Node};
+pub use blobtree_trace::{Camera, Light, Material};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -40,82 +41,6 @@ fn default_background() -> DVec3 {
     DVec3::new(0.1, 0.12, 0.18)
 }
 
-/// A pinhole camera.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Camera {
-    /// Eye position.
-    pub position: DVec3,
-    /// The point the camera looks at.
-    pub look_at: DVec3,
-    /// Up direction (+y by default).
-    #[serde(default = "default_up")]
-    pub up: DVec3,
-    /// Horizontal field of view in degrees.
-    pub fov: f64,
-}
-
-fn default_up() -> DVec3 {
-    DVec3::Y
-}
-
-/// A light source.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub enum Light {
-    /// A point light (no attenuation).
-    Point {
-        /// Position.
-        position: DVec3,
-        /// Linear RGB intensity.
-        #[serde(default = "white")]
-        color: DVec3,
-    },
-    /// A light at infinity.
-    Directional {
-        /// Direction the light travels in.
-        direction: DVec3,
-        /// Linear RGB intensity.
-        #[serde(default = "white")]
-        color: DVec3,
-    },
-}
-
-fn white() -> DVec3 {
-    DVec3::ONE
-}
-
-/// Blinn-Phong surface properties.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Material {
-    /// Linear RGB colour.
-    pub color: DVec3,
-    /// Ambient coefficient.
-    pub ambient: f64,
-    /// Diffuse coefficient.
-    pub diffuse: f64,
-    /// Specular coefficient.
-    pub specular: f64,
-    /// Specular exponent (> 0).
-    pub shininess: f64,
-    /// Mirror reflectance in [0, 1].
-    pub reflection: f64,
-}
-
-impl Default for Material {
-    fn default() -> Self {
-        Material {
-            color: DVec3::splat(0.8),
-            ambient: 0.1,
-            diffuse: 0.9,
-            specular: 0.0,
-            shininess: 32.0,
-            reflection: 0.0,
-        }
-    }
-}
-
 /// Polygonizer settings.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -150,5 +75,16 @@ impl Scene {
             .get(name.unwrap_or(DEFAULT_MATERIAL))
             .cloned()
             .unwrap_or_default()
+    }
+
+    /// What the tracer needs to shade this scene.
+    pub fn shading(&self) -> blobtree_trace::Shading {
+        blobtree_trace::Shading {
+            camera: self.camera.clone(),
+            lights: self.lights.clone(),
+            materials: self.materials.clone(),
+            default_material: self.material(None),
+            background: self.background,
+        }
     }
 }

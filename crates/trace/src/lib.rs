@@ -1,5 +1,30 @@
 //! # blobtree-trace
 //!
-//! Ray tracing of BlobTree surfaces.
+//! Ray tracing of BlobTree surfaces: `F(O + t d) = iso`.
+//!
+//! - Blends of point and ellipsoid primitives with polynomial potentials
+//!   are solved exactly span by span ([`roots`]: closed forms, Laguerre,
+//!   Sturm-certified counts).
+//! - Every other field is traced robustly: interval bounds over pieces of
+//!   the ray, then regula falsi.
+//! - Union, intersection and difference combine inside-interval lists;
+//!   transforms move the ray, and shared subtrees stay shared.
+//! - [`render()`] shades with Blinn-Phong, hard shadows and reflections,
+//!   in parallel over tiles and deterministically.
 
+mod camera;
+mod exact;
+pub mod intervals;
+mod material;
+mod render;
+mod robust;
 pub mod roots;
+mod tracer;
+
+pub use camera::{Camera, Ray};
+pub use material::{Light, Material};
+pub use render::{
+    render, temp_path, write_atomic, Image, RenderError, RenderSettings, Shading, MAX_SAMPLES,
+    MAX_SIDE,
+};
+pub use tracer::{Hit, Tracer};

@@ -1,0 +1,396 @@
+//! Exact spans of a blend of point (and anisotropic point) primitives
+//! whose potentials are polynomials in r²: along a ray each one is a
+//! polynomial in t inside its support. Entry and exit events come from an
+//! obvhs BVH over the supports; between events the sum is one polynomial,
+//! rebuilt in s = (t − ta)/(tb − ta) ∈ [0, 1] for conditioning, skipped when
+//! its Bernstein coefficients share a sign, and solved otherwise.
+
+use crate::camera::Ray;
+use crate::intervals::{End, Span, Spans};
+use crate::roots;
+use blobtree_field::{Aabb, Primitive, Skeleton};
+use glam::DVec3;
+use obvhs::bvh2::{builder::build_bvh2, Bvh2};
+
+/// Highest degree in s of a span polynomial (degree 3 in r², times 2).
+const MAX_DEGREE: usize = 6;
+
+/// A primitive of an exact blend.
+#[derive(Clone, Debug)]
+pub(crate) struct PolyPrim {
+    center: DVec3,
+    /// Per-axis metric (1 for a point, 1/axes for an ellipsoid), times 1/R.
+    metric: DVec3,
+    strength: f64,
+    coeffs: &'static [f64],
+    /// The source primitive, for gradients and materials.
+    pub prim: Primitive,
+}
+
+impl PolyPrim {
+    /// `Some` for point and ellipsoid skeletons with polynomial potentials.
+    pub fn new(p: &Primitive) -> Option<PolyPrim> {
+        let coeffs = p.potential.coefficients()?;
+        let (center, axes) = match p.skeleton {
+            Skeleton::Point { center } => (center, DVec3::ONE),
+            Skeleton::Ellipsoid { center, axes } => (center, axes),
+            _ => return None,
+        };
+        Some(PolyPrim {
+            center,
+            metric: 1.0 / (axes * p.radius),
+            strength: p.strength,
+            coeffs,
+            prim: p.clone(),
+        })
+    }
+
+    /// q(t) = A t² + B t + C along the ray, as (A, B, C).
+    #[inline]
+    fn q_along(&self, origin: DVec3, dir: DVec3) -> (f64, f64, f64) {
+        let e = (origin - self.center) * self.metric;
+        let d = dir * self.metric;
+        (d.length_squared(), 2.0 * e.dot(d), e.length_squared())
+    }
+}
+
+/// An exact blend: the primitives and a BVH over their supports.
+pub(crate) struct ExactBlend {
+    pub prims: Vec<PolyPrim>,
+    bvh: Option<Bvh2>,
+    pub support: Aabb,
+}
+
+/// Below this many primitives a linear scan beats the BVH.
+const BVH_MIN: usize = 8;
+
+impl ExactBlend {
+    pub fn new(prims: Vec<PolyPrim>) -> ExactBlend {
+        let boxes: Vec<Aabb> = prims.iter().map(|p| p.prim.support()).collect();
+        let support = boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(b));
+        let pad = 1e-5 * (1.0 + support.size().max_element());
+        let bvh = (prims.len() >= BVH_MIN).then(|| {
+            let f32_boxes: Vec<_> = boxes
+                .iter()
+                .map(|b| b.expand(pad).to_f32_outward())
+                .collect();
+            let mut t = std::time::Duration::ZERO;
+            build_bvh2(&f32_boxes, obvhs::BvhBuildParams::medium_build(), &mut t)
+        });
+        ExactBlend {
+            prims,
+            bvh,
+            support,
+        }
+    }
+
+    /// Inside intervals of `Σ fields > iso` along the ray in `[t0, t1]`.
+    /// With `first`, stops at the first entry (its exit is then `t1`).
+    pub fn spans(
+        &self,
+        ray: &Ray,
+        t0: f64,
+        t1: f64,
+        iso: f64,
+        first: bool,
+        scratch: &mut Scratch,
+    ) -> Spans {
+        let events = &mut scratch.events;
+        events.clear();
+        let mut push = |i: usize| {
+            let p = &self.prims[i];
+            let (a, b, c) = p.q_along(ray.origin, ray.dir);
+            // q(t) < 1 inside the support.
+            let r = roots::quadratic(a, b, c - 1.0);
+            if r.len() == 2 && r[1] > t0 && r[0] < t1 {
+                events.push((r[0], i as u32, true));
+                events.push((r[1], i as u32, false));
+            }
+        };
+        match &self.bvh {
+            Some(bvh) => {
+                let o = ray.origin.as_vec3a();
+                let d = ray.dir.as_vec3a();
+                let r =
+                    obvhs::ray::Ray::new(o, d, t0.max(0.0) as f32 - 1e-3, t1 as f32 * 1.001 + 1e-3);
+                bvh.ray_traverse_anyhit(r, |_, id| push(bvh.primitive_indices[id] as usize));
+            }
+            None => (0..self.prims.len()).for_each(&mut push),
+        }
+        events.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        let active = &mut scratch.active;
+        active.clear();
+        let mut out = Spans::new();
+        let mut open: Option<End> = None;
+        // Empty space is inside when iso < 0.
+        let empty_inside = 0.0 > iso;
+        let mut ta = t0;
+        let mut k = 0;
+        // Events before t0 only build the active set.
+        while k < events.len() && events[k].0 <= t0 {
+            toggle(active, events[k]);
+            k += 1;
+        }
+        loop {
+            let tb = if k < events.len() {
+                events[k].0.min(t1)
+            } else {
+                t1
+            };
+            if tb > ta {
+                let done = if active.is_empty() {
+                    self.state(empty_inside, ta, ray, &mut open, &mut out, active);
+                    false
+                } else {
+                    self.solve_span(ray, ta, tb, iso, active, &mut open, &mut out, first)
+                };
+                if done {
+                    return out;
+                }
+                ta = tb;
+            }
+            if k >= events.len() || tb >= t1 {
+                break;
+            }
+            toggle(active, events[k]);
+            k += 1;
+        }
+        if let Some(enter) = open {
+            out.push(Span {
+                enter,
+                exit: End {
+                    t: t1,
+                    normal: DVec3::ZERO,
+                },
+            });
+        }
+        out
+    }
+
+    /// Sets the inside state at `t` without a surface there.
+    fn state(
+        &self,
+        inside: bool,
+        t: f64,
+        _ray: &Ray,
+        open: &mut Option<End>,
+        out: &mut Spans,
+        _active: &[u32],
+    ) {
+        match (inside, open.is_some()) {
+            (true, false) => {
+                *open = Some(End {
+                    t,
+                    normal: DVec3::ZERO,
+                })
+            }
+            (false, true) => {
+                let enter = open.take().expect("open");
+                out.push(Span {
+                    enter,
+                    exit: End {
+                        t,
+                        normal: DVec3::ZERO,
+                    },
+                });
+            }
+            _ => {}
+        }
+    }
+
+    /// Outward normal (−∇F) at `t`.
+    fn normal(&self, ray: &Ray, t: f64, active: &[u32]) -> DVec3 {
+        let x = ray.at(t);
+        -active.iter().fold(DVec3::ZERO, |g, &i| {
+            g + self.prims[i as usize].prim.gradient(x)
+        })
+    }
+
+    /// One span between events. Returns true when `first` is satisfied.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_span(
+        &self,
+        ray: &Ray,
+        ta: f64,
+        tb: f64,
+        iso: f64,
+        active: &[u32],
+        open: &mut Option<End>,
+        out: &mut Spans,
+        first: bool,
+    ) -> bool {
+        let len = tb - ta;
+        let o = ray.at(ta);
+        let d = ray.dir * len;
+        let mut poly = [0.0f64; MAX_DEGREE + 1];
+        poly[0] = -iso;
+        let mut deg = 0;
+        for &i in active {
+            let p = &self.prims[i as usize];
+            let (a, b, c) = p.q_along(o, d);
+            // Σ c_k q^k, q = a s² + b s + c, times the strength.
+            let q = [c, b, a];
+            let mut pow = [0.0f64; MAX_DEGREE + 1];
+            pow[0] = 1.0;
+            let mut pd = 0;
+            for (k, &ck) in p.coeffs.iter().enumerate() {
+                if k > 0 {
+                    pow = mul_q(&pow, pd, &q);
+                    pd += 2;
+                }
+                let w = ck * p.strength;
+                for j in 0..=pd {
+                    poly[j] += w * pow[j];
+                }
+            }
+            deg = deg.max(pd);
+        }
+        let poly = &poly[..=deg];
+        let inside_at = |s: f64| roots::eval(poly, s) > 0.0;
+        // Bernstein coefficients of one sign: no root in the span.
+        if let Some(positive) = bernstein_sign(poly) {
+            if positive && open.is_none() {
+                let enter = End {
+                    t: ta,
+                    normal: self.normal(ray, ta, active),
+                };
+                if first {
+                    out.push(Span {
+                        enter,
+                        exit: End {
+                            t: f64::INFINITY,
+                            normal: DVec3::ZERO,
+                        },
+                    });
+                    return true;
+                }
+                *open = Some(enter);
+            } else if !positive && open.is_some() {
+                let enter = open.take().expect("open");
+                out.push(Span {
+                    enter,
+                    exit: End {
+                        t: ta,
+                        normal: self.normal(ray, ta, active),
+                    },
+                });
+            }
+            return false;
+        }
+        let rs = roots::real_roots(poly, 0.0, 1.0);
+        let mut cuts = Vec::with_capacity(rs.len() + 2);
+        cuts.push(0.0);
+        cuts.extend(rs.iter().copied().filter(|&s| s > 0.0 && s < 1.0));
+        cuts.push(1.0);
+        for w in cuts.windows(2) {
+            let mid = 0.5 * (w[0] + w[1]);
+            let inside = inside_at(mid);
+            let t = ta + w[0] * len;
+            if inside && open.is_none() {
+                let enter = End {
+                    t,
+                    normal: self.normal(ray, t, active),
+                };
+                if first {
+                    out.push(Span {
+                        enter,
+                        exit: End {
+                            t: f64::INFINITY,
+                            normal: DVec3::ZERO,
+                        },
+                    });
+                    return true;
+                }
+                *open = Some(enter);
+            } else if !inside && open.is_some() {
+                let enter = open.take().expect("open");
+                out.push(Span {
+                    enter,
+                    exit: End {
+                        t,
+                        normal: self.normal(ray, t, active),
+                    },
+                });
+            }
+        }
+        false
+    }
+}
+
+/// Per-ray working memory, reused between rays.
+#[derive(Default)]
+pub(crate) struct Scratch {
+    events: Vec<(f64, u32, bool)>,
+    active: Vec<u32>,
+}
+
+fn toggle(active: &mut Vec<u32>, e: (f64, u32, bool)) {
+    if e.2 {
+        active.push(e.1);
+    } else if let Some(k) = active.iter().position(|&a| a == e.1) {
+        active.swap_remove(k);
+    }
+}
+
+/// `p(s) · q(s)` with q of degree 2 and p of degree `pd`.
+fn mul_q(p: &[f64; MAX_DEGREE + 1], pd: usize, q: &[f64; 3]) -> [f64; MAX_DEGREE + 1] {
+    let mut r = [0.0; MAX_DEGREE + 1];
+    for i in 0..=pd {
+        for (j, qj) in q.iter().enumerate() {
+            if i + j <= MAX_DEGREE {
+                r[i + j] += p[i] * qj;
+            }
+        }
+    }
+    r
+}
+
+/// `Some(true)` when all Bernstein coefficients on [0, 1] are > 0,
+/// `Some(false)` when all are < 0, else `None` (a root is possible). The
+/// polynomial's values lie in the hull of these coefficients.
+fn bernstein_sign(a: &[f64]) -> Option<bool> {
+    let n = a.len() - 1;
+    let mut pos = true;
+    let mut neg = true;
+    for i in 0..=n {
+        // b_i = Σ_{j ≤ i} C(i, j) / C(n, j) a_j.
+        let mut b = 0.0;
+        for (j, aj) in a.iter().enumerate().take(i + 1) {
+            b += binom(i, j) / binom(n, j) * aj;
+        }
+        pos &= b > 0.0;
+        neg &= b < 0.0;
+        if !pos && !neg {
+            return None;
+        }
+    }
+    Some(pos)
+}
+
+fn binom(n: usize, k: usize) -> f64 {
+    const T: [[f64; 7]; 7] = [
+        [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1.0, 2.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+        [1.0, 3.0, 3.0, 1.0, 0.0, 0.0, 0.0],
+        [1.0, 4.0, 6.0, 4.0, 1.0, 0.0, 0.0],
+        [1.0, 5.0, 10.0, 10.0, 5.0, 1.0, 0.0],
+        [1.0, 6.0, 15.0, 20.0, 15.0, 6.0, 1.0],
+    ];
+    T[n][k]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bernstein_hull_bounds_values() {
+        let p = [0.5, -3.0, 3.0]; // min 0.5 - 0.75 < 0 at s = 0.5
+        assert_eq!(bernstein_sign(&p), None);
+        let p = [1.0, 0.5, 0.25];
+        assert_eq!(bernstein_sign(&p), Some(true));
+        let p = [-1.0, 0.5, -0.25];
+        assert_eq!(bernstein_sign(&p), Some(false));
+    }
+}

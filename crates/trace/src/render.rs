@@ -1,0 +1,440 @@
+//! Shading and image rendering: Blinn-Phong with point and directional
+//! lights, hard shadows, reflections, materials blended by field
+//! contribution, supersampling, rayon over tiles. Every pixel depends only
+//! on its own rays, so the image is the same for any thread count.
+
+use crate::camera::{Camera, Ray};
+use crate::material::{Light, Material};
+use crate::tracer::Tracer;
+use glam::DVec3;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Image and sampling settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Samples per pixel (1 = the pixel centre).
+    pub samples: u32,
+    /// Reflection depth limit.
+    pub max_depth: u32,
+    /// Worker threads (`None`: rayon's default).
+    pub threads: Option<usize>,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            width: 640,
+            height: 480,
+            samples: 1,
+            max_depth: 4,
+            threads: None,
+        }
+    }
+}
+
+/// Largest image side accepted.
+pub const MAX_SIDE: u32 = 16384;
+/// Largest samples per pixel accepted.
+pub const MAX_SAMPLES: u32 = 1024;
+
+/// Why an image could not be rendered or written.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// Impossible settings, refused before any work.
+    #[error("invalid render settings: {0}")]
+    Settings(String),
+    /// The thread pool could not start.
+    #[error("cannot start {0} worker threads")]
+    Threads(usize),
+    /// The output could not be written.
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        /// The output path.
+        path: String,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+}
+
+/// What the picture looks like: camera, lights, materials, background.
+#[derive(Clone, Debug)]
+pub struct Shading {
+    /// The viewpoint.
+    pub camera: Camera,
+    /// Light sources.
+    pub lights: Vec<Light>,
+    /// Materials by the names primitives use.
+    pub materials: BTreeMap<String, Material>,
+    /// For primitives that name no material.
+    pub default_material: Material,
+    /// Colour of rays that miss.
+    pub background: DVec3,
+}
+
+/// A rendered image: linear RGB, plus depth (ray t, `inf` on a miss) and
+/// unit normals (zero on a miss) per pixel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Linear RGB per pixel, row-major from the top left.
+    pub color: Vec<[f32; 3]>,
+    /// Distance along the primary ray of the pixel centre.
+    pub depth: Vec<f32>,
+    /// Unit outward normal at the pixel centre's hit.
+    pub normal: Vec<[f32; 3]>,
+}
+
+impl RenderSettings {
+    /// Refuses impossible settings.
+    pub fn validate(&self) -> Result<(), RenderError> {
+        if self.width == 0 || self.height == 0 || self.width > MAX_SIDE || self.height > MAX_SIDE {
+            return Err(RenderError::Settings(format!(
+                "image size {}x{} must be between 1x1 and {MAX_SIDE}x{MAX_SIDE}",
+                self.width, self.height
+            )));
+        }
+        if self.samples == 0 || self.samples > MAX_SAMPLES {
+            return Err(RenderError::Settings(format!(
+                "samples per pixel {} must be between 1 and {MAX_SAMPLES}",
+                self.samples
+            )));
+        }
+        if self.threads == Some(0) {
+            return Err(RenderError::Settings("threads must be at least 1".into()));
+        }
+        Ok(())
+    }
+}
+
+const TILE: u32 = 16;
+
+/// Renders the model. `progress` is called with the number of pixels
+/// finished so far, from worker threads.
+pub fn render(
+    tracer: &Tracer,
+    shading: &Shading,
+    settings: &RenderSettings,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Image, RenderError> {
+    settings.validate()?;
+    let run = || render_tiles(tracer, shading, settings, progress);
+    match settings.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|_| RenderError::Threads(n))
+            .map(|pool| pool.install(run)),
+        None => Ok(run()),
+    }
+}
+
+fn render_tiles(
+    tracer: &Tracer,
+    shading: &Shading,
+    s: &RenderSettings,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Image {
+    let (w, h) = (s.width, s.height);
+    let tx = w.div_ceil(TILE);
+    let ty = h.div_ceil(TILE);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let sh = Shader::new(tracer, shading, s.max_depth);
+    let tiles: Vec<Vec<(u32, u32, Pixel)>> = (0..tx * ty)
+        .into_par_iter()
+        .map(|i| {
+            let (x0, y0) = ((i % tx) * TILE, (i / tx) * TILE);
+            let mut out = Vec::with_capacity((TILE * TILE) as usize);
+            for y in y0..(y0 + TILE).min(h) {
+                for x in x0..(x0 + TILE).min(w) {
+                    out.push((x, y, sh.pixel(x, y, w, h, s.samples)));
+                }
+            }
+            let n = done.fetch_add(out.len(), std::sync::atomic::Ordering::Relaxed) + out.len();
+            progress(n);
+            out
+        })
+        .collect();
+    let n = (w * h) as usize;
+    let mut img = Image {
+        width: w,
+        height: h,
+        color: vec![[0.0; 3]; n],
+        depth: vec![f32::INFINITY; n],
+        normal: vec![[0.0; 3]; n],
+    };
+    for (x, y, p) in tiles.into_iter().flatten() {
+        let i = (y * w + x) as usize;
+        img.color[i] = p.color.as_vec3().to_array();
+        img.depth[i] = p.depth as f32;
+        img.normal[i] = p.normal.as_vec3().to_array();
+    }
+    img
+}
+
+struct Pixel {
+    color: DVec3,
+    depth: f64,
+    normal: DVec3,
+}
+
+struct Shader<'a> {
+    tracer: &'a Tracer,
+    shading: &'a Shading,
+    max_depth: u32,
+    eps: f64,
+    /// The one material every primitive uses, when that is so.
+    uniform: Option<Material>,
+}
+
+impl<'a> Shader<'a> {
+    fn new(tracer: &'a Tracer, shading: &'a Shading, max_depth: u32) -> Self {
+        let mut names = std::collections::BTreeSet::new();
+        tracer.for_each_material(&mut |m| {
+            names.insert(m.map(str::to_string));
+        });
+        let uniform = match names.len() {
+            0 => Some(shading.default_material.clone()),
+            1 => Some(
+                shading
+                    .material(names.iter().next().expect("one").as_deref())
+                    .clone(),
+            ),
+            _ => None,
+        };
+        Shader {
+            tracer,
+            shading,
+            max_depth,
+            eps: 1e-6 * tracer.size(),
+            uniform,
+        }
+    }
+
+    fn pixel(&self, x: u32, y: u32, w: u32, h: u32, samples: u32) -> Pixel {
+        let cam = &self.shading.camera;
+        let centre = cam.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
+        let (c0, hit) = self.trace(&centre, 0);
+        let mut color = c0;
+        for i in 1..samples {
+            // R2 low-discrepancy offsets: deterministic and well spread.
+            let fx = (0.5 + f64::from(i) * 0.754_877_666_246_692_7).fract();
+            let fy = (0.5 + f64::from(i) * 0.569_840_290_998_053_2).fract();
+            let r = cam.ray(f64::from(x) + fx, f64::from(y) + fy, w, h);
+            color += self.trace(&r, 0).0;
+        }
+        color /= f64::from(samples);
+        let (depth, normal) = hit.map_or((f64::INFINITY, DVec3::ZERO), |h| (h.t, h.normal));
+        Pixel {
+            color,
+            depth,
+            normal,
+        }
+    }
+
+    fn material_at(&self, p: DVec3) -> Material {
+        if let Some(m) = &self.uniform {
+            return m.clone();
+        }
+        let mut parts: Vec<(f64, Option<String>)> = Vec::new();
+        self.tracer.field().contributions(p, &mut |prim, v| {
+            if v > 0.0 {
+                parts.push((v, prim.material.clone()));
+            }
+        });
+        let mats: Vec<(f64, &Material)> = parts
+            .iter()
+            .map(|(w, m)| (*w, self.shading.material(m.as_deref())))
+            .collect();
+        Material::mix(&mats)
+    }
+
+    fn trace(&self, ray: &Ray, depth: u32) -> (DVec3, Option<crate::Hit>) {
+        let Some(hit) = self.tracer.first_hit(ray, 0.0, f64::INFINITY) else {
+            return (self.shading.background, None);
+        };
+        let p = ray.at(hit.t);
+        let mut n = hit.normal;
+        if n.dot(ray.dir) > 0.0 {
+            n = -n;
+        }
+        let m = self.material_at(p);
+        let mut c = m.color * m.ambient;
+        let start = p + n * self.eps;
+        for light in &self.shading.lights {
+            let (l, dist, lc) = match light {
+                Light::Point { position, color } => {
+                    let v = *position - start;
+                    (v.normalize(), v.length(), *color)
+                }
+                Light::Directional { direction, color } => {
+                    (-direction.normalize(), f64::INFINITY, *color)
+                }
+            };
+            let ndl = n.dot(l);
+            if ndl <= 0.0 {
+                continue;
+            }
+            let shadow = Ray {
+                origin: start,
+                dir: l,
+            };
+            if self.tracer.first_hit(&shadow, 0.0, dist).is_some() {
+                continue;
+            }
+            let mut add = m.color * (m.diffuse * ndl);
+            if m.specular > 0.0 {
+                let hv = (l - ray.dir.normalize()).normalize();
+                add += DVec3::splat(m.specular * n.dot(hv).max(0.0).powf(m.shininess));
+            }
+            c += add * lc;
+        }
+        if m.reflection > 0.0 && depth < self.max_depth {
+            let d = ray.dir.normalize();
+            let r = Ray {
+                origin: start,
+                dir: d - 2.0 * d.dot(n) * n,
+            };
+            let (rc, _) = self.trace(&r, depth + 1);
+            c = c * (1.0 - m.reflection) + rc * m.reflection;
+        }
+        (c, Some(hit))
+    }
+}
+
+impl Shading {
+    /// The material a primitive names (or the default).
+    pub fn material(&self, name: Option<&str>) -> &Material {
+        name.and_then(|n| self.materials.get(n))
+            .unwrap_or(&self.default_material)
+    }
+}
+
+/// sRGB encoding of a linear value in [0, 1].
+fn srgb(c: f32) -> f32 {
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+fn to_byte(c: f32) -> u8 {
+    (255.0 * c.clamp(0.0, 1.0)).round() as u8
+}
+
+impl Image {
+    /// 8-bit RGB bytes, sRGB-encoded unless `linear`.
+    pub fn rgb8(&self, linear: bool) -> Vec<u8> {
+        self.color
+            .iter()
+            .flat_map(|c| c.map(|v| to_byte(if linear { v } else { srgb(v.clamp(0.0, 1.0)) })))
+            .collect()
+    }
+
+    /// Writes the colour image as PNG, atomically.
+    pub fn write_png(&self, path: &Path, linear: bool) -> Result<(), RenderError> {
+        let bytes = self.rgb8(linear);
+        write_atomic(path, |tmp| {
+            image::save_buffer_with_format(
+                tmp,
+                &bytes,
+                self.width,
+                self.height,
+                image::ColorType::Rgb8,
+                image::ImageFormat::Png,
+            )
+        })
+    }
+
+    /// Writes depth as a 16-bit grey PNG (near is dark, misses white), atomically.
+    pub fn write_depth_png(&self, path: &Path) -> Result<(), RenderError> {
+        let finite = self.depth.iter().copied().filter(|d| d.is_finite());
+        let (lo, hi) = finite.fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), d| {
+            (a.min(d), b.max(d))
+        });
+        let span = (hi - lo).max(1e-12);
+        let px: Vec<u16> = self
+            .depth
+            .iter()
+            .map(|d| {
+                if d.is_finite() {
+                    (((d - lo) / span) * 65000.0) as u16
+                } else {
+                    u16::MAX
+                }
+            })
+            .collect();
+        let bytes: Vec<u8> = px.iter().flat_map(|v| v.to_ne_bytes()).collect();
+        write_atomic(path, |tmp| {
+            image::save_buffer_with_format(
+                tmp,
+                &bytes,
+                self.width,
+                self.height,
+                image::ColorType::L16,
+                image::ImageFormat::Png,
+            )
+        })
+    }
+
+    /// Writes normals as RGB = (n + 1) / 2 (misses black), atomically.
+    pub fn write_normal_png(&self, path: &Path) -> Result<(), RenderError> {
+        let bytes: Vec<u8> = self
+            .normal
+            .iter()
+            .flat_map(|n| {
+                let miss = n.iter().all(|v| *v == 0.0);
+                n.map(|v| if miss { 0 } else { to_byte(0.5 * (v + 1.0)) })
+            })
+            .collect();
+        write_atomic(path, |tmp| {
+            image::save_buffer_with_format(
+                tmp,
+                &bytes,
+                self.width,
+                self.height,
+                image::ColorType::Rgb8,
+                image::ImageFormat::Png,
+            )
+        })
+    }
+}
+
+/// Writes through a temporary file in the same directory, then renames it
+/// over `path`: an interrupted run never leaves a partial file there.
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&Path) -> image::ImageResult<()>,
+) -> Result<(), RenderError> {
+    let err = |e: std::io::Error| RenderError::Write {
+        path: path.display().to_string(),
+        source: e,
+    };
+    let tmp = temp_path(path);
+    if let Err(e) = write(&tmp) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(err(std::io::Error::other(e.to_string())));
+    }
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        err(e)
+    })
+}
+
+/// The temporary name `write_atomic` uses for `path`.
+pub fn temp_path(path: &Path) -> std::path::PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+}

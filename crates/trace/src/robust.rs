@@ -1,0 +1,183 @@
+//! Robust spans for any field (Gaussian, 1/r², Nishimura, segments and
+//! polygons, smooth unions, warps): the ray is cut into pieces, each
+//! piece's box is bounded by interval arithmetic, pieces that are surely
+//! inside or outside are settled at once, and the rest are split. A piece
+//! that reaches the resolution with a sign change is refined by regula
+//! falsi. No user-tuned gradient bound is needed, and a feature thinner
+//! than a piece is still caught because its bound straddles iso.
+
+use crate::camera::Ray;
+use crate::intervals::{End, Span, Spans};
+use crate::roots::regula_falsi;
+use blobtree_field::{Aabb, Field};
+use glam::DVec3;
+
+/// Pieces of a ray are split down to this fraction of the field's support.
+const RESOLUTION: f64 = 1e-5;
+/// Roots are refined to this fraction of the support.
+const ROOT_TOL: f64 = 1e-12;
+
+/// Inside intervals of `field > iso` along the ray in `[t0, t1]`.
+pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> Spans {
+    let mut out = Spans::new();
+    let support = field.support();
+    let (t0, t1) = match clip_to_box(ray, &support, t0, t1) {
+        Some(r) => r,
+        None => {
+            // Outside the support the field is a constant.
+            if field.outside() > field.iso() {
+                out.push(Span {
+                    enter: End {
+                        t: t0,
+                        normal: DVec3::ZERO,
+                    },
+                    exit: End {
+                        t: t1,
+                        normal: DVec3::ZERO,
+                    },
+                });
+            }
+            return out;
+        }
+    };
+    let dlen = ray.dir.length().max(1e-300);
+    // Unbounded fields (a Gaussian, a plane): the scale is the ray's own,
+    // and the ray stops a long way out.
+    let size = if support.is_finite() {
+        support.size().max_element().max(1e-300)
+    } else {
+        1.0 + ray.origin.length()
+    };
+    let t1 = t1.min(t0 + 1e6 * size / dlen);
+    let min_piece = RESOLUTION * size / dlen;
+    let tol = ROOT_TOL * size / dlen;
+    let mut w = Walk {
+        field,
+        ray,
+        iso: field.iso(),
+        min_piece,
+        tol,
+        open: None,
+        out: &mut out,
+        first,
+        done: false,
+    };
+    w.piece(t0, t1);
+    if let Some(enter) = w.open.take() {
+        out.push(Span {
+            enter,
+            exit: End {
+                t: t1,
+                normal: DVec3::ZERO,
+            },
+        });
+    }
+    crate::intervals::clean(&mut out);
+    out
+}
+
+struct Walk<'a> {
+    field: &'a Field,
+    ray: &'a Ray,
+    iso: f64,
+    min_piece: f64,
+    tol: f64,
+    open: Option<End>,
+    out: &'a mut Spans,
+    first: bool,
+    done: bool,
+}
+
+impl Walk<'_> {
+    fn normal(&self, t: f64) -> DVec3 {
+        -self.field.gradient(self.ray.at(t))
+    }
+
+    fn set(&mut self, inside: bool, t: f64) {
+        match (inside, self.open.is_some()) {
+            (true, false) => {
+                let enter = End {
+                    t,
+                    normal: self.normal(t),
+                };
+                if self.first {
+                    self.out.push(Span {
+                        enter,
+                        exit: End {
+                            t: f64::INFINITY,
+                            normal: DVec3::ZERO,
+                        },
+                    });
+                    self.done = true;
+                } else {
+                    self.open = Some(enter);
+                }
+            }
+            (false, true) => {
+                let enter = self.open.take().expect("open");
+                self.out.push(Span {
+                    enter,
+                    exit: End {
+                        t,
+                        normal: self.normal(t),
+                    },
+                });
+            }
+            _ => {}
+        }
+    }
+
+    fn piece(&mut self, a: f64, b: f64) {
+        if self.done {
+            return;
+        }
+        let bx = Aabb::new(self.ray.at(a), self.ray.at(b));
+        let iv = self.field.bound(&bx);
+        if iv.lo > self.iso {
+            self.set(true, a);
+            return;
+        }
+        if iv.hi <= self.iso {
+            self.set(false, a);
+            return;
+        }
+        if b - a <= self.min_piece {
+            let (field, ray, iso) = (self.field, self.ray, self.iso);
+            let g = move |t: f64| field.value(ray.at(t)) - iso;
+            let (ga, gb) = (g(a), g(b));
+            self.set(ga > 0.0, a);
+            if (ga > 0.0) != (gb > 0.0) {
+                let r = regula_falsi(g, a, b, self.tol);
+                self.set(gb > 0.0, r);
+            }
+            return;
+        }
+        let m = 0.5 * (a + b);
+        self.piece(a, m);
+        self.piece(m, b);
+    }
+}
+
+/// The part of `[t0, t1]` where the ray is inside the box (slab test).
+pub(crate) fn clip_to_box(ray: &Ray, b: &Aabb, t0: f64, t1: f64) -> Option<(f64, f64)> {
+    if b.is_empty() {
+        return None;
+    }
+    let (mut lo, mut hi) = (t0, t1);
+    for i in 0..3 {
+        let (o, d) = (ray.origin[i], ray.dir[i]);
+        if d == 0.0 {
+            if o < b.min[i] || o > b.max[i] {
+                return None;
+            }
+            continue;
+        }
+        let (u, v) = ((b.min[i] - o) / d, (b.max[i] - o) / d);
+        lo = lo.max(u.min(v));
+        hi = hi.min(u.max(v));
+        if lo > hi {
+            return None;
+        }
+    }
+    Some((lo, hi))
+}

@@ -1,0 +1,251 @@
+//! The traceable form of a model: exact blends where the potentials allow,
+//! robust field pieces elsewhere, CSG nodes combining interval lists, and
+//! transforms that move the ray (shared subtrees stay shared: instancing).
+
+use crate::camera::Ray;
+use crate::exact::{ExactBlend, PolyPrim, Scratch};
+use crate::intervals::{self, Span, Spans};
+use crate::robust;
+use blobtree_field::{Aabb, BlobTree, CompileError, Field, Node};
+use glam::{DAffine3, DMat3};
+use std::collections::HashMap;
+use std::sync::Arc;
+
+enum TNode {
+    Exact(ExactBlend),
+    Robust(Field),
+    Union(Vec<TNode>),
+    Intersection(Vec<TNode>),
+    Difference(Vec<TNode>),
+    Transform {
+        inv: DAffine3,
+        /// Maps child-space normals to parent space: (M⁻¹)ᵀ.
+        normal: DMat3,
+        support: Aabb,
+        child: Arc<TNode>,
+    },
+}
+
+/// A model ready for ray queries: `Send + Sync`, built once per scene.
+pub struct Tracer {
+    root: TNode,
+    materials: Vec<Option<String>>,
+    iso: f64,
+    field: Field,
+    size: f64,
+}
+
+/// A surface hit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Ray parameter.
+    pub t: f64,
+    /// Unit outward normal.
+    pub normal: glam::DVec3,
+}
+
+impl Tracer {
+    /// Compiles a tree for tracing.
+    pub fn new(tree: &BlobTree) -> Result<Tracer, CompileError> {
+        let field = Field::compile(tree)?;
+        let mut memo = HashMap::new();
+        let root = build(&tree.root, tree.iso, &mut memo)?;
+        let s = field.support();
+        let size = if s.is_finite() {
+            s.size().max_element().max(1e-9)
+        } else {
+            1.0
+        };
+        let mut materials = std::collections::BTreeSet::new();
+        tree.for_each_primitive("tree", &mut |_, p| {
+            materials.insert(p.material.clone());
+        });
+        Ok(Tracer {
+            root,
+            materials: materials.into_iter().collect(),
+            iso: tree.iso,
+            field,
+            size,
+        })
+    }
+
+    /// The whole model's compiled field (for materials and checks).
+    pub fn field(&self) -> &Field {
+        &self.field
+    }
+
+    /// Calls `f` with the material name of every primitive.
+    pub fn for_each_material(&self, f: &mut dyn FnMut(Option<&str>)) {
+        self.materials.iter().for_each(|m| f(m.as_deref()));
+    }
+
+    /// The model's extent, the unit of tolerances (1 when unbounded).
+    pub fn size(&self) -> f64 {
+        self.size
+    }
+
+    /// All inside intervals along the ray within `[t0, t1]`.
+    pub fn spans(&self, ray: &Ray, t0: f64, t1: f64) -> Spans {
+        let mut s = Scratch::default();
+        spans(&self.root, ray, t0, t1, self.iso, false, &mut s)
+    }
+
+    /// The first surface crossing in `(t0, t1)` (entering the solid).
+    pub fn first_hit(&self, ray: &Ray, t0: f64, t1: f64) -> Option<Hit> {
+        thread_local! {
+            static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+        }
+        let spans =
+            SCRATCH.with(|s| spans(&self.root, ray, t0, t1, self.iso, true, &mut s.borrow_mut()));
+        let s = spans.first()?;
+        let t = s.enter.t;
+        if !(t > t0 && t < t1) {
+            return None;
+        }
+        let mut n = s.enter.normal;
+        if n.length_squared() == 0.0 || !n.is_finite() {
+            n = -self.field.gradient(ray.at(t));
+        }
+        let n = n.normalize_or_zero();
+        Some(Hit { t, normal: n })
+    }
+}
+
+fn build(
+    n: &Node,
+    iso: f64,
+    memo: &mut HashMap<*const Node, Arc<TNode>>,
+) -> Result<TNode, CompileError> {
+    let kids = |c: &Vec<Node>, memo: &mut HashMap<_, _>| -> Result<Vec<TNode>, CompileError> {
+        c.iter().map(|k| build(k, iso, memo)).collect()
+    };
+    Ok(match n {
+        Node::Primitive(p) => match PolyPrim::new(p) {
+            Some(pp) => TNode::Exact(ExactBlend::new(vec![pp])),
+            None => robust_node(n, iso)?,
+        },
+        Node::Blend { children } => {
+            let exact: Option<Vec<PolyPrim>> = children
+                .iter()
+                .map(|c| match c {
+                    Node::Primitive(p) => PolyPrim::new(p),
+                    _ => None,
+                })
+                .collect();
+            match exact {
+                Some(prims) => TNode::Exact(ExactBlend::new(prims)),
+                None => robust_node(n, iso)?,
+            }
+        }
+        Node::Union { children } => TNode::Union(kids(children, memo)?),
+        Node::Intersection { children } => TNode::Intersection(kids(children, memo)?),
+        Node::Difference { children } => TNode::Difference(kids(children, memo)?),
+        Node::SmoothUnion { .. } | Node::Warp { .. } => robust_node(n, iso)?,
+        Node::Transform { transform, child } => {
+            let key = Arc::as_ptr(child);
+            let c = match memo.get(&key) {
+                Some(c) => c.clone(),
+                None => {
+                    let c = Arc::new(build(child, iso, memo)?);
+                    memo.insert(key, c.clone());
+                    c
+                }
+            };
+            let fwd = transform.to_affine();
+            let inv = fwd.inverse();
+            let support = support(&c).transform(&fwd);
+            TNode::Transform {
+                inv,
+                normal: inv.matrix3.transpose(),
+                support,
+                child: c,
+            }
+        }
+    })
+}
+
+fn robust_node(n: &Node, iso: f64) -> Result<TNode, CompileError> {
+    Ok(TNode::Robust(Field::compile(&BlobTree {
+        root: n.clone(),
+        iso,
+    })?))
+}
+
+fn support(n: &TNode) -> Aabb {
+    match n {
+        TNode::Exact(e) => e.support,
+        TNode::Robust(f) => f.support(),
+        TNode::Union(c) | TNode::Intersection(c) | TNode::Difference(c) => {
+            c.iter().fold(Aabb::EMPTY, |a, k| a.union(&support(k)))
+        }
+        TNode::Transform { support, .. } => *support,
+    }
+}
+
+fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut Scratch) -> Spans {
+    match n {
+        TNode::Exact(e) => match robust::clip_to_box(ray, &e.support, t0, t1) {
+            // Outside every support the sum is 0: inside only when iso < 0.
+            None if 0.0 > iso => vec![Span {
+                enter: intervals::End {
+                    t: t0,
+                    normal: glam::DVec3::ZERO,
+                },
+                exit: intervals::End {
+                    t: t1,
+                    normal: glam::DVec3::ZERO,
+                },
+            }],
+            None => vec![],
+            Some((a, b)) => {
+                let mut v = e.spans(ray, a, b, iso, first, s);
+                intervals::clip(&mut v, t0, t1);
+                v
+            }
+        },
+        TNode::Robust(f) => robust::spans(f, ray, t0, t1, first),
+        TNode::Union(c) => c.iter().fold(Spans::new(), |acc, k| {
+            intervals::union(&acc, &spans(k, ray, t0, t1, iso, first, s))
+        }),
+        TNode::Intersection(c) => {
+            let mut acc = spans(&c[0], ray, t0, t1, iso, false, s);
+            for k in &c[1..] {
+                if acc.is_empty() {
+                    break;
+                }
+                acc = intervals::intersection(&acc, &spans(k, ray, t0, t1, iso, false, s));
+            }
+            acc
+        }
+        TNode::Difference(c) => {
+            let mut acc = spans(&c[0], ray, t0, t1, iso, false, s);
+            for k in &c[1..] {
+                if acc.is_empty() {
+                    break;
+                }
+                acc = intervals::difference(&acc, &spans(k, ray, t0, t1, iso, false, s));
+            }
+            acc
+        }
+        TNode::Transform {
+            inv,
+            normal,
+            support,
+            child,
+        } => {
+            let Some((a, b)) = robust::clip_to_box(ray, support, t0, t1) else {
+                return vec![];
+            };
+            let local = Ray {
+                origin: inv.transform_point3(ray.origin),
+                dir: inv.transform_vector3(ray.dir),
+            };
+            let mut v = spans(child, &local, a, b, iso, first, s);
+            for sp in v.iter_mut() {
+                sp.enter.normal = *normal * sp.enter.normal;
+                sp.exit.normal = *normal * sp.exit.normal;
+            }
+            v
+        }
+    }
+}
