@@ -45,15 +45,44 @@ impl Camera {
     /// left corner of the image: pixel centres are at half-integers.
     /// Screen right is `normalize(forward × up)`.
     pub fn ray(&self, x: f64, y: f64, width: u32, height: u32) -> Ray {
+        self.basis().ray(x, y, width, height)
+    }
+
+    /// The camera's frame, computed once for many rays.
+    pub fn basis(&self) -> CameraBasis {
         let fwd = (self.look_at - self.position).normalize();
         let right = fwd.cross(self.up).normalize();
         let up = right.cross(fwd);
-        let half = (self.fov.to_radians() * 0.5).tan();
-        let u = (2.0 * x / f64::from(width) - 1.0) * half;
-        let v = (1.0 - 2.0 * y / f64::from(height)) * half * f64::from(height) / f64::from(width);
-        Ray {
+        CameraBasis {
             origin: self.position,
-            dir: (fwd + right * u + up * v).normalize(),
+            fwd,
+            right,
+            up,
+            half: (self.fov.to_radians() * 0.5).tan(),
+        }
+    }
+}
+
+/// A camera's origin, axes and half-width of its image plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraBasis {
+    origin: DVec3,
+    fwd: DVec3,
+    right: DVec3,
+    up: DVec3,
+    half: f64,
+}
+
+impl CameraBasis {
+    /// See [`Camera::ray`].
+    #[inline]
+    pub fn ray(&self, x: f64, y: f64, width: u32, height: u32) -> Ray {
+        let u = (2.0 * x / f64::from(width) - 1.0) * self.half;
+        let v =
+            (1.0 - 2.0 * y / f64::from(height)) * self.half * f64::from(height) / f64::from(width);
+        Ray {
+            origin: self.origin,
+            dir: (self.fwd + self.right * u + self.up * v).normalize(),
         }
     }
 }

@@ -31,6 +31,8 @@ impl PolyPrim {
     /// `Some` for point and ellipsoid skeletons with polynomial potentials.
     pub fn new(p: &Primitive) -> Option<PolyPrim> {
         let coeffs = p.potential.coefficients()?;
+        // The written-out quadratic-in-q path below assumes (1 − q)².
+        debug_assert!(coeffs.len() != 3 || coeffs == [1.0, -2.0, 1.0]);
         let (center, axes) = match p.skeleton {
             Skeleton::Point { center } => (center, DVec3::ONE),
             Skeleton::Ellipsoid { center, axes } => (center, axes),
@@ -48,6 +50,16 @@ impl PolyPrim {
     /// q(t) = A t² + B t + C along the ray, as (A, B, C).
     #[inline]
     fn q_along(&self, origin: DVec3, dir: DVec3) -> (f64, f64, f64) {
+        if self.metric.x == self.metric.y && self.metric.y == self.metric.z {
+            // A point: one scale for every axis.
+            let m2 = self.metric.x * self.metric.x;
+            let e = origin - self.center;
+            return (
+                dir.length_squared() * m2,
+                2.0 * e.dot(dir) * m2,
+                e.length_squared() * m2,
+            );
+        }
         let e = (origin - self.center) * self.metric;
         let d = dir * self.metric;
         (d.length_squared(), 2.0 * e.dot(d), e.length_squared())
@@ -59,6 +71,8 @@ pub(crate) struct ExactBlend {
     pub prims: Vec<PolyPrim>,
     bvh: Option<Bvh2>,
     pub support: Aabb,
+    /// First window of a first-hit sweep: a few support diameters.
+    window: f64,
 }
 
 /// Below this many primitives a linear scan beats the BVH.
@@ -75,12 +89,23 @@ impl ExactBlend {
                 .map(|b| b.expand(pad).to_f32_outward())
                 .collect();
             let mut t = std::time::Duration::ZERO;
-            build_bvh2(&f32_boxes, obvhs::BvhBuildParams::medium_build(), &mut t)
+            // Small leaves: the f32 box test culls most supports before any
+            // f64 work (4 measured faster than 1 or 8 on blobs_N1000).
+            let params = obvhs::BvhBuildParams {
+                max_prims_per_leaf: 4,
+                ..obvhs::BvhBuildParams::medium_build()
+            };
+            build_bvh2(&f32_boxes, params, &mut t)
         });
+        let diameter = boxes
+            .iter()
+            .map(|b| b.size().max_element())
+            .fold(0.0, f64::max);
         ExactBlend {
             prims,
             bvh,
             support,
+            window: 2.0 * diameter,
         }
     }
 
@@ -95,16 +120,42 @@ impl ExactBlend {
         first: bool,
         scratch: &mut Scratch,
     ) -> Spans {
-        let events = &mut scratch.events;
-        events.clear();
+        if !first || self.bvh.is_none() {
+            return self.sweep(ray, t0, t1, iso, first, scratch);
+        }
+        // For the first hit, sweep growing windows from the front: most rays
+        // stop in the first, and the BVH culls everything beyond it.
+        let mut a = t0;
+        let mut w = self.window / ray.dir.length().max(1e-300);
+        loop {
+            let b = (a + w).min(t1);
+            let v = self.sweep(ray, a, b, iso, true, scratch);
+            if !v.is_empty() || b >= t1 {
+                return v;
+            }
+            a = b;
+            w *= 2.0;
+        }
+    }
+
+    fn sweep(
+        &self,
+        ray: &Ray,
+        t0: f64,
+        t1: f64,
+        iso: f64,
+        first: bool,
+        scratch: &mut Scratch,
+    ) -> Spans {
+        let Scratch { entries, active } = scratch;
+        entries.clear();
+        active.clear();
         let mut push = |i: usize| {
-            let p = &self.prims[i];
-            let (a, b, c) = p.q_along(ray.origin, ray.dir);
-            // q(t) < 1 inside the support.
-            let r = roots::quadratic(a, b, c - 1.0);
-            if r.len() == 2 && r[1] > t0 && r[0] < t1 {
-                events.push((r[0], i as u32, true));
-                events.push((r[1], i as u32, false));
+            let (a, b, c) = self.prims[i].q_along(ray.origin, ray.dir);
+            if let Some((t_in, t_out)) = support_span(a, b, c) {
+                if t_out > t0 && t_in < t1 {
+                    entries.push((t_in.max(t0), i as u32, t_out));
+                }
             }
         };
         match &self.bvh {
@@ -117,43 +168,48 @@ impl ExactBlend {
             }
             None => (0..self.prims.len()).for_each(&mut push),
         }
-        events.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-        let active = &mut scratch.active;
-        active.clear();
+        // Entries are >= t0 >= 0 here, so their bit patterns sort like the
+        // values; the index breaks ties for determinism.
+        entries.sort_unstable_by_key(|e| (e.0.to_bits(), e.1));
         let mut out = Spans::new();
         let mut open: Option<End> = None;
         // Empty space is inside when iso < 0.
         let empty_inside = 0.0 > iso;
         let mut ta = t0;
         let mut k = 0;
-        // Events before t0 only build the active set.
-        while k < events.len() && events[k].0 <= t0 {
-            toggle(active, events[k]);
-            k += 1;
-        }
         loop {
-            let tb = if k < events.len() {
-                events[k].0.min(t1)
-            } else {
-                t1
-            };
+            let next_entry = entries.get(k).map_or(f64::INFINITY, |e| e.0);
+            let (exit_at, next_exit) =
+                active
+                    .iter()
+                    .enumerate()
+                    .fold((usize::MAX, f64::INFINITY), |m, (j, a)| {
+                        if a.1 < m.1 {
+                            (j, a.1)
+                        } else {
+                            m
+                        }
+                    });
+            let tb = next_entry.min(next_exit).min(t1);
             if tb > ta {
-                let done = if active.is_empty() {
-                    self.state(empty_inside, ta, ray, &mut open, &mut out, active);
-                    false
-                } else {
-                    self.solve_span(ray, ta, tb, iso, active, &mut open, &mut out, first)
-                };
-                if done {
+                if active.is_empty() {
+                    if self.state(empty_inside, ta, first, &mut open, &mut out) {
+                        return out;
+                    }
+                } else if self.solve_span(ray, ta, tb, iso, active, &mut open, &mut out, first) {
                     return out;
                 }
                 ta = tb;
             }
-            if k >= events.len() || tb >= t1 {
+            if tb >= t1 {
                 break;
             }
-            toggle(active, events[k]);
-            k += 1;
+            if next_exit <= next_entry {
+                active.swap_remove(exit_at);
+            } else {
+                active.push((entries[k].1, entries[k].2));
+                k += 1;
+            }
         }
         if let Some(enter) = open {
             out.push(Span {
@@ -167,22 +223,33 @@ impl ExactBlend {
         out
     }
 
-    /// Sets the inside state at `t` without a surface there.
+    /// Sets the inside state at `t` without a surface there. Returns true
+    /// when `first` is satisfied.
     fn state(
         &self,
         inside: bool,
         t: f64,
-        _ray: &Ray,
+        first: bool,
         open: &mut Option<End>,
         out: &mut Spans,
-        _active: &[u32],
-    ) {
+    ) -> bool {
         match (inside, open.is_some()) {
             (true, false) => {
-                *open = Some(End {
+                let enter = End {
                     t,
                     normal: DVec3::ZERO,
-                })
+                };
+                if first {
+                    out.push(Span {
+                        enter,
+                        exit: End {
+                            t: f64::INFINITY,
+                            normal: DVec3::ZERO,
+                        },
+                    });
+                    return true;
+                }
+                *open = Some(enter);
             }
             (false, true) => {
                 let enter = open.take().expect("open");
@@ -196,12 +263,13 @@ impl ExactBlend {
             }
             _ => {}
         }
+        false
     }
 
     /// Outward normal (−∇F) at `t`.
-    fn normal(&self, ray: &Ray, t: f64, active: &[u32]) -> DVec3 {
+    fn normal(&self, ray: &Ray, t: f64, active: &[(u32, f64)]) -> DVec3 {
         let x = ray.at(t);
-        -active.iter().fold(DVec3::ZERO, |g, &i| {
+        -active.iter().fold(DVec3::ZERO, |g, &(i, _)| {
             g + self.prims[i as usize].prim.gradient(x)
         })
     }
@@ -214,7 +282,7 @@ impl ExactBlend {
         ta: f64,
         tb: f64,
         iso: f64,
-        active: &[u32],
+        active: &[(u32, f64)],
         open: &mut Option<End>,
         out: &mut Spans,
         first: bool,
@@ -225,9 +293,22 @@ impl ExactBlend {
         let mut poly = [0.0f64; MAX_DEGREE + 1];
         poly[0] = -iso;
         let mut deg = 0;
-        for &i in active {
+        for &(i, _) in active {
             let p = &self.prims[i as usize];
             let (a, b, c) = p.q_along(o, d);
+            if p.coeffs.len() == 3 {
+                // (1 − q)², the common blob potential, written out:
+                // 1 − q = u + v s + w s².
+                let (u, v, w) = (1.0 - c, -b, -a);
+                let st = p.strength;
+                poly[0] += st * u * u;
+                poly[1] += st * 2.0 * u * v;
+                poly[2] += st * (v * v + 2.0 * u * w);
+                poly[3] += st * 2.0 * v * w;
+                poly[4] += st * w * w;
+                deg = deg.max(4);
+                continue;
+            }
             // Σ c_k q^k, q = a s² + b s + c, times the strength.
             let q = [c, b, a];
             let mut pow = [0.0f64; MAX_DEGREE + 1];
@@ -277,7 +358,7 @@ impl ExactBlend {
             }
             return false;
         }
-        let rs = roots::real_roots(poly, 0.0, 1.0);
+        let rs = span_roots(poly);
         let mut cuts = Vec::with_capacity(rs.len() + 2);
         cuts.push(0.0);
         cuts.extend(rs.iter().copied().filter(|&s| s > 0.0 && s < 1.0));
@@ -320,16 +401,24 @@ impl ExactBlend {
 /// Per-ray working memory, reused between rays.
 #[derive(Default)]
 pub(crate) struct Scratch {
-    events: Vec<(f64, u32, bool)>,
-    active: Vec<u32>,
+    /// (t_in clamped to t0, primitive, t_out) of the supports the ray meets.
+    entries: Vec<(f64, u32, f64)>,
+    /// Primitives whose support holds the current span, with their exits.
+    active: Vec<(u32, f64)>,
 }
 
-fn toggle(active: &mut Vec<u32>, e: (f64, u32, bool)) {
-    if e.2 {
-        active.push(e.1);
-    } else if let Some(k) = active.iter().position(|&a| a == e.1) {
-        active.swap_remove(k);
+/// Where `q(t) = a t² + b t + c` is below 1 (the support), without
+/// cancellation.
+#[inline]
+fn support_span(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
+    let c = c - 1.0;
+    let disc = b * b - 4.0 * a * c;
+    if disc <= 0.0 || a <= 0.0 {
+        return None;
     }
+    let q = -0.5 * (b + disc.sqrt().copysign(b));
+    let (r1, r2) = (q / a, c / q);
+    Some((r1.min(r2), r1.max(r2)))
 }
 
 /// `p(s) · q(s)` with q of degree 2 and p of degree `pd`.
@@ -343,6 +432,40 @@ fn mul_q(p: &[f64; MAX_DEGREE + 1], pd: usize, q: &[f64; 3]) -> [f64; MAX_DEGREE
         }
     }
     r
+}
+
+/// Roots in [0, 1]. The Bernstein coefficients' sign changes V bound the
+/// root count (count ≤ V, same parity): when the closed form or Laguerre
+/// finds V roots the count is certain; otherwise the Sturm-certified path
+/// decides.
+fn span_roots(poly: &[f64]) -> Vec<f64> {
+    let rs = roots::polished_roots(poly, 0.0, 1.0);
+    if rs.len() == bernstein_variations(poly) {
+        return rs;
+    }
+    roots::real_roots(poly, 0.0, 1.0)
+}
+
+/// Sign changes of the Bernstein coefficients on [0, 1].
+fn bernstein_variations(a: &[f64]) -> usize {
+    let n = a.len() - 1;
+    let mut last = 0.0f64;
+    let mut v = 0;
+    for i in 0..=n {
+        let b: f64 = a
+            .iter()
+            .enumerate()
+            .take(i + 1)
+            .map(|(j, aj)| binom(i, j) / binom(n, j) * aj)
+            .sum();
+        if b != 0.0 {
+            if last != 0.0 && (b < 0.0) != (last < 0.0) {
+                v += 1;
+            }
+            last = b;
+        }
+    }
+    v
 }
 
 /// `Some(true)` when all Bernstein coefficients on [0, 1] are > 0,

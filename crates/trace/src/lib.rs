@@ -21,7 +21,7 @@ mod robust;
 pub mod roots;
 mod tracer;
 
-pub use camera::{Camera, Ray};
+pub use camera::{Camera, CameraBasis, Ray};
 pub use material::{Light, Material};
 pub use render::{
     render, temp_path, write_atomic, Image, RenderError, RenderSettings, Shading, MAX_SAMPLES,

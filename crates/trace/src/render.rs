@@ -190,6 +190,7 @@ struct Shader<'a> {
     tracer: &'a Tracer,
     shading: &'a Shading,
     max_depth: u32,
+    camera: crate::camera::CameraBasis,
     eps: f64,
     /// The one material every primitive uses, when that is so.
     uniform: Option<Material>,
@@ -214,13 +215,14 @@ impl<'a> Shader<'a> {
             tracer,
             shading,
             max_depth,
+            camera: shading.camera.basis(),
             eps: 1e-6 * tracer.size(),
             uniform,
         }
     }
 
     fn pixel(&self, x: u32, y: u32, w: u32, h: u32, samples: u32) -> Pixel {
-        let cam = &self.shading.camera;
+        let cam = &self.camera;
         let centre = cam.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
         let (c0, hit) = self.trace(&centre, 0);
         let mut color = c0;

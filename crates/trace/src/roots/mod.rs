@@ -71,6 +71,32 @@ pub fn is_ill_conditioned(c: &[f64], r: f64) -> bool {
 /// Every real root of `c` in `[a, b]`, ascending, each once (a multiple
 /// root appears once).
 pub fn real_roots(c: &[f64], a: f64, b: f64) -> Vec<f64> {
+    let roots = polished_roots(c, a, b);
+    let n = degree(c);
+    if n == 0 {
+        return roots;
+    }
+    let c = &c[..=n];
+    // Certify the count; fall back to Sturm isolation when it disagrees.
+    let chain = SturmChain::new(c);
+    let want = chain.count(a, b);
+    if want != roots.len() {
+        let mut s = sturm_roots(&chain, c, a, b);
+        s.sort_by(f64::total_cmp);
+        // Keep whichever finds more: a cluster the chain resolves as one
+        // root may be two closed-form roots, and vice versa.
+        if s.len() >= roots.len() {
+            return s;
+        }
+    }
+    roots
+}
+
+/// The closed-form (degree < 5) or Laguerre (degree ≥ 5) real roots in
+/// `[a, b]`, polished by Newton, ascending and deduplicated, but not
+/// certified: [`real_roots`] adds the Sturm check. Callers that certify the
+/// count another way (a Bernstein sign count) use this directly.
+pub fn polished_roots(c: &[f64], a: f64, b: f64) -> Vec<f64> {
     let n = degree(c);
     let c = &c[..=n];
     if n == 0 {
@@ -93,18 +119,6 @@ pub fn real_roots(c: &[f64], a: f64, b: f64) -> Vec<f64> {
     roots.retain(|r| r.is_finite() && *r >= a && *r <= b);
     roots.sort_by(f64::total_cmp);
     dedupe(&mut roots, (b - a).abs().max(a.abs()).max(b.abs()) * 1e-12);
-    // Certify the count; fall back to Sturm isolation when it disagrees.
-    let chain = SturmChain::new(c);
-    let want = chain.count(a, b);
-    if want != roots.len() {
-        let mut s = sturm_roots(&chain, c, a, b);
-        s.sort_by(f64::total_cmp);
-        // Keep whichever finds more: a cluster the chain resolves as one
-        // root may be two closed-form roots, and vice versa.
-        if s.len() >= roots.len() {
-            return s;
-        }
-    }
     roots
 }
 

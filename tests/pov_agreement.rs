@@ -1,0 +1,78 @@
+//! Our versions of the peer benchmark scenes render like POV-Ray 3.7's
+//! reference images (data/reference, 640x480, no AA, linear): hit/miss
+//! differs on at most 0.5 % of pixels and the mean absolute difference is
+//! at most 2/255.
+
+use blobtree::trace::{render, RenderSettings, Tracer};
+use std::path::Path;
+
+fn compare(name: &str) -> (f64, f64) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene = blobtree::scene::load(&root.join(format!("data/scenes/{name}.ron"))).unwrap();
+    let reference = image::open(root.join(format!("data/reference/{name}.png")))
+        .unwrap()
+        .to_rgb8();
+    let (w, h) = reference.dimensions();
+    let tracer = Tracer::new(&scene.blob_tree()).unwrap();
+    let settings = RenderSettings {
+        width: w,
+        height: h,
+        samples: 1,
+        max_depth: 4,
+        threads: None,
+    };
+    let img = render(&tracer, &scene.shading(), &settings, &|_| {}).unwrap();
+    let ours = img.rgb8(true);
+    let bg: Vec<u8> = scene
+        .background
+        .to_array()
+        .iter()
+        .map(|c| (255.0 * c).round() as u8)
+        .collect();
+    let mut hitmiss = 0usize;
+    let mut abs = 0u64;
+    for (i, px) in reference.pixels().enumerate() {
+        let ref_hit = px.0[..] != bg[..];
+        let our_hit = img.depth[i].is_finite();
+        hitmiss += usize::from(ref_hit != our_hit);
+        for c in 0..3 {
+            abs += u64::from(px.0[c].abs_diff(ours[3 * i + c]));
+        }
+    }
+    let n = (w * h) as f64;
+    (hitmiss as f64 / n, abs as f64 / (3.0 * n) / 255.0)
+}
+
+fn check(name: &str) {
+    let (hitmiss, mad) = compare(name);
+    println!(
+        "{name}: hit/miss differs on {:.4} % of pixels, mean |diff| {:.4}/255",
+        hitmiss * 100.0,
+        mad * 255.0
+    );
+    assert!(
+        hitmiss <= 0.005,
+        "{name}: hit/miss differs on {:.3} %",
+        hitmiss * 100.0
+    );
+    assert!(
+        mad <= 2.0 / 255.0,
+        "{name}: mean absolute difference {:.3}/255",
+        mad * 255.0
+    );
+}
+
+#[test]
+fn blobs_n100_matches_povray() {
+    check("blobs_N100");
+}
+
+#[test]
+fn blobs_n1000_matches_povray() {
+    check("blobs_N1000");
+}
+
+#[test]
+fn blobs_n10000_matches_povray() {
+    check("blobs_N10000");
+}
