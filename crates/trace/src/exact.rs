@@ -10,7 +10,7 @@ use crate::intervals::{End, Span, Spans};
 use crate::roots;
 use blobtree_field::{Aabb, Primitive, Skeleton};
 use glam::DVec3;
-use obvhs::bvh2::{builder::build_bvh2, Bvh2};
+use obvhs::cwbvh::{builder::build_cwbvh, CwBvh};
 
 /// Highest degree in s of a span polynomial (degree 3 in r², times 2).
 const MAX_DEGREE: usize = 6;
@@ -69,7 +69,7 @@ impl PolyPrim {
 /// An exact blend: the primitives and a BVH over their supports.
 pub(crate) struct ExactBlend {
     pub prims: Vec<PolyPrim>,
-    bvh: Option<Bvh2>,
+    bvh: Option<CwBvh>,
     pub support: Aabb,
     /// First window of a first-hit sweep: a few support diameters.
     window: f64,
@@ -89,13 +89,14 @@ impl ExactBlend {
                 .map(|b| b.expand(pad).to_f32_outward())
                 .collect();
             let mut t = std::time::Duration::ZERO;
-            // Small leaves: the f32 box test culls most supports before any
-            // f64 work (4 measured faster than 1 or 8 on blobs_N1000).
+            // A compressed wide BVH (8 children per node) traverses faster
+            // than a binary one; small leaves let the f32 box test cull most
+            // supports before any f64 work.
             let params = obvhs::BvhBuildParams {
-                max_prims_per_leaf: 4,
+                max_prims_per_leaf: 2,
                 ..obvhs::BvhBuildParams::medium_build()
             };
-            build_bvh2(&f32_boxes, params, &mut t)
+            build_cwbvh(&f32_boxes, params, &mut t)
         });
         let diameter = boxes
             .iter()
@@ -151,10 +152,15 @@ impl ExactBlend {
         entries.clear();
         active.clear();
         let mut push = |i: usize| {
-            let (a, b, c) = self.prims[i].q_along(ray.origin, ray.dir);
+            let p = &self.prims[i];
+            let (a, b, c) = p.q_along(ray.origin, ray.dir);
             if let Some((t_in, t_out)) = support_span(a, b, c) {
                 if t_out > t0 && t_in < t1 {
-                    entries.push((t_in.max(t0), i as u32, t_out));
+                    // The most this primitive adds anywhere on the ray: at
+                    // its closest approach, where q is least.
+                    let q_min = (c - b * b / (4.0 * a)).max(0.0);
+                    let peak = (p.strength * p.prim.potential.value_q(q_min)).max(0.0);
+                    entries.push((t_in.max(t0), i as u32, t_out, peak));
                 }
             }
         };
@@ -207,7 +213,7 @@ impl ExactBlend {
             if next_exit <= next_entry {
                 active.swap_remove(exit_at);
             } else {
-                active.push((entries[k].1, entries[k].2));
+                active.push((entries[k].1, entries[k].2, entries[k].3));
                 k += 1;
             }
         }
@@ -267,9 +273,9 @@ impl ExactBlend {
     }
 
     /// Outward normal (−∇F) at `t`.
-    fn normal(&self, ray: &Ray, t: f64, active: &[(u32, f64)]) -> DVec3 {
+    fn normal(&self, ray: &Ray, t: f64, active: &[(u32, f64, f64)]) -> DVec3 {
         let x = ray.at(t);
-        -active.iter().fold(DVec3::ZERO, |g, &(i, _)| {
+        -active.iter().fold(DVec3::ZERO, |g, &(i, _, _)| {
             g + self.prims[i as usize].prim.gradient(x)
         })
     }
@@ -282,18 +288,23 @@ impl ExactBlend {
         ta: f64,
         tb: f64,
         iso: f64,
-        active: &[(u32, f64)],
+        active: &[(u32, f64, f64)],
         open: &mut Option<End>,
         out: &mut Spans,
         first: bool,
     ) -> bool {
+        // The positive peaks bound the sum from above: when they cannot
+        // reach iso the span is outside, with no polynomial to build.
+        if open.is_none() && active.iter().map(|a| a.2).sum::<f64>() <= iso {
+            return false;
+        }
         let len = tb - ta;
         let o = ray.at(ta);
         let d = ray.dir * len;
         let mut poly = [0.0f64; MAX_DEGREE + 1];
         poly[0] = -iso;
         let mut deg = 0;
-        for &(i, _) in active {
+        for &(i, _, _) in active {
             let p = &self.prims[i as usize];
             let (a, b, c) = p.q_along(o, d);
             if p.coeffs.len() == 3 {
@@ -401,10 +412,12 @@ impl ExactBlend {
 /// Per-ray working memory, reused between rays.
 #[derive(Default)]
 pub(crate) struct Scratch {
-    /// (t_in clamped to t0, primitive, t_out) of the supports the ray meets.
-    entries: Vec<(f64, u32, f64)>,
-    /// Primitives whose support holds the current span, with their exits.
-    active: Vec<(u32, f64)>,
+    /// (t_in clamped to t0, primitive, t_out, peak contribution) of the
+    /// supports the ray meets.
+    entries: Vec<(f64, u32, f64, f64)>,
+    /// Primitives whose support holds the current span, with their exits
+    /// and peak contributions.
+    active: Vec<(u32, f64, f64)>,
 }
 
 /// Where `q(t) = a t² + b t + c` is below 1 (the support), without
