@@ -39,7 +39,12 @@ fn info_on_a_data_scene() {
 
 #[test]
 fn help_works_for_every_subcommand() {
-    for args in [vec!["--help"], vec!["info", "--help"], vec!["help", "info"]] {
+    for args in [
+        vec!["--help"],
+        vec!["info", "--help"],
+        vec!["render", "--help"],
+        vec!["help", "info"],
+    ] {
         let (code, out, _) = blobtree(&args);
         assert_eq!(code, 0, "{args:?}");
         assert!(out.contains("Usage:"), "{args:?}: {out}");
@@ -74,5 +79,75 @@ fn bad_input_exits_2_with_a_located_message() {
     );
     let (code, _, err) = blobtree(&["info", "--bogus"]);
     assert_eq!(code, 2, "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_writes_a_png_of_the_default_scene() {
+    let dir = std::env::temp_dir().join(format!("blobtree-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("default.png");
+    let depth = dir.join("depth.png");
+    let normals = dir.join("normals.png");
+    let (code, stdout, err) = blobtree(&[
+        "render",
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "64x48",
+        "--samples",
+        "2",
+        "--threads",
+        "2",
+        "--depth",
+        depth.to_str().unwrap(),
+        "--normals",
+        normals.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.contains("rendered <builtin:default> at 64x48"),
+        "{stdout}"
+    );
+    for p in [&out, &depth, &normals] {
+        let bytes = std::fs::read(p).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG", "{}", p.display());
+    }
+    // No temporary files are left beside the outputs.
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 3, "{left:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_refuses_bad_input_before_any_work() {
+    let dir = std::env::temp_dir().join(format!("blobtree-render-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("never.png");
+    let bad = dir.join("bad.ron");
+    std::fs::write(&bad, "(camera: (position: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), fov: 40.0), iso: 0.5,\n tree: Blend(children: []))").unwrap();
+    let (code, _, err) = blobtree(&["render", bad.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("bad.ron:2:") && err.contains("empty blend"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    // An output that cannot be written is reported up front.
+    let (code, _, err) = blobtree(&["render", "-o", "/nonexistent-dir/x.png", "--size", "8x8"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("/nonexistent-dir/x.png: cannot write"),
+        "{err}"
+    );
+    let (code, _, err) = blobtree(&["render", "--size", "0x10", "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("image size"), "{err}");
+    let (code, _, err) = blobtree(&["render", "--size", "big", "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!out.exists());
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -15,6 +15,9 @@
 //!
 //! The surface is `F(x) = iso`, inside where `F > iso`.
 
+// Lets `testing.rs` name this crate the same way from inside and from tests.
+extern crate self as blobtree_field;
+
 mod aabb;
 mod bvh;
 mod compile;
@@ -28,6 +31,9 @@ mod prune;
 mod reference;
 mod skeleton;
 mod surface;
+#[cfg(feature = "testing")]
+#[doc(hidden)]
+pub mod testing;
 mod tree;
 mod validate;
 mod warp;

@@ -2,6 +2,7 @@
 //! batch form and its pruned views must agree on values, gradients and
 //! bounds, for every skeleton × potential pair and every node type.
 
+#[path = "../src/testing.rs"]
 mod common;
 
 use blobtree_field::{Aabb, BlobTree, Field, Interval, Reference, ALL_POTENTIALS};

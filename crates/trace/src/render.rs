@@ -248,8 +248,10 @@ impl<'a> Shader<'a> {
         }
         let mut parts: Vec<(f64, Option<String>)> = Vec::new();
         self.tracer.field().contributions(p, &mut |prim, v| {
+            // Cubed, so that each primitive's colour holds on its own
+            // part of the surface and blends only where fields are close.
             if v > 0.0 {
-                parts.push((v, prim.material.clone()));
+                parts.push((v * v * v, prim.material.clone()));
             }
         });
         let mats: Vec<(f64, &Material)> = parts

@@ -1,6 +1,7 @@
-//! Random models for the conformance suite: every skeleton × potential
-//! pair and every node type, from a fixed seed.
-#![allow(dead_code)]
+//! Random models for tests: every skeleton × potential pair and every node
+//! type, from a fixed seed. Behind the `testing` feature; the field crate's
+//! own tests include this file directly.
+#![allow(dead_code, missing_docs)]
 
 use blobtree_field::{
     BlobTree, Node, Potential, Primitive, Skeleton, Transform, Warp, ALL_POTENTIALS,

@@ -1,0 +1,235 @@
+//! Rendering: determinism across thread counts, no shadow acne, normals
+//! from the gradient, colours that follow the primitives, bad settings.
+
+use blobtree_field::{BlobTree, Node, Potential, Primitive, Skeleton};
+use blobtree_trace::{render, Camera, Light, Material, Ray, RenderSettings, Shading, Tracer};
+use glam::DVec3;
+use std::collections::BTreeMap;
+
+fn atom(c: DVec3, material: &str) -> Node {
+    Node::Primitive(Primitive {
+        skeleton: Skeleton::Point { center: c },
+        potential: Potential::Wyvill,
+        radius: 2.0,
+        strength: 1.0,
+        material: Some(material.into()),
+    })
+}
+
+/// A two-atom molecule (red and blue) and a gold ring under a shared
+/// transform: exact, robust and transformed paths in one picture.
+fn molecule() -> (BlobTree, Shading) {
+    let ring = std::sync::Arc::new(Node::Primitive(Primitive {
+        skeleton: Skeleton::Circle {
+            center: DVec3::ZERO,
+            normal: DVec3::Y,
+            radius: 1.4,
+        },
+        potential: Potential::Nishimura,
+        radius: 0.5,
+        strength: 1.0,
+        material: Some("gold".into()),
+    }));
+    let tree = BlobTree {
+        root: Node::Union {
+            children: vec![
+                Node::Blend {
+                    children: vec![
+                        atom(DVec3::new(-0.7, 0.0, 0.0), "red"),
+                        atom(DVec3::new(0.7, 0.0, 0.0), "blue"),
+                    ],
+                },
+                Node::Transform {
+                    transform: blobtree_field::Transform {
+                        translate: DVec3::new(0.0, -1.2, 0.0),
+                        ..Default::default()
+                    },
+                    child: ring,
+                },
+            ],
+        },
+        iso: 0.5,
+    };
+    let mut materials = BTreeMap::new();
+    let mat = |c: DVec3| Material {
+        color: c,
+        specular: 0.4,
+        ..Default::default()
+    };
+    materials.insert("red".to_string(), mat(DVec3::new(0.9, 0.1, 0.1)));
+    materials.insert("blue".to_string(), mat(DVec3::new(0.1, 0.1, 0.9)));
+    materials.insert(
+        "gold".to_string(),
+        Material {
+            reflection: 0.3,
+            ..mat(DVec3::new(0.9, 0.7, 0.2))
+        },
+    );
+    let shading = Shading {
+        camera: Camera {
+            position: DVec3::new(0.0, 1.0, 6.0),
+            look_at: DVec3::new(0.0, -0.3, 0.0),
+            up: DVec3::Y,
+            fov: 60.0,
+        },
+        lights: vec![
+            Light::Point {
+                position: DVec3::new(3.0, 5.0, 4.0),
+                color: DVec3::ONE,
+            },
+            Light::Directional {
+                direction: DVec3::new(0.0, -1.0, -1.0),
+                color: DVec3::splat(0.2),
+            },
+        ],
+        materials,
+        default_material: Material::default(),
+        background: DVec3::new(0.1, 0.12, 0.18),
+    };
+    (tree, shading)
+}
+
+#[test]
+fn same_bytes_for_any_thread_count() {
+    let (tree, shading) = molecule();
+    let tracer = Tracer::new(&tree).unwrap();
+    let mut images = Vec::new();
+    for threads in [1, 2, 3] {
+        let s = RenderSettings {
+            width: 80,
+            height: 60,
+            samples: 2,
+            max_depth: 3,
+            threads: Some(threads),
+        };
+        images.push(render(&tracer, &shading, &s, &|_| {}).unwrap().rgb8(false));
+    }
+    assert_eq!(images[0], images[1]);
+    assert_eq!(images[0], images[2]);
+}
+
+#[test]
+fn atoms_keep_their_colours() {
+    let (tree, shading) = molecule();
+    let tracer = Tracer::new(&tree).unwrap();
+    let s = RenderSettings {
+        width: 120,
+        height: 90,
+        samples: 1,
+        max_depth: 0,
+        threads: Some(1),
+    };
+    let img = render(&tracer, &shading, &s, &|_| {}).unwrap();
+    // Pixels over the left atom are red-dominant, over the right blue.
+    let px = |x: u32, y: u32| img.color[(y * 120 + x) as usize];
+    let cam = shading.camera.basis();
+    let find = |target: DVec3| {
+        let mut best = (0, 0, f64::INFINITY);
+        for y in 0..90 {
+            for x in 0..120 {
+                let r = cam.ray(x as f64 + 0.5, y as f64 + 0.5, 120, 90);
+                let d = (target - r.origin).cross(r.dir).length();
+                if d < best.2 {
+                    best = (x, y, d);
+                }
+            }
+        }
+        (best.0, best.1)
+    };
+    let (lx, ly) = find(DVec3::new(-1.3, 0.2, 0.8));
+    let (rx, ry) = find(DVec3::new(1.3, 0.2, 0.8));
+    let (l, r) = (px(lx, ly), px(rx, ry));
+    assert!(l[0] > 2.0 * l[2], "left atom {l:?}");
+    assert!(r[2] > 2.0 * r[0], "right atom {r:?}");
+}
+
+#[test]
+fn spawned_rays_do_not_rehit_their_origin() {
+    let (tree, shading) = molecule();
+    let tracer = Tracer::new(&tree).unwrap();
+    let eps = 1e-6 * tracer.size();
+    let cam = shading.camera.basis();
+    let mut tested = 0;
+    for y in (0..90).step_by(3) {
+        for x in (0..120).step_by(3) {
+            let ray = cam.ray(x as f64 + 0.5, y as f64 + 0.5, 120, 90);
+            let Some(hit) = tracer.first_hit(&ray, 0.0, f64::INFINITY) else {
+                continue;
+            };
+            let p = ray.at(hit.t);
+            let n = hit.normal;
+            // Leave along the normal and at grazing angles, as shadows do.
+            let u = n.any_orthonormal_vector();
+            for dir in [n, (n + u * 3.0).normalize(), (n - u * 3.0).normalize()] {
+                let spawned = Ray {
+                    origin: p + n * eps,
+                    dir,
+                };
+                if let Some(h) = tracer.first_hit(&spawned, 0.0, f64::INFINITY) {
+                    assert!(h.t > 1e-4 * tracer.size(), "re-hit at t = {} from {p}", h.t);
+                }
+            }
+            tested += 1;
+        }
+    }
+    assert!(tested > 100, "{tested}");
+}
+
+#[test]
+fn normals_are_the_normalised_gradient() {
+    let (tree, shading) = molecule();
+    let tracer = Tracer::new(&tree).unwrap();
+    let f = tracer.field();
+    let cam = shading.camera.basis();
+    let mut tested = 0;
+    for y in (0..90).step_by(4) {
+        for x in (0..120).step_by(4) {
+            let ray = cam.ray(x as f64 + 0.5, y as f64 + 0.5, 120, 90);
+            let Some(hit) = tracer.first_hit(&ray, 0.0, f64::INFINITY) else {
+                continue;
+            };
+            let p = ray.at(hit.t);
+            let h = 1e-6;
+            let g = DVec3::new(
+                f.value(p + DVec3::X * h) - f.value(p - DVec3::X * h),
+                f.value(p + DVec3::Y * h) - f.value(p - DVec3::Y * h),
+                f.value(p + DVec3::Z * h) - f.value(p - DVec3::Z * h),
+            ) / (2.0 * h);
+            let want = -g.normalize();
+            assert!(
+                (hit.normal - want).length() < 1e-4,
+                "normal {} vs {want} at {p}",
+                hit.normal
+            );
+            tested += 1;
+        }
+    }
+    assert!(tested > 50);
+}
+
+#[test]
+fn impossible_settings_are_refused() {
+    let (tree, shading) = molecule();
+    let tracer = Tracer::new(&tree).unwrap();
+    for s in [
+        RenderSettings {
+            width: 0,
+            ..Default::default()
+        },
+        RenderSettings {
+            width: 100_000,
+            ..Default::default()
+        },
+        RenderSettings {
+            samples: 0,
+            ..Default::default()
+        },
+        RenderSettings {
+            threads: Some(0),
+            ..Default::default()
+        },
+    ] {
+        let e = render(&tracer, &shading, &s, &|_| {}).unwrap_err();
+        assert!(e.to_string().starts_with("invalid render settings"), "{e}");
+    }
+}
