@@ -115,7 +115,8 @@ impl RenderSettings {
     }
 }
 
-const TILE: u32 = 16;
+/// Rows per parallel band.
+const TILE: u32 = 8;
 
 /// Renders the model. `progress` is called with the number of pixels
 /// finished so far, from worker threads.
@@ -144,25 +145,6 @@ fn render_tiles(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Image {
     let (w, h) = (s.width, s.height);
-    let tx = w.div_ceil(TILE);
-    let ty = h.div_ceil(TILE);
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let sh = Shader::new(tracer, shading, s.max_depth);
-    let tiles: Vec<Vec<(u32, u32, Pixel)>> = (0..tx * ty)
-        .into_par_iter()
-        .map(|i| {
-            let (x0, y0) = ((i % tx) * TILE, (i / tx) * TILE);
-            let mut out = Vec::with_capacity((TILE * TILE) as usize);
-            for y in y0..(y0 + TILE).min(h) {
-                for x in x0..(x0 + TILE).min(w) {
-                    out.push((x, y, sh.pixel(x, y, w, h, s.samples)));
-                }
-            }
-            let n = done.fetch_add(out.len(), std::sync::atomic::Ordering::Relaxed) + out.len();
-            progress(n);
-            out
-        })
-        .collect();
     let n = (w * h) as usize;
     let mut img = Image {
         width: w,
@@ -171,12 +153,33 @@ fn render_tiles(
         depth: vec![f32::INFINITY; n],
         normal: vec![[0.0; 3]; n],
     };
-    for (x, y, p) in tiles.into_iter().flatten() {
-        let i = (y * w + x) as usize;
-        img.color[i] = p.color.as_vec3().to_array();
-        img.depth[i] = p.depth as f32;
-        img.normal[i] = p.normal.as_vec3().to_array();
-    }
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let sh = Shader::new(tracer, shading, s.max_depth);
+    // Bands of TILE rows, each written in place: no per-pixel buffers.
+    let band = (TILE * w) as usize;
+    img.color
+        .par_chunks_mut(band)
+        .zip(img.depth.par_chunks_mut(band))
+        .zip(img.normal.par_chunks_mut(band))
+        .enumerate()
+        .for_each(|(b, ((color, depth), normal))| {
+            let y0 = b as u32 * TILE;
+            for (k, ((c, d), nm)) in color
+                .iter_mut()
+                .zip(depth.iter_mut())
+                .zip(normal.iter_mut())
+                .enumerate()
+            {
+                let (x, y) = (k as u32 % w, y0 + k as u32 / w);
+                let p = sh.pixel(x, y, w, h, s.samples);
+                *c = p.color.as_vec3().to_array();
+                *d = p.depth as f32;
+                *nm = p.normal.as_vec3().to_array();
+            }
+            let total =
+                done.fetch_add(color.len(), std::sync::atomic::Ordering::Relaxed) + color.len();
+            progress(total);
+        });
     img
 }
 
