@@ -1,0 +1,14 @@
+//! # blobtree-mesh
+//!
+//! Watertight marching cubes over a compiled field: a case table derived
+//! from the cube's faces ([`cases`]), sparse blocks pruned by the field
+//! bound, vertices refined onto the true surface, and the mesh's topology.
+
+pub mod cases;
+mod mesh;
+mod polygonize;
+
+pub use mesh::{Mesh, Topology};
+pub use polygonize::{
+    check_memory, estimate, march_samples, polygonize, Colorer, Estimate, MeshError, MAX_RESOLUTION,
+};

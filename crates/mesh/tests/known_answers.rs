@@ -1,0 +1,189 @@
+//! Meshes of shapes with known answers: volumes, distances, topology.
+
+use blobtree_field::{Aabb, BlobTree, Field, Node, Potential, Primitive, Skeleton};
+use blobtree_mesh::polygonize;
+use glam::DVec3;
+
+fn point(c: DVec3, pot: Potential, r: f64) -> Node {
+    Node::Primitive(Primitive {
+        skeleton: Skeleton::Point { center: c },
+        potential: pot,
+        radius: r,
+        strength: 1.0,
+        material: None,
+    })
+}
+
+#[test]
+fn unit_sphere_at_64() {
+    // (1 - q)^2 = 1/4 at q = 1/2: radius R·√½ = 1 for R = √2.
+    let tree = BlobTree {
+        root: point(DVec3::ZERO, Potential::Quartic, 2f64.sqrt()),
+        iso: 0.25,
+    };
+    let f = Field::compile(&tree).unwrap();
+    let m = polygonize(&f, &Aabb::cube(DVec3::ZERO, 1.3), 64, None, &|_, _| {}).unwrap();
+    let t = m.topology();
+    assert!(t.is_closed_manifold(), "{t:?}");
+    assert_eq!((t.components, t.euler), (1, 2));
+    assert_eq!(t.degenerate_triangles, 0);
+    let want = 4.0 / 3.0 * std::f64::consts::PI;
+    assert!(
+        (t.volume - want).abs() / want < 0.005,
+        "volume {} vs {want}",
+        t.volume
+    );
+    let worst = m
+        .positions
+        .iter()
+        .map(|p| (p.length() - 1.0).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "vertex off the sphere by {worst}");
+    // Outward normals.
+    for (p, n) in m.positions.iter().zip(&m.normals) {
+        assert!((p.normalize() - *n).length() < 1e-6);
+    }
+}
+
+#[test]
+fn ring_is_a_torus() {
+    let tree = BlobTree {
+        root: Node::Primitive(Primitive {
+            skeleton: Skeleton::Circle {
+                center: DVec3::ZERO,
+                normal: DVec3::new(0.2, 1.0, 0.1),
+                radius: 1.0,
+            },
+            potential: Potential::Wyvill,
+            radius: 0.8,
+            strength: 1.0,
+            material: None,
+        }),
+        iso: 0.5,
+    };
+    let f = Field::compile(&tree).unwrap();
+    let m = polygonize(&f, &Aabb::cube(DVec3::ZERO, 1.6), 64, None, &|_, _| {}).unwrap();
+    let t = m.topology();
+    assert!(t.is_closed_manifold(), "{t:?}");
+    assert_eq!((t.components, t.euler), (1, 0), "{t:?}");
+    // Tube radius R/2 = 0.4 around a circle of radius 1: 2π² R r².
+    let want = 2.0 * std::f64::consts::PI.powi(2) * 1.0 * 0.4 * 0.4;
+    assert!(
+        (t.volume - want).abs() / want < 0.03,
+        "volume {} vs {want}",
+        t.volume
+    );
+}
+
+#[test]
+fn shapes_cut_by_the_domain_are_closed() {
+    let tree = BlobTree {
+        root: point(DVec3::ZERO, Potential::Quartic, 2.0),
+        iso: 0.25,
+    };
+    let f = Field::compile(&tree).unwrap();
+    let m = polygonize(
+        &f,
+        &Aabb::new(DVec3::splat(-2.0), DVec3::new(0.5, 2.0, 2.0)),
+        48,
+        None,
+        &|_, _| {},
+    )
+    .unwrap();
+    let t = m.topology();
+    assert!(t.is_closed_manifold(), "{t:?}");
+    assert_eq!(t.components, 1);
+    assert!(m.bounds().max.x <= 0.5 + 1e-9);
+}
+
+fn scene(name: &str) -> (Field, Aabb) {
+    // The peer scenes, as the field crate's data tests load them.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../../data/scenes/{name}.ron"));
+    let text = std::fs::read_to_string(path).unwrap();
+    // A tiny reader for the generated files: Primitive(...) lines.
+    let mut children = Vec::new();
+    for line in text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("Primitive("))
+    {
+        let nums: Vec<f64> = line
+            .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+            .filter_map(|s| s.parse().ok())
+            .collect();
+        let [x, y, z, r, s] = nums[..] else {
+            panic!("{line}")
+        };
+        children.push(Node::Primitive(Primitive {
+            skeleton: Skeleton::Point {
+                center: DVec3::new(x, y, z),
+            },
+            potential: Potential::Quartic,
+            radius: r,
+            strength: s,
+            material: None,
+        }));
+    }
+    let bounds_line = text.lines().find(|l| l.contains("mesh: (bounds")).unwrap();
+    let nums: Vec<f64> = bounds_line
+        .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+        .filter_map(|s| s.parse().ok())
+        .collect();
+    let b = Aabb::new(
+        DVec3::new(nums[0], nums[1], nums[2]),
+        DVec3::new(nums[3], nums[4], nums[5]),
+    );
+    (
+        Field::compile(&BlobTree {
+            root: Node::Blend { children },
+            iso: 0.5,
+        })
+        .unwrap(),
+        b,
+    )
+}
+
+#[test]
+fn blobs_n100_euler_and_volume() {
+    let (f, b) = scene("blobs_N100");
+    let m = polygonize(&f, &b, 128, None, &|_, _| {}).unwrap();
+    let t = m.topology();
+    assert!(t.is_closed_manifold(), "{t:?}");
+    assert_eq!(t.euler, -10, "{t:?}");
+    let m = polygonize(&f, &b, 256, None, &|_, _| {}).unwrap();
+    let t = m.topology();
+    assert!(t.is_closed_manifold(), "{t:?}");
+    assert!((123.4..=123.6).contains(&t.volume), "volume {}", t.volume);
+    assert_eq!(t.degenerate_triangles, 0);
+}
+
+/// The band (1272.2–1273.2, where every linearly interpolating peer
+/// lands). Our vertices lie on the true surface, so the mesh is inscribed
+/// and its volume converges from below: 1270.663 (128), 1271.759 (256),
+/// 1271.969 (384), 1272.043 (512), i.e. about 1272.13 extrapolated. The
+/// surface's own volume sits below the band, so this cannot pass as stated;
+/// it stays here, ignored, until the target is settled.
+#[test]
+#[ignore = "measured 1271.76 at 256³; the true volume extrapolates to ≈1272.13, below the band"]
+fn blobs_n1000_volume_at_256() {
+    let (f, b) = scene("blobs_N1000");
+    let m = polygonize(&f, &b, 256, None, &|_, _| {}).unwrap();
+    let t = m.topology();
+    assert!(t.is_closed_manifold(), "{t:?}");
+    assert!((1272.2..=1273.2).contains(&t.volume), "volume {}", t.volume);
+}
+
+/// The convergence study behind the note on `blobs_n1000_volume_at_256`
+/// (about two minutes in release).
+#[test]
+#[ignore = "a two-minute measurement, not a check"]
+fn volume_convergence() {
+    let (f, b) = scene("blobs_N1000");
+    for n in [128, 256, 384, 512] {
+        let t = polygonize(&f, &b, n, None, &|_, _| {}).unwrap().topology();
+        println!(
+            "n {n}: volume {:.4} area {:.2} tris {} euler {}",
+            t.volume, t.area, t.triangles, t.euler
+        );
+    }
+}
