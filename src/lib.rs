@@ -34,5 +34,6 @@ pub use blobtree_field::{
     glam, Aabb, BlobTree, CompileError, Field, Interval, ModelError, Node, Potential, Primitive,
     Reference, Skeleton, Transform, Warp,
 };
+pub use blobtree_mesh as mesh;
 pub use blobtree_scene as scene;
 pub use blobtree_trace as trace;

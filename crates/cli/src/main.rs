@@ -1,13 +1,14 @@
 //! `blobtree`: trace, mesh and inspect BlobTree scenes.
 
 mod info;
+mod mesh;
 mod render;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// BlobTree implicit modelling: trace and inspect blob scenes.
+/// BlobTree implicit modelling: trace, mesh and inspect blob scenes.
 #[derive(Parser)]
 #[command(name = "blobtree", version, about, long_about = None)]
 struct Cli {
@@ -19,6 +20,8 @@ struct Cli {
 enum Command {
     /// Trace a scene to a PNG image.
     Render(render::Args),
+    /// Polygonize a scene to a watertight mesh (.glb, .gltf, .obj, .ply, .stl).
+    Mesh(mesh::Args),
     /// Print primitive counts, tree depth, surface bounds and field range.
     Info {
         /// Scene file (.ron or .json); the built-in default scene when absent.
@@ -31,6 +34,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Info { scene } => info::run(scene.as_deref()),
         Command::Render(a) => render::run(a),
+        Command::Mesh(a) => mesh::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -151,3 +151,29 @@ fn render_refuses_bad_input_before_any_work() {
     assert!(!out.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn mesh_exports_every_format_and_refuses_huge_resolutions() {
+    let dir = std::env::temp_dir().join(format!("blobtree-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for ext in ["glb", "gltf", "obj", "ply", "stl"] {
+        let out = dir.join(format!("m.{ext}"));
+        let (code, stdout, err) =
+            blobtree(&["mesh", "-o", out.to_str().unwrap(), "--resolution", "40"]);
+        assert_eq!(code, 0, "{ext}: {err}");
+        assert!(stdout.contains("closed and manifold"), "{stdout}");
+        assert!(std::fs::metadata(&out).unwrap().len() > 1000);
+    }
+    let out = dir.join("huge.glb");
+    let (code, _, err) = blobtree(&["mesh", "-o", out.to_str().unwrap(), "--resolution", "16384"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("the largest resolution that fits is about"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    let (code, _, err) = blobtree(&["mesh", "-o", dir.join("m.xyz").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("expected a .glb"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -5,9 +5,11 @@
 //! bound, vertices refined onto the true surface, and the mesh's topology.
 
 pub mod cases;
+mod io;
 mod mesh;
 mod polygonize;
 
+pub use io::{write_atomic, Format};
 pub use mesh::{Mesh, Topology};
 pub use polygonize::{
     check_memory, estimate, march_samples, polygonize, Colorer, Estimate, MeshError, MAX_RESOLUTION,

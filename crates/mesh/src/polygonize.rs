@@ -163,7 +163,6 @@ pub fn polygonize(
     // block, so the first one wins.
     let mut index: HashMap<u64, u32> = HashMap::new();
     let mut mesh = Mesh::default();
-    let mut cap = Vec::new();
     for b in blocks {
         let local: Vec<u32> = b
             .vertices
@@ -171,7 +170,7 @@ pub fn polygonize(
             .map(|v| {
                 let mut add = || {
                     mesh.positions.push(v.pos);
-                    cap.push(v.cap);
+                    mesh.normals.push(v.normal);
                     mesh.positions.len() as u32 - 1
                 };
                 if v.key == u64::MAX {
@@ -184,15 +183,6 @@ pub fn polygonize(
         mesh.triangles
             .extend(b.triangles.iter().map(|t| t.map(|i| local[i as usize])));
     }
-    mesh.normals = mesh
-        .positions
-        .par_iter()
-        .zip(&cap)
-        .map(|(p, c)| match c {
-            Some(n) => *n,
-            None => (-field.gradient(*p)).normalize_or_zero(),
-        })
-        .collect();
     if let Some(c) = color {
         mesh.colors = mesh.positions.par_iter().map(|p| c(*p)).collect();
     }
@@ -202,6 +192,8 @@ pub fn polygonize(
 struct BlockVertex {
     key: u64,
     pos: DVec3,
+    /// Unit outward normal.
+    normal: DVec3,
     /// Outward normal of the domain face for vertices that close a cut.
     cap: Option<DVec3>,
 }
@@ -297,15 +289,20 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                         );
                         let v = if vout > iso {
                             // Outside only because it lies on the domain's face: a cap.
+                            let n = face_normal(pout, last);
                             BlockVertex {
                                 key,
                                 pos: xout + (xin - xout) * 1e-7,
-                                cap: Some(face_normal(pout, last)),
+                                normal: n,
+                                cap: Some(n),
                             }
                         } else {
+                            let pos = refine(&view, xin, xout, vin - iso, vout - iso, iso);
+                            let normal = (-view.gradient(pos)).normalize_or_zero();
                             BlockVertex {
                                 key,
-                                pos: refine(&view, xin, xout, vin - iso, vout - iso, iso),
+                                pos,
+                                normal,
                                 cap: None,
                             }
                         };
@@ -321,14 +318,17 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                         .sum::<DVec3>()
                         / lp.len() as f64;
                     let cap = lp.iter().find_map(|&v| out.vertices[v as usize].cap);
-                    let pos = if cap.is_some() {
-                        c
-                    } else {
-                        project(&view, c, iso, h)
+                    let (pos, normal) = match cap {
+                        Some(n) => (c, n),
+                        None => {
+                            let p = project(&view, c, iso, h);
+                            (p, (-view.gradient(p)).normalize_or_zero())
+                        }
                     };
                     out.vertices.push(BlockVertex {
                         key: u64::MAX,
                         pos,
+                        normal,
                         cap,
                     });
                     out.vertices.len() as u32 - 1
@@ -507,6 +507,7 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
                         out.vertices.push(BlockVertex {
                             key,
                             pos: xa + (xb - xa) * t,
+                            normal: DVec3::ZERO,
                             cap: None,
                         });
                         out.vertices.len() as u32 - 1
@@ -521,6 +522,7 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
                     out.vertices.push(BlockVertex {
                         key: u64::MAX,
                         pos: c,
+                        normal: DVec3::ZERO,
                         cap: None,
                     });
                     out.vertices.len() as u32 - 1
@@ -529,7 +531,7 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
         }
     }
     let mesh = Mesh {
-        normals: vec![DVec3::ZERO; out.vertices.len()],
+        normals: out.vertices.iter().map(|v| v.normal).collect(),
         positions: out.vertices.iter().map(|v| v.pos).collect(),
         colors: Vec::new(),
         triangles: out.triangles,

@@ -249,19 +249,7 @@ impl<'a> Shader<'a> {
         if let Some(m) = &self.uniform {
             return m.clone();
         }
-        let mut parts: Vec<(f64, Option<String>)> = Vec::new();
-        self.tracer.field().contributions(p, &mut |prim, v| {
-            // Cubed, so that each primitive's colour holds on its own
-            // part of the surface and blends only where fields are close.
-            if v > 0.0 {
-                parts.push((v * v * v, prim.material.clone()));
-            }
-        });
-        let mats: Vec<(f64, &Material)> = parts
-            .iter()
-            .map(|(w, m)| (*w, self.shading.material(m.as_deref())))
-            .collect();
-        Material::mix(&mats)
+        self.shading.material_at(self.tracer.field(), p)
     }
 
     fn trace(&self, ray: &Ray, depth: u32) -> (DVec3, Option<crate::Hit>) {
@@ -318,6 +306,27 @@ impl<'a> Shader<'a> {
 }
 
 impl Shading {
+    /// The material at a surface point: the primitives' materials blended
+    /// by their field contributions there, cubed, so that each primitive's
+    /// colour holds on its own part of the surface and blends only where
+    /// the fields are close.
+    pub fn material_at(&self, field: &blobtree_field::Field, p: DVec3) -> Material {
+        let mut parts: Vec<(f64, Option<String>)> = Vec::new();
+        field.contributions(p, &mut |prim, v| {
+            if v > 0.0 {
+                parts.push((v * v * v, prim.material.clone()));
+            }
+        });
+        let mats: Vec<(f64, &Material)> = parts
+            .iter()
+            .map(|(w, m)| (*w, self.material(m.as_deref())))
+            .collect();
+        if mats.is_empty() {
+            return self.default_material.clone();
+        }
+        Material::mix(&mats)
+    }
+
     /// The material a primitive names (or the default).
     pub fn material(&self, name: Option<&str>) -> &Material {
         name.and_then(|n| self.materials.get(n))

@@ -1,0 +1,117 @@
+//! Exported files read back by the gltf crate and tobj, with the same
+//! counts and bounds; PLY and STL sizes and headers checked.
+
+use blobtree_field::{Aabb, BlobTree, Field, Node, Potential, Primitive, Skeleton};
+use blobtree_mesh::{polygonize, Format, Mesh};
+use glam::DVec3;
+
+fn mesh() -> Mesh {
+    let ball = |x: f64| {
+        Node::Primitive(Primitive {
+            skeleton: Skeleton::Point {
+                center: DVec3::new(x, 0.0, 0.0),
+            },
+            potential: Potential::Wyvill,
+            radius: 1.6,
+            strength: 1.0,
+            material: None,
+        })
+    };
+    let tree = BlobTree {
+        root: Node::Blend {
+            children: vec![ball(-0.5), ball(0.6)],
+        },
+        iso: 0.5,
+    };
+    let f = Field::compile(&tree).unwrap();
+    let colour = |p: DVec3| [if p.x < 0.0 { 1.0 } else { 0.0 }, 0.5, 0.25];
+    polygonize(
+        &f,
+        &Aabb::new(DVec3::splat(-2.0), DVec3::splat(2.0)),
+        40,
+        Some(&colour),
+        &|_, _| {},
+    )
+    .unwrap()
+}
+
+fn close(a: [f32; 3], b: DVec3) -> bool {
+    (0..3).all(|k| (f64::from(a[k]) - b[k]).abs() < 1e-5)
+}
+
+#[test]
+fn glb_and_gltf_read_back() {
+    let m = mesh();
+    let b = m.bounds();
+    for format in [Format::Glb, Format::Gltf] {
+        let bytes = m.encode(format);
+        let (doc, buffers, _) = gltf::import_slice(&bytes).unwrap();
+        let mesh = doc.meshes().next().unwrap();
+        let prim = mesh.primitives().next().unwrap();
+        let reader = prim.reader(|buf| Some(&buffers[buf.index()]));
+        let pos: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
+        let nrm: Vec<[f32; 3]> = reader.read_normals().unwrap().collect();
+        let idx: Vec<u32> = reader.read_indices().unwrap().into_u32().collect();
+        let col = reader.read_colors(0).unwrap().into_rgb_f32().count();
+        assert_eq!(pos.len(), m.positions.len());
+        assert_eq!(nrm.len(), m.positions.len());
+        assert_eq!(col, m.positions.len());
+        assert_eq!(idx.len(), m.triangles.len() * 3);
+        let bb = prim.bounding_box();
+        assert!(
+            close(bb.min, b.min) && close(bb.max, b.max),
+            "{format:?}: {bb:?} vs {b:?}"
+        );
+    }
+}
+
+#[test]
+fn obj_reads_back_with_tobj() {
+    let m = mesh();
+    let dir = std::env::temp_dir().join(format!("blobtree-obj-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("m.obj");
+    m.write(&path).unwrap();
+    let (models, _) = tobj::load_obj(
+        &path,
+        &tobj::LoadOptions {
+            single_index: true,
+            triangulate: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let mm = &models[0].mesh;
+    assert_eq!(mm.positions.len(), m.positions.len() * 3);
+    assert_eq!(mm.normals.len(), m.normals.len() * 3);
+    assert_eq!(mm.indices.len(), m.triangles.len() * 3);
+    let b = m.bounds();
+    let xs: Vec<f32> = mm.positions.iter().step_by(3).copied().collect();
+    let lo = xs.iter().copied().fold(f32::INFINITY, f32::min);
+    assert!((f64::from(lo) - b.min.x).abs() < 1e-5);
+    // No temporary file is left behind.
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn ply_and_stl_have_the_right_sizes() {
+    let m = mesh();
+    let ply = m.encode(Format::Ply);
+    let end = ply.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+    let head = std::str::from_utf8(&ply[..end]).unwrap();
+    assert!(head.contains(&format!("element vertex {}", m.positions.len())));
+    assert!(head.contains(&format!("element face {}", m.triangles.len())));
+    assert_eq!(
+        ply.len() - end,
+        m.positions.len() * (24 + 3) + m.triangles.len() * 13
+    );
+    let stl = m.encode(Format::Stl);
+    assert_eq!(stl.len(), 84 + 50 * m.triangles.len());
+    assert_eq!(
+        u32::from_le_bytes(stl[80..84].try_into().unwrap()) as usize,
+        m.triangles.len()
+    );
+    let e = m.write(std::path::Path::new("/tmp/x.unknown")).unwrap_err();
+    assert!(e.to_string().contains("expected a .glb"), "{e}");
+}
