@@ -1,5 +1,6 @@
 //! `blobtree`: trace, mesh and inspect BlobTree scenes.
 
+mod check;
 mod info;
 mod mesh;
 mod render;
@@ -22,6 +23,8 @@ enum Command {
     Render(render::Args),
     /// Polygonize a scene to a watertight mesh (.glb, .gltf, .obj, .ply, .stl).
     Mesh(mesh::Args),
+    /// Compare a mesh with the traced surface; exit 1 when it fails.
+    Check(check::Args),
     /// Print primitive counts, tree depth, surface bounds and field range.
     Info {
         /// Scene file (.ron or .json); the built-in default scene when absent.
@@ -35,6 +38,11 @@ fn main() -> ExitCode {
         Command::Info { scene } => info::run(scene.as_deref()),
         Command::Render(a) => render::run(a),
         Command::Mesh(a) => mesh::run(a),
+        Command::Check(a) => match check::run(a) {
+            Ok(true) => Ok(()),
+            Ok(false) => return ExitCode::from(1),
+            Err(e) => Err(e),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -177,3 +177,41 @@ fn mesh_exports_every_format_and_refuses_huge_resolutions() {
     assert!(err.contains("expected a .glb"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn check_passes_a_good_mesh_and_fails_a_strict_bound() {
+    let dir = std::env::temp_dir().join(format!("blobtree-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("m.ply");
+    let out_s = out.to_str().unwrap();
+    let (code, _, err) = blobtree(&["mesh", "-o", out_s, "--resolution", "48"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, stdout, err) = blobtree(&[
+        "check",
+        out_s,
+        "--resolution",
+        "48",
+        "--rays",
+        "2000",
+        "--max-rms",
+        "0.05",
+    ]);
+    assert_eq!(code, 0, "{stdout}{err}");
+    assert!(
+        stdout.contains("0 boundary edges, 0 non-manifold edges"),
+        "{stdout}"
+    );
+    let (code, stdout, _) = blobtree(&[
+        "check",
+        out_s,
+        "--resolution",
+        "48",
+        "--rays",
+        "2000",
+        "--max-rms",
+        "0.0000001",
+    ]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("FAIL: RMS"), "{stdout}");
+    std::fs::remove_dir_all(&dir).ok();
+}

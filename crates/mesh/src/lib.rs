@@ -5,10 +5,13 @@
 //! bound, vertices refined onto the true surface, and the mesh's topology.
 
 pub mod cases;
+mod check;
 mod io;
 mod mesh;
 mod polygonize;
+mod read;
 
+pub use check::{check, random_rays, CheckReport, MeshBvh, Oracle, GRAZING_COS, SHEET_CELLS};
 pub use io::{write_atomic, Format};
 pub use mesh::{Mesh, Topology};
 pub use polygonize::{

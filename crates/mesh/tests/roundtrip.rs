@@ -115,3 +115,25 @@ fn ply_and_stl_have_the_right_sizes() {
     let e = m.write(std::path::Path::new("/tmp/x.unknown")).unwrap_err();
     assert!(e.to_string().contains("expected a .glb"), "{e}");
 }
+
+#[test]
+fn every_format_reads_back_with_the_same_topology() {
+    let m = mesh();
+    let want = m.topology();
+    let dir = std::env::temp_dir().join(format!("blobtree-read-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for ext in ["glb", "gltf", "obj", "ply", "stl"] {
+        let p = dir.join(format!("m.{ext}"));
+        m.write(&p).unwrap();
+        let back = Mesh::read(&p).unwrap();
+        let t = back.topology();
+        assert_eq!(
+            (t.vertices, t.triangles, t.euler),
+            (want.vertices, want.triangles, want.euler),
+            "{ext}"
+        );
+        assert!(t.is_closed_manifold(), "{ext}: {t:?}");
+        assert!((t.volume - want.volume).abs() < 1e-4 * want.volume, "{ext}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,92 @@
+//! `blobtree check`: a mesh file against the traced surface of its scene.
+
+use anyhow::Context;
+use blobtree_mesh::{check, random_rays, Mesh};
+use blobtree_trace::{Ray, Tracer};
+use std::path::PathBuf;
+
+/// Options of `blobtree check`.
+#[derive(clap::Args)]
+pub(crate) struct Args {
+    /// Scene file, then the mesh; with one path, the built-in default
+    /// scene and that mesh.
+    #[arg(num_args = 1..=2, required = true, value_names = ["SCENE", "MESH"])]
+    paths: Vec<PathBuf>,
+    /// Fail (exit 1) when the RMS deviation exceeds this many cells.
+    #[arg(long)]
+    max_rms: Option<f64>,
+    /// Samples along the longest side the mesh was made with (sets the
+    /// cell size; default: the scene's mesh resolution).
+    #[arg(long)]
+    resolution: Option<u32>,
+    /// Random rays through the domain, besides the camera's.
+    #[arg(long, default_value_t = 20_000)]
+    rays: usize,
+}
+
+/// Runs the check; `Ok(false)` means the mesh failed it.
+pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
+    let (scene_path, mesh_path) = match a.paths.as_slice() {
+        [m] => (None, m.clone()),
+        [s, m] => (Some(s.clone()), m.clone()),
+        _ => unreachable!("clap takes one or two paths"),
+    };
+    let (name, scene) = crate::load_scene(scene_path.as_deref())?;
+    let mesh = Mesh::read(&mesh_path)
+        .with_context(|| format!("{}: cannot read the mesh", mesh_path.display()))?;
+    let tracer = Tracer::new(&scene.blob_tree())?;
+    let bounds = scene.mesh.bounds.unwrap_or(tracer.field().support());
+    if !bounds.is_finite() {
+        anyhow::bail!("{name}: the field is unbounded; give mesh.bounds in the scene");
+    }
+    let resolution = a.resolution.unwrap_or(scene.mesh.resolution).max(2);
+    let cell = bounds.size().max_element() / f64::from(resolution - 1);
+    let cam = scene.camera.basis();
+    let mut rays: Vec<_> = (0..160 * 120)
+        .map(|i| {
+            let r = cam.ray((i % 160) as f64 + 0.5, (i / 160) as f64 + 0.5, 160, 120);
+            (r.origin, r.dir)
+        })
+        .collect();
+    rays.extend(random_rays(&bounds, a.rays, 7));
+    let oracle = |o, d| {
+        tracer
+            .first_hit(&Ray { origin: o, dir: d }, 0.0, f64::INFINITY)
+            .map(|h| (h.t, h.normal))
+    };
+    let r = check(&mesh, &rays, &oracle, cell);
+    let t = &r.topology;
+    println!(
+        "mesh {} against {name} (cell {cell:.5})",
+        mesh_path.display()
+    );
+    println!(
+        "deviation along the normal: mean {:.5}, RMS {:.5}, max {:.5} cells over {} rays",
+        r.mean, r.rms, r.max, r.compared
+    );
+    println!(
+        "rays: {} cast, {} missed, {} extra, {} on another sheet ({:.4} % silhouette), {} grazing (worst {:.3} cells)",
+        r.rays,
+        r.missed,
+        r.extra,
+        r.other_sheet,
+        r.silhouette_fraction() * 100.0,
+        r.grazing,
+        r.grazing_max
+    );
+    println!(
+        "topology: {} vertices, {} triangles, {} boundary edges, {} non-manifold edges, {} components, Euler {}, volume {:.5}, area {:.5}",
+        t.vertices, t.triangles, t.boundary_edges, t.non_manifold_edges, t.components, t.euler, t.volume, t.area
+    );
+    let mut ok = t.is_closed_manifold();
+    if !ok {
+        println!("FAIL: the mesh is not closed and manifold");
+    }
+    if let Some(max) = a.max_rms {
+        if r.rms > max {
+            println!("FAIL: RMS {:.5} exceeds --max-rms {max}", r.rms);
+            ok = false;
+        }
+    }
+    Ok(ok)
+}

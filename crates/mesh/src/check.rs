@@ -1,0 +1,206 @@
+//! The mesh against the traced surface: an obvhs BVH over the triangles,
+//! the same rays cast at both, and the deviation measured along the
+//! surface normal in units of the cell size. The reference surface is a
+//! ray oracle passed in by the caller (the CLI and the tests pass the
+//! tracer), so this crate does not depend on the tracer.
+
+use crate::{Mesh, Topology};
+use blobtree_field::Aabb;
+use glam::DVec3;
+use obvhs::bvh2::{builder::build_bvh2, Bvh2};
+use rayon::prelude::*;
+
+/// The reference: first hit `(t, unit normal)` of a ray `(origin, dir)`.
+pub type Oracle<'a> = &'a (dyn Fn(DVec3, DVec3) -> Option<(f64, DVec3)> + Sync);
+
+/// What the comparison found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckReport {
+    /// Rays cast.
+    pub rays: usize,
+    /// Rays that hit both the mesh and the surface.
+    pub compared: usize,
+    /// Rays that hit the surface but not the mesh.
+    pub missed: usize,
+    /// Rays that hit the mesh but not the surface.
+    pub extra: usize,
+    /// Rays whose mesh and surface hits are more than [`SHEET_CELLS`]
+    /// apart along the normal: at a silhouette the two met different
+    /// sheets of the surface. Counted with the silhouette disagreements,
+    /// not in the deviations.
+    pub other_sheet: usize,
+    /// Rays that met the surface at a grazing angle (|d·n| below
+    /// [`GRAZING_COS`]), where the offset along the normal is not a
+    /// measure of the mesh's error; left out of the deviations.
+    pub grazing: usize,
+    /// The largest deviation among the grazing rays, in cells.
+    pub grazing_max: f64,
+    /// Mean |Δt · (d·n)| in cells, over the rays neither grazing nor on
+    /// another sheet.
+    pub mean: f64,
+    /// RMS of the same.
+    pub rms: f64,
+    /// Largest of the same.
+    pub max: f64,
+    /// The mesh's topology.
+    pub topology: Topology,
+}
+
+impl CheckReport {
+    /// Fraction of rays where mesh and surface disagree on hitting.
+    pub fn silhouette_fraction(&self) -> f64 {
+        (self.missed + self.extra + self.other_sheet) as f64 / self.rays.max(1) as f64
+    }
+}
+
+/// Deviations beyond this many cells mean the hits are on different sheets.
+pub const SHEET_CELLS: f64 = 1.0;
+
+/// Rays meeting the surface with |d·n| below this are grazing.
+pub const GRAZING_COS: f64 = 0.1;
+
+/// A BVH over a mesh's triangles for ray queries.
+pub struct MeshBvh<'a> {
+    mesh: &'a Mesh,
+    bvh: Bvh2,
+}
+
+impl<'a> MeshBvh<'a> {
+    /// Builds the BVH.
+    pub fn new(mesh: &'a Mesh) -> Self {
+        let boxes: Vec<_> = mesh
+            .triangles
+            .iter()
+            .map(|t| {
+                Aabb::from_points(t.map(|i| mesh.positions[i as usize]))
+                    .expand(1e-9)
+                    .to_f32_outward()
+            })
+            .collect();
+        let mut d = std::time::Duration::ZERO;
+        let bvh = build_bvh2(&boxes, obvhs::BvhBuildParams::fast_build(), &mut d);
+        MeshBvh { mesh, bvh }
+    }
+
+    /// The nearest hit `t > 0` of the ray (f64 Möller–Trumbore per triangle).
+    pub fn first_hit(&self, origin: DVec3, dir: DVec3) -> Option<f64> {
+        if self.mesh.triangles.is_empty() {
+            return None;
+        }
+        let mut best = f64::INFINITY;
+        let ray = obvhs::ray::Ray::new_inf(origin.as_vec3a(), dir.as_vec3a());
+        let mut hit = obvhs::ray::RayHit::none();
+        self.bvh.ray_traverse(ray, &mut hit, |_, id| {
+            let t = self.mesh.triangles[self.bvh.primitive_indices[id] as usize];
+            let [a, b, c] = t.map(|i| self.mesh.positions[i as usize]);
+            match intersect(origin, dir, a, b, c) {
+                Some(t) if t < best => {
+                    best = t;
+                    // Round up so that the traversal never culls a nearer one.
+                    (t as f32).next_up()
+                }
+                _ => f32::INFINITY,
+            }
+        });
+        best.is_finite().then_some(best)
+    }
+}
+
+fn intersect(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<f64> {
+    let e1 = b - a;
+    let e2 = c - a;
+    let p = d.cross(e2);
+    let det = e1.dot(p);
+    if det == 0.0 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = o - a;
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v = d.dot(q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    let t = e2.dot(q) * inv;
+    (t > 0.0).then_some(t)
+}
+
+/// Casts `rays` at the mesh and the oracle; deviations are in units of
+/// `cell`.
+pub fn check(mesh: &Mesh, rays: &[(DVec3, DVec3)], oracle: Oracle<'_>, cell: f64) -> CheckReport {
+    let bvh = MeshBvh::new(mesh);
+    // (mesh hit, surface hit, direction) per ray.
+    type Pair = (Option<f64>, Option<(f64, DVec3)>, DVec3);
+    let results: Vec<Pair> = rays
+        .par_iter()
+        .map(|&(o, d)| (bvh.first_hit(o, d), oracle(o, d), d))
+        .collect();
+    let (mut missed, mut extra, mut other_sheet, mut grazing) = (0, 0, 0, 0);
+    let mut grazing_max: f64 = 0.0;
+    let mut devs = Vec::new();
+    for (m, s, d) in results {
+        match (m, s) {
+            (Some(tm), Some((ts, n))) => {
+                let dev = ((tm - ts) * d.normalize().dot(n)).abs() / cell;
+                let cos = d.normalize().dot(n).abs();
+                if dev > SHEET_CELLS {
+                    other_sheet += 1;
+                } else if cos < GRAZING_COS {
+                    grazing += 1;
+                    grazing_max = grazing_max.max(dev);
+                } else {
+                    devs.push(dev);
+                }
+            }
+            (None, Some(_)) => missed += 1,
+            (Some(_), None) => extra += 1,
+            (None, None) => {}
+        }
+    }
+    let n = devs.len().max(1) as f64;
+    CheckReport {
+        rays: rays.len(),
+        compared: devs.len(),
+        missed,
+        extra,
+        other_sheet,
+        grazing,
+        grazing_max,
+        mean: devs.iter().sum::<f64>() / n,
+        rms: (devs.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
+        max: devs.iter().copied().fold(0.0, f64::max),
+        topology: mesh.topology(),
+    }
+}
+
+/// Deterministic rays through a box: from points on a sphere around it to
+/// points inside it (SplitMix64 from a fixed seed).
+pub fn random_rays(b: &Aabb, n: usize, seed: u64) -> Vec<(DVec3, DVec3)> {
+    let mut s = seed;
+    let mut next = move || {
+        s = s.wrapping_add(0x9E3779B97F4A7C15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58476D1CE4E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D049BB133111EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let c = b.center();
+    let r = b.half_diagonal() * 1.5;
+    (0..n)
+        .map(|_| {
+            let dir = loop {
+                let v = DVec3::new(next(), next(), next()) * 2.0 - 1.0;
+                if v.length_squared() > 0.01 && v.length_squared() <= 1.0 {
+                    break v.normalize();
+                }
+            };
+            let o = c + dir * r;
+            let target = b.min + DVec3::new(next(), next(), next()) * b.size();
+            (o, (target - o).normalize())
+        })
+        .collect()
+}

@@ -1,0 +1,169 @@
+//! Reading meshes back: glTF through the gltf crate, OBJ through tobj,
+//! and the binary PLY and STL layouts that [`Mesh::encode`] writes.
+
+use crate::{Format, Mesh};
+use glam::DVec3;
+use std::collections::HashMap;
+use std::path::Path;
+
+fn bad(path: &Path, msg: impl std::fmt::Display) -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidData,
+        format!("{}: {msg}", path.display()),
+    )
+}
+
+impl Mesh {
+    /// Reads a mesh file; the format comes from the extension.
+    pub fn read(path: &Path) -> std::io::Result<Mesh> {
+        let format = Format::from_path(path)
+            .ok_or_else(|| bad(path, "expected a .glb, .gltf, .obj, .ply or .stl file"))?;
+        match format {
+            Format::Glb | Format::Gltf => {
+                let (doc, buffers, _) = gltf::import(path).map_err(|e| bad(path, e))?;
+                let mut m = Mesh::default();
+                for mesh in doc.meshes() {
+                    for prim in mesh.primitives() {
+                        let r = prim.reader(|b| Some(&buffers[b.index()]));
+                        let base = m.positions.len() as u32;
+                        let pos = r
+                            .read_positions()
+                            .ok_or_else(|| bad(path, "a primitive without POSITION"))?;
+                        m.positions
+                            .extend(pos.map(|p| DVec3::from(p.map(f64::from))));
+                        if let Some(n) = r.read_normals() {
+                            m.normals.extend(n.map(|p| DVec3::from(p.map(f64::from))));
+                        }
+                        let idx: Vec<u32> = match r.read_indices() {
+                            Some(i) => i.into_u32().collect(),
+                            None => (0..(m.positions.len() as u32 - base)).collect(),
+                        };
+                        m.triangles.extend(
+                            idx.chunks_exact(3)
+                                .map(|c| [c[0] + base, c[1] + base, c[2] + base]),
+                        );
+                    }
+                }
+                Ok(m)
+            }
+            Format::Obj => {
+                let opts = tobj::LoadOptions {
+                    single_index: true,
+                    triangulate: true,
+                    ..Default::default()
+                };
+                let (models, _) = tobj::load_obj(path, &opts).map_err(|e| bad(path, e))?;
+                let mut m = Mesh::default();
+                for model in models {
+                    let base = m.positions.len() as u32;
+                    let mm = model.mesh;
+                    m.positions.extend(
+                        mm.positions
+                            .chunks_exact(3)
+                            .map(|c| DVec3::new(c[0].into(), c[1].into(), c[2].into())),
+                    );
+                    m.normals.extend(
+                        mm.normals
+                            .chunks_exact(3)
+                            .map(|c| DVec3::new(c[0].into(), c[1].into(), c[2].into())),
+                    );
+                    m.triangles.extend(
+                        mm.indices
+                            .chunks_exact(3)
+                            .map(|c| [c[0] + base, c[1] + base, c[2] + base]),
+                    );
+                }
+                Ok(m)
+            }
+            Format::Ply => read_ply(path, &std::fs::read(path)?),
+            Format::Stl => read_stl(path, &std::fs::read(path)?),
+        }
+    }
+}
+
+fn f32_at(b: &[u8], at: usize) -> Option<f32> {
+    Some(f32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?))
+}
+
+fn read_ply(path: &Path, b: &[u8]) -> std::io::Result<Mesh> {
+    let end = b
+        .windows(11)
+        .position(|w| w == b"end_header\n")
+        .ok_or_else(|| bad(path, "no PLY header"))?
+        + 11;
+    let head = std::str::from_utf8(&b[..end]).map_err(|e| bad(path, e))?;
+    if !head.contains("format binary_little_endian 1.0") {
+        return Err(bad(path, "only binary little-endian PLY is read"));
+    }
+    let count = |what: &str| -> std::io::Result<usize> {
+        head.lines()
+            .find_map(|l| l.strip_prefix(&format!("element {what} ")))
+            .and_then(|n| n.trim().parse().ok())
+            .ok_or_else(|| bad(path, format!("no element {what}")))
+    };
+    let (nv, nf) = (count("vertex")?, count("face")?);
+    let floats = head
+        .lines()
+        .filter(|l| l.starts_with("property float"))
+        .count();
+    let bytes = head
+        .lines()
+        .filter(|l| l.starts_with("property uchar") && !l.contains("list"))
+        .count();
+    let stride = floats * 4 + bytes;
+    let mut m = Mesh::default();
+    let mut at = end;
+    for _ in 0..nv {
+        let v = |k: usize| {
+            f32_at(b, at + 4 * k)
+                .map(f64::from)
+                .ok_or_else(|| bad(path, "truncated vertices"))
+        };
+        m.positions.push(DVec3::new(v(0)?, v(1)?, v(2)?));
+        if floats >= 6 {
+            m.normals.push(DVec3::new(v(3)?, v(4)?, v(5)?));
+        }
+        at += stride;
+    }
+    for _ in 0..nf {
+        if b.get(at) != Some(&3) {
+            return Err(bad(path, "only triangle faces are read"));
+        }
+        let i = |k: usize| -> std::io::Result<u32> {
+            let s = b
+                .get(at + 1 + 4 * k..at + 5 + 4 * k)
+                .ok_or_else(|| bad(path, "truncated faces"))?;
+            Ok(i32::from_le_bytes(s.try_into().expect("four bytes")) as u32)
+        };
+        m.triangles.push([i(0)?, i(1)?, i(2)?]);
+        at += 13;
+    }
+    Ok(m)
+}
+
+fn read_stl(path: &Path, b: &[u8]) -> std::io::Result<Mesh> {
+    let n = b
+        .get(80..84)
+        .map(|s| u32::from_le_bytes(s.try_into().expect("four bytes")) as usize);
+    let n = n.ok_or_else(|| bad(path, "not a binary STL"))?;
+    if b.len() < 84 + 50 * n {
+        return Err(bad(path, "truncated STL"));
+    }
+    // STL repeats vertices per facet: merge equal positions back.
+    let mut m = Mesh::default();
+    let mut index: HashMap<[u32; 3], u32> = HashMap::new();
+    for f in 0..n {
+        let at = 84 + 50 * f + 12;
+        let mut t = [0u32; 3];
+        for (k, slot) in t.iter_mut().enumerate() {
+            let p: [f32; 3] =
+                std::array::from_fn(|c| f32_at(b, at + 12 * k + 4 * c).expect("length checked"));
+            *slot = *index.entry(p.map(f32::to_bits)).or_insert_with(|| {
+                m.positions.push(DVec3::from(p.map(f64::from)));
+                m.positions.len() as u32 - 1
+            });
+        }
+        m.triangles.push(t);
+    }
+    Ok(m)
+}
