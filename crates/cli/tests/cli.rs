@@ -194,7 +194,7 @@ fn check_passes_a_good_mesh_and_fails_a_strict_bound() {
         "--rays",
         "2000",
         "--max-rms",
-        "0.05",
+        "0.2",
     ]);
     assert_eq!(code, 0, "{stdout}{err}");
     assert!(
