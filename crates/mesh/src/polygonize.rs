@@ -159,30 +159,47 @@ pub fn polygonize(
             out
         })
         .collect();
-    // Merge in block order: a shared edge's vertex is the same from either
-    // block, so the first one wins.
-    let mut index: HashMap<u64, u32> = HashMap::new();
+    // Merge: sort every block's vertices by edge key (in parallel) and keep
+    // one per key; a shared edge's vertex is the same from either block.
+    // Cell-local centre vertices (key MAX) stay distinct. Sorting by
+    // (key, block, local) is a total order, so the result is the same for
+    // any thread count.
+    let mut all: Vec<(u64, u32, u32)> = blocks
+        .iter()
+        .enumerate()
+        .flat_map(|(bi, b)| {
+            b.vertices
+                .iter()
+                .enumerate()
+                .map(move |(li, v)| (v.key, bi as u32, li as u32))
+        })
+        .collect();
+    all.par_sort_unstable();
+    let mut remap: Vec<Vec<u32>> = blocks.iter().map(|b| vec![0; b.vertices.len()]).collect();
     let mut mesh = Mesh::default();
-    for b in blocks {
-        let local: Vec<u32> = b
-            .vertices
-            .iter()
-            .map(|v| {
-                let mut add = || {
-                    mesh.positions.push(v.pos);
-                    mesh.normals.push(v.normal);
-                    mesh.positions.len() as u32 - 1
-                };
-                if v.key == u64::MAX {
-                    add()
-                } else {
-                    *index.entry(v.key).or_insert_with(add)
-                }
-            })
-            .collect();
-        mesh.triangles
-            .extend(b.triangles.iter().map(|t| t.map(|i| local[i as usize])));
+    mesh.positions.reserve(all.len());
+    mesh.normals.reserve(all.len());
+    let mut last_key = None;
+    for &(key, bi, li) in &all {
+        if key == u64::MAX || last_key != Some(key) {
+            let v = &blocks[bi as usize].vertices[li as usize];
+            mesh.positions.push(v.pos);
+            mesh.normals.push(v.normal);
+            last_key = Some(key);
+        }
+        remap[bi as usize][li as usize] = mesh.positions.len() as u32 - 1;
     }
+    let tris: Vec<Vec<[u32; 3]>> = blocks
+        .par_iter()
+        .zip(&remap)
+        .map(|(b, local)| {
+            b.triangles
+                .iter()
+                .map(|t| t.map(|i| local[i as usize]))
+                .collect()
+        })
+        .collect();
+    mesh.triangles = tris.concat();
     if let Some(c) = color {
         mesh.colors = mesh.positions.par_iter().map(|p| c(*p)).collect();
     }

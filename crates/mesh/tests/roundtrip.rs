@@ -137,3 +137,19 @@ fn every_format_reads_back_with_the_same_topology() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn same_bytes_for_any_thread_count() {
+    let bytes: Vec<Vec<u8>> = [1, 2, 3]
+        .iter()
+        .map(|&n| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .unwrap();
+            pool.install(|| mesh().encode(Format::Glb))
+        })
+        .collect();
+    assert_eq!(bytes[0], bytes[1]);
+    assert_eq!(bytes[0], bytes[2]);
+}
