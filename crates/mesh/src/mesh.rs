@@ -1,7 +1,6 @@
 //! An indexed triangle mesh and its topology report.
 
 use glam::DVec3;
-use std::collections::HashMap;
 
 /// An indexed triangle mesh. Triangles wind counter-clockwise seen from
 /// outside; normals point outward.
@@ -52,34 +51,46 @@ impl Topology {
 impl Mesh {
     /// The topology report.
     pub fn topology(&self) -> Topology {
-        let mut directed: HashMap<(u32, u32), u32> =
-            HashMap::with_capacity(self.triangles.len() * 3);
+        use rayon::prelude::*;
         let mut volume = 0.0;
         let mut area = 0.0;
         let mut degenerate = 0;
         for t in &self.triangles {
-            for k in 0..3 {
-                *directed.entry((t[k], t[(k + 1) % 3])).or_default() += 1;
-            }
             let [a, b, c] = t.map(|i| self.positions[i as usize]);
             volume += a.dot(b.cross(c)) / 6.0;
             let ar = 0.5 * (b - a).cross(c - a).length();
             area += ar;
             degenerate += usize::from(ar == 0.0);
         }
+        // Directed edges as sorted u64 keys (a << 32 | b): counts and
+        // reverse lookups by binary search, without a hash map.
+        let mut directed: Vec<u64> = self
+            .triangles
+            .iter()
+            .flat_map(|t| (0..3).map(move |k| (u64::from(t[k]) << 32) | u64::from(t[(k + 1) % 3])))
+            .collect();
+        directed.par_sort_unstable();
         let mut edges = 0;
         let mut boundary = 0;
         let mut non_manifold = 0;
-        for (&(a, b), &n) in &directed {
-            let rev = directed.get(&(b, a)).copied().unwrap_or(0);
-            if a < b || rev == 0 {
+        let mut k = 0;
+        while k < directed.len() {
+            let e = directed[k];
+            let mut n = 1;
+            while k + n < directed.len() && directed[k + n] == e {
+                n += 1;
+            }
+            let (a, b) = (e >> 32, e & 0xffff_ffff);
+            let rev = directed.binary_search(&((b << 32) | a)).is_ok();
+            if a < b || !rev {
                 edges += 1;
             }
             if n > 1 {
                 non_manifold += 1;
-            } else if rev == 0 {
+            } else if !rev {
                 boundary += 1;
             }
+            k += n;
         }
         // Components by union-find over triangle vertices.
         let mut parent: Vec<u32> = (0..self.positions.len() as u32).collect();
