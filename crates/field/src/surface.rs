@@ -3,24 +3,31 @@
 use crate::{Aabb, Field};
 
 impl Field {
-    /// A box holding the surface `F = iso` within `domain`, found by
-    /// splitting `domain` `depth` times and keeping the cells whose bound
-    /// straddles iso. `None` when no cell can hold surface.
+    /// Calls `f` with every cell of a `2^depth`-per-axis octree over
+    /// `domain` whose bound straddles iso (the cells that can hold
+    /// surface), pruning the field as it descends.
+    pub fn surface_cells(&self, domain: &Aabb, depth: u32, f: &mut dyn FnMut(&Aabb)) {
+        refine(&self.prune(domain), domain, depth, f);
+    }
+
+    /// A box holding the surface `F = iso` within `domain`: the union of
+    /// [`Field::surface_cells`] at `depth`. `None` when no cell can hold
+    /// surface.
     pub fn surface_bounds(&self, domain: &Aabb, depth: u32) -> Option<Aabb> {
         let mut out = Aabb::EMPTY;
-        refine(&self.prune(domain), domain, depth, &mut out);
+        self.surface_cells(domain, depth, &mut |c| out = out.union(c));
         (!out.is_empty()).then_some(out)
     }
 }
 
-fn refine(f: &Field, b: &Aabb, depth: u32, out: &mut Aabb) {
+fn refine(f: &Field, b: &Aabb, depth: u32, out: &mut dyn FnMut(&Aabb)) {
     let iso = f.iso();
     let iv = f.bound(b);
-    if iv.lo > iso || iv.hi < iso {
+    if iv.lo > iso || iv.hi <= iso {
         return;
     }
     if depth == 0 {
-        *out = out.union(b);
+        out(b);
         return;
     }
     // Re-prune while the view is large; a small one is cheaper as it is.
@@ -30,10 +37,6 @@ fn refine(f: &Field, b: &Aabb, depth: u32, out: &mut Aabb) {
         f.clone()
     };
     for o in b.octants() {
-        // Cells already inside the output add nothing.
-        if out.contains(o.min) && out.contains(o.max) {
-            continue;
-        }
         refine(&view, &o, depth - 1, out);
     }
 }

@@ -73,32 +73,13 @@ fn check_settings(bounds: &Aabb, resolution: u32) -> Result<(), MeshError> {
 pub fn estimate(field: &Field, bounds: &Aabb, resolution: u32) -> Result<Estimate, MeshError> {
     check_settings(bounds, resolution)?;
     let mut cells = 0u64;
-    count_surface_cells(&field.prune(bounds), bounds, COARSE, &mut cells);
+    field.surface_cells(bounds, COARSE.trailing_zeros(), &mut |_| cells += 1);
     let scale = f64::from(resolution) / f64::from(COARSE);
     let triangles = (cells as f64 * 2.5 * scale * scale) as u64;
     Ok(Estimate {
         triangles,
         bytes: triangles * BYTES_PER_TRIANGLE + (64 << 20),
     })
-}
-
-fn count_surface_cells(f: &Field, b: &Aabb, n: u32, out: &mut u64) {
-    let iv = f.bound(b);
-    if iv.lo > f.iso() || iv.hi <= f.iso() {
-        return;
-    }
-    if n == 1 {
-        *out += 1;
-        return;
-    }
-    let view = if f.primitive_count() > 8 {
-        f.prune(b)
-    } else {
-        f.clone()
-    };
-    for o in b.octants() {
-        count_surface_cells(&view, &o, n / 2, out);
-    }
 }
 
 /// Refuses a resolution whose estimate exceeds `available` bytes, naming

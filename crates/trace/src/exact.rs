@@ -199,7 +199,7 @@ impl ExactBlend {
             let tb = next_entry.min(next_exit).min(t1);
             if tb > ta {
                 if active.is_empty() {
-                    if self.state(empty_inside, ta, first, &mut open, &mut out) {
+                    if self.set_state(empty_inside, ta, ray, active, &mut open, &mut out, first) {
                         return out;
                     }
                 } else if self.solve_span(ray, ta, tb, iso, active, &mut open, &mut out, first) {
@@ -229,21 +229,25 @@ impl ExactBlend {
         out
     }
 
-    /// Sets the inside state at `t` without a surface there. Returns true
-    /// when `first` is satisfied.
-    fn state(
+    /// Records the inside state from `t` on, with the surface normal there
+    /// (zero where no primitive is active). Returns true when `first` is
+    /// satisfied.
+    #[allow(clippy::too_many_arguments)]
+    fn set_state(
         &self,
         inside: bool,
         t: f64,
-        first: bool,
+        ray: &Ray,
+        active: &[(u32, f64, f64)],
         open: &mut Option<End>,
         out: &mut Spans,
+        first: bool,
     ) -> bool {
         match (inside, open.is_some()) {
             (true, false) => {
                 let enter = End {
                     t,
-                    normal: DVec3::ZERO,
+                    normal: self.normal(ray, t, active),
                 };
                 if first {
                     out.push(Span {
@@ -263,7 +267,7 @@ impl ExactBlend {
                     enter,
                     exit: End {
                         t,
-                        normal: DVec3::ZERO,
+                        normal: self.normal(ray, t, active),
                     },
                 });
             }
@@ -341,33 +345,7 @@ impl ExactBlend {
         let inside_at = |s: f64| roots::eval(poly, s) > 0.0;
         // Bernstein coefficients of one sign: no root in the span.
         if let Some(positive) = bernstein_sign(poly) {
-            if positive && open.is_none() {
-                let enter = End {
-                    t: ta,
-                    normal: self.normal(ray, ta, active),
-                };
-                if first {
-                    out.push(Span {
-                        enter,
-                        exit: End {
-                            t: f64::INFINITY,
-                            normal: DVec3::ZERO,
-                        },
-                    });
-                    return true;
-                }
-                *open = Some(enter);
-            } else if !positive && open.is_some() {
-                let enter = open.take().expect("open");
-                out.push(Span {
-                    enter,
-                    exit: End {
-                        t: ta,
-                        normal: self.normal(ray, ta, active),
-                    },
-                });
-            }
-            return false;
+            return self.set_state(positive, ta, ray, active, open, out, first);
         }
         let rs = span_roots(poly);
         let mut cuts = Vec::with_capacity(rs.len() + 2);
@@ -378,31 +356,8 @@ impl ExactBlend {
             let mid = 0.5 * (w[0] + w[1]);
             let inside = inside_at(mid);
             let t = ta + w[0] * len;
-            if inside && open.is_none() {
-                let enter = End {
-                    t,
-                    normal: self.normal(ray, t, active),
-                };
-                if first {
-                    out.push(Span {
-                        enter,
-                        exit: End {
-                            t: f64::INFINITY,
-                            normal: DVec3::ZERO,
-                        },
-                    });
-                    return true;
-                }
-                *open = Some(enter);
-            } else if !inside && open.is_some() {
-                let enter = open.take().expect("open");
-                out.push(Span {
-                    enter,
-                    exit: End {
-                        t,
-                        normal: self.normal(ray, t, active),
-                    },
-                });
+            if self.set_state(inside, t, ray, active, open, out, first) {
+                return true;
             }
         }
         false
@@ -459,48 +414,51 @@ fn span_roots(poly: &[f64]) -> Vec<f64> {
     roots::real_roots(poly, 0.0, 1.0)
 }
 
-/// Sign changes of the Bernstein coefficients on [0, 1].
-fn bernstein_variations(a: &[f64]) -> usize {
+/// Bernstein coefficients on [0, 1] of a polynomial of degree ≤ 6:
+/// `b_i = Σ_{j ≤ i} C(i, j) / C(n, j) a_j`. The polynomial's values lie in
+/// their convex hull.
+fn bernstein(a: &[f64]) -> ([f64; MAX_DEGREE + 1], usize) {
     let n = a.len() - 1;
-    let mut last = 0.0f64;
-    let mut v = 0;
-    for i in 0..=n {
-        let b: f64 = a
+    let mut b = [0.0; MAX_DEGREE + 1];
+    for (i, bi) in b.iter_mut().enumerate().take(n + 1) {
+        *bi = a
             .iter()
             .enumerate()
             .take(i + 1)
             .map(|(j, aj)| binom(i, j) / binom(n, j) * aj)
             .sum();
-        if b != 0.0 {
-            if last != 0.0 && (b < 0.0) != (last < 0.0) {
+    }
+    (b, n + 1)
+}
+
+/// Sign changes of the Bernstein coefficients on [0, 1].
+fn bernstein_variations(a: &[f64]) -> usize {
+    let (b, len) = bernstein(a);
+    let mut last = 0.0f64;
+    let mut v = 0;
+    for &x in &b[..len] {
+        if x != 0.0 {
+            if last != 0.0 && (x < 0.0) != (last < 0.0) {
                 v += 1;
             }
-            last = b;
+            last = x;
         }
     }
     v
 }
 
 /// `Some(true)` when all Bernstein coefficients on [0, 1] are > 0,
-/// `Some(false)` when all are < 0, else `None` (a root is possible). The
-/// polynomial's values lie in the hull of these coefficients.
+/// `Some(false)` when all are < 0, else `None` (a root is possible).
 fn bernstein_sign(a: &[f64]) -> Option<bool> {
-    let n = a.len() - 1;
-    let mut pos = true;
-    let mut neg = true;
-    for i in 0..=n {
-        // b_i = Σ_{j ≤ i} C(i, j) / C(n, j) a_j.
-        let mut b = 0.0;
-        for (j, aj) in a.iter().enumerate().take(i + 1) {
-            b += binom(i, j) / binom(n, j) * aj;
-        }
-        pos &= b > 0.0;
-        neg &= b < 0.0;
-        if !pos && !neg {
-            return None;
-        }
+    let (b, len) = bernstein(a);
+    let b = &b[..len];
+    if b.iter().all(|&x| x > 0.0) {
+        Some(true)
+    } else if b.iter().all(|&x| x < 0.0) {
+        Some(false)
+    } else {
+        None
     }
-    Some(pos)
 }
 
 fn binom(n: usize, k: usize) -> f64 {
