@@ -356,19 +356,29 @@ impl Image {
             .collect()
     }
 
-    /// Writes the colour image as PNG, atomically.
-    pub fn write_png(&self, path: &Path, linear: bool) -> Result<(), RenderError> {
-        let bytes = self.rgb8(linear);
+    /// Encodes `bytes` as a PNG of this image's size, atomically.
+    fn save_png(
+        &self,
+        path: &Path,
+        bytes: &[u8],
+        color: image::ColorType,
+    ) -> Result<(), RenderError> {
         write_atomic(path, |tmp| {
             image::save_buffer_with_format(
                 tmp,
-                &bytes,
+                bytes,
                 self.width,
                 self.height,
-                image::ColorType::Rgb8,
+                color,
                 image::ImageFormat::Png,
             )
         })
+    }
+
+    /// Writes the colour image as PNG, atomically.
+    pub fn write_png(&self, path: &Path, linear: bool) -> Result<(), RenderError> {
+        let bytes = self.rgb8(linear);
+        self.save_png(path, &bytes, image::ColorType::Rgb8)
     }
 
     /// Writes depth as a 16-bit grey PNG (near is dark, misses white), atomically.
@@ -390,16 +400,7 @@ impl Image {
             })
             .collect();
         let bytes: Vec<u8> = px.iter().flat_map(|v| v.to_ne_bytes()).collect();
-        write_atomic(path, |tmp| {
-            image::save_buffer_with_format(
-                tmp,
-                &bytes,
-                self.width,
-                self.height,
-                image::ColorType::L16,
-                image::ImageFormat::Png,
-            )
-        })
+        self.save_png(path, &bytes, image::ColorType::L16)
     }
 
     /// Writes normals as RGB = (n + 1) / 2 (misses black), atomically.
@@ -412,16 +413,7 @@ impl Image {
                 n.map(|v| if miss { 0 } else { to_byte(0.5 * (v + 1.0)) })
             })
             .collect();
-        write_atomic(path, |tmp| {
-            image::save_buffer_with_format(
-                tmp,
-                &bytes,
-                self.width,
-                self.height,
-                image::ColorType::Rgb8,
-                image::ImageFormat::Png,
-            )
-        })
+        self.save_png(path, &bytes, image::ColorType::Rgb8)
     }
 }
 
