@@ -81,7 +81,19 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     std::fs::remove_file(&tmp).ok();
     let start = Instant::now();
     let shading = scene.shading();
-    let colour = |p: glam::DVec3| shading.material_at(&field, p).color.as_vec3().to_array();
+    // One material for every primitive: a constant colour, no blending.
+    let mut names = std::collections::BTreeSet::new();
+    tree.for_each_primitive("tree", &mut |_, p| {
+        names.insert(p.material.clone());
+    });
+    let uniform = (names.len() == 1).then(|| {
+        let name = names.iter().next().expect("one name").as_deref();
+        shading.material(name).color.as_vec3().to_array()
+    });
+    let colour = |p: glam::DVec3| match uniform {
+        Some(c) => c,
+        None => shading.material_at(&field, p).color.as_vec3().to_array(),
+    };
     let bar = ProgressBar::new(0);
     bar.set_style(
         ProgressStyle::with_template("{spinner} meshing {bar:40} {percent}% ({eta})")
