@@ -15,5 +15,6 @@ pub use check::{check, random_rays, CheckReport, MeshBvh, Oracle, GRAZING_COS, S
 pub use io::{write_atomic, Format};
 pub use mesh::{Mesh, Topology};
 pub use polygonize::{
-    check_memory, estimate, march_samples, polygonize, Colorer, Estimate, MeshError, MAX_RESOLUTION,
+    check_memory, estimate, march_samples, polygonize, Colorer, Estimate, MeshError, MeshSettings,
+    MAX_RESOLUTION,
 };

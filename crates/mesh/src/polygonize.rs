@@ -13,6 +13,26 @@ use glam::{DVec3, UVec3};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
+/// Polygonizer settings, as scene files give them.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct MeshSettings {
+    /// Box to mesh; the field's support when absent.
+    pub bounds: Option<Aabb>,
+    /// Samples per axis along the longest side.
+    pub resolution: u32,
+}
+
+impl Default for MeshSettings {
+    fn default() -> Self {
+        MeshSettings {
+            bounds: None,
+            resolution: 128,
+        }
+    }
+}
+
 /// Cells per block side.
 const BLOCK: u32 = 16;
 /// Largest resolution accepted (samples along the longest side).

@@ -1,7 +1,8 @@
 //! The scene types. Camera, lights and materials live here until the
 //! tracer crate takes them over.
 
-use blobtree_field::{Aabb, BlobTree, Node};
+use blobtree_field::{BlobTree, Node};
+pub use blobtree_mesh::MeshSettings;
 pub use blobtree_trace::{Camera, Light, Material};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -39,25 +40,6 @@ pub struct Scene {
 
 fn default_background() -> DVec3 {
     DVec3::new(0.1, 0.12, 0.18)
-}
-
-/// Polygonizer settings.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct MeshSettings {
-    /// Box to mesh; the field's support when absent.
-    pub bounds: Option<Aabb>,
-    /// Samples per axis along the longest side.
-    pub resolution: u32,
-}
-
-impl Default for MeshSettings {
-    fn default() -> Self {
-        MeshSettings {
-            bounds: None,
-            resolution: 128,
-        }
-    }
 }
 
 impl Scene {
