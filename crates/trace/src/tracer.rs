@@ -207,23 +207,18 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
         TNode::Union(c) => c.iter().fold(Spans::new(), |acc, k| {
             intervals::union(&acc, &spans(k, ray, t0, t1, iso, first, s))
         }),
-        TNode::Intersection(c) => {
+        TNode::Intersection(c) | TNode::Difference(c) => {
+            // Both shrink the first child's intervals: stop once none are left.
+            let op = match n {
+                TNode::Intersection(_) => intervals::intersection,
+                _ => intervals::difference,
+            };
             let mut acc = spans(&c[0], ray, t0, t1, iso, false, s);
             for k in &c[1..] {
                 if acc.is_empty() {
                     break;
                 }
-                acc = intervals::intersection(&acc, &spans(k, ray, t0, t1, iso, false, s));
-            }
-            acc
-        }
-        TNode::Difference(c) => {
-            let mut acc = spans(&c[0], ray, t0, t1, iso, false, s);
-            for k in &c[1..] {
-                if acc.is_empty() {
-                    break;
-                }
-                acc = intervals::difference(&acc, &spans(k, ray, t0, t1, iso, false, s));
+                acc = op(&acc, &spans(k, ray, t0, t1, iso, false, s));
             }
             acc
         }
