@@ -27,6 +27,9 @@ pub(crate) fn run(path: Option<&Path>) -> anyhow::Result<()> {
     );
     println!("  by skeleton: {}", list(&stats.skeletons));
     println!("  by potential: {}", list(&stats.potentials));
+    if !stats.shapes.is_empty() {
+        println!("shapes: {}", list(&stats.shapes));
+    }
     println!("nodes: {}", list(&stats.nodes));
     println!("depth: {}", stats.depth);
     println!("iso: {}", tree.iso);

@@ -83,8 +83,8 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     let shading = scene.shading();
     // One material for every primitive: a constant colour, no blending.
     let mut names = std::collections::BTreeSet::new();
-    tree.for_each_primitive("tree", &mut |_, p| {
-        names.insert(p.material.clone());
+    tree.for_each_material("tree", &mut |_, m| {
+        names.insert(m.map(str::to_string));
     });
     let uniform = (names.len() == 1).then(|| {
         let name = names.iter().next().expect("one name").as_deref();

@@ -3,7 +3,7 @@
 //! costs memory per distinct model, not per instance.
 
 use crate::bvh::ItemBvh;
-use crate::{ops, Aabb, BlobTree, ModelError, Node, Primitive, Warp};
+use crate::{ops, Aabb, BlobTree, ModelError, Node, Primitive, ShapeLeaf, Warp};
 use glam::{DAffine3, DMat3};
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -39,6 +39,8 @@ pub(crate) enum Nary {
 #[derive(Clone, Debug)]
 pub(crate) enum Op {
     Const(f64),
+    /// An analytic shape: index into `Tape::shapes`.
+    Shape(u32),
     Nary {
         kind: Nary,
         start: u32,
@@ -75,6 +77,7 @@ pub(crate) struct Tape {
     pub items: Vec<Item>,
     pub prims: Vec<Primitive>,
     pub prim_support: Vec<Aabb>,
+    pub shapes: Vec<ShapeLeaf>,
     pub bvhs: Vec<ItemBvh>,
     pub root: u32,
     pub iso: f64,
@@ -242,6 +245,7 @@ impl Builder {
                 let it = self.item(n);
                 self.nary(Nary::Blend, vec![it])
             }
+            Node::Shape(s) => self.shape(s.clone()),
             Node::Blend { children } => nary(self, Nary::Blend, children),
             Node::Union { children } => nary(self, Nary::Union, children),
             Node::Intersection { children } => nary(self, Nary::Intersection, children),
@@ -269,6 +273,17 @@ impl Builder {
             op: Op::Const(c),
             support: Aabb::EMPTY,
             outside: c,
+        })
+    }
+
+    pub fn shape(&mut self, s: ShapeLeaf) -> u32 {
+        let support = s.support();
+        let outside = s.outside(self.tape.iso);
+        self.tape.shapes.push(s);
+        self.push(CNode {
+            op: Op::Shape(self.tape.shapes.len() as u32 - 1),
+            support,
+            outside,
         })
     }
 

@@ -50,6 +50,7 @@ impl Tape {
     pub(crate) fn value(&self, id: u32, x: DVec3) -> f64 {
         match &self.nodes[id as usize].op {
             Op::Const(c) => *c,
+            Op::Shape(s) => self.shapes[*s as usize].value(x, self.iso),
             Op::Nary {
                 kind, start, end, ..
             } => {
@@ -78,6 +79,7 @@ impl Tape {
     pub(crate) fn value_gradient(&self, id: u32, x: DVec3) -> (f64, DVec3) {
         match &self.nodes[id as usize].op {
             Op::Const(c) => (*c, DVec3::ZERO),
+            Op::Shape(s) => self.shapes[*s as usize].value_gradient(x, self.iso),
             Op::Nary {
                 kind, start, end, ..
             } => {
@@ -124,6 +126,12 @@ impl Tape {
     pub(crate) fn values(&self, id: u32, pts: &[DVec3], out: &mut [f64]) {
         match &self.nodes[id as usize].op {
             Op::Const(c) => out.fill(*c),
+            Op::Shape(s) => {
+                let s = &self.shapes[*s as usize];
+                out.iter_mut()
+                    .zip(pts)
+                    .for_each(|(o, x)| *o = s.value(*x, self.iso));
+            }
             Op::Nary {
                 kind, start, end, ..
             } => {
@@ -212,6 +220,7 @@ impl Tape {
         }
         match &node.op {
             Op::Const(c) => Interval::point(*c),
+            Op::Shape(s) => self.shapes[*s as usize].bound(b, self.iso),
             Op::Nary {
                 kind,
                 start,
@@ -274,23 +283,31 @@ fn add_prim_values(p: &Primitive, pts: &[DVec3], out: &mut [f64]) {
 }
 
 impl Field {
-    /// Calls `f` with each primitive whose support holds `x` and its
-    /// contribution there (in the primitive's own, possibly transformed,
-    /// space). Used to blend materials by contribution. Inner nodes other
-    /// than blends report all of their children.
-    pub fn contributions(&self, x: DVec3, f: &mut dyn FnMut(&Primitive, f64)) {
+    /// Calls `f` with the material of each primitive whose support holds
+    /// `x` and its contribution there (in the primitive's own, possibly
+    /// transformed, space), and with each shape whose surface passes
+    /// through `x` (to 1e-6 relative) and a weight of 1. Used to blend
+    /// materials by contribution. Inner nodes other than blends report all
+    /// of their children.
+    pub fn contributions(&self, x: DVec3, f: &mut dyn FnMut(Option<&str>, f64)) {
         self.tape.contributions(self.tape.root, x, f);
     }
 }
 
 impl Tape {
-    fn contributions(&self, id: u32, x: DVec3, f: &mut dyn FnMut(&Primitive, f64)) {
+    fn contributions(&self, id: u32, x: DVec3, f: &mut dyn FnMut(Option<&str>, f64)) {
         let node = &self.nodes[id as usize];
         if !node.support.contains(x) {
             return;
         }
         match &node.op {
             Op::Const(_) => {}
+            Op::Shape(s) => {
+                let s = &self.shapes[*s as usize];
+                if s.shape.distance(x).abs() <= 1e-6 * (1.0 + x.abs().max_element()) {
+                    f(s.material.as_deref(), 1.0);
+                }
+            }
             Op::Nary {
                 start, end, bvh, ..
             } => {
@@ -299,7 +316,7 @@ impl Tape {
                     Item::Prim(i) => {
                         if self.prim_support[i as usize].contains(x) {
                             let p = &self.prims[i as usize];
-                            f(p, p.value(x));
+                            f(p.material.as_deref(), p.value(x));
                         }
                     }
                     Item::Node(i) => self.contributions(i, x, f),

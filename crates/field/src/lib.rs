@@ -29,6 +29,7 @@ mod potential;
 mod primitive;
 mod prune;
 mod reference;
+mod shape;
 mod skeleton;
 mod surface;
 #[cfg(feature = "testing")]
@@ -44,6 +45,7 @@ pub use grid::Grid;
 pub use interval::Interval;
 pub use potential::{Potential, ALL_POTENTIALS, INVERSE_SQUARE_Q_MIN};
 pub use reference::Reference;
+pub use shape::{Shape, ShapeLeaf, SHAPE_KINDS};
 pub use skeleton::Skeleton;
 pub use tree::{BlobTree, Node, Primitive, Transform, TreeStats, MAX_DEPTH};
 pub use validate::ModelError;

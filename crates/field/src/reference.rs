@@ -43,6 +43,7 @@ impl<'a> Reference<'a> {
 fn value(n: &Node, x: DVec3, iso: f64) -> f64 {
     match n {
         Node::Primitive(p) => p.value(x),
+        Node::Shape(s) => s.value(x, iso),
         Node::Blend { children } => children.iter().fold(0.0, |s, c| s + value(c, x, iso)),
         Node::Union { children } => ops::fold_max(children.iter().map(|c| value(c, x, iso))),
         Node::Intersection { children } => ops::fold_min(children.iter().map(|c| value(c, x, iso))),
@@ -63,6 +64,7 @@ fn value(n: &Node, x: DVec3, iso: f64) -> f64 {
 fn bound(n: &Node, b: &Aabb, iso: f64) -> Interval {
     match n {
         Node::Primitive(p) => p.bound(b),
+        Node::Shape(s) => s.bound(b, iso),
         Node::Blend { children } => children
             .iter()
             .fold(Interval::point(0.0), |s, c| s + bound(c, b, iso)),

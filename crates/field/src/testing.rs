@@ -4,7 +4,8 @@
 #![allow(dead_code, missing_docs)]
 
 use blobtree_field::{
-    BlobTree, Node, Potential, Primitive, Skeleton, Transform, Warp, ALL_POTENTIALS,
+    BlobTree, Node, Potential, Primitive, Shape, ShapeLeaf, Skeleton, Transform, Warp,
+    ALL_POTENTIALS, SHAPE_KINDS,
 };
 use glam::DVec3;
 use std::sync::Arc;
@@ -147,7 +148,103 @@ fn blend(r: &mut Rng, n: usize) -> Node {
     }
 }
 
-pub const NODE_KINDS: [&str; 10] = [
+/// A random shape of one kind, within about [-1.5, 1.5]³.
+pub fn shape(kind: &str, r: &mut Rng) -> Shape {
+    match kind {
+        "sphere" => Shape::Sphere {
+            center: r.vec(0.5),
+            radius: r.range(0.4, 1.2),
+        },
+        "box" => {
+            let c = r.vec(0.4);
+            let h = DVec3::new(r.range(0.2, 1.0), r.range(0.2, 1.0), r.range(0.2, 1.0));
+            Shape::Box {
+                min: c - h,
+                max: c + h,
+            }
+        }
+        "cylinder" => Shape::Cylinder {
+            base: r.vec(1.0),
+            cap: r.vec(1.0),
+            radius: r.range(0.2, 0.7),
+        },
+        "cone" => Shape::Cone {
+            base: r.vec(1.0),
+            base_radius: r.range(0.3, 0.9),
+            cap: r.vec(1.0),
+            cap_radius: if r.unit() < 0.3 {
+                0.0
+            } else {
+                r.range(0.0, 0.6)
+            },
+        },
+        "torus" => Shape::Torus {
+            major: r.range(0.5, 1.1),
+            minor: r.range(0.1, 0.4),
+        },
+        "plane" => Shape::Plane {
+            normal: r.unit_vec(),
+            offset: r.range(-0.5, 0.5),
+        },
+        "superellipsoid" => Shape::Superellipsoid {
+            e: r.range(0.2, 2.0),
+            n: r.range(0.2, 2.0),
+        },
+        _ => unreachable!("unknown shape kind {kind}"),
+    }
+}
+
+/// A random shape of any kind, as a leaf, rotated and moved half the time.
+pub fn random_shape_node(r: &mut Rng) -> Node {
+    let kind = SHAPE_KINDS[(r.next_u64() % SHAPE_KINDS.len() as u64) as usize];
+    let leaf = Node::Shape(ShapeLeaf {
+        shape: shape(kind, r),
+        material: None,
+    });
+    if r.unit() < 0.5 {
+        return leaf;
+    }
+    Node::Transform {
+        transform: Transform {
+            translate: r.vec(0.5),
+            rotate: r.vec(180.0),
+            scale: DVec3::new(r.range(0.6, 1.4), r.range(0.6, 1.4), r.range(0.6, 1.4)),
+            matrix: None,
+        },
+        child: Arc::new(leaf),
+    }
+}
+
+/// A CSG tree of random shapes (and a blob half the time) under union,
+/// intersection and difference.
+pub fn shape_csg_model(r: &mut Rng) -> BlobTree {
+    let leaf = |r: &mut Rng| {
+        if r.unit() < 0.2 {
+            blend(r, 2)
+        } else {
+            random_shape_node(r)
+        }
+    };
+    let pick = r.next_u64() % 3;
+    let children: Vec<Node> = (0..2 + r.next_u64() % 3).map(|_| leaf(r)).collect();
+    let inner = match pick {
+        0 => Node::Union { children },
+        1 => Node::Intersection { children },
+        _ => Node::Difference { children },
+    };
+    let root = if r.unit() < 0.5 {
+        Node::Difference {
+            children: vec![inner, leaf(r)],
+        }
+    } else {
+        Node::Union {
+            children: vec![inner, leaf(r)],
+        }
+    };
+    BlobTree { root, iso: 0.3 }
+}
+
+pub const NODE_KINDS: [&str; 11] = [
     "blend",
     "blend-many",
     "union",
@@ -158,6 +255,7 @@ pub const NODE_KINDS: [&str; 10] = [
     "transform-instanced",
     "warp-twist",
     "warp-taper-bend",
+    "shapes",
 ];
 
 /// A model exercising one node type.
@@ -262,6 +360,42 @@ pub fn node_model(kind: &str, r: &mut Rng) -> BlobTree {
                 },
                 child: Arc::new(blend(r, 3)),
             }),
+        },
+        "shapes" => Node::Union {
+            children: vec![
+                Node::Intersection {
+                    children: SHAPE_KINDS[..4]
+                        .iter()
+                        .map(|k| {
+                            Node::Shape(ShapeLeaf {
+                                shape: shape(k, r),
+                                material: None,
+                            })
+                        })
+                        .collect(),
+                },
+                Node::Difference {
+                    children: vec![
+                        Node::Shape(ShapeLeaf {
+                            shape: shape("torus", r),
+                            material: None,
+                        }),
+                        Node::Shape(ShapeLeaf {
+                            shape: shape("plane", r),
+                            material: None,
+                        }),
+                    ],
+                },
+                Node::Blend {
+                    children: vec![
+                        Node::Shape(ShapeLeaf {
+                            shape: shape("superellipsoid", r),
+                            material: None,
+                        }),
+                        Node::Primitive(random_primitive(r)),
+                    ],
+                },
+            ],
         },
         _ => unreachable!("unknown node kind {kind}"),
     };

@@ -1,6 +1,6 @@
 //! The authoring form of a BlobTree: plain, serde-able data.
 
-use crate::{Potential, Skeleton, Warp};
+use crate::{Potential, ShapeLeaf, Skeleton, Warp};
 use glam::{DAffine3, DMat3, DQuat, DVec3, EulerRot};
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -97,6 +97,8 @@ impl Transform {
 pub enum Node {
     /// A skeletal primitive (leaf).
     Primitive(Primitive),
+    /// An analytic shape (leaf): field `iso − clamp(sd, −w, w)`.
+    Shape(ShapeLeaf),
     /// Sum of the children's fields: the classic metaball blend.
     Blend {
         /// Blended children.
@@ -146,6 +148,7 @@ impl Node {
     pub fn kind(&self) -> &'static str {
         match self {
             Node::Primitive(_) => "primitive",
+            Node::Shape(_) => "shape",
             Node::Blend { .. } => "blend",
             Node::Union { .. } => "union",
             Node::Intersection { .. } => "intersection",
@@ -159,7 +162,7 @@ impl Node {
     /// The children of an inner node (empty for a primitive).
     pub fn children(&self) -> Vec<&Node> {
         match self {
-            Node::Primitive(_) => vec![],
+            Node::Primitive(_) | Node::Shape(_) => vec![],
             Node::Blend { children }
             | Node::Union { children }
             | Node::Intersection { children }
@@ -188,6 +191,8 @@ pub struct TreeStats {
     pub skeletons: BTreeMap<&'static str, usize>,
     /// Primitives by potential kind.
     pub potentials: BTreeMap<&'static str, usize>,
+    /// Shapes by kind.
+    pub shapes: BTreeMap<&'static str, usize>,
     /// Inner nodes by kind.
     pub nodes: BTreeMap<&'static str, usize>,
     /// Deepest nesting (a lone primitive has depth 1).
@@ -222,6 +227,7 @@ fn walk(
             *s.skeletons.entry(p.skeleton.kind()).or_default() += 1;
             *s.potentials.entry(p.potential.kind()).or_default() += 1;
         }
+        Node::Shape(l) => *s.shapes.entry(l.shape.kind()).or_default() += 1,
         _ => *s.nodes.entry(n.kind()).or_default() += 1,
     }
     if let Node::Transform { child, .. } | Node::Warp { child, .. } = n {

@@ -1,7 +1,7 @@
 //! Semantic checks of a tree, run before any work. Each error names the
 //! path to the offending value, e.g. `tree.children[3].radius`.
 
-use crate::{BlobTree, Node, Primitive, Skeleton, MAX_DEPTH};
+use crate::{BlobTree, Node, Primitive, Shape, Skeleton, MAX_DEPTH};
 use glam::DVec3;
 
 /// A semantic error in a model, located by its path.
@@ -72,22 +72,36 @@ impl BlobTree {
 
     /// Calls `f` with the path of every primitive (shared subtrees once per use).
     pub fn for_each_primitive(&self, base: &str, f: &mut dyn FnMut(&str, &Primitive)) {
-        each_prim(&self.root, base, 1, f);
+        each_leaf(&self.root, base, 1, &mut |path, n| {
+            if let Node::Primitive(p) = n {
+                f(path, p)
+            }
+        });
+    }
+
+    /// Calls `f` with the path and material name of every leaf, primitive
+    /// or shape (shared subtrees once per use).
+    pub fn for_each_material(&self, base: &str, f: &mut dyn FnMut(&str, Option<&str>)) {
+        each_leaf(&self.root, base, 1, &mut |path, n| match n {
+            Node::Primitive(p) => f(path, p.material.as_deref()),
+            Node::Shape(s) => f(path, s.material.as_deref()),
+            _ => {}
+        });
     }
 }
 
-fn each_prim(n: &Node, path: &str, depth: usize, f: &mut dyn FnMut(&str, &Primitive)) {
+fn each_leaf(n: &Node, path: &str, depth: usize, f: &mut dyn FnMut(&str, &Node)) {
     if depth > MAX_DEPTH {
         return;
     }
     match n {
-        Node::Primitive(p) => f(path, p),
+        Node::Primitive(_) | Node::Shape(_) => f(path, n),
         Node::Transform { child, .. } | Node::Warp { child, .. } => {
-            each_prim(child, &format!("{path}.child"), depth + 1, f)
+            each_leaf(child, &format!("{path}.child"), depth + 1, f)
         }
         _ => {
             for (i, c) in n.children().into_iter().enumerate() {
-                each_prim(c, &format!("{path}.children[{i}]"), depth + 1, f);
+                each_leaf(c, &format!("{path}.children[{i}]"), depth + 1, f);
             }
         }
     }
@@ -103,6 +117,7 @@ fn validate_node(n: &Node, path: &str, depth: usize) -> Result<(), ModelError> {
     }
     match n {
         Node::Primitive(p) => validate_primitive(p, path),
+        Node::Shape(s) => validate_shape(&s.shape, &format!("{path}.shape")),
         Node::Blend { children }
         | Node::Union { children }
         | Node::Intersection { children }
@@ -175,6 +190,96 @@ fn validate_node(n: &Node, path: &str, depth: usize) -> Result<(), ModelError> {
             validate_node(child, &format!("{path}.child"), depth + 1)
         }
     }
+}
+
+fn validate_shape(s: &Shape, path: &str) -> Result<(), ModelError> {
+    match *s {
+        Shape::Sphere { center, radius } => {
+            finite3(path, "center", center)?;
+            positive(path, "radius", radius)
+        }
+        Shape::Box { min, max } => {
+            finite3(path, "min", min)?;
+            finite3(path, "max", max)?;
+            if !min.cmplt(max).all() {
+                return Err(err(
+                    path,
+                    "max",
+                    format!("expected max > min on every axis, got min {min} and max {max}"),
+                ));
+            }
+            Ok(())
+        }
+        Shape::Cylinder { base, cap, radius } => {
+            finite3(path, "base", base)?;
+            finite3(path, "cap", cap)?;
+            positive(path, "radius", radius)?;
+            distinct(path, base, cap)
+        }
+        Shape::Cone {
+            base,
+            base_radius,
+            cap,
+            cap_radius,
+        } => {
+            finite3(path, "base", base)?;
+            finite3(path, "cap", cap)?;
+            for (f, r) in [("base_radius", base_radius), ("cap_radius", cap_radius)] {
+                finite(path, f, r)?;
+                if r < 0.0 {
+                    return Err(err(path, f, format!("expected a radius >= 0, got {r}")));
+                }
+            }
+            if base_radius.max(cap_radius) <= 0.0 {
+                return Err(err(path, "base_radius", "expected one radius > 0"));
+            }
+            distinct(path, base, cap)
+        }
+        Shape::Torus { major, minor } => {
+            finite(path, "major", major)?;
+            if major < 0.0 {
+                return Err(err(
+                    path,
+                    "major",
+                    format!("expected a radius >= 0, got {major}"),
+                ));
+            }
+            positive(path, "minor", minor)
+        }
+        Shape::Plane { normal, offset } => {
+            finite3(path, "normal", normal)?;
+            finite(path, "offset", offset)?;
+            if normal.length_squared() == 0.0 {
+                return Err(err(path, "normal", "expected a non-zero normal"));
+            }
+            Ok(())
+        }
+        Shape::Superellipsoid { e, n } => {
+            for (f, v) in [("e", e), ("n", n)] {
+                positive(path, f, v)?;
+                // Beyond these the powers 2/e, 2/n under- or overflow.
+                if !(1e-3..=1e3).contains(&v) {
+                    return Err(err(
+                        path,
+                        f,
+                        format!("expected an exponent in [0.001, 1000], got {v}"),
+                    ));
+                }
+            }
+            Ok(())
+        }
+    }
+}
+
+fn distinct(path: &str, base: DVec3, cap: DVec3) -> Result<(), ModelError> {
+    if (cap - base).length() <= 1e-12 * (1.0 + base.abs().max_element()) {
+        return Err(err(
+            path,
+            "cap",
+            "expected cap apart from base: the axis has zero length",
+        ));
+    }
+    Ok(())
 }
 
 fn validate_primitive(p: &Primitive, path: &str) -> Result<(), ModelError> {

@@ -187,3 +187,89 @@ fn volume_convergence() {
         );
     }
 }
+
+/// Γ(x) for x > 0 (Lanczos, g = 7): about 15 digits.
+fn gamma(x: f64) -> f64 {
+    const G: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        return std::f64::consts::PI / ((std::f64::consts::PI * x).sin() * gamma(1.0 - x));
+    }
+    let x = x - 1.0;
+    let t = x + 7.5;
+    let s = G[1..]
+        .iter()
+        .enumerate()
+        .fold(G[0], |s, (i, g)| s + g / (x + i as f64 + 1.0));
+    (2.0 * std::f64::consts::PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * s
+}
+
+fn beta(a: f64, b: f64) -> f64 {
+    gamma(a) * gamma(b) / gamma(a + b)
+}
+
+#[test]
+fn analytic_shapes_mesh_to_their_volumes() {
+    use blobtree_field::{Shape, ShapeLeaf};
+    use std::f64::consts::PI;
+    let (e, n) = (0.6, 1.4);
+    let cases = [
+        (
+            Shape::Sphere {
+                center: DVec3::new(0.1, 0.0, -0.1),
+                radius: 1.0,
+            },
+            4.0 / 3.0 * PI,
+            2,
+            0.005,
+        ),
+        (
+            Shape::Torus {
+                major: 1.0,
+                minor: 0.35,
+            },
+            2.0 * PI * PI * 0.35 * 0.35,
+            0,
+            0.005,
+        ),
+        // Jaklič et al.: V = 2 e n B(n/2 + 1, n) B(e/2, e/2) for the unit
+        // super-ellipsoid in POV-Ray's form.
+        (
+            Shape::Superellipsoid { e, n },
+            2.0 * e * n * beta(n / 2.0 + 1.0, n) * beta(e / 2.0, e / 2.0),
+            2,
+            0.01,
+        ),
+    ];
+    for (shape, want, euler, tol) in cases {
+        let kind = shape.kind();
+        let tree = BlobTree {
+            root: Node::Shape(ShapeLeaf {
+                shape,
+                material: None,
+            }),
+            iso: 0.5,
+        };
+        let f = Field::compile(&tree).unwrap();
+        let m = polygonize(&f, &Aabb::cube(DVec3::ZERO, 1.5), 96, None, &|_, _| {}).unwrap();
+        let t = m.topology();
+        assert!(t.is_closed_manifold(), "{kind}: {t:?}");
+        assert_eq!((t.components, t.euler), (1, euler), "{kind}: {t:?}");
+        let err = (t.volume - want).abs() / want;
+        println!(
+            "{kind}: volume {:.6} vs {want:.6} ({:.3} %)",
+            t.volume,
+            100.0 * err
+        );
+        assert!(err < tol, "{kind}: volume {} vs {want}", t.volume);
+    }
+}

@@ -123,9 +123,9 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
     };
     tree.validate_at("tree")?;
     let mut missing = None;
-    tree.for_each_primitive("tree", &mut |path, p| {
+    tree.for_each_material("tree", &mut |path, material| {
         if missing.is_none() {
-            if let Some(m) = &p.material {
+            if let Some(m) = material {
                 if !s.materials.contains_key(m) {
                     let known: Vec<&str> = s.materials.keys().map(|k| k.as_str()).collect();
                     missing = Some(bad(

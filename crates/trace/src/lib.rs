@@ -19,6 +19,7 @@ mod material;
 mod render;
 mod robust;
 pub mod roots;
+mod shapes;
 mod tracer;
 
 pub use camera::{Camera, CameraBasis, Ray};

@@ -312,9 +312,9 @@ impl Shading {
     /// the fields are close.
     pub fn material_at(&self, field: &blobtree_field::Field, p: DVec3) -> Material {
         let mut parts: Vec<(f64, Option<String>)> = Vec::new();
-        field.contributions(p, &mut |prim, v| {
+        field.contributions(p, &mut |material, v| {
             if v > 0.0 {
-                parts.push((v * v * v, prim.material.clone()));
+                parts.push((v * v * v, material.map(str::to_string)));
             }
         });
         let mats: Vec<(f64, &Material)> = parts

@@ -6,7 +6,7 @@ use crate::camera::Ray;
 use crate::exact::{ExactBlend, PolyPrim, Scratch};
 use crate::intervals::{self, Span, Spans};
 use crate::robust;
-use blobtree_field::{Aabb, BlobTree, CompileError, Field, Node};
+use blobtree_field::{Aabb, BlobTree, CompileError, Field, Node, Shape, ShapeLeaf};
 use glam::{DAffine3, DMat3};
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -14,6 +14,7 @@ use std::sync::Arc;
 enum TNode {
     Exact(ExactBlend),
     Robust(Field),
+    Shape(ShapeLeaf),
     Union(Vec<TNode>),
     Intersection(Vec<TNode>),
     Difference(Vec<TNode>),
@@ -57,8 +58,8 @@ impl Tracer {
             1.0
         };
         let mut materials = std::collections::BTreeSet::new();
-        tree.for_each_primitive("tree", &mut |_, p| {
-            materials.insert(p.material.clone());
+        tree.for_each_material("tree", &mut |_, m| {
+            materials.insert(m.map(str::to_string));
         });
         Ok(Tracer {
             root,
@@ -124,6 +125,10 @@ fn build(
             Some(pp) => TNode::Exact(ExactBlend::new(vec![pp])),
             None => robust_node(n, iso)?,
         },
+        Node::Shape(l) => match l.shape {
+            Shape::Superellipsoid { .. } => robust_node(n, iso)?,
+            _ => TNode::Shape(l.clone()),
+        },
         Node::Blend { children } => {
             let exact: Option<Vec<PolyPrim>> = children
                 .iter()
@@ -175,6 +180,7 @@ fn support(n: &TNode) -> Aabb {
     match n {
         TNode::Exact(e) => e.support,
         TNode::Robust(f) => f.support(),
+        TNode::Shape(l) => l.support(),
         TNode::Union(c) | TNode::Intersection(c) | TNode::Difference(c) => {
             c.iter().fold(Aabb::EMPTY, |a, k| a.union(&support(k)))
         }
@@ -204,6 +210,7 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
             }
         },
         TNode::Robust(f) => robust::spans(f, ray, t0, t1, first),
+        TNode::Shape(l) => crate::shapes::spans(l, ray, t0, t1).unwrap_or_default(),
         TNode::Union(c) => c.iter().fold(Spans::new(), |acc, k| {
             intervals::union(&acc, &spans(k, ray, t0, t1, iso, first, s))
         }),

@@ -1,0 +1,529 @@
+//! Analytic shapes: sphere, box, capped cylinder and cone, torus, plane and
+//! super-ellipsoid. Each is a signed distance `sd` (negative inside) and
+//! enters the BlobTree as the field `iso − clamp(sd, −w, w)`: its surface
+//! is `sd = 0` whatever the iso, it combines with blobs by max / min, and
+//! the clamp at `w` (the shape's own size) gives it a finite support, so
+//! pruning and ray clipping work as they do for blobs.
+
+use crate::interval::{widen_down, widen_up};
+use crate::{Aabb, Interval};
+use glam::{DVec2, DVec3};
+
+/// An analytic solid.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub enum Shape {
+    /// A ball.
+    Sphere {
+        /// Centre.
+        center: DVec3,
+        /// Radius (> 0).
+        radius: f64,
+    },
+    /// An axis-aligned box.
+    Box {
+        /// Lowest corner.
+        min: DVec3,
+        /// Highest corner (> `min` on every axis).
+        max: DVec3,
+    },
+    /// A cylinder closed by flat caps at `base` and `cap`.
+    Cylinder {
+        /// Centre of one cap.
+        base: DVec3,
+        /// Centre of the other cap.
+        cap: DVec3,
+        /// Radius (> 0).
+        radius: f64,
+    },
+    /// A cone frustum closed by flat caps (one radius may be 0).
+    Cone {
+        /// Centre of one cap.
+        base: DVec3,
+        /// Radius there (≥ 0).
+        base_radius: f64,
+        /// Centre of the other cap.
+        cap: DVec3,
+        /// Radius there (≥ 0).
+        cap_radius: f64,
+    },
+    /// A torus about the +y axis through the origin.
+    Torus {
+        /// Distance from the axis to the tube's centre line (≥ 0).
+        major: f64,
+        /// Radius of the tube (> 0).
+        minor: f64,
+    },
+    /// The half-space `normal · x ≤ offset` (POV-Ray's plane).
+    Plane {
+        /// Outward normal (non-zero; need not be unit length).
+        normal: DVec3,
+        /// Offset along the normal, in units of its length.
+        offset: f64,
+    },
+    /// POV-Ray's superellipsoid in the unit cube:
+    /// `(|x|^(2/e) + |y|^(2/e))^(e/n) + |z|^(2/n) ≤ 1`.
+    Superellipsoid {
+        /// East-west exponent (> 0).
+        e: f64,
+        /// North-south exponent (> 0).
+        n: f64,
+    },
+}
+
+/// A shape leaf of the tree: a shape and its material.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct ShapeLeaf {
+    /// The solid.
+    pub shape: Shape,
+    /// Name of its material, if any.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub material: Option<String>,
+}
+
+/// All shape kinds, for reports and coverage tests.
+pub const SHAPE_KINDS: [&str; 7] = [
+    "sphere",
+    "box",
+    "cylinder",
+    "cone",
+    "torus",
+    "plane",
+    "superellipsoid",
+];
+
+impl Shape {
+    /// A short name of the kind.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Shape::Sphere { .. } => "sphere",
+            Shape::Box { .. } => "box",
+            Shape::Cylinder { .. } => "cylinder",
+            Shape::Cone { .. } => "cone",
+            Shape::Torus { .. } => "torus",
+            Shape::Plane { .. } => "plane",
+            Shape::Superellipsoid { .. } => "superellipsoid",
+        }
+    }
+
+    /// The tightest axis-aligned box around the solid (infinite for a plane).
+    pub fn bounds(&self) -> Aabb {
+        match *self {
+            Shape::Sphere { center, radius } => Aabb::cube(center, radius),
+            Shape::Box { min, max } => Aabb::new(min, max),
+            Shape::Cylinder { base, cap, radius } => disc_box(base, cap, radius, radius),
+            Shape::Cone {
+                base,
+                base_radius,
+                cap,
+                cap_radius,
+            } => disc_box(base, cap, base_radius, cap_radius),
+            Shape::Torus { major, minor } => {
+                let r = major + minor;
+                Aabb::new(DVec3::new(-r, -minor, -r), DVec3::new(r, minor, r))
+            }
+            Shape::Plane { .. } => Aabb::INFINITE,
+            Shape::Superellipsoid { .. } => Aabb::cube(DVec3::ZERO, 1.0),
+        }
+    }
+
+    /// The clamp width `w`: half the box's diagonal (infinite for a plane).
+    pub fn clamp_width(&self) -> f64 {
+        let b = self.bounds();
+        if b.is_finite() {
+            b.half_diagonal().max(1e-300)
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Signed distance, negative inside. Exact for every kind but the
+    /// super-ellipsoid, whose `ρ(x) − 1` (ρ its gauge, homogeneous of
+    /// degree 1) is at least the distance to the unit cube outside it.
+    pub fn distance(&self, x: DVec3) -> f64 {
+        match *self {
+            Shape::Sphere { center, radius } => (x - center).length() - radius,
+            Shape::Box { min, max } => {
+                let c = (min + max) * 0.5;
+                let q = (x - c).abs() - (max - min) * 0.5;
+                q.max(DVec3::ZERO).length() + q.max_element().min(0.0)
+            }
+            Shape::Cylinder { base, cap, radius } => {
+                let (rho, h, len) = axial(x, base, cap);
+                box2(DVec2::new(rho - radius, (h - 0.5 * len).abs() - 0.5 * len))
+            }
+            Shape::Cone {
+                base,
+                base_radius,
+                cap,
+                cap_radius,
+            } => cone_distance(x, base, base_radius, cap, cap_radius),
+            Shape::Torus { major, minor } => {
+                let q = DVec2::new(DVec2::new(x.x, x.z).length() - major, x.y);
+                q.length() - minor
+            }
+            Shape::Plane { normal, offset } => {
+                let l = normal.length();
+                (normal.dot(x) - offset * l) / l
+            }
+            Shape::Superellipsoid { e, n } => super_gauge(x.abs(), e, n) - 1.0,
+        }
+    }
+
+    /// Gradient of [`Shape::distance`]: analytic where it is simple,
+    /// central differences for the cone and the super-ellipsoid.
+    pub fn distance_gradient(&self, x: DVec3) -> DVec3 {
+        match *self {
+            Shape::Sphere { center, .. } => (x - center).normalize_or_zero(),
+            Shape::Box { min, max } => {
+                let c = (min + max) * 0.5;
+                let d = x - c;
+                let q = d.abs() - (max - min) * 0.5;
+                let s = DVec3::select(d.cmplt(DVec3::ZERO), -DVec3::ONE, DVec3::ONE);
+                if q.max_element() > 0.0 {
+                    (q.max(DVec3::ZERO) * s).normalize_or_zero()
+                } else if q.x >= q.y && q.x >= q.z {
+                    DVec3::new(s.x, 0.0, 0.0)
+                } else if q.y >= q.z {
+                    DVec3::new(0.0, s.y, 0.0)
+                } else {
+                    DVec3::new(0.0, 0.0, s.z)
+                }
+            }
+            Shape::Torus { major, .. } => {
+                let r = DVec2::new(x.x, x.z).length();
+                if r == 0.0 {
+                    return DVec3::new(0.0, x.y.signum(), 0.0);
+                }
+                let q = DVec2::new(r - major, x.y);
+                let l = q.length().max(1e-300);
+                DVec3::new(q.x * x.x / r, q.y, q.x * x.z / r) / l
+            }
+            Shape::Plane { normal, .. } => normal.normalize(),
+            Shape::Cylinder { .. } | Shape::Cone { .. } | Shape::Superellipsoid { .. } => {
+                let h = 1e-7 * (1.0 + x.abs().max_element());
+                let d =
+                    |e: DVec3| (self.distance(x + e * h) - self.distance(x - e * h)) / (2.0 * h);
+                DVec3::new(d(DVec3::X), d(DVec3::Y), d(DVec3::Z))
+            }
+        }
+    }
+
+    /// A conservative interval of [`Shape::distance`] over a box.
+    pub fn distance_bound(&self, b: &Aabb) -> Interval {
+        if let Shape::Superellipsoid { e, n } = *self {
+            // The gauge grows with |x|, |y|, |z|: its extremes over the box
+            // are at the box's nearest and farthest points from each axis.
+            let lo = DVec3::ZERO.max(b.min).max(-b.max);
+            let hi = b.min.abs().max(b.max.abs());
+            return Interval::new(
+                widen_down(widen_down(super_gauge(lo, e, n)) * (1.0 - 1e-12)) - 1.0,
+                widen_up(widen_up(super_gauge(hi, e, n)) * (1.0 + 1e-12)) - 1.0,
+            );
+        }
+        if let Shape::Plane { normal, offset } = *self {
+            let n = normal / normal.length();
+            let c = b.center();
+            let h = (b.size() * 0.5).dot(n.abs());
+            let d = n.dot(c) - offset;
+            let slack = 1e-12 * (1.0 + c.abs().max_element() + offset.abs() + h);
+            return Interval::new(d - h - slack, d + h + slack);
+        }
+        // The others are exact distances, 1-Lipschitz.
+        let c = b.center();
+        let d = self.distance(c);
+        let h = b.half_diagonal();
+        let slack = 1e-12 * (1.0 + c.abs().max_element() + h + d.abs());
+        Interval::new(d - h - slack, d + h + slack)
+    }
+}
+
+impl ShapeLeaf {
+    /// The clamp width of its field.
+    pub fn clamp_width(&self) -> f64 {
+        self.shape.clamp_width()
+    }
+
+    /// The field value `iso − clamp(sd, −w, w)`.
+    #[inline]
+    pub fn value(&self, x: DVec3, iso: f64) -> f64 {
+        let w = self.clamp_width();
+        iso - self.shape.distance(x).clamp(-w, w)
+    }
+
+    /// Value and gradient of the field.
+    pub fn value_gradient(&self, x: DVec3, iso: f64) -> (f64, DVec3) {
+        let w = self.clamp_width();
+        let d = self.shape.distance(x);
+        let g = if d.abs() < w {
+            -self.shape.distance_gradient(x)
+        } else {
+            DVec3::ZERO
+        };
+        (iso - d.clamp(-w, w), g)
+    }
+
+    /// A conservative bound of the field over a box.
+    pub fn bound(&self, b: &Aabb, iso: f64) -> Interval {
+        let w = self.clamp_width();
+        let d = self.shape.distance_bound(b);
+        Interval::new(
+            widen_down(iso - d.hi.clamp(-w, w)),
+            widen_up(iso - d.lo.clamp(-w, w)),
+        )
+    }
+
+    /// Outside this box the field is exactly [`ShapeLeaf::outside`].
+    pub fn support(&self) -> Aabb {
+        let b = self.shape.bounds();
+        if !b.is_finite() {
+            return Aabb::INFINITE;
+        }
+        // Outside the box grown by w every point is at least w away.
+        let b = b.expand(self.clamp_width());
+        b.expand(1e-9 * (1.0 + b.min.abs().max(b.max.abs()).max_element()))
+    }
+
+    /// The value outside the support: `iso − w`.
+    pub fn outside(&self, iso: f64) -> f64 {
+        let w = self.clamp_width();
+        if w.is_finite() {
+            iso - w
+        } else {
+            // Never used: an unbounded shape has no outside.
+            iso - 1.0
+        }
+    }
+}
+
+/// Box around two discs of radii `ra`, `rb` centred at `a`, `b`, facing
+/// along `b − a`.
+fn disc_box(a: DVec3, b: DVec3, ra: f64, rb: f64) -> Aabb {
+    let u = (b - a).normalize_or_zero();
+    // A disc's extent along axis i is r · sqrt(1 − u_i²).
+    let e = (DVec3::ONE - u * u).max(DVec3::ZERO);
+    let e = DVec3::new(e.x.sqrt(), e.y.sqrt(), e.z.sqrt());
+    Aabb::new(a - e * ra, a + e * ra).union(&Aabb::new(b - e * rb, b + e * rb))
+}
+
+/// Distance from the axis, position along it from `a`, and its length.
+fn axial(x: DVec3, a: DVec3, b: DVec3) -> (f64, f64, f64) {
+    let ab = b - a;
+    let len = ab.length();
+    let u = ab / len;
+    let p = x - a;
+    let h = p.dot(u);
+    ((p - u * h).length(), h, len)
+}
+
+/// Signed distance to the 2D quadrant box given the per-axis excesses.
+fn box2(q: DVec2) -> f64 {
+    q.max(DVec2::ZERO).length() + q.max_element().min(0.0)
+}
+
+/// Exact distance to a capped cone (after Quilez's `sdCappedCone`).
+fn cone_distance(x: DVec3, a: DVec3, ra: f64, b: DVec3, rb: f64) -> f64 {
+    let (rho, h, len) = axial(x, a, b);
+    // Work in (rho, s) with s = h / len ∈ [0, 1] along the axis.
+    let s = h / len;
+    let rba = rb - ra;
+    let ll = len * len;
+    let cax = (rho - if s < 0.5 { ra } else { rb }).max(0.0);
+    let cay = (s - 0.5).abs() - 0.5;
+    let k = rba * rba + ll;
+    let f = ((rba * (rho - ra) + s * ll) / k).clamp(0.0, 1.0);
+    let cbx = rho - ra - f * rba;
+    let cby = s - f;
+    let sign = if cbx < 0.0 && cay < 0.0 { -1.0 } else { 1.0 };
+    sign * (cax * cax + cay * cay * ll)
+        .min(cbx * cbx + cby * cby * ll)
+        .sqrt()
+}
+
+/// The super-ellipsoid's gauge at a point of the positive octant.
+fn super_gauge(a: DVec3, e: f64, n: f64) -> f64 {
+    // Homogeneous of degree 1: factor out the largest coordinate so the
+    // powers neither overflow nor underflow.
+    let m = a.max_element();
+    if m == 0.0 {
+        return 0.0;
+    }
+    let a = a / m;
+    let xy = a.x.powf(2.0 / e) + a.y.powf(2.0 / e);
+    let g = xy.powf(e / n) + a.z.powf(2.0 / n);
+    m * g.powf(n / 2.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn all() -> Vec<Shape> {
+        vec![
+            Shape::Sphere {
+                center: DVec3::new(0.1, 0.2, -0.3),
+                radius: 1.2,
+            },
+            Shape::Box {
+                min: DVec3::new(-1.0, -0.5, -0.25),
+                max: DVec3::new(1.0, 0.5, 0.75),
+            },
+            Shape::Cylinder {
+                base: DVec3::new(0.0, -1.0, 0.2),
+                cap: DVec3::new(0.3, 1.0, 0.0),
+                radius: 0.6,
+            },
+            Shape::Cone {
+                base: DVec3::new(0.0, -1.0, 0.0),
+                base_radius: 1.0,
+                cap: DVec3::new(0.2, 1.0, 0.1),
+                cap_radius: 0.3,
+            },
+            Shape::Torus {
+                major: 1.0,
+                minor: 0.3,
+            },
+            Shape::Plane {
+                normal: DVec3::new(0.0, 2.0, 1.0),
+                offset: 0.5,
+            },
+            Shape::Superellipsoid { e: 0.5, n: 2.5 },
+        ]
+    }
+
+    fn points() -> Vec<DVec3> {
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 6.0 - 3.0
+        };
+        (0..2000)
+            .map(|_| DVec3::new(next(), next(), next()))
+            .collect()
+    }
+
+    #[test]
+    fn every_kind_is_listed() {
+        let kinds: Vec<_> = all().iter().map(|s| s.kind()).collect();
+        assert_eq!(kinds, SHAPE_KINDS);
+    }
+
+    #[test]
+    fn distances_are_exact_where_known() {
+        let s = Shape::Sphere {
+            center: DVec3::ZERO,
+            radius: 1.0,
+        };
+        assert_eq!(s.distance(DVec3::new(3.0, 0.0, 0.0)), 2.0);
+        let b = Shape::Box {
+            min: DVec3::splat(-1.0),
+            max: DVec3::splat(1.0),
+        };
+        assert!((b.distance(DVec3::new(2.0, 2.0, 0.0)) - 2f64.sqrt()).abs() < 1e-15);
+        assert_eq!(b.distance(DVec3::new(0.5, 0.0, 0.0)), -0.5);
+        let t = Shape::Torus {
+            major: 2.0,
+            minor: 0.5,
+        };
+        assert_eq!(t.distance(DVec3::new(0.0, 0.0, 2.0)), -0.5);
+        assert_eq!(t.distance(DVec3::ZERO), 2f64.hypot(0.0) - 0.5);
+        let c = Shape::Cylinder {
+            base: DVec3::ZERO,
+            cap: DVec3::new(0.0, 2.0, 0.0),
+            radius: 1.0,
+        };
+        assert!((c.distance(DVec3::new(3.0, 1.0, 0.0)) - 2.0).abs() < 1e-15);
+        assert!((c.distance(DVec3::new(0.0, 3.0, 0.0)) - 1.0).abs() < 1e-15);
+        assert!((c.distance(DVec3::new(0.0, 1.0, 0.0)) + 1.0).abs() < 1e-15);
+        // A cone of half-angle 45° with apex at the cap: distance from a
+        // point on the axis below the apex is h·sin(45°).
+        let k = Shape::Cone {
+            base: DVec3::ZERO,
+            base_radius: 1.0,
+            cap: DVec3::new(0.0, 1.0, 0.0),
+            cap_radius: 0.0,
+        };
+        let d = k.distance(DVec3::new(0.0, 0.8, 0.0));
+        assert!(
+            (d + 0.2 * std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12,
+            "{d}"
+        );
+        let d = k.distance(DVec3::new(1.0, 1.0, 0.0));
+        assert!((d - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12, "{d}");
+        let se = Shape::Superellipsoid { e: 1.0, n: 1.0 };
+        // e = n = 1 is the unit sphere.
+        assert!((se.distance(DVec3::new(0.0, 0.0, 2.0)) - 1.0).abs() < 1e-15);
+        assert!((se.distance(DVec3::new(0.6, 0.8, 0.0))).abs() < 1e-15);
+    }
+
+    #[test]
+    fn superellipsoid_gauge_dominates_the_cube_distance() {
+        let s = Shape::Superellipsoid { e: 0.3, n: 0.2 };
+        for p in points() {
+            let q = p.abs().max_element() - 1.0;
+            assert!(s.distance(p) >= q - 1e-12, "{p}");
+        }
+    }
+
+    #[test]
+    fn gradients_match_central_differences() {
+        for s in all() {
+            for p in points() {
+                let d = s.distance(p);
+                if d.abs() < 1e-3 {
+                    continue;
+                }
+                let g = s.distance_gradient(p);
+                let h = 1e-6;
+                let f = |e: DVec3| (s.distance(p + e * h) - s.distance(p - e * h)) / (2.0 * h);
+                let c = DVec3::new(f(DVec3::X), f(DVec3::Y), f(DVec3::Z));
+                let c2 = {
+                    let h = 1e-4;
+                    let f = |e: DVec3| (s.distance(p + e * h) - s.distance(p - e * h)) / (2.0 * h);
+                    DVec3::new(f(DVec3::X), f(DVec3::Y), f(DVec3::Z))
+                };
+                // Skip kinks (edges of boxes and caps): two step sizes disagree.
+                if (c - c2).length() > 1e-4 * (1.0 + c.length()) {
+                    continue;
+                }
+                assert!(
+                    (g - c).length() <= 1e-5 * (1.0 + c.length()),
+                    "{} at {p}: {g} vs {c}",
+                    s.kind()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn bounds_hold_and_supports_are_outside_constant() {
+        let pts = points();
+        for s in all() {
+            let leaf = ShapeLeaf {
+                shape: s.clone(),
+                material: None,
+            };
+            let sup = leaf.support();
+            for w in pts.chunks(8) {
+                let b = Aabb::from_points(w[..2].iter().copied());
+                let iv = leaf.bound(&b, 0.5);
+                for k in 0..27 {
+                    let t = DVec3::new((k % 3) as f64, (k / 3 % 3) as f64, (k / 9) as f64) * 0.5;
+                    let x = b.min + (b.max - b.min) * t;
+                    let v = leaf.value(x, 0.5);
+                    assert!(iv.contains(v), "{}: {v} not in {iv:?}", s.kind());
+                }
+                for &x in w {
+                    if !sup.contains(x) {
+                        assert_eq!(leaf.value(x, 0.5), leaf.outside(0.5), "{}", s.kind());
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,215 @@
+//! Exact ray intervals of analytic shapes. Each shape lists the ray
+//! parameters where the ray can cross its boundary (roots of its quadric
+//! or quartic, its slab planes); between consecutive candidates the ray is
+//! either inside or outside, which the exact signed distance at the
+//! midpoint decides. Candidates that are not crossings then merge away.
+
+use crate::camera::Ray;
+use crate::intervals::{clean, End, Span, Spans};
+use crate::robust::clip_to_box;
+use crate::roots::{self, quadratic};
+use blobtree_field::{Shape, ShapeLeaf};
+use glam::DVec3;
+
+/// Inside intervals of the shape along the ray within `[t0, t1]`, or
+/// `None` for the shapes traced robustly (the super-ellipsoid).
+pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spans> {
+    let s = &leaf.shape;
+    if let Shape::Superellipsoid { .. } = s {
+        return None;
+    }
+    if let Shape::Plane { normal, offset } = *s {
+        return Some(plane(normal, offset, ray, t0, t1));
+    }
+    let b = s.bounds();
+    let pad = 1e-9 * (1.0 + b.min.abs().max(b.max.abs()).max_element());
+    let Some((a, z)) = clip_to_box(ray, &b.expand(pad), t0, t1) else {
+        return Some(vec![]);
+    };
+    // Solve about the entry point so the polynomials are well scaled.
+    let o = ray.at(a);
+    let d = ray.dir;
+    let len = z - a;
+    let mut cand: Vec<f64> = Vec::with_capacity(8);
+    let mut plane_hit = |p: DVec3, n: DVec3| {
+        let dn = d.dot(n);
+        if dn != 0.0 {
+            cand.push((p - o).dot(n) / dn);
+        }
+    };
+    match *s {
+        Shape::Sphere { center, radius } => {
+            let w = o - center;
+            cand.extend(quadratic(
+                d.dot(d),
+                2.0 * w.dot(d),
+                w.dot(w) - radius * radius,
+            ));
+        }
+        Shape::Box { min, max } => {
+            for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
+                plane_hit(min, axis);
+                plane_hit(max, axis);
+            }
+        }
+        Shape::Cylinder { base, cap, radius } => {
+            let u = (cap - base).normalize();
+            plane_hit(base, u);
+            plane_hit(cap, u);
+            let w = (o - base) - u * (o - base).dot(u);
+            let v = d - u * d.dot(u);
+            let qa = v.dot(v);
+            if qa > 1e-24 * d.dot(d) {
+                cand.extend(quadratic(qa, 2.0 * w.dot(v), w.dot(w) - radius * radius));
+            }
+        }
+        Shape::Cone {
+            base,
+            base_radius,
+            cap,
+            cap_radius,
+        } => {
+            let axis = cap - base;
+            let l = axis.length();
+            let u = axis / l;
+            plane_hit(base, u);
+            plane_hit(cap, u);
+            // |radial|² = (ra + k h)² with h the height above the base.
+            let k = (cap_radius - base_radius) / l;
+            let h0 = (o - base).dot(u);
+            let hd = d.dot(u);
+            let w = (o - base) - u * h0;
+            let v = d - u * hd;
+            let r0 = base_radius + k * h0;
+            let qa = v.dot(v) - k * k * hd * hd;
+            let qb = 2.0 * (w.dot(v) - k * hd * r0);
+            let qc = w.dot(w) - r0 * r0;
+            if qa.abs() > 1e-24 * d.dot(d) || qb != 0.0 {
+                cand.extend(quadratic(qa, qb, qc));
+            }
+        }
+        Shape::Torus { major, minor } => {
+            let c = torus_quartic(o, d, major, minor);
+            cand.extend(roots::real_roots(&c, 0.0, len));
+        }
+        Shape::Plane { .. } | Shape::Superellipsoid { .. } => unreachable!("handled above"),
+    }
+    Some(assemble(s, ray, a, z, o, &mut cand))
+}
+
+/// Coefficients (ascending) of the torus quartic along `o + s d`:
+/// `(|p|² + R² − r²)² − 4R²(x² + z²)`.
+pub(crate) fn torus_quartic(o: DVec3, d: DVec3, major: f64, minor: f64) -> [f64; 5] {
+    let r2 = major * major;
+    let a = d.dot(d);
+    let b = 2.0 * o.dot(d);
+    let c = o.dot(o) + r2 - minor * minor;
+    let axz = d.x * d.x + d.z * d.z;
+    let bxz = 2.0 * (o.x * d.x + o.z * d.z);
+    let cxz = o.x * o.x + o.z * o.z;
+    [
+        c * c - 4.0 * r2 * cxz,
+        2.0 * b * c - 4.0 * r2 * bxz,
+        b * b + 2.0 * a * c - 4.0 * r2 * axz,
+        2.0 * a * b,
+        a * a,
+    ]
+}
+
+/// Turns candidate offsets from `o = ray.at(a)` into inside intervals of
+/// `[a, z]`, deciding each piece by the signed distance at its midpoint.
+fn assemble(s: &Shape, ray: &Ray, a: f64, z: f64, o: DVec3, cand: &mut Vec<f64>) -> Spans {
+    let len = z - a;
+    cand.retain(|c| c.is_finite() && *c > 0.0 && *c < len);
+    cand.sort_by(f64::total_cmp);
+    let mut out = Spans::new();
+    let mut open: Option<End> = None;
+    let mut prev = 0.0;
+    let at = |off: f64| o + ray.dir * off;
+    let end = |off: f64| End {
+        t: a + off,
+        normal: s.distance_gradient(at(off)),
+    };
+    for next in cand.iter().copied().chain(std::iter::once(len)) {
+        if next <= prev {
+            continue;
+        }
+        let inside = s.distance(at(0.5 * (prev + next))) < 0.0;
+        match (inside, open) {
+            (true, None) => {
+                open = Some(if prev == 0.0 {
+                    End {
+                        t: a,
+                        normal: DVec3::ZERO,
+                    }
+                } else {
+                    end(prev)
+                })
+            }
+            (false, Some(e)) => {
+                out.push(Span {
+                    enter: e,
+                    exit: end(prev),
+                });
+                open = None;
+            }
+            _ => {}
+        }
+        prev = next;
+    }
+    if let Some(e) = open {
+        out.push(Span {
+            enter: e,
+            exit: End {
+                t: z,
+                normal: DVec3::ZERO,
+            },
+        });
+    }
+    clean(&mut out);
+    out
+}
+
+fn plane(normal: DVec3, offset: f64, ray: &Ray, t0: f64, t1: f64) -> Spans {
+    let l = normal.length();
+    let n = normal / l;
+    // Signed distance along the ray: s(t) = s0 + t · sd.
+    let s0 = n.dot(ray.origin) - offset;
+    let sd = n.dot(ray.dir);
+    let whole = |lo: End, hi: End| {
+        vec![Span {
+            enter: lo,
+            exit: hi,
+        }]
+    };
+    let open = |t| End {
+        t,
+        normal: DVec3::ZERO,
+    };
+    if sd == 0.0 {
+        return if s0 < 0.0 {
+            whole(open(t0), open(t1))
+        } else {
+            vec![]
+        };
+    }
+    let tc = -s0 / sd;
+    let cross = End { t: tc, normal: n };
+    let v = if sd > 0.0 {
+        // Inside before the crossing.
+        if tc <= t0 {
+            vec![]
+        } else if tc >= t1 {
+            whole(open(t0), open(t1))
+        } else {
+            whole(open(t0), cross)
+        }
+    } else if tc >= t1 {
+        vec![]
+    } else if tc <= t0 {
+        whole(open(t0), open(t1))
+    } else {
+        whole(cross, open(t1))
+    };
+    v.into_iter().filter(|s| s.exit.t > s.enter.t).collect()
+}

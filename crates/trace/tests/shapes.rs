@@ -1,0 +1,280 @@
+//! Analytic shapes: hits against closed-form answers, CSG interval lists
+//! against point membership along 10⁴ random rays, normals against
+//! central differences, and no self-hits (acne) from spawned rays.
+
+use blobtree_field::testing::{random_shape_node, shape, shape_csg_model, Rng};
+use blobtree_field::{BlobTree, Node, Shape, ShapeLeaf, SHAPE_KINDS};
+use blobtree_trace::{Ray, Tracer};
+use glam::DVec3;
+
+fn leaf(shape: Shape) -> BlobTree {
+    BlobTree {
+        root: Node::Shape(ShapeLeaf {
+            shape,
+            material: None,
+        }),
+        iso: 0.5,
+    }
+}
+
+fn ts(tree: &BlobTree, origin: DVec3, dir: DVec3) -> Vec<(f64, f64)> {
+    let t = Tracer::new(tree).unwrap();
+    t.spans(&Ray { origin, dir }, 0.0, 100.0)
+        .iter()
+        .map(|s| (s.enter.t, s.exit.t))
+        .collect()
+}
+
+fn close(got: &[(f64, f64)], want: &[(f64, f64)]) {
+    assert_eq!(got.len(), want.len(), "{got:?} vs {want:?}");
+    for (g, w) in got.iter().zip(want) {
+        assert!(
+            (g.0 - w.0).abs() < 1e-12 && (g.1 - w.1).abs() < 1e-12,
+            "{got:?} vs {want:?}"
+        );
+    }
+}
+
+#[test]
+fn hits_match_closed_forms() {
+    let x = DVec3::X;
+    let from = DVec3::new(-5.0, 0.0, 0.0);
+    close(
+        &ts(
+            &leaf(Shape::Sphere {
+                center: DVec3::ZERO,
+                radius: 1.5,
+            }),
+            from,
+            x,
+        ),
+        &[(3.5, 6.5)],
+    );
+    // A torus crossed through its hole: two intervals.
+    close(
+        &ts(
+            &leaf(Shape::Torus {
+                major: 2.0,
+                minor: 0.5,
+            }),
+            from,
+            x,
+        ),
+        &[(2.5, 3.5), (6.5, 7.5)],
+    );
+    // Off-centre through the tube's top: the torus quartic's double-ish
+    // roots at y = 0.3: x = ±2 ± sqrt(0.25 − 0.09).
+    let y = 0.3;
+    let w = (0.25f64 - y * y).sqrt();
+    close(
+        &ts(
+            &leaf(Shape::Torus {
+                major: 2.0,
+                minor: 0.5,
+            }),
+            DVec3::new(-5.0, y, 0.0),
+            x,
+        ),
+        &[(3.0 - w, 3.0 + w), (7.0 - w, 7.0 + w)],
+    );
+    close(
+        &ts(
+            &leaf(Shape::Box {
+                min: DVec3::new(-1.0, -2.0, -3.0),
+                max: DVec3::new(2.0, 2.0, 3.0),
+            }),
+            from,
+            x,
+        ),
+        &[(4.0, 7.0)],
+    );
+    // A cylinder along y crossed sideways, and along its axis.
+    let cyl = leaf(Shape::Cylinder {
+        base: DVec3::new(0.0, -1.0, 0.0),
+        cap: DVec3::new(0.0, 1.0, 0.0),
+        radius: 0.75,
+    });
+    close(&ts(&cyl, from, x), &[(4.25, 5.75)]);
+    close(
+        &ts(&cyl, DVec3::new(0.1, -5.0, 0.2), DVec3::Y),
+        &[(4.0, 6.0)],
+    );
+    // A cone, apex up, radius 1 at y = 0: at height y its radius is 1 − y.
+    let cone = leaf(Shape::Cone {
+        base: DVec3::ZERO,
+        base_radius: 1.0,
+        cap: DVec3::Y,
+        cap_radius: 0.0,
+    });
+    close(&ts(&cone, DVec3::new(-5.0, 0.25, 0.0), x), &[(4.25, 5.75)]);
+    close(
+        &ts(&cone, DVec3::new(0.0, -5.0, 0.0), DVec3::Y),
+        &[(5.0, 6.0)],
+    );
+    // The half-space y ≤ 1, from below and from above.
+    let plane = leaf(Shape::Plane {
+        normal: DVec3::new(0.0, 2.0, 0.0),
+        offset: 1.0,
+    });
+    close(
+        &ts(&plane, DVec3::new(0.0, 3.0, 0.0), -DVec3::Y),
+        &[(2.0, 100.0)],
+    );
+    close(
+        &ts(&plane, DVec3::new(0.0, -3.0, 0.0), DVec3::Y),
+        &[(0.0, 4.0)],
+    );
+    // A super-ellipsoid with e = n = 1 is the unit sphere (robust path).
+    let got = ts(&leaf(Shape::Superellipsoid { e: 1.0, n: 1.0 }), from, x);
+    assert_eq!(got.len(), 1);
+    assert!(
+        (got[0].0 - 4.0).abs() < 1e-9 && (got[0].1 - 6.0).abs() < 1e-9,
+        "{got:?}"
+    );
+    // Exponents near 0 give the cube: |x| ≤ 1.
+    let got = ts(
+        &leaf(Shape::Superellipsoid { e: 0.05, n: 0.05 }),
+        DVec3::new(-5.0, 0.2, 0.3),
+        x,
+    );
+    assert_eq!(got.len(), 1);
+    assert!((got[0].0 - 4.0).abs() < 1e-3, "{got:?}");
+}
+
+/// Inside according to the interval list (ends excluded).
+fn inside(spans: &[(f64, f64)], t: f64) -> bool {
+    spans.iter().any(|&(a, b)| a < t && t < b)
+}
+
+#[test]
+fn csg_intervals_match_point_membership() {
+    let mut r = Rng(0x05ee_dc59);
+    let mut rays = 0;
+    let mut disagree = 0;
+    let mut checked = 0usize;
+    for _ in 0..200 {
+        let tree = shape_csg_model(&mut r);
+        let tracer = Tracer::new(&tree).unwrap();
+        let f = tracer.field();
+        for _ in 0..50 {
+            let origin = r.unit_vec() * 5.0;
+            let target = r.vec(1.0);
+            let ray = Ray {
+                origin,
+                dir: (target - origin).normalize(),
+            };
+            let spans: Vec<(f64, f64)> = tracer
+                .spans(&ray, 0.0, 10.0)
+                .iter()
+                .map(|s| (s.enter.t, s.exit.t))
+                .collect();
+            rays += 1;
+            for k in 0..200 {
+                let t = (k as f64 + 0.5) * 0.05;
+                let v = f.value(ray.at(t)) - f.iso();
+                // Too close to a surface for membership to be meaningful.
+                let near_end = spans
+                    .iter()
+                    .any(|&(a, b)| (a - t).abs() < 1e-7 || (b - t).abs() < 1e-7);
+                if v.abs() < 1e-9 || near_end {
+                    continue;
+                }
+                checked += 1;
+                if inside(&spans, t) != (v > 0.0) {
+                    disagree += 1;
+                    if disagree < 5 {
+                        eprintln!("disagree at t = {t}: field {v:e}, spans {spans:?}");
+                    }
+                }
+            }
+        }
+    }
+    println!("{rays} rays, {checked} samples, {disagree} disagreements");
+    assert_eq!(rays, 10_000);
+    assert_eq!(disagree, 0);
+}
+
+#[test]
+fn normals_match_central_differences_and_spawned_rays_do_not_rehit() {
+    let mut r = Rng(0xace);
+    for kind in SHAPE_KINDS {
+        let mut tested = 0;
+        for m in 0..20 {
+            let node = if m % 2 == 0 {
+                Node::Shape(ShapeLeaf {
+                    shape: shape(kind, &mut r),
+                    material: None,
+                })
+            } else {
+                // A transformed copy of some shape of this kind.
+                match random_shape_node(&mut r) {
+                    Node::Transform { transform, .. } => Node::Transform {
+                        transform,
+                        child: std::sync::Arc::new(Node::Shape(ShapeLeaf {
+                            shape: shape(kind, &mut r),
+                            material: None,
+                        })),
+                    },
+                    n => n,
+                }
+            };
+            let tree = BlobTree {
+                root: node,
+                iso: 0.5,
+            };
+            let tracer = Tracer::new(&tree).unwrap();
+            let f = tracer.field();
+            let size = tracer.size();
+            for _ in 0..20 {
+                let origin = r.unit_vec() * 6.0;
+                if f.value(origin) > f.iso() {
+                    continue;
+                }
+                let ray = Ray {
+                    origin,
+                    dir: (r.vec(0.8) - origin).normalize(),
+                };
+                let Some(hit) = tracer.first_hit(&ray, 0.0, 20.0) else {
+                    continue;
+                };
+                let p = ray.at(hit.t);
+                let h = 1e-6;
+                let g = DVec3::new(
+                    f.value(p + DVec3::X * h) - f.value(p - DVec3::X * h),
+                    f.value(p + DVec3::Y * h) - f.value(p - DVec3::Y * h),
+                    f.value(p + DVec3::Z * h) - f.value(p - DVec3::Z * h),
+                ) / (2.0 * h);
+                let g2 = {
+                    let h = 1e-4;
+                    DVec3::new(
+                        f.value(p + DVec3::X * h) - f.value(p - DVec3::X * h),
+                        f.value(p + DVec3::Y * h) - f.value(p - DVec3::Y * h),
+                        f.value(p + DVec3::Z * h) - f.value(p - DVec3::Z * h),
+                    ) / (2.0 * h)
+                };
+                // Edges of boxes and caps have no normal: two steps disagree.
+                if (g.normalize() - g2.normalize()).length() < 1e-3 {
+                    let want = -g.normalize();
+                    assert!(
+                        (hit.normal - want).length() < 1e-4,
+                        "{kind}: normal {} vs {want} at {p}",
+                        hit.normal
+                    );
+                }
+                let n = hit.normal;
+                let u = n.any_orthonormal_vector();
+                for dir in [n, (n + u * 3.0).normalize(), (n - u * 3.0).normalize()] {
+                    let spawned = Ray {
+                        origin: p + n * (1e-6 * size),
+                        dir,
+                    };
+                    if let Some(h) = tracer.first_hit(&spawned, 0.0, 20.0) {
+                        assert!(h.t > 1e-4 * size, "{kind}: re-hit at t = {} from {p}", h.t);
+                    }
+                }
+                tested += 1;
+            }
+        }
+        assert!(tested >= 20, "{kind}: only {tested} hits");
+    }
+}
