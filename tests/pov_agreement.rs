@@ -1,14 +1,15 @@
-//! Our versions of the peer benchmark scenes render like POV-Ray 3.7's
-//! reference images (data/reference, 640x480, no AA, linear): hit/miss
-//! differs on at most 0.5 % of pixels and the mean absolute difference is
-//! at most 2/255.
+//! The peer benchmark scenes render like POV-Ray 3.7's reference images
+//! (data/reference, 640x480, no AA, linear): hit/miss differs on at most
+//! 0.5 % of pixels and the mean absolute difference is at most 2/255. Both
+//! our RON versions (data/scenes) and the very .pov files POV-Ray rendered
+//! (data/pov, through the importer) are checked.
 
 use blobtree::trace::{render, RenderSettings, Tracer};
 use std::path::Path;
 
-fn compare(name: &str) -> (f64, f64) {
+fn compare(file: &str, name: &str) -> (f64, f64) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let scene = blobtree::scene::load(&root.join(format!("data/scenes/{name}.ron"))).unwrap();
+    let scene = blobtree::scene::load(&root.join(file)).unwrap();
     let reference = image::open(root.join(format!("data/reference/{name}.png")))
         .unwrap()
         .to_rgb8();
@@ -44,9 +45,17 @@ fn compare(name: &str) -> (f64, f64) {
 }
 
 fn check(name: &str) {
-    let (hitmiss, mad) = compare(name);
+    check_file(&format!("data/scenes/{name}.ron"), name);
+}
+
+fn check_pov(name: &str) {
+    check_file(&format!("data/pov/{name}.pov"), name);
+}
+
+fn check_file(file: &str, name: &str) {
+    let (hitmiss, mad) = compare(file, name);
     println!(
-        "{name}: hit/miss differs on {:.4} % of pixels, mean |diff| {:.4}/255",
+        "{file}: hit/miss differs on {:.4} % of pixels, mean |diff| {:.4}/255",
         hitmiss * 100.0,
         mad * 255.0
     );
@@ -75,4 +84,40 @@ fn blobs_n1000_matches_povray() {
 #[test]
 fn blobs_n10000_matches_povray() {
     check("blobs_N10000");
+}
+
+#[test]
+fn pov_blobs_n10_matches_povray() {
+    check_pov("blobs_N10");
+}
+
+#[test]
+fn pov_blobs_n100_matches_povray() {
+    check_pov("blobs_N100");
+}
+
+#[test]
+fn pov_blobs_n1000_matches_povray() {
+    check_pov("blobs_N1000");
+}
+
+#[test]
+fn pov_blobs_n10000_matches_povray() {
+    check_pov("blobs_N10000");
+}
+
+#[test]
+fn pov_csg_matches_povray() {
+    check_pov("csg");
+}
+
+#[test]
+fn pov_isosurface_is_refused_with_its_location() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let e = blobtree::scene::load(&root.join("data/pov/iso.pov")).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.ends_with("data/pov/iso.pov:17:1: `isosurface` is not in the supported POV-Ray subset: expected camera, light_source, background, global_settings, #declare, #version or an object (blob, sphere, box, cylinder, cone, torus, plane, superellipsoid, union, merge, intersection, difference, object)"),
+        "{msg}"
+    );
 }

@@ -260,6 +260,12 @@ impl Builder {
                 let c = self.shared(child);
                 self.warp(*warp, c)
             }
+            Node::Complement { child } => {
+                // min(+max, 2·iso − F) = 2·iso − F: a difference from everything.
+                let all = self.constant(f64::MAX);
+                let it = self.item(child);
+                self.nary(Nary::Difference, vec![Item::Node(all), it])
+            }
         }
     }
 

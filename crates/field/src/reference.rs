@@ -58,6 +58,7 @@ fn value(n: &Node, x: DVec3, iso: f64) -> f64 {
             value(child, inv.transform_point3(x), iso)
         }
         Node::Warp { warp, child } => value(child, warp.inverse(x), iso),
+        Node::Complement { child } => 2.0 * iso - value(child, x, iso),
     }
 }
 
@@ -83,5 +84,6 @@ fn bound(n: &Node, b: &Aabb, iso: f64) -> Interval {
             bound(child, &b.transform(&inv), iso)
         }
         Node::Warp { warp, child } => bound(child, &warp.inverse_box(b), iso),
+        Node::Complement { child } => bound(child, b, iso).sub_from(2.0 * iso),
     }
 }

@@ -126,6 +126,12 @@ pub enum Node {
         /// Smoothly united children.
         children: Vec<Node>,
     },
+    /// The complement of a child: `2·iso − F`, inside where it is outside
+    /// (POV-Ray's `inverse`).
+    Complement {
+        /// The complemented subtree.
+        child: Box<Node>,
+    },
     /// An affine transform of a child; `Arc` lets many transforms share one
     /// child (instancing).
     Transform {
@@ -154,6 +160,7 @@ impl Node {
             Node::Intersection { .. } => "intersection",
             Node::Difference { .. } => "difference",
             Node::SmoothUnion { .. } => "smooth-union",
+            Node::Complement { .. } => "complement",
             Node::Transform { .. } => "transform",
             Node::Warp { .. } => "warp",
         }
@@ -169,6 +176,7 @@ impl Node {
             | Node::Difference { children }
             | Node::SmoothUnion { children, .. } => children.iter().collect(),
             Node::Transform { child, .. } | Node::Warp { child, .. } => vec![child.as_ref()],
+            Node::Complement { child } => vec![child.as_ref()],
         }
     }
 }

@@ -99,6 +99,7 @@ fn each_leaf(n: &Node, path: &str, depth: usize, f: &mut dyn FnMut(&str, &Node))
         Node::Transform { child, .. } | Node::Warp { child, .. } => {
             each_leaf(child, &format!("{path}.child"), depth + 1, f)
         }
+        Node::Complement { child } => each_leaf(child, &format!("{path}.child"), depth + 1, f),
         _ => {
             for (i, c) in n.children().into_iter().enumerate() {
                 each_leaf(c, &format!("{path}.children[{i}]"), depth + 1, f);
@@ -183,6 +184,7 @@ fn validate_node(n: &Node, path: &str, depth: usize) -> Result<(), ModelError> {
             }
             validate_node(child, &format!("{path}.child"), depth + 1)
         }
+        Node::Complement { child } => validate_node(child, &format!("{path}.child"), depth + 1),
         Node::Warp { warp, child } => {
             if let Some(m) = warp.parameter_error() {
                 return Err(err(path, "warp", m));

@@ -12,13 +12,16 @@ pub enum Format {
     Ron,
     /// JSON, through the same types.
     Json,
+    /// A POV-Ray 3.7 scene in the supported subset.
+    Pov,
 }
 
 impl Format {
-    /// JSON for `.json` files, else RON.
+    /// JSON for `.json` files, POV-Ray for `.pov`, else RON.
     pub fn from_path(path: &Path) -> Format {
         match path.extension().and_then(|e| e.to_str()) {
             Some(e) if e.eq_ignore_ascii_case("json") => Format::Json,
+            Some(e) if e.eq_ignore_ascii_case("pov") => Format::Pov,
             _ => Format::Ron,
         }
     }
@@ -37,6 +40,7 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
 /// Parses and validates scene text; `file` names it in errors.
 pub fn parse(text: &str, format: Format, file: &str) -> Result<Scene, SceneError> {
     let scene: Scene = match format {
+        Format::Pov => return crate::parse_pov(text, file),
         Format::Ron => ron::Options::default()
             .with_default_extension(Extensions::UNWRAP_VARIANT_NEWTYPES | Extensions::IMPLICIT_SOME)
             .with_recursion_limit(RECURSION_LIMIT)

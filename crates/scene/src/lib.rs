@@ -4,16 +4,19 @@
 //! value and mesh settings, in RON (JSON is accepted through the same serde
 //! types). Parsing errors name the file, line and column; semantic errors
 //! name the path to the bad value (`tree.children[3].radius`). Validation
-//! runs before any work.
+//! runs before any work. POV-Ray scenes (`.pov`) in the common blob and
+//! CSG subset are imported too ([`parse_pov`]).
 
 mod builtin;
 mod error;
 mod file;
 mod locate;
+mod pov;
 mod scene;
 mod validate;
 
 pub use builtin::{builtin, default_scene, BUILTIN_NAMES};
 pub use error::SceneError;
 pub use file::{load, parse, Format};
+pub use pov::parse_pov;
 pub use scene::{Camera, Light, Material, MeshSettings, Scene, DEFAULT_MATERIAL, MAX_RESOLUTION};

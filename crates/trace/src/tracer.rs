@@ -18,6 +18,7 @@ enum TNode {
     Union(Vec<TNode>),
     Intersection(Vec<TNode>),
     Difference(Vec<TNode>),
+    Complement(Box<TNode>),
     Transform {
         inv: DAffine3,
         /// Maps child-space normals to parent space: (M⁻¹)ᵀ.
@@ -145,6 +146,7 @@ fn build(
         Node::Union { children } => TNode::Union(kids(children, memo)?),
         Node::Intersection { children } => TNode::Intersection(kids(children, memo)?),
         Node::Difference { children } => TNode::Difference(kids(children, memo)?),
+        Node::Complement { child } => TNode::Complement(Box::new(build(child, iso, memo)?)),
         Node::SmoothUnion { .. } | Node::Warp { .. } => robust_node(n, iso)?,
         Node::Transform { transform, child } => {
             let key = Arc::as_ptr(child);
@@ -181,6 +183,8 @@ fn support(n: &TNode) -> Aabb {
         TNode::Exact(e) => e.support,
         TNode::Robust(f) => f.support(),
         TNode::Shape(l) => l.support(),
+        // Inside everywhere outside its child.
+        TNode::Complement(_) => Aabb::INFINITE,
         TNode::Union(c) | TNode::Intersection(c) | TNode::Difference(c) => {
             c.iter().fold(Aabb::EMPTY, |a, k| a.union(&support(k)))
         }
@@ -211,6 +215,19 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
         },
         TNode::Robust(f) => robust::spans(f, ray, t0, t1, first),
         TNode::Shape(l) => crate::shapes::spans(l, ray, t0, t1).unwrap_or_default(),
+        TNode::Complement(c) => {
+            let all = [Span {
+                enter: intervals::End {
+                    t: t0,
+                    normal: glam::DVec3::ZERO,
+                },
+                exit: intervals::End {
+                    t: t1,
+                    normal: glam::DVec3::ZERO,
+                },
+            }];
+            intervals::difference(&all, &spans(c, ray, t0, t1, iso, false, s))
+        }
         TNode::Union(c) => c.iter().fold(Spans::new(), |acc, k| {
             intervals::union(&acc, &spans(k, ray, t0, t1, iso, first, s))
         }),
