@@ -194,7 +194,7 @@ mod tests {
         assert_eq!(toks[8], &Tok::Number(2.0));
         assert_eq!(toks[10], &Tok::Directive("declare".into()));
         assert_eq!(toks[13], &Tok::Punct('-'));
-        assert_eq!(toks[14], &Tok::Number(-3e-2f64.abs()));
+        assert_eq!(toks[14], &Tok::Number(3e-2));
         assert_eq!(toks.last(), Some(&&Tok::Eof));
     }
 
