@@ -7,7 +7,9 @@
 use blobtree::trace::{render, RenderSettings, Tracer};
 use std::path::Path;
 
-fn compare(file: &str, name: &str) -> (f64, f64) {
+/// Hit/miss fraction, mean absolute difference (fraction of 255) and the
+/// fraction of pixels off by more than 8/255 in some channel.
+fn compare(file: &str, name: &str) -> (f64, f64, f64) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let scene = blobtree::scene::load(&root.join(file)).unwrap();
     let reference = image::open(root.join(format!("data/reference/{name}.png")))
@@ -32,16 +34,25 @@ fn compare(file: &str, name: &str) -> (f64, f64) {
         .collect();
     let mut hitmiss = 0usize;
     let mut abs = 0u64;
+    let mut off = 0usize;
     for (i, px) in reference.pixels().enumerate() {
         let ref_hit = px.0[..] != bg[..];
         let our_hit = img.depth[i].is_finite();
         hitmiss += usize::from(ref_hit != our_hit);
+        let mut worst = 0;
         for c in 0..3 {
-            abs += u64::from(px.0[c].abs_diff(ours[3 * i + c]));
+            let d = px.0[c].abs_diff(ours[3 * i + c]);
+            abs += u64::from(d);
+            worst = worst.max(d);
         }
+        off += usize::from(worst > 8);
     }
     let n = (w * h) as f64;
-    (hitmiss as f64 / n, abs as f64 / (3.0 * n) / 255.0)
+    (
+        hitmiss as f64 / n,
+        abs as f64 / (3.0 * n) / 255.0,
+        off as f64 / n,
+    )
 }
 
 fn check(name: &str) {
@@ -53,7 +64,7 @@ fn check_pov(name: &str) {
 }
 
 fn check_file(file: &str, name: &str) {
-    let (hitmiss, mad) = compare(file, name);
+    let (hitmiss, mad, _) = compare(file, name);
     println!(
         "{file}: hit/miss differs on {:.4} % of pixels, mean |diff| {:.4}/255",
         hitmiss * 100.0,
@@ -120,4 +131,27 @@ fn pov_isosurface_is_refused_with_its_location() {
         msg.ends_with("data/pov/iso.pov:17:1: `isosurface` is not in the supported POV-Ray subset: expected camera, light_source, background, global_settings, #declare, #version or an object (blob, sphere, box, cylinder, cone, torus, plane, superellipsoid, union, merge, intersection, difference, object)"),
         "{msg}"
     );
+}
+
+/// Every construct of the subset in one scene: a left-handed camera,
+/// declared values, textures, pigments, finishes and objects, all the
+/// shapes, CSG with inverse, merge, matrix / rotate / scale / translate,
+/// and a blob with sphere, cylinder and legacy components. A ground plane
+/// fills the frame, so hit/miss does not apply; pixels off by more than
+/// 8/255 (silhouettes, shadow edges, and blob colour blending, which
+/// POV-Ray weights linearly and we by cubes) stay under 1.5 %.
+#[test]
+fn pov_features_match_povray() {
+    let (_, mad, off) = compare("data/pov/features.pov", "features");
+    println!(
+        "features.pov: mean |diff| {:.4}/255, {:.3} % of pixels off by > 8/255",
+        mad * 255.0,
+        off * 100.0
+    );
+    assert!(
+        mad <= 2.0 / 255.0,
+        "mean absolute difference {:.3}/255",
+        mad * 255.0
+    );
+    assert!(off <= 0.015, "{:.3} % of pixels differ", off * 100.0);
 }

@@ -249,10 +249,14 @@ impl Cursor {
                         return self.expected("`,` or `>` in a vector");
                     }
                 }
-                if !(2..=5).contains(&v.len()) {
+                // Vectors have 2 to 5 components; a matrix literal has 12.
+                if !(2..=5).contains(&v.len()) && v.len() != 12 {
                     return self.err(
                         pos,
-                        format!("a vector has 2 to 5 components, this one has {}", v.len()),
+                        format!(
+                            "a vector has 2 to 5 components (a matrix 12), this one has {}",
+                            v.len()
+                        ),
                     );
                 }
                 Ok(Val::Vector(v))

@@ -8,9 +8,12 @@
 //! default, `right +x`) is honoured by mirroring the world in z, which is
 //! also the usual conversion of POV-Ray coordinates to right-handed y-up.
 
+mod blob;
+mod camera;
 mod expr;
 mod lexer;
 mod parser;
+mod texture;
 
 use crate::{Scene, SceneError};
 use blobtree_field::Node;

@@ -1,11 +1,14 @@
 //! Recursive descent over the SDL subset: statements, objects and their
 //! modifiers, camera, lights, textures.
 
+use super::blob::blob;
+use super::camera::{camera, global_settings, light, CameraSpec};
 use super::expr::{Cursor, Result, Val};
 use super::lexer::{Pos, Tok};
-use super::{Declared, FinishSpec, TexSpec};
+use super::texture::{colour, finish_body, pigment_body, texture_body};
+use super::{Declared, TexSpec};
 use crate::{Camera, Light, Material, Scene, DEFAULT_MATERIAL};
-use blobtree_field::{BlobTree, Node, Potential, Primitive, Shape, ShapeLeaf, Skeleton, Transform};
+use blobtree_field::{BlobTree, Node, Shape, ShapeLeaf, Transform};
 use glam::{DAffine3, DMat3, DVec3};
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -13,33 +16,22 @@ use std::sync::Arc;
 const STATEMENTS: &str = "camera, light_source, background, global_settings, #declare, #version or an object (blob, sphere, box, cylinder, cone, torus, plane, superellipsoid, union, merge, intersection, difference, object)";
 
 /// Threshold of the first blob: the scene's iso. Later blobs are rescaled.
-struct State {
-    iso: Option<f64>,
-    materials: Vec<(String, Material)>,
-    lights: Vec<Light>,
-    background: DVec3,
-    camera: Option<(CameraSpec, Pos)>,
-    objects: Vec<Node>,
-}
-
-#[derive(Default)]
-struct CameraSpec {
-    location: Option<DVec3>,
-    look_at: Option<DVec3>,
-    right: Option<DVec3>,
-    up: Option<DVec3>,
-    sky: Option<DVec3>,
-    direction: Option<DVec3>,
-    angle: Option<f64>,
+pub(crate) struct State {
+    pub iso: Option<f64>,
+    pub materials: Vec<(String, Material)>,
+    pub lights: Vec<Light>,
+    pub background: DVec3,
+    pub camera: Option<(CameraSpec, Pos)>,
+    pub objects: Vec<Node>,
 }
 
 /// What follows an object's own arguments: transforms, texture, inverse.
 #[derive(Default)]
-struct Mods {
-    transform: Option<DAffine3>,
-    texture: TexSpec,
-    texture_name: Option<String>,
-    inverse: bool,
+pub(crate) struct Mods {
+    pub transform: Option<DAffine3>,
+    pub texture: TexSpec,
+    pub texture_name: Option<String>,
+    pub inverse: bool,
 }
 
 pub(crate) fn parse(toks: Vec<(Tok, Pos)>) -> Result<(Scene, Pos)> {
@@ -244,267 +236,8 @@ fn is_keyword(w: &str) -> bool {
         )
 }
 
-fn global_settings(c: &mut Cursor) -> Result<()> {
-    c.punct('{')?;
-    while !c.eat_punct('}') {
-        let pos = c.pos();
-        match c.ident() {
-            Some("assumed_gamma") => {
-                c.next();
-                c.float()?;
-            }
-            Some(w) => {
-                return c.err(
-                    pos,
-                    format!("the global setting `{w}` is not in the supported POV-Ray subset (only assumed_gamma is)"),
-                )
-            }
-            None => return c.expected("`assumed_gamma` or `}`"),
-        }
-    }
-    Ok(())
-}
-
-impl CameraSpec {
-    /// Our camera and whether POV-Ray would make it left-handed.
-    fn resolve(&self) -> (Camera, bool) {
-        let location = self.location.unwrap_or(DVec3::ZERO);
-        let right = self.right.unwrap_or(DVec3::new(4.0 / 3.0, 0.0, 0.0));
-        let up = self.up.unwrap_or(DVec3::Y);
-        let direction = self.direction.unwrap_or(DVec3::Z);
-        // POV-Ray: left-handed unless right points against up × direction.
-        let left_handed = up.cross(direction).dot(right) >= 0.0;
-        let fov = match self.angle {
-            Some(a) => a,
-            None => {
-                2.0 * (0.5 * right.length() / direction.length())
-                    .atan()
-                    .to_degrees()
-            }
-        };
-        let look_at = self.look_at.unwrap_or(location + direction);
-        (
-            Camera {
-                position: location,
-                look_at,
-                up: self.sky.unwrap_or(DVec3::Y),
-                fov,
-            },
-            left_handed,
-        )
-    }
-}
-
-fn camera(c: &mut Cursor) -> Result<CameraSpec> {
-    c.punct('{')?;
-    let mut s = CameraSpec::default();
-    while !c.eat_punct('}') {
-        let pos = c.pos();
-        let Some(w) = c.ident().map(str::to_string) else {
-            return c.expected("a camera item or `}`");
-        };
-        c.next();
-        match w.as_str() {
-            "perspective" => {}
-            "location" => s.location = Some(c.vector()?),
-            "look_at" => s.look_at = Some(c.vector()?),
-            "right" => s.right = Some(c.vector()?),
-            "up" => s.up = Some(c.vector()?),
-            "sky" => s.sky = Some(c.vector()?),
-            "direction" => s.direction = Some(c.vector()?),
-            "angle" => {
-                let a = c.float()?;
-                if !(a > 0.0 && a < 180.0) {
-                    return c.err(pos, format!("expected an angle in (0, 180) degrees, got {a}"));
-                }
-                s.angle = Some(a);
-            }
-            _ => {
-                return c.err(
-                    pos,
-                    format!("the camera item `{w}` is not in the supported POV-Ray subset (perspective, location, look_at, right, up, sky, direction, angle)"),
-                )
-            }
-        }
-    }
-    Ok(s)
-}
-
-fn light(c: &mut Cursor) -> Result<Light> {
-    c.punct('{')?;
-    let mut position = c.vector()?;
-    c.comma();
-    let mut color = DVec3::ONE;
-    while !c.eat_punct('}') {
-        let pos = c.pos();
-        match c.ident() {
-            Some("color" | "colour" | "rgb") => color = colour(c)?,
-            Some("translate" | "rotate" | "scale" | "matrix") => {
-                let m = transform(c)?;
-                position = m.transform_point3(position);
-            }
-            Some(w) => {
-                return c.err(
-                    pos,
-                    format!("the light item `{w}` is not in the supported POV-Ray subset (a point light with a colour and transforms)"),
-                )
-            }
-            None => return c.expected("a colour or `}`"),
-        }
-    }
-    Ok(Light::Point { position, color })
-}
-
-/// `color rgb <r, g, b>`, `rgb v`, `color v`, or a declared colour.
-fn colour(c: &mut Cursor) -> Result<DVec3> {
-    let pos = c.pos();
-    let _ = c.eat_ident("color") || c.eat_ident("colour");
-    match c.ident() {
-        Some("rgb") => {
-            c.next();
-        }
-        Some(
-            w @ ("rgbf" | "rgbt" | "rgbft" | "srgb" | "srgbf" | "srgbt" | "srgbft" | "red"
-            | "green" | "blue" | "filter" | "transmit"),
-        ) => {
-            return c.err(
-                c.pos(),
-                format!("the colour form `{w}` is not in the supported POV-Ray subset (rgb only)"),
-            )
-        }
-        _ => {}
-    }
-    let v = c.vector()?;
-    if v.min_element() < 0.0 {
-        return c.err(pos, format!("expected colour components >= 0, got {v}"));
-    }
-    Ok(v)
-}
-
-fn pigment_body(c: &mut Cursor) -> Result<DVec3> {
-    c.punct('{')?;
-    let pos = c.pos();
-    let v = match c.ident().map(str::to_string) {
-        Some(w) if matches!(c.names.get(&w), Some(Declared::Pigment(_))) => {
-            c.next();
-            match c.names.get(&w) {
-                Some(Declared::Pigment(p)) => *p,
-                _ => unreachable!("checked above"),
-            }
-        }
-        Some(w)
-            if w == "color" || w == "colour" || w.starts_with("rgb") || w.starts_with("srgb") =>
-        {
-            colour(c)?
-        }
-        Some(w) if c.names.contains_key(&w) => colour(c)?,
-        Some(w) => {
-            return c.err(
-                pos,
-                format!(
-                    "the pigment `{w}` is not in the supported POV-Ray subset (a plain rgb colour)"
-                ),
-            )
-        }
-        None if c.is_punct('<') => colour(c)?,
-        None => return c.expected("a colour"),
-    };
-    c.punct('}')?;
-    Ok(v)
-}
-
-fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {
-    c.punct('{')?;
-    let mut f = FinishSpec::default();
-    if let Some(w) = c.ident().map(str::to_string) {
-        if let Some(Declared::Finish(d)) = c.names.get(&w) {
-            f = d.clone();
-            c.next();
-        }
-    }
-    while !c.eat_punct('}') {
-        let pos = c.pos();
-        let Some(w) = c.ident().map(str::to_string) else {
-            return c.expected("a finish item or `}`");
-        };
-        c.next();
-        let v = c.float()?;
-        if v < 0.0 {
-            return c.err(pos, format!("`{w}` must be >= 0, got {v}"));
-        }
-        match w.as_str() {
-            "ambient" => f.ambient = Some(v),
-            "diffuse" => f.diffuse = Some(v),
-            "specular" => f.specular = Some(v),
-            "roughness" if v > 0.0 => f.roughness = Some(v),
-            "phong" => f.phong = Some(v),
-            "phong_size" if v > 0.0 => f.phong_size = Some(v),
-            "reflection" if v <= 1.0 => f.reflection = Some(v),
-            "roughness" | "phong_size" | "reflection" => {
-                return c.err(pos, format!("`{w}` out of range: got {v}"))
-            }
-            _ => {
-                return c.err(
-                    pos,
-                    format!("the finish item `{w}` is not in the supported POV-Ray subset (ambient, diffuse, specular, roughness, phong, phong_size, reflection)"),
-                )
-            }
-        }
-    }
-    Ok(f)
-}
-
-/// `{ [Name] [pigment {..}] [finish {..}] }`; the name when it is a
-/// declared texture used as is.
-fn texture_body(c: &mut Cursor) -> Result<(TexSpec, Option<String>)> {
-    c.punct('{')?;
-    let mut t = TexSpec::default();
-    let mut name = None;
-    if let Some(w) = c.ident().map(str::to_string) {
-        match c.names.get(&w) {
-            Some(Declared::Texture(d, n)) => {
-                t = d.clone();
-                name = n.clone();
-                c.next();
-            }
-            Some(other) => {
-                return c.err(
-                    c.pos(),
-                    format!("`{w}` is a declared {}, expected a texture", other.kind()),
-                )
-            }
-            None => {}
-        }
-    }
-    while !c.eat_punct('}') {
-        let pos = c.pos();
-        match c.ident() {
-            Some("pigment") => {
-                c.next();
-                t.pigment = Some(pigment_body(c)?);
-                name = None;
-            }
-            Some("finish") => {
-                c.next();
-                let f = finish_body(c)?;
-                t.finish.merge(&f);
-                name = None;
-            }
-            Some(w) if !c.names.contains_key(w) => {
-                let w = w.to_string();
-                return c.err(
-                    pos,
-                    format!("the texture item `{w}` is not in the supported POV-Ray subset (pigment and finish)"),
-                );
-            }
-            _ => return c.expected("`pigment`, `finish` or `}`"),
-        }
-    }
-    Ok((t, name))
-}
-
 /// One `translate | rotate | scale | matrix` as an affine map.
-fn transform(c: &mut Cursor) -> Result<DAffine3> {
+pub(crate) fn transform(c: &mut Cursor) -> Result<DAffine3> {
     let (tok, pos) = c.next();
     let Tok::Ident(w) = tok else {
         return c.expected("a transform");
@@ -546,7 +279,7 @@ fn transform(c: &mut Cursor) -> Result<DAffine3> {
 }
 
 /// Parses an object modifier if the next token starts one.
-fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
+pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
     match c.ident() {
         Some("translate" | "rotate" | "scale" | "matrix") => {
             let t = transform(c)?;
@@ -715,7 +448,7 @@ fn finish_object(s: &mut State, mut node: Node, mods: Mods) -> Node {
 }
 
 /// `node` under the map `m` (folded into an existing transform node).
-fn transformed(node: Node, m: &DAffine3) -> Node {
+pub(crate) fn transformed(node: Node, m: &DAffine3) -> Node {
     let (inner, child) = match node {
         Node::Transform { transform, child } => (transform.to_affine(), child),
         n => (DAffine3::IDENTITY, Arc::new(n)),
@@ -748,7 +481,7 @@ fn transformed(node: Node, m: &DAffine3) -> Node {
 
 /// The name of a texture's material: its declared name, or a shared name
 /// for equal anonymous textures.
-fn material_name(s: &mut State, t: &TexSpec, declared: Option<&str>) -> String {
+pub(crate) fn material_name(s: &mut State, t: &TexSpec, declared: Option<&str>) -> String {
     let m = t.material();
     if let Some(n) = declared {
         if let Some((_, existing)) = s.materials.iter().find(|(k, _)| k == n) {
@@ -865,156 +598,4 @@ fn shape(c: &mut Cursor, kind: &str) -> Result<Shape> {
         }
         _ => unreachable!("not a shape: {kind}"),
     })
-}
-
-/// A blob's body after `{`, up to (not including) its `}`.
-fn blob(c: &mut Cursor, s: &mut State, mods: &mut Mods) -> Result<Node> {
-    let mut threshold = 1.0;
-    let mut comps: Vec<(Node, Pos)> = Vec::new();
-    while !c.is_punct('}') {
-        let pos = c.pos();
-        match c.ident() {
-            Some("threshold") => {
-                c.next();
-                threshold = c.float()?;
-                if threshold <= 0.0 {
-                    return c.err(pos, format!("expected a threshold > 0, got {threshold}"));
-                }
-            }
-            Some("sturm" | "hierarchy") => {
-                c.next();
-                c.optional_bool()?;
-            }
-            Some("sphere") => {
-                c.next();
-                c.punct('{')?;
-                let center = c.vector()?;
-                c.comma();
-                comps.push((component(c, s, Skeleton::Point { center })?, pos));
-            }
-            Some("cylinder") => {
-                c.next();
-                c.punct('{')?;
-                let a = c.vector()?;
-                c.comma();
-                let b = c.vector()?;
-                c.comma();
-                comps.push((component(c, s, Skeleton::Segment { a, b })?, pos));
-            }
-            Some("component") => {
-                c.next();
-                let strength = c.float()?;
-                c.comma();
-                let radius = c.float()?;
-                c.comma();
-                let center = c.vector()?;
-                let p = Primitive {
-                    skeleton: Skeleton::Point { center },
-                    potential: Potential::Quartic,
-                    radius,
-                    strength,
-                    material: None,
-                };
-                comps.push((Node::Primitive(p), pos));
-            }
-            _ => {
-                if !modifier(c, mods)? {
-                    return match c.ident() {
-                        Some(w) => c.err(
-                            pos,
-                            format!("`{w}` is not in the supported POV-Ray subset inside `blob`: expected threshold, sphere, cylinder, component, sturm, hierarchy, a transform, texture, pigment, finish or `}}`"),
-                        ),
-                        None => c.expected("a blob item or `}`"),
-                    };
-                }
-            }
-        }
-    }
-    if comps.is_empty() {
-        return c.expected("a blob component (sphere or cylinder)");
-    }
-    // The scene has one iso: rescale strengths to the first blob's threshold.
-    let iso = *s.iso.get_or_insert(threshold);
-    let k = iso / threshold;
-    let mut children = Vec::with_capacity(comps.len());
-    for (mut n, pos) in comps {
-        scale_strength(&mut n, k);
-        let check = BlobTree {
-            root: n.clone(),
-            iso,
-        };
-        if let Err(e) = check.validate_at("component") {
-            return c.err(pos, format!("{}: {}", e.path, e.message));
-        }
-        children.push(n);
-    }
-    Ok(Node::Blend { children })
-}
-
-fn scale_strength(n: &mut Node, k: f64) {
-    match n {
-        Node::Primitive(p) => p.strength *= k,
-        Node::Transform { child, .. } => scale_strength(Arc::make_mut(child), k),
-        _ => {}
-    }
-}
-
-/// A blob component after its skeleton: `radius, [strength] S` and
-/// modifiers, through the closing `}`.
-fn component(c: &mut Cursor, s: &mut State, skeleton: Skeleton) -> Result<Node> {
-    let radius = c.float()?;
-    c.comma();
-    c.eat_ident("strength");
-    let strength = c.float()?;
-    let mut mods = Mods::default();
-    while !c.eat_punct('}') {
-        let pos = c.pos();
-        if !modifier(c, &mut mods)? || mods.inverse {
-            return c.err(
-                pos,
-                "this item is not in the supported POV-Ray subset inside a blob component: expected a transform, texture, pigment, finish or `}`",
-            );
-        }
-    }
-    let mut p = Primitive {
-        skeleton,
-        potential: Potential::Quartic,
-        radius,
-        strength,
-        material: None,
-    };
-    if !mods.texture.is_empty() {
-        p.material = Some(material_name(
-            s,
-            &mods.texture,
-            mods.texture_name.as_deref(),
-        ));
-    }
-    let Some(m) = mods.transform else {
-        return Ok(Node::Primitive(p));
-    };
-    // A similarity (rotation, uniform scale, move) maps the component to
-    // another of the same kind, which keeps the blob exactly traceable.
-    let a = m.matrix3;
-    let ata = a.transpose() * a;
-    let s2 = ata.x_axis.x;
-    let similar = (ata - DMat3::from_diagonal(DVec3::splat(s2)))
-        .to_cols_array()
-        .iter()
-        .all(|v| v.abs() <= 1e-12 * s2);
-    if similar && s2 > 0.0 {
-        p.radius *= s2.sqrt();
-        p.skeleton = match p.skeleton {
-            Skeleton::Point { center } => Skeleton::Point {
-                center: m.transform_point3(center),
-            },
-            Skeleton::Segment { a, b } => Skeleton::Segment {
-                a: m.transform_point3(a),
-                b: m.transform_point3(b),
-            },
-            other => other,
-        };
-        return Ok(Node::Primitive(p));
-    }
-    Ok(transformed(Node::Primitive(p), &m))
 }

@@ -1,0 +1,347 @@
+//! The POV-Ray importer: what it builds from the subset, and every class of
+//! bad input: syntax, constructs outside the subset, undeclared names and
+//! impossible values, each with its message and location.
+
+use blobtree_field::{Node, Shape, Skeleton};
+use blobtree_scene::{parse, Format, Scene, SceneError};
+
+const HEAD: &str =
+    "#version 3.7;\ncamera { location <0, 0, -5> look_at <0, 0, 0> right -x*4/3 angle 50 }\n";
+
+fn ok(body: &str) -> Scene {
+    parse(&format!("{HEAD}{body}"), Format::Pov, "t.pov").unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The error's line, column and message for `HEAD` + `body`.
+fn err(body: &str) -> (usize, usize, String) {
+    let text = format!("{HEAD}{body}");
+    match parse(&text, Format::Pov, "t.pov").unwrap_err() {
+        e @ SceneError::Parse { .. } => {
+            let shown = e.to_string();
+            let SceneError::Parse {
+                file,
+                line,
+                column,
+                message,
+            } = e
+            else {
+                unreachable!()
+            };
+            assert_eq!(file, "t.pov");
+            assert_eq!(shown, format!("t.pov:{line}:{column}: {message}"));
+            (line, column, message)
+        }
+        e => panic!("expected a located parse error, got {e:?}"),
+    }
+}
+
+#[test]
+fn blob_components_and_threshold() {
+    let s = ok("blob { threshold 0.25 sphere { <1, 2, 3>, 1.5, 2 } cylinder { <0,0,0>, <0,1,0>, 0.5, strength -1 } }");
+    // The first blob's threshold is the scene's iso.
+    assert_eq!(s.iso, 0.25);
+    let Node::Blend { children } = &s.tree else {
+        panic!("{:?}", s.tree)
+    };
+    let Node::Primitive(p) = &children[0] else {
+        panic!()
+    };
+    assert_eq!(
+        p.skeleton,
+        Skeleton::Point {
+            center: glam::DVec3::new(1.0, 2.0, 3.0)
+        }
+    );
+    assert_eq!((p.radius, p.strength), (1.5, 2.0));
+    let Node::Primitive(q) = &children[1] else {
+        panic!()
+    };
+    assert!(matches!(q.skeleton, Skeleton::Segment { .. }));
+    assert_eq!(q.strength, -1.0);
+}
+
+#[test]
+fn second_blob_is_rescaled_to_the_first_threshold() {
+    let s = ok(
+        "blob { threshold 0.5 sphere { 0, 1, 1 } } blob { threshold 0.25 sphere { x*3, 1, 1 } }",
+    );
+    let Node::Union { children } = &s.tree else {
+        panic!()
+    };
+    let Node::Blend { children: second } = &children[1] else {
+        panic!()
+    };
+    let Node::Primitive(p) = &second[0] else {
+        panic!()
+    };
+    // S / 0.25 = S' / 0.5.
+    assert_eq!(p.strength, 2.0);
+}
+
+#[test]
+fn left_handed_cameras_mirror_the_world() {
+    let s = parse(
+        "camera { location <0, 1, -5> look_at <0, 0, 0> }\nsphere { <1, 0, 2>, 1 }\nlight_source { <3, 4, -5> color rgb 1 }",
+        Format::Pov,
+        "t.pov",
+    )
+    .unwrap();
+    assert_eq!(s.camera.position, glam::DVec3::new(0.0, 1.0, 5.0));
+    let blobtree_scene::Light::Point { position, .. } = &s.lights[0] else {
+        panic!()
+    };
+    assert_eq!(*position, glam::DVec3::new(3.0, 4.0, 5.0));
+    assert!(matches!(s.tree, Node::Transform { .. }));
+    // Default right <1.33, 0, 0> and direction <0, 0, 1>: fov 2·atan(2/3).
+    assert!((s.camera.fov - 2.0 * (2.0f64 / 3.0).atan().to_degrees()).abs() < 1e-12);
+}
+
+#[test]
+fn declared_objects_are_shared_and_textures_named() {
+    let s = ok("#declare T = texture { pigment { color rgb <1, 0, 0> } finish { ambient 0.2 diffuse 0.7 phong 0.5 } }\n#declare O = torus { 1, 0.25 texture { T } }\nobject { O translate x }\nobject { O rotate y*90 }\n");
+    let Node::Union { children } = &s.tree else {
+        panic!()
+    };
+    let (Node::Transform { child: a, .. }, Node::Transform { child: b, .. }) =
+        (&children[0], &children[1])
+    else {
+        panic!()
+    };
+    assert!(std::sync::Arc::ptr_eq(a, b), "instances share one child");
+    let Node::Shape(l) = a.as_ref() else { panic!() };
+    assert_eq!(
+        l.shape,
+        Shape::Torus {
+            major: 1.0,
+            minor: 0.25
+        }
+    );
+    assert_eq!(l.material.as_deref(), Some("T"));
+    let m = &s.materials["T"];
+    assert_eq!((m.ambient, m.diffuse, m.specular), (0.2, 0.7, 0.5));
+    assert_eq!(m.shininess, 160.0);
+}
+
+#[test]
+fn inverse_is_a_complement_and_textures_inherit() {
+    let s = ok("intersection { sphere { 0, 2 } sphere { 0, 1 inverse pigment { rgb <0, 1, 0> } } pigment { rgb <1, 0, 0> } }");
+    let Node::Intersection { children } = &s.tree else {
+        panic!()
+    };
+    let Node::Shape(outer) = &children[0] else {
+        panic!()
+    };
+    let Node::Complement { child } = &children[1] else {
+        panic!()
+    };
+    let Node::Shape(inner) = child.as_ref() else {
+        panic!()
+    };
+    assert_ne!(outer.material, inner.material);
+    assert_eq!(
+        s.materials[outer.material.as_deref().unwrap()].color,
+        glam::DVec3::X
+    );
+    assert_eq!(
+        s.materials[inner.material.as_deref().unwrap()].color,
+        glam::DVec3::Y
+    );
+}
+
+#[test]
+fn syntax_errors_are_located() {
+    // Lines 1-2 are HEAD; the body starts on line 3.
+    assert_eq!(
+        err("sphere { <0, 0 0>, 1 }"),
+        (
+            3,
+            16,
+            "expected `,` or `>` in a vector, found the number 0".into()
+        )
+    );
+    assert_eq!(
+        err("sphere <0, 0, 0>, 1 }"),
+        (3, 8, "expected `{`, found `<`".into())
+    );
+    assert_eq!(
+        err("sphere { <0, 0, 0>, 1\n"),
+        (
+            4,
+            1,
+            "expected a modifier of `sphere` or `}`, found the end of the file".into()
+        )
+    );
+    assert_eq!(
+        err("/* never closed\nsphere { 0, 1 }"),
+        (3, 1, "unterminated `/*` comment: expected `*/`".into())
+    );
+    assert_eq!(
+        err("sphere { 0, 1 } @"),
+        (3, 17, "unexpected character `@`".into())
+    );
+}
+
+#[test]
+fn unsupported_constructs_are_named() {
+    let (l, c, m) = err("isosurface { function { x } }");
+    assert_eq!((l, c), (3, 1));
+    assert!(
+        m.starts_with("`isosurface` is not in the supported POV-Ray subset"),
+        "{m}"
+    );
+    assert_eq!(
+        err("#include \"colors.inc\""),
+        (3, 1, "the directive `#include` is not in the supported POV-Ray subset (only #version, #declare and #local are)".into())
+    );
+    assert_eq!(
+        err("#macro M() #end"),
+        (3, 1, "the directive `#macro` is not in the supported POV-Ray subset (only #version, #declare and #local are)".into())
+    );
+    assert_eq!(
+        err("sphere { 0, 1 no_shadow }"),
+        (3, 15, "`no_shadow` is not in the supported POV-Ray subset inside `sphere`: expected a transform, texture, pigment, finish, inverse or `}`".into())
+    );
+    assert_eq!(
+        err("sphere { 0, 1 pigment { checker rgb 1 rgb 0 } }"),
+        (
+            3,
+            25,
+            "the pigment `checker` is not in the supported POV-Ray subset (a plain rgb colour)"
+                .into()
+        )
+    );
+    assert_eq!(
+        err("cylinder { 0, y, 1 open }"),
+        (
+            3,
+            20,
+            "an open `cylinder` is not in the supported POV-Ray subset (closed solids only)".into()
+        )
+    );
+    assert_eq!(
+        err("sphere { 0, 1 finish { brilliance 2 } }"),
+        (3, 24, "the finish item `brilliance` is not in the supported POV-Ray subset (ambient, diffuse, specular, roughness, phong, phong_size, reflection)".into())
+    );
+    assert_eq!(
+        err("global_settings { max_trace_level 5 } sphere { 0, 1 }"),
+        (3, 19, "the global setting `max_trace_level` is not in the supported POV-Ray subset (only assumed_gamma is)".into())
+    );
+    assert_eq!(
+        err("light_source { 0 color rgb 1 spotlight } sphere { 0, 1 }"),
+        (3, 30, "the light item `spotlight` is not in the supported POV-Ray subset (a point light with a colour and transforms)".into())
+    );
+    assert_eq!(
+        err("sphere { <sin(1), 0, 0>, 1 }"),
+        (
+            3,
+            11,
+            "the function `sin` is not in the supported POV-Ray subset".into()
+        )
+    );
+    assert_eq!(
+        err("sphere { 0, 1 pigment { color rgbf <1, 0, 0, 0.5> } }"),
+        (
+            3,
+            31,
+            "the colour form `rgbf` is not in the supported POV-Ray subset (rgb only)".into()
+        )
+    );
+}
+
+#[test]
+fn undeclared_names_are_located() {
+    assert_eq!(
+        err("sphere { Centre, 1 }"),
+        (
+            3,
+            10,
+            "`Centre` is not declared: expected a number or vector".into()
+        )
+    );
+    assert_eq!(
+        err("object { Tree }"),
+        (
+            3,
+            10,
+            "`Tree` is not declared: expected a declared object".into()
+        )
+    );
+    assert_eq!(
+        err("#declare R = 2;\nobject { R }"),
+        (4, 10, "`R` is a declared value, expected an object".into())
+    );
+    assert_eq!(
+        err("#declare O = sphere { 0, 1 }\nsphere { O, 1 }"),
+        (
+            4,
+            10,
+            "`O` is a declared object, expected a number or vector".into()
+        )
+    );
+    assert_eq!(
+        err("#declare O = sphere { 0, 1 }\nO"),
+        (
+            4,
+            1,
+            "the declared name `O` cannot stand alone: use `object { O }`".into()
+        )
+    );
+}
+
+#[test]
+fn impossible_values_are_refused_where_they_are() {
+    assert_eq!(
+        err("sphere { 0, -1 }"),
+        (
+            3,
+            1,
+            "sphere.shape.radius: expected a value > 0, got -1".into()
+        )
+    );
+    assert_eq!(
+        err("torus { 1, 0 }"),
+        (
+            3,
+            1,
+            "torus.shape.minor: expected a value > 0, got 0".into()
+        )
+    );
+    assert_eq!(
+        err("superellipsoid { <0, 1> }"),
+        (
+            3,
+            1,
+            "superellipsoid.shape.e: expected a value > 0, got 0".into()
+        )
+    );
+    assert_eq!(
+        err("blob { threshold 0 sphere { 0, 1, 1 } }"),
+        (3, 8, "expected a threshold > 0, got 0".into())
+    );
+    assert_eq!(
+        err("blob { sphere { 0, 0, 1 } }"),
+        (3, 8, "component.radius: expected a value > 0, got 0".into())
+    );
+    assert_eq!(
+        err("sphere { 0, 1 scale <1, 0, 1> }"),
+        (3, 15, "a scale by zero is singular: got [1, 0, 1]".into())
+    );
+    assert_eq!(
+        err("union { }"),
+        (
+            3,
+            1,
+            "an empty `union`: expected at least one object".into()
+        )
+    );
+    let text = "camera { location 0 look_at 0 }\nsphere { 0, 1 }";
+    let e = parse(text, Format::Pov, "t.pov").unwrap_err().to_string();
+    assert!(e.starts_with("t.pov:1:1: camera"), "{e}");
+    let e = parse("sphere { 0, 1 }", Format::Pov, "t.pov")
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "t.pov:1:16: the scene has no camera: expected `camera { ... }`"
+    );
+}
