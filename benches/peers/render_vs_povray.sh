@@ -1,34 +1,34 @@
 #!/usr/bin/env bash
-# blobtree render (whole process) against POV-Ray 3.7 (its own parse +
-# trace seconds) on the same blob scenes, 1280x960, 1 sample per pixel,
-# hard shadows, 2 threads, in one run. Medians of REPS runs.
+# blobtree render (whole process, .pov parsed by our importer) against
+# POV-Ray 3.7 (its own parse + trace seconds) on the very same .pov files
+# (data/pov), 1280x960, 1 sample per pixel, hard shadows, 2 threads, in
+# one run. Medians of REPS runs.
 #
-#   bash benches/peers/render_vs_povray.sh PATH/TO/peers [REPS]
+#   bash benches/peers/render_vs_povray.sh [REPS]
 #
 # Needs: apt-get install -y povray
 set -euo pipefail
-peers=${1:?usage: render_vs_povray.sh PEERS_DIR [REPS]}
-reps=${2:-5}
+reps=${1:-5}
 cd "$(dirname "$0")/../.."
 cargo build --release -q -p blobtree-cli
 out=$(mktemp -d)
-python3 - "$peers" "$reps" "$out" <<'PY'
+python3 - "$reps" "$out" <<'PY'
 import re, statistics, subprocess, sys, time
-peers, reps, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
-for n in (1000, 10000):
+reps, out = int(sys.argv[1]), sys.argv[2]
+for name in ("blobs_N1000", "blobs_N10000", "csg", "features"):
     pov, ours = [], []
     for _ in range(reps):
-        r = subprocess.run(["povray", f"+I{peers}/scenes/blobs_N{n}.pov", f"+O{out}/pov.png", "+W1280", "+H960",
+        r = subprocess.run(["povray", f"+Idata/pov/{name}.pov", f"+O{out}/pov.png", "+W1280", "+H960",
                             "-A", "-D", "+FN", "File_Gamma=1.0", "+WT2"], capture_output=True, text=True)
         log = r.stdout + r.stderr
         parse = float(re.search(r"Parse Time:.*\(([\d.]+) seconds\)", log).group(1))
         trace = float(re.search(r"Trace Time:.*\(([\d.]+) seconds\)", log).group(1))
         pov.append(parse + trace)
         t = time.perf_counter()
-        subprocess.run(["target/release/blobtree", "render", f"data/scenes/blobs_N{n}.ron", "--linear",
+        subprocess.run(["target/release/blobtree", "render", f"data/pov/{name}.pov", "--linear",
                         "--size", "1280x960", "--threads", "2", "-o", f"{out}/ours.png"], check=True, capture_output=True)
         ours.append(time.perf_counter() - t)
     p, o = statistics.median(pov), statistics.median(ours)
-    print(f"blobs_N{n} 1280x960 2 threads: POV-Ray parse+trace {p:.3f} s, blobtree whole process {o:.3f} s, ratio {o / p:.2f}")
+    print(f"{name}.pov 1280x960 2 threads: POV-Ray parse+trace {p:.3f} s, blobtree whole process {o:.3f} s, ratio {o / p:.2f}")
 PY
 rm -rf "$out"

@@ -27,7 +27,7 @@ enum Command {
     Check(check::Args),
     /// Print primitive counts, tree depth, surface bounds and field range.
     Info {
-        /// Scene file (.ron or .json); the built-in default scene when absent.
+        /// Scene file (.ron, .json, or a POV-Ray .pov); the built-in default scene when absent.
         scene: Option<PathBuf>,
     },
 }

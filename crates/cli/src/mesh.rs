@@ -9,7 +9,7 @@ use std::time::Instant;
 /// Options of `blobtree mesh`.
 #[derive(clap::Args)]
 pub(crate) struct Args {
-    /// Scene file (.ron or .json); the built-in default scene when absent.
+    /// Scene file (.ron, .json, or a POV-Ray .pov); the built-in default scene when absent.
     scene: Option<PathBuf>,
     /// Output mesh; the format comes from the extension (.glb, .gltf, .obj, .ply, .stl).
     #[arg(short, long)]
@@ -20,6 +20,32 @@ pub(crate) struct Args {
     /// Cell size instead of a resolution.
     #[arg(long)]
     cell_size: Option<f64>,
+    /// Mesh box as MINX,MINY,MINZ,MAXX,MAXY,MAXZ (default: the scene's, else
+    /// the field's support); needed for unbounded shapes such as planes.
+    #[arg(long, value_parser = parse_bounds, allow_hyphen_values = true)]
+    bounds: Option<blobtree_field::Aabb>,
+}
+
+fn parse_bounds(s: &str) -> Result<blobtree_field::Aabb, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("expected six numbers MINX,MINY,MINZ,MAXX,MAXY,MAXZ: {e}"))?;
+    if v.len() != 6 {
+        return Err(format!(
+            "expected six numbers MINX,MINY,MINZ,MAXX,MAXY,MAXZ, got {}",
+            v.len()
+        ));
+    }
+    let (lo, hi) = (
+        glam::DVec3::new(v[0], v[1], v[2]),
+        glam::DVec3::new(v[3], v[4], v[5]),
+    );
+    if !(lo.is_finite() && hi.is_finite() && lo.cmplt(hi).all()) {
+        return Err(format!("expected finite bounds with min < max, got {s}"));
+    }
+    Ok(blobtree_field::Aabb::new(lo, hi))
 }
 
 /// Memory the kernel says is available, in bytes.
@@ -45,10 +71,10 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     };
     let tree = scene.blob_tree();
     let field = blobtree_field::Field::compile(&tree)?;
-    let bounds = match scene.mesh.bounds {
+    let bounds = match a.bounds.or(scene.mesh.bounds) {
         Some(b) => b,
         None if field.support().is_finite() => field.support(),
-        None => bail!("{name}: the field is unbounded; give mesh.bounds in the scene"),
+        None => bail!("{name}: the field is unbounded; give --bounds or mesh.bounds in the scene"),
     };
     let resolution = match (a.resolution, a.cell_size) {
         (Some(r), _) => r,

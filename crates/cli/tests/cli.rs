@@ -179,6 +179,67 @@ fn mesh_exports_every_format_and_refuses_huge_resolutions() {
 }
 
 #[test]
+fn pov_scenes_render_mesh_and_check() {
+    let dir = std::env::temp_dir().join(format!("blobtree-pov-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("csg.png");
+    let (code, _, err) = blobtree(&[
+        "render",
+        "data/pov/csg.pov",
+        "--size",
+        "64x48",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(png.exists());
+    let glb = dir.join("csg.glb");
+    let (code, stdout, err) = blobtree(&[
+        "mesh",
+        "data/pov/csg.pov",
+        "-o",
+        glb.to_str().unwrap(),
+        "--resolution",
+        "64",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("closed and manifold"), "{stdout}");
+    let (code, stdout, err) = blobtree(&[
+        "check",
+        "data/pov/csg.pov",
+        glb.to_str().unwrap(),
+        "--resolution",
+        "64",
+        "--rays",
+        "2000",
+    ]);
+    assert_eq!(code, 0, "{stdout}{err}");
+    // The ground plane is unbounded: a box is needed, and then it closes.
+    let (code, _, err) = blobtree(&["mesh", "data/pov/features.pov", "-o", glb.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("give --bounds"), "{err}");
+    let (code, stdout, err) = blobtree(&[
+        "mesh",
+        "data/pov/features.pov",
+        "-o",
+        glb.to_str().unwrap(),
+        "--resolution",
+        "48",
+        "--bounds",
+        "-4,-1.5,-4,4,3,4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("closed and manifold"), "{stdout}");
+    let (code, _, err) = blobtree(&["render", "data/pov/iso.pov", "-o", png.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("iso.pov:17:1: `isosurface` is not in the supported"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn check_passes_a_good_mesh_and_fails_a_strict_bound() {
     let dir = std::env::temp_dir().join(format!("blobtree-check-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
