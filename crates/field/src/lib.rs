@@ -19,6 +19,7 @@
 extern crate self as blobtree_field;
 
 mod aabb;
+mod algebraic;
 mod bvh;
 mod compile;
 mod eval;
@@ -40,6 +41,9 @@ mod validate;
 mod warp;
 
 pub use aabb::Aabb;
+pub use algebraic::{
+    poly_along, poly_bound, poly_gradient, poly_value, Quadric, Term, MAX_POLY_DEGREE,
+};
 pub use compile::{CompileError, Field};
 pub use grid::Grid;
 pub use interval::Interval;

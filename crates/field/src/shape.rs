@@ -5,8 +5,9 @@
 //! the clamp at `w` (the shape's own size) gives it a finite support, so
 //! pruning and ray clipping work as they do for blobs.
 
+use crate::algebraic::{poly_bound, poly_gradient, poly_value};
 use crate::interval::{widen_down, widen_up};
-use crate::{Aabb, Interval};
+use crate::{Aabb, Interval, Quadric, Term};
 use glam::{DVec2, DVec3};
 
 /// An analytic solid.
@@ -70,6 +71,23 @@ pub enum Shape {
         /// North-south exponent (> 0).
         n: f64,
     },
+    /// A quadric `P(x) ≤ 0`, optionally cut to a box (then closed by it).
+    Quadric {
+        /// The quadric.
+        quadric: Quadric,
+        /// Keep only the part inside this box.
+        #[cfg_attr(feature = "serde", serde(default))]
+        clip: Option<Aabb>,
+    },
+    /// A polynomial surface `Σ c·xⁱyʲzᵏ ≤ 0` of degree ≤ 8, optionally cut
+    /// to a box (then closed by it).
+    Polynomial {
+        /// The terms.
+        terms: Vec<Term>,
+        /// Keep only the part inside this box.
+        #[cfg_attr(feature = "serde", serde(default))]
+        clip: Option<Aabb>,
+    },
 }
 
 /// A shape leaf of the tree: a shape and its material.
@@ -85,7 +103,7 @@ pub struct ShapeLeaf {
 }
 
 /// All shape kinds, for reports and coverage tests.
-pub const SHAPE_KINDS: [&str; 7] = [
+pub const SHAPE_KINDS: [&str; 9] = [
     "sphere",
     "box",
     "cylinder",
@@ -93,6 +111,8 @@ pub const SHAPE_KINDS: [&str; 7] = [
     "torus",
     "plane",
     "superellipsoid",
+    "quadric",
+    "polynomial",
 ];
 
 impl Shape {
@@ -106,6 +126,8 @@ impl Shape {
             Shape::Torus { .. } => "torus",
             Shape::Plane { .. } => "plane",
             Shape::Superellipsoid { .. } => "superellipsoid",
+            Shape::Quadric { .. } => "quadric",
+            Shape::Polynomial { .. } => "polynomial",
         }
     }
 
@@ -127,6 +149,9 @@ impl Shape {
             }
             Shape::Plane { .. } => Aabb::INFINITE,
             Shape::Superellipsoid { .. } => Aabb::cube(DVec3::ZERO, 1.0),
+            Shape::Quadric { clip, .. } | Shape::Polynomial { clip, .. } => {
+                clip.unwrap_or(Aabb::INFINITE)
+            }
         }
     }
 
@@ -146,11 +171,7 @@ impl Shape {
     pub fn distance(&self, x: DVec3) -> f64 {
         match *self {
             Shape::Sphere { center, radius } => (x - center).length() - radius,
-            Shape::Box { min, max } => {
-                let c = (min + max) * 0.5;
-                let q = (x - c).abs() - (max - min) * 0.5;
-                q.max(DVec3::ZERO).length() + q.max_element().min(0.0)
-            }
+            Shape::Box { min, max } => box_distance(min, max, x),
             Shape::Cylinder { base, cap, radius } => {
                 let (rho, h, len) = axial(x, base, cap);
                 box2(DVec2::new(rho - radius, (h - 0.5 * len).abs() - 0.5 * len))
@@ -170,6 +191,9 @@ impl Shape {
                 (normal.dot(x) - offset * l) / l
             }
             Shape::Superellipsoid { e, n } => super_gauge(x.abs(), e, n) - 1.0,
+            // Algebraic values, not distances; a clip box cuts by max.
+            Shape::Quadric { quadric, clip } => clipped(quadric.value(x), clip, x),
+            Shape::Polynomial { ref terms, clip } => clipped(poly_value(terms, x), clip, x),
         }
     }
 
@@ -178,20 +202,12 @@ impl Shape {
     pub fn distance_gradient(&self, x: DVec3) -> DVec3 {
         match *self {
             Shape::Sphere { center, .. } => (x - center).normalize_or_zero(),
-            Shape::Box { min, max } => {
-                let c = (min + max) * 0.5;
-                let d = x - c;
-                let q = d.abs() - (max - min) * 0.5;
-                let s = DVec3::select(d.cmplt(DVec3::ZERO), -DVec3::ONE, DVec3::ONE);
-                if q.max_element() > 0.0 {
-                    (q.max(DVec3::ZERO) * s).normalize_or_zero()
-                } else if q.x >= q.y && q.x >= q.z {
-                    DVec3::new(s.x, 0.0, 0.0)
-                } else if q.y >= q.z {
-                    DVec3::new(0.0, s.y, 0.0)
-                } else {
-                    DVec3::new(0.0, 0.0, s.z)
-                }
+            Shape::Box { min, max } => box_gradient(min, max, x),
+            Shape::Quadric { quadric, clip } => {
+                clipped_gradient(quadric.value(x), quadric.gradient(x), clip, x)
+            }
+            Shape::Polynomial { ref terms, clip } => {
+                clipped_gradient(poly_value(terms, x), poly_gradient(terms, x), clip, x)
             }
             Shape::Torus { major, .. } => {
                 let r = DVec2::new(x.x, x.z).length();
@@ -224,6 +240,16 @@ impl Shape {
                 widen_up(widen_up(super_gauge(hi, e, n)) * (1.0 + 1e-12)) - 1.0,
             );
         }
+        let clip_bound = |v: Interval, clip: Option<Aabb>| match clip {
+            None => v,
+            Some(c) => v.max(lipschitz_bound(|p| box_distance(c.min, c.max, p), b)),
+        };
+        if let Shape::Quadric { quadric, clip } = self {
+            return clip_bound(quadric.bound(b), *clip);
+        }
+        if let Shape::Polynomial { terms, clip } = self {
+            return clip_bound(poly_bound(terms, b), *clip);
+        }
         if let Shape::Plane { normal, offset } = *self {
             let n = normal / normal.length();
             let c = b.center();
@@ -233,11 +259,7 @@ impl Shape {
             return Interval::new(d - h - slack, d + h + slack);
         }
         // The others are exact distances, 1-Lipschitz.
-        let c = b.center();
-        let d = self.distance(c);
-        let h = b.half_diagonal();
-        let slack = 1e-12 * (1.0 + c.abs().max_element() + h + d.abs());
-        Interval::new(d - h - slack, d + h + slack)
+        lipschitz_bound(|p| self.distance(p), b)
     }
 }
 
@@ -296,6 +318,52 @@ impl ShapeLeaf {
             // Never used: an unbounded shape has no outside.
             iso - 1.0
         }
+    }
+}
+
+/// The interval of a 1-Lipschitz function over a box, from its centre.
+fn lipschitz_bound(f: impl Fn(DVec3) -> f64, b: &Aabb) -> Interval {
+    let c = b.center();
+    let d = f(c);
+    let h = b.half_diagonal();
+    let slack = 1e-12 * (1.0 + c.abs().max_element() + h + d.abs());
+    Interval::new(d - h - slack, d + h + slack)
+}
+
+fn box_distance(min: DVec3, max: DVec3, x: DVec3) -> f64 {
+    let c = (min + max) * 0.5;
+    let q = (x - c).abs() - (max - min) * 0.5;
+    q.max(DVec3::ZERO).length() + q.max_element().min(0.0)
+}
+
+fn box_gradient(min: DVec3, max: DVec3, x: DVec3) -> DVec3 {
+    let c = (min + max) * 0.5;
+    let d = x - c;
+    let q = d.abs() - (max - min) * 0.5;
+    let s = DVec3::select(d.cmplt(DVec3::ZERO), -DVec3::ONE, DVec3::ONE);
+    if q.max_element() > 0.0 {
+        (q.max(DVec3::ZERO) * s).normalize_or_zero()
+    } else if q.x >= q.y && q.x >= q.z {
+        DVec3::new(s.x, 0.0, 0.0)
+    } else if q.y >= q.z {
+        DVec3::new(0.0, s.y, 0.0)
+    } else {
+        DVec3::new(0.0, 0.0, s.z)
+    }
+}
+
+/// An algebraic value cut by a clip box: `max(P, sd_box)`.
+fn clipped(v: f64, clip: Option<Aabb>, x: DVec3) -> f64 {
+    match clip {
+        None => v,
+        Some(c) => v.max(box_distance(c.min, c.max, x)),
+    }
+}
+
+fn clipped_gradient(v: f64, g: DVec3, clip: Option<Aabb>, x: DVec3) -> DVec3 {
+    match clip {
+        Some(c) if box_distance(c.min, c.max, x) > v => box_gradient(c.min, c.max, x),
+        _ => g,
     }
 }
 
@@ -391,6 +459,33 @@ mod tests {
                 offset: 0.5,
             },
             Shape::Superellipsoid { e: 0.5, n: 2.5 },
+            Shape::Quadric {
+                quadric: Quadric::HyperboloidOne { a: 0.5, c: 0.8 },
+                clip: Some(Aabb::cube(DVec3::ZERO, 1.5)),
+            },
+            Shape::Polynomial {
+                terms: vec![
+                    Term {
+                        c: 1.0,
+                        x: 4,
+                        y: 0,
+                        z: 0,
+                    },
+                    Term {
+                        c: 1.0,
+                        x: 0,
+                        y: 2,
+                        z: 2,
+                    },
+                    Term {
+                        c: -1.0,
+                        x: 0,
+                        y: 0,
+                        z: 0,
+                    },
+                ],
+                clip: None,
+            },
         ]
     }
 

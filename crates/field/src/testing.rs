@@ -4,8 +4,8 @@
 #![allow(dead_code, missing_docs)]
 
 use blobtree_field::{
-    BlobTree, Node, Potential, Primitive, Shape, ShapeLeaf, Skeleton, Transform, Warp,
-    ALL_POTENTIALS, SHAPE_KINDS,
+    Aabb, BlobTree, Node, Potential, Primitive, Quadric, Shape, ShapeLeaf, Skeleton, Term,
+    Transform, Warp, ALL_POTENTIALS, SHAPE_KINDS,
 };
 use glam::DVec3;
 use std::sync::Arc;
@@ -190,6 +190,107 @@ pub fn shape(kind: &str, r: &mut Rng) -> Shape {
             e: r.range(0.2, 2.0),
             n: r.range(0.2, 2.0),
         },
+        "quadric" => {
+            let quadric = match r.next_u64() % 6 {
+                0 => Quadric::Cylinder {
+                    radius: r.range(0.3, 0.8),
+                },
+                1 => Quadric::Cone {
+                    slope: r.range(0.3, 1.2),
+                },
+                2 => Quadric::Paraboloid {
+                    k: r.range(0.3, 2.0),
+                },
+                3 => Quadric::HyperboloidOne {
+                    a: r.range(0.3, 0.8),
+                    c: r.range(0.5, 1.5),
+                },
+                4 => Quadric::HyperboloidTwo {
+                    a: r.range(0.3, 0.8),
+                    c: r.range(0.2, 0.8),
+                },
+                _ => {
+                    // An ellipsoid, turned and moved: x^T (R D R^T) x ...
+                    let m = glam::DMat3::from_euler(
+                        glam::EulerRot::XYZ,
+                        r.range(0.0, 3.0),
+                        r.range(0.0, 3.0),
+                        r.range(0.0, 3.0),
+                    );
+                    let d = glam::DMat3::from_diagonal(DVec3::new(
+                        r.range(0.8, 4.0),
+                        r.range(0.8, 4.0),
+                        r.range(0.8, 4.0),
+                    ));
+                    let a = m * d * m.transpose();
+                    let c = r.vec(0.3);
+                    let b = -(a * c);
+                    let k = c.dot(a * c) - 1.0;
+                    let mut q = [0.0; 16];
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            q[4 * i + j] = a.col(j)[i];
+                        }
+                        q[4 * i + 3] = b[i];
+                        q[12 + i] = b[i];
+                    }
+                    q[15] = k;
+                    Quadric::Matrix { q }
+                }
+            };
+            let clip = (r.unit() < 0.6).then(|| Aabb::new(-r.vec(0.3) - 1.0, r.vec(0.3) + 1.0));
+            Shape::Quadric { quadric, clip }
+        }
+        "polynomial" => {
+            // A rounded cube x⁴ + y⁴ + z⁴ − s⁴ with small mixed terms.
+            let s = r.range(0.6, 1.1);
+            let mut terms = vec![
+                Term {
+                    c: 1.0,
+                    x: 4,
+                    y: 0,
+                    z: 0,
+                },
+                Term {
+                    c: 1.0,
+                    x: 0,
+                    y: 4,
+                    z: 0,
+                },
+                Term {
+                    c: 1.0,
+                    x: 0,
+                    y: 0,
+                    z: 4,
+                },
+                Term {
+                    c: -s.powi(4),
+                    x: 0,
+                    y: 0,
+                    z: 0,
+                },
+            ];
+            terms.push(Term {
+                c: r.range(-0.3, 0.3),
+                x: 1,
+                y: 1,
+                z: 0,
+            });
+            terms.push(Term {
+                c: r.range(-0.2, 0.2),
+                x: 2,
+                y: 2,
+                z: 2,
+            });
+            terms.push(Term {
+                c: r.range(-0.1, 0.1),
+                x: 3,
+                y: 0,
+                z: 1,
+            });
+            let clip = (r.unit() < 0.3).then(|| Aabb::new(-r.vec(0.2) - 0.8, r.vec(0.2) + 0.8));
+            Shape::Polynomial { terms, clip }
+        }
         _ => unreachable!("unknown shape kind {kind}"),
     }
 }

@@ -196,6 +196,21 @@ fn validate_node(n: &Node, path: &str, depth: usize) -> Result<(), ModelError> {
 
 fn validate_shape(s: &Shape, path: &str) -> Result<(), ModelError> {
     match *s {
+        Shape::Quadric { quadric, ref clip } => {
+            if let Some(m) = quadric.parameter_error() {
+                return Err(err(path, "quadric", m));
+            }
+            clip_box(path, clip)
+        }
+        Shape::Polynomial {
+            ref terms,
+            ref clip,
+        } => {
+            if let Some(m) = crate::algebraic::poly_parameter_error(terms) {
+                return Err(err(path, "terms", m));
+            }
+            clip_box(path, clip)
+        }
         Shape::Sphere { center, radius } => {
             finite3(path, "center", center)?;
             positive(path, "radius", radius)
@@ -270,6 +285,19 @@ fn validate_shape(s: &Shape, path: &str) -> Result<(), ModelError> {
             }
             Ok(())
         }
+    }
+}
+
+fn clip_box(path: &str, clip: &Option<crate::Aabb>) -> Result<(), ModelError> {
+    match clip {
+        Some(b) if !(b.min.is_finite() && b.max.is_finite() && b.min.cmplt(b.max).all()) => {
+            Err(err(
+                path,
+                "clip",
+                format!("expected a finite box with min < max, got {b:?}"),
+            ))
+        }
+        _ => Ok(()),
     }
 }
 

@@ -250,6 +250,21 @@ fn analytic_shapes_mesh_to_their_volumes() {
             0.01,
         ),
     ];
+    let cases = cases.into_iter().chain([
+        // An infinite cylinder cut by a box: π r² h.
+        (
+            Shape::Quadric {
+                quadric: blobtree_field::Quadric::Cylinder { radius: 0.6 },
+                clip: Some(Aabb::new(
+                    DVec3::new(-1.0, -0.9, -1.0),
+                    DVec3::new(1.0, 1.1, 1.0),
+                )),
+            },
+            PI * 0.36 * 2.0,
+            2,
+            0.01,
+        ),
+    ]);
     for (shape, want, euler, tol) in cases {
         let kind = shape.kind();
         let tree = BlobTree {

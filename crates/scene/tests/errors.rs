@@ -286,3 +286,78 @@ fn builtin_default_scene_is_valid_and_varied() {
     assert!(negative >= 1);
     blobtree_field::Field::compile(&s.blob_tree()).unwrap();
 }
+
+/// `BASE` with its second primitive replaced by a shape leaf.
+fn with_shape(shape: &str) -> String {
+    edit(
+        "Primitive(skeleton: Point(center: (1.0, 0.0, 0.0)), potential: Quartic, radius: 1.0, material: \"red\")",
+        &format!("Shape(shape: {shape})"),
+        0,
+    )
+}
+
+#[test]
+fn shapes_parse_and_impossible_shapes_are_refused_where_they_are() {
+    for ok in [
+        "Sphere(center: (0.0, 0.0, 0.0), radius: 1.0)",
+        "Torus(major: 1.0, minor: 0.25)",
+        "Superellipsoid(e: 0.5, n: 2.0)",
+        "Quadric(quadric: HyperboloidOne(a: 0.5, c: 1.0), clip: (min: (-1.0, -1.0, -1.0), max: (1.0, 1.0, 1.0)))",
+        "Polynomial(terms: [(c: 1.0, x: 4), (c: 1.0, y: 4), (c: 1.0, z: 4), (c: -1.0)])",
+    ] {
+        parse(&with_shape(ok), Format::Ron, "ok.ron").unwrap_or_else(|e| panic!("{ok}: {e}"));
+    }
+    let cases = [
+        (
+            "Superellipsoid(e: 0.0, n: 2.0)",
+            "Superellipsoid(e: ",
+            "tree.children[1].shape.e",
+            "expected a value > 0, got 0",
+        ),
+        (
+            "Torus(major: 1.0, minor: -0.5)",
+            "minor: ",
+            "tree.children[1].shape.minor",
+            "expected a value > 0, got -0.5",
+        ),
+        (
+            "Polynomial(terms: [])",
+            "terms: ",
+            "tree.children[1].shape.terms",
+            "expected at least one term",
+        ),
+        (
+            "Polynomial(terms: [(c: 1.0, x: 9), (c: -1.0)])",
+            "terms: ",
+            "tree.children[1].shape.terms",
+            "degree 9 is above the limit of 8",
+        ),
+        (
+            "Quadric(quadric: Matrix(q: (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)))",
+            "quadric: ",
+            "tree.children[1].shape.quadric",
+            "q: degenerate quadric: the quadratic part is zero (a plane; use Plane)",
+        ),
+        (
+            "Quadric(quadric: Cone(slope: -1.0))",
+            "quadric: ",
+            "tree.children[1].shape.quadric",
+            "slope: expected a value > 0, got -1",
+        ),
+        (
+            "Box(min: (0.0, 0.0, 0.0), max: (1.0, -1.0, 1.0))",
+            ", max: ",
+            "tree.children[1].shape.max",
+            "expected max > min on every axis",
+        ),
+    ];
+    for (shape, at, want_path, want) in cases {
+        let t = with_shape(shape);
+        let (line, col, path, msg) = invalid(&t);
+        assert_eq!(path, want_path, "{shape}");
+        assert!(msg.starts_with(want), "{shape}: {msg}");
+        // The value right after `at`.
+        let (l, c) = pos(&t, at);
+        assert_eq!((line, col), (l, c + at.len()), "{shape}: {msg}");
+    }
+}

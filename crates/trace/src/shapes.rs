@@ -8,7 +8,7 @@ use crate::camera::Ray;
 use crate::intervals::{clean, End, Span, Spans};
 use crate::robust::clip_to_box;
 use crate::roots::{self, quadratic};
-use blobtree_field::{Shape, ShapeLeaf};
+use blobtree_field::{poly_along, Shape, ShapeLeaf};
 use glam::DVec3;
 
 /// Inside intervals of the shape along the ray within `[t0, t1]`, or
@@ -37,6 +37,13 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spa
             cand.push((p - o).dot(n) / dn);
         }
     };
+    // A clip box's faces are boundaries too.
+    if let Shape::Quadric { clip: Some(c), .. } | Shape::Polynomial { clip: Some(c), .. } = s {
+        for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
+            plane_hit(c.min, axis);
+            plane_hit(c.max, axis);
+        }
+    }
     match *s {
         Shape::Sphere { center, radius } => {
             let w = o - center;
@@ -92,9 +99,27 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spa
             let c = torus_quartic(o, d, major, minor);
             cand.extend(roots::real_roots(&c, 0.0, len));
         }
+        Shape::Quadric { quadric, .. } => {
+            let c = quadric.along(o, d);
+            cand.extend(roots::real_roots(&c, 0.0, len.min(root_bound(&c))));
+        }
+        Shape::Polynomial { ref terms, .. } => {
+            let c = poly_along(terms, o, d);
+            cand.extend(roots::real_roots(&c, 0.0, len.min(root_bound(&c))));
+        }
         Shape::Plane { .. } | Shape::Superellipsoid { .. } => unreachable!("handled above"),
     }
     Some(assemble(s, ray, a, z, o, &mut cand))
+}
+
+/// Cauchy's bound: every root of `c` has |t| below it (the whole line when
+/// `c` is constant).
+fn root_bound(c: &[f64]) -> f64 {
+    let n = roots::degree(c);
+    if n == 0 || c[n] == 0.0 {
+        return f64::INFINITY;
+    }
+    1.0 + c[..n].iter().fold(0.0f64, |m, k| m.max((k / c[n]).abs()))
 }
 
 /// Coefficients (ascending) of the torus quartic along `o + s d`:
@@ -134,7 +159,13 @@ fn assemble(s: &Shape, ray: &Ray, a: f64, z: f64, o: DVec3, cand: &mut Vec<f64>)
         if next <= prev {
             continue;
         }
-        let inside = s.distance(at(0.5 * (prev + next))) < 0.0;
+        // Past the last candidate the sign holds: any finite point will do.
+        let mid = if next.is_finite() {
+            0.5 * (prev + next)
+        } else {
+            2.0 * prev + 1.0
+        };
+        let inside = s.distance(at(mid)) < 0.0;
         match (inside, open) {
             (true, None) => {
                 open = Some(if prev == 0.0 {

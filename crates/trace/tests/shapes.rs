@@ -3,7 +3,7 @@
 //! central differences, and no self-hits (acne) from spawned rays.
 
 use blobtree_field::testing::{random_shape_node, shape, shape_csg_model, Rng};
-use blobtree_field::{BlobTree, Node, Shape, ShapeLeaf, SHAPE_KINDS};
+use blobtree_field::{Aabb, BlobTree, Node, Quadric, Shape, ShapeLeaf, Term, SHAPE_KINDS};
 use blobtree_trace::{Ray, Tracer};
 use glam::DVec3;
 
@@ -123,6 +123,107 @@ fn hits_match_closed_forms() {
     close(
         &ts(&plane, DVec3::new(0.0, -3.0, 0.0), DVec3::Y),
         &[(0.0, 4.0)],
+    );
+    // Quadrics about y, crossed along x at height y = 0.5.
+    let q = |quadric| {
+        leaf(Shape::Quadric {
+            quadric,
+            clip: None,
+        })
+    };
+    let at = DVec3::new(-5.0, 0.5, 0.0);
+    close(
+        &ts(&q(Quadric::Cylinder { radius: 0.75 }), at, x),
+        &[(4.25, 5.75)],
+    );
+    close(&ts(&q(Quadric::Cone { slope: 2.0 }), at, x), &[(4.0, 6.0)]);
+    close(
+        &ts(&q(Quadric::Paraboloid { k: 2.0 }), at, x),
+        &[(4.0, 6.0)],
+    );
+    let w = (0.25f64 * (1.0 + 0.25)).sqrt();
+    close(
+        &ts(&q(Quadric::HyperboloidOne { a: 0.5, c: 1.0 }), at, x),
+        &[(5.0 - w, 5.0 + w)],
+    );
+    // Two sheets: inside beyond |y| = c along the axis, to the ray's end.
+    close(
+        &ts(
+            &q(Quadric::HyperboloidTwo { a: 1.0, c: 2.0 }),
+            DVec3::new(0.0, -5.0, 0.0),
+            DVec3::Y,
+        ),
+        &[(0.0, 3.0), (7.0, 100.0)],
+    );
+    // The same cylinder cut by a box: caps at y = ±1.
+    let cut = leaf(Shape::Quadric {
+        quadric: Quadric::Cylinder { radius: 0.75 },
+        clip: Some(Aabb::new(DVec3::splat(-1.0), DVec3::splat(1.0))),
+    });
+    close(
+        &ts(&cut, DVec3::new(0.1, -5.0, 0.0), DVec3::Y),
+        &[(4.0, 6.0)],
+    );
+    // x⁴ + y⁴ + z⁴ = 1 crossed along x: |x| = 1; and at y = 0.5,
+    // x = (1 − 1/16)^(1/4).
+    let quartic = leaf(Shape::Polynomial {
+        terms: vec![
+            Term {
+                c: 1.0,
+                x: 4,
+                y: 0,
+                z: 0,
+            },
+            Term {
+                c: 1.0,
+                x: 0,
+                y: 4,
+                z: 0,
+            },
+            Term {
+                c: 1.0,
+                x: 0,
+                y: 0,
+                z: 4,
+            },
+            Term {
+                c: -1.0,
+                x: 0,
+                y: 0,
+                z: 0,
+            },
+        ],
+        clip: None,
+    });
+    close(&ts(&quartic, from, x), &[(4.0, 6.0)]);
+    let w = (1.0f64 - 1.0 / 16.0).powf(0.25);
+    close(&ts(&quartic, at, x), &[(5.0 - w, 5.0 + w)]);
+    // Degree 8 (Laguerre): (x² + y² + z²)⁴ = 1.5⁸ is the sphere of radius 1.5.
+    let mut terms = Vec::new();
+    for i in 0..=4u32 {
+        for j in 0..=4 - i {
+            let k = 4 - i - j;
+            let f = |n: u32| (1..=n).product::<u32>() as f64;
+            terms.push(Term {
+                c: f(4) / (f(i) * f(j) * f(k)),
+                x: 2 * i,
+                y: 2 * j,
+                z: 2 * k,
+            });
+        }
+    }
+    terms.push(Term {
+        c: -1.5f64.powi(8),
+        x: 0,
+        y: 0,
+        z: 0,
+    });
+    let octic = leaf(Shape::Polynomial { terms, clip: None });
+    let got = ts(&octic, from, x);
+    assert_eq!(got.len(), 1, "{got:?}");
+    assert!(
+        (got[0].0 - 3.5).abs() < 1e-9 && (got[0].1 - 6.5).abs() < 1e-9,
+        "{got:?}"
     );
     // A super-ellipsoid with e = n = 1 is the unit sphere (robust path).
     let got = ts(&leaf(Shape::Superellipsoid { e: 1.0, n: 1.0 }), from, x);
