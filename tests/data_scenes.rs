@@ -23,6 +23,7 @@ fn data_scenes_load_compile_and_cover_every_kind() {
     let mut potentials = BTreeSet::new();
     let mut nodes = BTreeSet::new();
     let mut warps = BTreeSet::new();
+    let mut shapes = BTreeSet::new();
     let files = scenes();
     assert!(files.len() >= 3, "{files:?}");
     for path in &files {
@@ -33,6 +34,7 @@ fn data_scenes_load_compile_and_cover_every_kind() {
         skeletons.extend(stats.skeletons.keys().copied());
         potentials.extend(stats.potentials.keys().copied());
         nodes.extend(stats.nodes.keys().copied());
+        shapes.extend(stats.shapes.keys().copied());
         collect_warps(&tree.root, &mut warps);
         // The compiled field agrees with the reference walk on the scene.
         let reference = Reference::new(&tree);
@@ -93,6 +95,32 @@ fn data_scenes_load_compile_and_cover_every_kind() {
         ])
     );
     assert_eq!(got(&warps), want(&["bend", "taper", "twist"]));
+    assert_eq!(got(&shapes), want(&blobtree::field::SHAPE_KINDS));
+}
+
+/// The gallery scene renders (every shape visible) and meshes closed.
+#[test]
+fn shape_gallery_renders_and_meshes() {
+    use blobtree::trace::{render, RenderSettings, Tracer};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenes/shapes.ron");
+    let scene = blobtree::scene::load(&path).unwrap();
+    let tracer = Tracer::new(&scene.blob_tree()).unwrap();
+    let settings = RenderSettings {
+        width: 96,
+        height: 54,
+        samples: 1,
+        max_depth: 2,
+        threads: None,
+    };
+    let img = render(&tracer, &scene.shading(), &settings, &|_| {}).unwrap();
+    // The plane fills the lower frame; the shapes stand above it.
+    assert!(img.depth.iter().filter(|d| d.is_finite()).count() > 96 * 54 / 2);
+    let field = tracer.field();
+    let bounds = scene.mesh.bounds.unwrap();
+    let mesh = blobtree::mesh::polygonize(field, &bounds, 64, None, &|_, _| {}).unwrap();
+    let t = mesh.topology();
+    assert!(t.is_closed_manifold(), "{t:?}");
+    assert!(t.triangles > 10_000, "{t:?}");
 }
 
 fn collect_warps(n: &blobtree::Node, out: &mut BTreeSet<&'static str>) {
