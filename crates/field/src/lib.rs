@@ -32,6 +32,7 @@ mod prune;
 mod reference;
 mod shape;
 mod skeleton;
+mod superquadric;
 mod surface;
 #[cfg(feature = "testing")]
 #[doc(hidden)]

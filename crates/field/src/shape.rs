@@ -7,6 +7,10 @@
 
 use crate::algebraic::{poly_bound, poly_gradient, poly_value};
 use crate::interval::{widen_down, widen_up};
+use crate::superquadric::{
+    ratio_ellipsoid, super_gauge, super_hyperboloid, super_hyperboloid_bound, super_toroid,
+    super_toroid_bound, widened,
+};
 use crate::{Aabb, Interval, Quadric, Term};
 use glam::{DVec2, DVec3};
 
@@ -71,6 +75,44 @@ pub enum Shape {
         /// North-south exponent (> 0).
         n: f64,
     },
+    /// Barr's super-toroid about +y: a tube of radius `minor` around the
+    /// circle of radius `major`, squared off by the exponents (e around the
+    /// axis, n across the tube; 1 and 1 make the torus).
+    SuperToroid {
+        /// Radius of the centre circle (≥ 0).
+        major: f64,
+        /// Radius of the tube (> 0).
+        minor: f64,
+        /// Exponent around the axis (> 0).
+        e: f64,
+        /// Exponent across the tube (> 0).
+        n: f64,
+    },
+    /// Barr's super-hyperboloid about +y, of one sheet
+    /// `ρ^(2/n) − |y|^(2/n) ≤ 1` or two `|y|^(2/n) − ρ^(2/n) ≥ 1`, with
+    /// `ρ = (|x|^(2/e) + |z|^(2/e))^(e/2)`; optionally cut to a box.
+    SuperHyperboloid {
+        /// Exponent around the axis (> 0).
+        e: f64,
+        /// Exponent along the axis (> 0).
+        n: f64,
+        /// Two sheets instead of one.
+        #[cfg_attr(feature = "serde", serde(default))]
+        two_sheets: bool,
+        /// Keep only the part inside this box.
+        #[cfg_attr(feature = "serde", serde(default))]
+        clip: Option<Aabb>,
+    },
+    /// Blanc & Schlick's ratio-ellipsoid in the unit cube: the
+    /// super-ellipsoid with each power replaced by the rational
+    /// `g_p(t) = t / (p + (1 − p) t)`: `g_n(g_e(x²) + g_e(y²)) + g_n(z²) ≤ 1`.
+    /// p < 1 is boxy, p > 1 pinched, 1 and 1 the unit sphere.
+    RatioEllipsoid {
+        /// Parameter in x and y (> 0).
+        e: f64,
+        /// Parameter along z (> 0).
+        n: f64,
+    },
     /// A quadric `P(x) ≤ 0`, optionally cut to a box (then closed by it).
     Quadric {
         /// The quadric.
@@ -103,7 +145,7 @@ pub struct ShapeLeaf {
 }
 
 /// All shape kinds, for reports and coverage tests.
-pub const SHAPE_KINDS: [&str; 9] = [
+pub const SHAPE_KINDS: [&str; 12] = [
     "sphere",
     "box",
     "cylinder",
@@ -111,6 +153,9 @@ pub const SHAPE_KINDS: [&str; 9] = [
     "torus",
     "plane",
     "superellipsoid",
+    "supertoroid",
+    "superhyperboloid",
+    "ratioellipsoid",
     "quadric",
     "polynomial",
 ];
@@ -126,6 +171,9 @@ impl Shape {
             Shape::Torus { .. } => "torus",
             Shape::Plane { .. } => "plane",
             Shape::Superellipsoid { .. } => "superellipsoid",
+            Shape::SuperToroid { .. } => "supertoroid",
+            Shape::SuperHyperboloid { .. } => "superhyperboloid",
+            Shape::RatioEllipsoid { .. } => "ratioellipsoid",
             Shape::Quadric { .. } => "quadric",
             Shape::Polynomial { .. } => "polynomial",
         }
@@ -148,10 +196,16 @@ impl Shape {
                 Aabb::new(DVec3::new(-r, -minor, -r), DVec3::new(r, minor, r))
             }
             Shape::Plane { .. } => Aabb::INFINITE,
-            Shape::Superellipsoid { .. } => Aabb::cube(DVec3::ZERO, 1.0),
-            Shape::Quadric { clip, .. } | Shape::Polynomial { clip, .. } => {
-                clip.unwrap_or(Aabb::INFINITE)
+            Shape::Superellipsoid { .. } | Shape::RatioEllipsoid { .. } => {
+                Aabb::cube(DVec3::ZERO, 1.0)
             }
+            Shape::SuperToroid { major, minor, .. } => {
+                let r = major + minor;
+                Aabb::new(DVec3::new(-r, -minor, -r), DVec3::new(r, minor, r))
+            }
+            Shape::Quadric { clip, .. }
+            | Shape::Polynomial { clip, .. }
+            | Shape::SuperHyperboloid { clip, .. } => clip.unwrap_or(Aabb::INFINITE),
         }
     }
 
@@ -191,6 +245,14 @@ impl Shape {
                 (normal.dot(x) - offset * l) / l
             }
             Shape::Superellipsoid { e, n } => super_gauge(x.abs(), e, n) - 1.0,
+            Shape::SuperToroid { major, minor, e, n } => super_toroid(x, major, minor, e, n),
+            Shape::SuperHyperboloid {
+                e,
+                n,
+                two_sheets,
+                clip,
+            } => clipped(super_hyperboloid(x, e, n, two_sheets), clip, x),
+            Shape::RatioEllipsoid { e, n } => ratio_ellipsoid(x.abs(), e, n),
             // Algebraic values, not distances; a clip box cuts by max.
             Shape::Quadric { quadric, clip } => clipped(quadric.value(x), clip, x),
             Shape::Polynomial { ref terms, clip } => clipped(poly_value(terms, x), clip, x),
@@ -219,7 +281,12 @@ impl Shape {
                 DVec3::new(q.x * x.x / r, q.y, q.x * x.z / r) / l
             }
             Shape::Plane { normal, .. } => normal.normalize(),
-            Shape::Cylinder { .. } | Shape::Cone { .. } | Shape::Superellipsoid { .. } => {
+            Shape::Cylinder { .. }
+            | Shape::Cone { .. }
+            | Shape::Superellipsoid { .. }
+            | Shape::SuperToroid { .. }
+            | Shape::SuperHyperboloid { .. }
+            | Shape::RatioEllipsoid { .. } => {
                 let h = 1e-7 * (1.0 + x.abs().max_element());
                 let d =
                     |e: DVec3| (self.distance(x + e * h) - self.distance(x - e * h)) / (2.0 * h);
@@ -230,20 +297,33 @@ impl Shape {
 
     /// A conservative interval of [`Shape::distance`] over a box.
     pub fn distance_bound(&self, b: &Aabb) -> Interval {
-        if let Shape::Superellipsoid { e, n } = *self {
-            // The gauge grows with |x|, |y|, |z|: its extremes over the box
-            // are at the box's nearest and farthest points from each axis.
-            let lo = DVec3::ZERO.max(b.min).max(-b.max);
-            let hi = b.min.abs().max(b.max.abs());
-            return Interval::new(
-                widen_down(widen_down(super_gauge(lo, e, n)) * (1.0 - 1e-12)) - 1.0,
-                widen_up(widen_up(super_gauge(hi, e, n)) * (1.0 + 1e-12)) - 1.0,
-            );
-        }
+        // The superquadrics grow with |x|, |y|, |z| (or |ρ − R|): their
+        // extremes over the box are at its nearest and farthest points from
+        // each axis.
+        let lo = DVec3::ZERO.max(b.min).max(-b.max);
+        let hi = b.min.abs().max(b.max.abs());
         let clip_bound = |v: Interval, clip: Option<Aabb>| match clip {
             None => v,
             Some(c) => v.max(lipschitz_bound(|p| box_distance(c.min, c.max, p), b)),
         };
+        match *self {
+            Shape::Superellipsoid { e, n } => {
+                return widened(super_gauge(lo, e, n) - 1.0, super_gauge(hi, e, n) - 1.0)
+            }
+            Shape::RatioEllipsoid { e, n } => {
+                return widened(ratio_ellipsoid(lo, e, n), ratio_ellipsoid(hi, e, n))
+            }
+            Shape::SuperToroid { major, minor, e, n } => {
+                return super_toroid_bound(lo, hi, major, minor, e, n)
+            }
+            Shape::SuperHyperboloid {
+                e,
+                n,
+                two_sheets,
+                clip,
+            } => return clip_bound(super_hyperboloid_bound(lo, hi, e, n, two_sheets), clip),
+            _ => {}
+        }
         if let Shape::Quadric { quadric, clip } = self {
             return clip_bound(quadric.bound(b), *clip);
         }
@@ -411,20 +491,6 @@ fn cone_distance(x: DVec3, a: DVec3, ra: f64, b: DVec3, rb: f64) -> f64 {
         .sqrt()
 }
 
-/// The super-ellipsoid's gauge at a point of the positive octant.
-fn super_gauge(a: DVec3, e: f64, n: f64) -> f64 {
-    // Homogeneous of degree 1: factor out the largest coordinate so the
-    // powers neither overflow nor underflow.
-    let m = a.max_element();
-    if m == 0.0 {
-        return 0.0;
-    }
-    let a = a / m;
-    let xy = a.x.powf(2.0 / e) + a.y.powf(2.0 / e);
-    let g = xy.powf(e / n) + a.z.powf(2.0 / n);
-    m * g.powf(n / 2.0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -459,6 +525,19 @@ mod tests {
                 offset: 0.5,
             },
             Shape::Superellipsoid { e: 0.5, n: 2.5 },
+            Shape::SuperToroid {
+                major: 1.0,
+                minor: 0.3,
+                e: 0.5,
+                n: 2.0,
+            },
+            Shape::SuperHyperboloid {
+                e: 0.6,
+                n: 1.5,
+                two_sheets: false,
+                clip: Some(Aabb::cube(DVec3::ZERO, 1.2)),
+            },
+            Shape::RatioEllipsoid { e: 0.3, n: 2.0 },
             Shape::Quadric {
                 quadric: Quadric::HyperboloidOne { a: 0.5, c: 0.8 },
                 clip: Some(Aabb::cube(DVec3::ZERO, 1.5)),

@@ -190,6 +190,22 @@ pub fn shape(kind: &str, r: &mut Rng) -> Shape {
             e: r.range(0.2, 2.0),
             n: r.range(0.2, 2.0),
         },
+        "supertoroid" => Shape::SuperToroid {
+            major: r.range(0.5, 1.0),
+            minor: r.range(0.15, 0.4),
+            e: r.range(0.3, 2.0),
+            n: r.range(0.3, 2.0),
+        },
+        "superhyperboloid" => Shape::SuperHyperboloid {
+            e: r.range(0.4, 2.0),
+            n: r.range(0.4, 2.0),
+            two_sheets: r.unit() < 0.5,
+            clip: (r.unit() < 0.7).then(|| Aabb::new(-r.vec(0.3) - 1.0, r.vec(0.3) + 1.0)),
+        },
+        "ratioellipsoid" => Shape::RatioEllipsoid {
+            e: r.range(0.1, 3.0),
+            n: r.range(0.1, 3.0),
+        },
         "quadric" => {
             let quadric = match r.next_u64() % 6 {
                 0 => Quadric::Cylinder {

@@ -271,21 +271,39 @@ fn validate_shape(s: &Shape, path: &str) -> Result<(), ModelError> {
             }
             Ok(())
         }
-        Shape::Superellipsoid { e, n } => {
-            for (f, v) in [("e", e), ("n", n)] {
-                positive(path, f, v)?;
-                // Beyond these the powers 2/e, 2/n under- or overflow.
-                if !(1e-3..=1e3).contains(&v) {
-                    return Err(err(
-                        path,
-                        f,
-                        format!("expected an exponent in [0.001, 1000], got {v}"),
-                    ));
-                }
+        Shape::SuperToroid { major, minor, e, n } => {
+            finite(path, "major", major)?;
+            if major < 0.0 {
+                return Err(err(
+                    path,
+                    "major",
+                    format!("expected a radius >= 0, got {major}"),
+                ));
             }
-            Ok(())
+            positive(path, "minor", minor)?;
+            exponents(path, e, n)
+        }
+        Shape::SuperHyperboloid { e, n, ref clip, .. } => {
+            exponents(path, e, n)?;
+            clip_box(path, clip)
+        }
+        Shape::Superellipsoid { e, n } | Shape::RatioEllipsoid { e, n } => exponents(path, e, n),
+    }
+}
+
+fn exponents(path: &str, e: f64, n: f64) -> Result<(), ModelError> {
+    for (f, v) in [("e", e), ("n", n)] {
+        positive(path, f, v)?;
+        // Beyond these the powers 2/e, 2/n under- or overflow.
+        if !(1e-3..=1e3).contains(&v) {
+            return Err(err(
+                path,
+                f,
+                format!("expected an exponent in [0.001, 1000], got {v}"),
+            ));
         }
     }
+    Ok(())
 }
 
 fn clip_box(path: &str, clip: &Option<crate::Aabb>) -> Result<(), ModelError> {

@@ -251,6 +251,24 @@ fn analytic_shapes_mesh_to_their_volumes() {
         ),
     ];
     let cases = cases.into_iter().chain([
+        // Unit exponents: the torus and the unit sphere.
+        (
+            Shape::SuperToroid {
+                major: 1.0,
+                minor: 0.35,
+                e: 1.0,
+                n: 1.0,
+            },
+            2.0 * PI * PI * 0.35 * 0.35,
+            0,
+            0.005,
+        ),
+        (
+            Shape::RatioEllipsoid { e: 1.0, n: 1.0 },
+            4.0 / 3.0 * PI,
+            2,
+            0.005,
+        ),
         // An infinite cylinder cut by a box: π r² h.
         (
             Shape::Quadric {

@@ -12,10 +12,14 @@ use blobtree_field::{poly_along, Shape, ShapeLeaf};
 use glam::DVec3;
 
 /// Inside intervals of the shape along the ray within `[t0, t1]`, or
-/// `None` for the shapes traced robustly (the super-ellipsoid).
+/// `None` for the shapes traced robustly (the superquadrics).
 pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spans> {
     let s = &leaf.shape;
-    if let Shape::Superellipsoid { .. } = s {
+    if let Shape::Superellipsoid { .. }
+    | Shape::SuperToroid { .. }
+    | Shape::SuperHyperboloid { .. }
+    | Shape::RatioEllipsoid { .. } = s
+    {
         return None;
     }
     if let Shape::Plane { normal, offset } = *s {
@@ -107,7 +111,7 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spa
             let c = poly_along(terms, o, d);
             cand.extend(roots::real_roots(&c, 0.0, len.min(root_bound(&c))));
         }
-        Shape::Plane { .. } | Shape::Superellipsoid { .. } => unreachable!("handled above"),
+        _ => unreachable!("handled above"),
     }
     Some(assemble(s, ray, a, z, o, &mut cand))
 }

@@ -127,7 +127,11 @@ fn build(
             None => robust_node(n, iso)?,
         },
         Node::Shape(l) => match l.shape {
-            Shape::Superellipsoid { .. } => robust_node(n, iso)?,
+            // Traced through their monotone bounds.
+            Shape::Superellipsoid { .. }
+            | Shape::SuperToroid { .. }
+            | Shape::SuperHyperboloid { .. }
+            | Shape::RatioEllipsoid { .. } => robust_node(n, iso)?,
             _ => TNode::Shape(l.clone()),
         },
         Node::Blend { children } => {

@@ -232,6 +232,48 @@ fn hits_match_closed_forms() {
         (got[0].0 - 4.0).abs() < 1e-9 && (got[0].1 - 6.0).abs() < 1e-9,
         "{got:?}"
     );
+    // Unit exponents give the classical shapes (robust path, 1e-9).
+    let near = |got: Vec<(f64, f64)>, want: &[(f64, f64)]| {
+        assert_eq!(got.len(), want.len(), "{got:?} vs {want:?}");
+        for (g, w) in got.iter().zip(want) {
+            assert!(
+                (g.0 - w.0).abs() < 1e-9 && (g.1 - w.1).abs() < 1e-9,
+                "{got:?} vs {want:?}"
+            );
+        }
+    };
+    let st = leaf(Shape::SuperToroid {
+        major: 2.0,
+        minor: 0.5,
+        e: 1.0,
+        n: 1.0,
+    });
+    near(ts(&st, from, x), &[(2.5, 3.5), (6.5, 7.5)]);
+    let sh = leaf(Shape::SuperHyperboloid {
+        e: 1.0,
+        n: 1.0,
+        two_sheets: false,
+        clip: None,
+    });
+    let w = (1.0f64 + 0.25).sqrt();
+    near(ts(&sh, at, x), &[(5.0 - w, 5.0 + w)]);
+    near(
+        ts(&leaf(Shape::RatioEllipsoid { e: 1.0, n: 1.0 }), from, x),
+        &[(4.0, 6.0)],
+    );
+    // A boxy super-toroid (e, n → 0) fills its square tube: |y| ≤ r at x = ±R.
+    let boxy = leaf(Shape::SuperToroid {
+        major: 2.0,
+        minor: 0.5,
+        e: 0.05,
+        n: 0.05,
+    });
+    let got = ts(&boxy, DVec3::new(2.45, -5.0, 0.0), DVec3::Y);
+    assert_eq!(got.len(), 1);
+    assert!(
+        (got[0].0 - 4.5).abs() < 1e-3 && (got[0].1 - 5.5).abs() < 1e-3,
+        "{got:?}"
+    );
     // Exponents near 0 give the cube: |x| ≤ 1.
     let got = ts(
         &leaf(Shape::Superellipsoid { e: 0.05, n: 0.05 }),
