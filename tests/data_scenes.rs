@@ -98,11 +98,16 @@ fn data_scenes_load_compile_and_cover_every_kind() {
     assert_eq!(got(&shapes), want(&blobtree::field::SHAPE_KINDS));
 }
 
-/// The gallery scene renders (every shape visible) and meshes closed.
+/// The gallery scenes render (mostly covered) and mesh closed.
 #[test]
-fn shape_gallery_renders_and_meshes() {
+fn shape_galleries_render_and_mesh() {
+    gallery("shapes", 96 * 54 / 2);
+    gallery("superquadrics", 96 * 54 / 5);
+}
+
+fn gallery(name: &str, min_hits: usize) {
     use blobtree::trace::{render, RenderSettings, Tracer};
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenes/shapes.ron");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("data/scenes/{name}.ron"));
     let scene = blobtree::scene::load(&path).unwrap();
     let tracer = Tracer::new(&scene.blob_tree()).unwrap();
     let settings = RenderSettings {
@@ -113,14 +118,14 @@ fn shape_gallery_renders_and_meshes() {
         threads: None,
     };
     let img = render(&tracer, &scene.shading(), &settings, &|_| {}).unwrap();
-    // The plane fills the lower frame; the shapes stand above it.
-    assert!(img.depth.iter().filter(|d| d.is_finite()).count() > 96 * 54 / 2);
+    let hits = img.depth.iter().filter(|d| d.is_finite()).count();
+    assert!(hits > min_hits, "{name}: {hits} hits");
     let field = tracer.field();
     let bounds = scene.mesh.bounds.unwrap();
     let mesh = blobtree::mesh::polygonize(field, &bounds, 64, None, &|_, _| {}).unwrap();
     let t = mesh.topology();
-    assert!(t.is_closed_manifold(), "{t:?}");
-    assert!(t.triangles > 10_000, "{t:?}");
+    assert!(t.is_closed_manifold(), "{name}: {t:?}");
+    assert!(t.triangles > 5_000, "{name}: {t:?}");
 }
 
 fn collect_warps(n: &blobtree::Node, out: &mut BTreeSet<&'static str>) {

@@ -106,7 +106,7 @@ pub enum Shape {
     /// Blanc & Schlick's ratio-ellipsoid in the unit cube: the
     /// super-ellipsoid with each power replaced by the rational
     /// `g_p(t) = t / (p + (1 − p) t)`: `g_n(g_e(x²) + g_e(y²)) + g_n(z²) ≤ 1`.
-    /// p < 1 is boxy, p > 1 pinched, 1 and 1 the unit sphere.
+    /// p < 1 is pinched, p > 1 boxy, 1 and 1 the unit sphere.
     RatioEllipsoid {
         /// Parameter in x and y (> 0).
         e: f64,

@@ -83,7 +83,8 @@ pub(crate) fn super_hyperboloid_bound(lo: DVec3, hi: DVec3, e: f64, n: f64, two:
 }
 
 /// Blanc & Schlick's rational stand-in for a power: `t / (p + (1 − p) t)`
-/// on [0, 1], from 0 to 1, boxy for small p and pinched for large p.
+/// on [0, 1], from 0 to 1: it rises early for small p (pinched shapes) and
+/// late for large p (boxy shapes).
 fn ratio(p: f64, t: f64) -> f64 {
     t / (p + (1.0 - p) * t)
 }
