@@ -101,11 +101,12 @@ fn data_scenes_load_compile_and_cover_every_kind() {
 /// The gallery scenes render (mostly covered) and mesh closed.
 #[test]
 fn shape_galleries_render_and_mesh() {
-    gallery("shapes", 96 * 54 / 2);
-    gallery("superquadrics", 96 * 54 / 5);
+    gallery("shapes", 96 * 54 / 2, 5_000);
+    gallery("superquadrics", 96 * 54 / 5, 5_000);
+    gallery("fractals", 96 * 54 / 3, 500);
 }
 
-fn gallery(name: &str, min_hits: usize) {
+fn gallery(name: &str, min_hits: usize, min_triangles: usize) {
     use blobtree::trace::{render, RenderSettings, Tracer};
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("data/scenes/{name}.ron"));
     let scene = blobtree::scene::load(&path).unwrap();
@@ -121,11 +122,11 @@ fn gallery(name: &str, min_hits: usize) {
     let hits = img.depth.iter().filter(|d| d.is_finite()).count();
     assert!(hits > min_hits, "{name}: {hits} hits");
     let field = tracer.field();
-    let bounds = scene.mesh.bounds.unwrap();
+    let bounds = scene.mesh.bounds.unwrap_or(field.support());
     let mesh = blobtree::mesh::polygonize(field, &bounds, 64, None, &|_, _| {}).unwrap();
     let t = mesh.topology();
     assert!(t.is_closed_manifold(), "{name}: {t:?}");
-    assert!(t.triangles > 5_000, "{name}: {t:?}");
+    assert!(t.triangles > min_triangles, "{name}: {t:?}");
 }
 
 fn collect_warps(n: &blobtree::Node, out: &mut BTreeSet<&'static str>) {

@@ -23,6 +23,7 @@ mod algebraic;
 mod bvh;
 mod compile;
 mod eval;
+mod fractal;
 mod grid;
 mod interval;
 pub mod ops;
@@ -46,6 +47,7 @@ pub use algebraic::{
     poly_along, poly_bound, poly_gradient, poly_value, Quadric, Term, MAX_POLY_DEGREE,
 };
 pub use compile::{CompileError, Field};
+pub use fractal::MAX_FRACTAL_ITERATIONS;
 pub use grid::Grid;
 pub use interval::Interval;
 pub use potential::{Potential, ALL_POTENTIALS, INVERSE_SQUARE_Q_MIN};

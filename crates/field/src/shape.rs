@@ -6,6 +6,7 @@
 //! pruning and ray clipping work as they do for blobs.
 
 use crate::algebraic::{poly_bound, poly_gradient, poly_value};
+use crate::fractal::{julia, julia_radius, mandelbulb, BULB_RADIUS};
 use crate::interval::{widen_down, widen_up};
 use crate::superquadric::{
     ratio_ellipsoid, super_gauge, super_hyperboloid, super_hyperboloid_bound, super_toroid,
@@ -113,6 +114,21 @@ pub enum Shape {
         /// Parameter along z (> 0).
         n: f64,
     },
+    /// White & Nylander's Mandelbulb (about +y), traced by its distance
+    /// estimate; inside where the orbit stays bounded for `iterations`.
+    Mandelbulb {
+        /// The power (8 is the classic bulb), in [2, 16].
+        power: f64,
+        /// Iteration depth, 1 to [`crate::MAX_FRACTAL_ITERATIONS`].
+        iterations: u32,
+    },
+    /// The quaternion Julia set of `q² + c`, sliced at w = 0.
+    Julia {
+        /// The constant c as (1, i, j, k) components.
+        c: [f64; 4],
+        /// Iteration depth, 1 to [`crate::MAX_FRACTAL_ITERATIONS`].
+        iterations: u32,
+    },
     /// A quadric `P(x) ≤ 0`, optionally cut to a box (then closed by it).
     Quadric {
         /// The quadric.
@@ -145,7 +161,7 @@ pub struct ShapeLeaf {
 }
 
 /// All shape kinds, for reports and coverage tests.
-pub const SHAPE_KINDS: [&str; 12] = [
+pub const SHAPE_KINDS: [&str; 14] = [
     "sphere",
     "box",
     "cylinder",
@@ -156,6 +172,8 @@ pub const SHAPE_KINDS: [&str; 12] = [
     "supertoroid",
     "superhyperboloid",
     "ratioellipsoid",
+    "mandelbulb",
+    "julia",
     "quadric",
     "polynomial",
 ];
@@ -174,6 +192,8 @@ impl Shape {
             Shape::SuperToroid { .. } => "supertoroid",
             Shape::SuperHyperboloid { .. } => "superhyperboloid",
             Shape::RatioEllipsoid { .. } => "ratioellipsoid",
+            Shape::Mandelbulb { .. } => "mandelbulb",
+            Shape::Julia { .. } => "julia",
             Shape::Quadric { .. } => "quadric",
             Shape::Polynomial { .. } => "polynomial",
         }
@@ -199,6 +219,8 @@ impl Shape {
             Shape::Superellipsoid { .. } | Shape::RatioEllipsoid { .. } => {
                 Aabb::cube(DVec3::ZERO, 1.0)
             }
+            Shape::Mandelbulb { .. } => Aabb::cube(DVec3::ZERO, BULB_RADIUS),
+            Shape::Julia { c, .. } => Aabb::cube(DVec3::ZERO, julia_radius(c)),
             Shape::SuperToroid { major, minor, .. } => {
                 let r = major + minor;
                 Aabb::new(DVec3::new(-r, -minor, -r), DVec3::new(r, minor, r))
@@ -253,6 +275,14 @@ impl Shape {
                 clip,
             } => clipped(super_hyperboloid(x, e, n, two_sheets), clip, x),
             Shape::RatioEllipsoid { e, n } => ratio_ellipsoid(x.abs(), e, n),
+            // Distance estimates, floored by the distance to a ball that
+            // holds the set (so the value grows past the support).
+            Shape::Mandelbulb { power, iterations } => {
+                mandelbulb(x, power, iterations).max(x.length() - BULB_RADIUS)
+            }
+            Shape::Julia { c, iterations } => {
+                julia(x, c, iterations).max(x.length() - julia_radius(c))
+            }
             // Algebraic values, not distances; a clip box cuts by max.
             Shape::Quadric { quadric, clip } => clipped(quadric.value(x), clip, x),
             Shape::Polynomial { ref terms, clip } => clipped(poly_value(terms, x), clip, x),
@@ -286,7 +316,9 @@ impl Shape {
             | Shape::Superellipsoid { .. }
             | Shape::SuperToroid { .. }
             | Shape::SuperHyperboloid { .. }
-            | Shape::RatioEllipsoid { .. } => {
+            | Shape::RatioEllipsoid { .. }
+            | Shape::Mandelbulb { .. }
+            | Shape::Julia { .. } => {
                 let h = 1e-7 * (1.0 + x.abs().max_element());
                 let d =
                     |e: DVec3| (self.distance(x + e * h) - self.distance(x - e * h)) / (2.0 * h);

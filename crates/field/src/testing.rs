@@ -206,6 +206,19 @@ pub fn shape(kind: &str, r: &mut Rng) -> Shape {
             e: r.range(0.1, 3.0),
             n: r.range(0.1, 3.0),
         },
+        "mandelbulb" => Shape::Mandelbulb {
+            power: r.range(4.0, 9.0).round(),
+            iterations: 6 + (r.next_u64() % 4) as u32,
+        },
+        "julia" => Shape::Julia {
+            c: [
+                r.range(-0.4, 0.0),
+                r.range(0.3, 0.7),
+                r.range(-0.2, 0.2),
+                0.0,
+            ],
+            iterations: 8 + (r.next_u64() % 4) as u32,
+        },
         "quadric" => {
             let quadric = match r.next_u64() % 6 {
                 0 => Quadric::Cylinder {
@@ -311,9 +324,21 @@ pub fn shape(kind: &str, r: &mut Rng) -> Shape {
     }
 }
 
-/// A random shape of any kind, as a leaf, rotated and moved half the time.
+/// The shape kinds with exact interval lists (not the fractals, whose
+/// insides are stepped through).
+pub fn exact_shape_kinds() -> Vec<&'static str> {
+    SHAPE_KINDS
+        .iter()
+        .copied()
+        .filter(|k| !matches!(*k, "mandelbulb" | "julia"))
+        .collect()
+}
+
+/// A random shape of any exact kind, as a leaf, rotated and moved half
+/// the time.
 pub fn random_shape_node(r: &mut Rng) -> Node {
-    let kind = SHAPE_KINDS[(r.next_u64() % SHAPE_KINDS.len() as u64) as usize];
+    let kinds = exact_shape_kinds();
+    let kind = kinds[(r.next_u64() % kinds.len() as u64) as usize];
     let leaf = Node::Shape(ShapeLeaf {
         shape: shape(kind, r),
         material: None,

@@ -288,7 +288,42 @@ fn validate_shape(s: &Shape, path: &str) -> Result<(), ModelError> {
             clip_box(path, clip)
         }
         Shape::Superellipsoid { e, n } | Shape::RatioEllipsoid { e, n } => exponents(path, e, n),
+        Shape::Mandelbulb { power, iterations } => {
+            finite(path, "power", power)?;
+            if !(2.0..=16.0).contains(&power) {
+                return Err(err(
+                    path,
+                    "power",
+                    format!("expected a power in [2, 16], got {power}"),
+                ));
+            }
+            depth(path, iterations)
+        }
+        Shape::Julia { c, iterations } => {
+            if c.iter().any(|v| !v.is_finite()) {
+                return Err(err(
+                    path,
+                    "c",
+                    format!("expected finite components, got {c:?}"),
+                ));
+            }
+            depth(path, iterations)
+        }
     }
+}
+
+fn depth(path: &str, iterations: u32) -> Result<(), ModelError> {
+    if !(1..=crate::MAX_FRACTAL_ITERATIONS).contains(&iterations) {
+        return Err(err(
+            path,
+            "iterations",
+            format!(
+                "expected an iteration depth from 1 to {}, got {iterations}",
+                crate::MAX_FRACTAL_ITERATIONS
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn exponents(path: &str, e: f64, n: f64) -> Result<(), ModelError> {

@@ -304,6 +304,8 @@ fn shapes_parse_and_impossible_shapes_are_refused_where_they_are() {
         "Superellipsoid(e: 0.5, n: 2.0)",
         "Quadric(quadric: HyperboloidOne(a: 0.5, c: 1.0), clip: (min: (-1.0, -1.0, -1.0), max: (1.0, 1.0, 1.0)))",
         "Polynomial(terms: [(c: 1.0, x: 4), (c: 1.0, y: 4), (c: 1.0, z: 4), (c: -1.0)])",
+        "Mandelbulb(power: 8.0, iterations: 8)",
+        "Julia(c: (-0.2, 0.6, 0.2, 0.0), iterations: 10)",
     ] {
         parse(&with_shape(ok), Format::Ron, "ok.ron").unwrap_or_else(|e| panic!("{ok}: {e}"));
     }
@@ -343,6 +345,24 @@ fn shapes_parse_and_impossible_shapes_are_refused_where_they_are() {
             "quadric: ",
             "tree.children[1].shape.quadric",
             "slope: expected a value > 0, got -1",
+        ),
+        (
+            "Mandelbulb(power: 8.0, iterations: 0)",
+            "iterations: ",
+            "tree.children[1].shape.iterations",
+            "expected an iteration depth from 1 to 64, got 0",
+        ),
+        (
+            "Julia(c: (-0.2, 0.6, 0.2, 0.0), iterations: 65)",
+            "iterations: ",
+            "tree.children[1].shape.iterations",
+            "expected an iteration depth from 1 to 64, got 65",
+        ),
+        (
+            "Mandelbulb(power: 1.0, iterations: 8)",
+            "power: ",
+            "tree.children[1].shape.power",
+            "expected a power in [2, 16], got 1",
         ),
         (
             "Box(min: (0.0, 0.0, 0.0), max: (1.0, -1.0, 1.0))",

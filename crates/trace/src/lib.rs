@@ -14,6 +14,7 @@
 
 mod camera;
 mod exact;
+mod fractal;
 pub mod intervals;
 mod material;
 mod render;

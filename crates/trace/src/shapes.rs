@@ -18,7 +18,9 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spa
     if let Shape::Superellipsoid { .. }
     | Shape::SuperToroid { .. }
     | Shape::SuperHyperboloid { .. }
-    | Shape::RatioEllipsoid { .. } = s
+    | Shape::RatioEllipsoid { .. }
+    | Shape::Mandelbulb { .. }
+    | Shape::Julia { .. } = s
     {
         return None;
     }

@@ -15,6 +15,7 @@ enum TNode {
     Exact(ExactBlend),
     Robust(Field),
     Shape(ShapeLeaf),
+    Fractal(ShapeLeaf),
     Union(Vec<TNode>),
     Intersection(Vec<TNode>),
     Difference(Vec<TNode>),
@@ -132,6 +133,7 @@ fn build(
             | Shape::SuperToroid { .. }
             | Shape::SuperHyperboloid { .. }
             | Shape::RatioEllipsoid { .. } => robust_node(n, iso)?,
+            Shape::Mandelbulb { .. } | Shape::Julia { .. } => TNode::Fractal(l.clone()),
             _ => TNode::Shape(l.clone()),
         },
         Node::Blend { children } => {
@@ -186,7 +188,7 @@ fn support(n: &TNode) -> Aabb {
     match n {
         TNode::Exact(e) => e.support,
         TNode::Robust(f) => f.support(),
-        TNode::Shape(l) => l.support(),
+        TNode::Shape(l) | TNode::Fractal(l) => l.support(),
         // Inside everywhere outside its child.
         TNode::Complement(_) => Aabb::INFINITE,
         TNode::Union(c) | TNode::Intersection(c) | TNode::Difference(c) => {
@@ -219,6 +221,7 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
         },
         TNode::Robust(f) => robust::spans(f, ray, t0, t1, first),
         TNode::Shape(l) => crate::shapes::spans(l, ray, t0, t1).unwrap_or_default(),
+        TNode::Fractal(l) => crate::fractal::spans(l, ray, t0, t1, first),
         TNode::Complement(c) => {
             let all = [Span {
                 enter: intervals::End {
