@@ -339,6 +339,18 @@ impl Shape {
             Some(c) => v.max(lipschitz_bound(|p| box_distance(c.min, c.max, p), b)),
         };
         match *self {
+            // Distance estimates promise a sign, not a slope: a box is
+            // surely outside when the estimate at its centre exceeds its
+            // half-diagonal; the values themselves are only bounded by the
+            // clamp.
+            Shape::Mandelbulb { .. } | Shape::Julia { .. } => {
+                let lo = if self.distance(b.center()) > b.half_diagonal() {
+                    0.0
+                } else {
+                    crate::fractal::INSIDE
+                };
+                return Interval::new(lo, f64::INFINITY);
+            }
             Shape::Superellipsoid { e, n } => {
                 return widened(super_gauge(lo, e, n) - 1.0, super_gauge(hi, e, n) - 1.0)
             }
@@ -570,6 +582,14 @@ mod tests {
                 clip: Some(Aabb::cube(DVec3::ZERO, 1.2)),
             },
             Shape::RatioEllipsoid { e: 0.3, n: 2.0 },
+            Shape::Mandelbulb {
+                power: 8.0,
+                iterations: 6,
+            },
+            Shape::Julia {
+                c: [-0.2, 0.6, 0.2, 0.0],
+                iterations: 8,
+            },
             Shape::Quadric {
                 quadric: Quadric::HyperboloidOne { a: 0.5, c: 0.8 },
                 clip: Some(Aabb::cube(DVec3::ZERO, 1.5)),
