@@ -27,7 +27,7 @@ enum Command {
     Check(check::Args),
     /// Print primitive counts, tree depth, surface bounds and field range.
     Info {
-        /// Scene file (.ron, .json, or a POV-Ray .pov); the built-in default scene when absent.
+        /// Scene file (.ron, .json, or a POV-Ray .pov), or builtin:NAME (default, forest, forest-flat); the built-in default scene when absent.
         scene: Option<PathBuf>,
     },
 }
@@ -58,6 +58,16 @@ pub(crate) fn load_scene(
     path: Option<&std::path::Path>,
 ) -> anyhow::Result<(String, blobtree_scene::Scene)> {
     match path {
+        Some(p) if p.to_string_lossy().starts_with("builtin:") => {
+            let name = p.to_string_lossy()["builtin:".len()..].to_string();
+            match blobtree_scene::builtin(&name) {
+                Some(s) => Ok((format!("<builtin:{name}>"), s?)),
+                None => anyhow::bail!(
+                    "no built-in scene `{name}`: expected one of {}",
+                    blobtree_scene::BUILTIN_NAMES.join(", ")
+                ),
+            }
+        }
         Some(p) => Ok((p.display().to_string(), blobtree_scene::load(p)?)),
         None => Ok(("<builtin:default>".into(), blobtree_scene::default_scene())),
     }

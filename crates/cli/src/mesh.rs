@@ -9,7 +9,7 @@ use std::time::Instant;
 /// Options of `blobtree mesh`.
 #[derive(clap::Args)]
 pub(crate) struct Args {
-    /// Scene file (.ron, .json, or a POV-Ray .pov); the built-in default scene when absent.
+    /// Scene file (.ron, .json, or a POV-Ray .pov), or builtin:NAME (default, forest, forest-flat); the built-in default scene when absent.
     scene: Option<PathBuf>,
     /// Output mesh; the format comes from the extension (.glb, .gltf, .obj, .ply, .stl).
     #[arg(short, long)]

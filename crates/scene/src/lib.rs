@@ -15,7 +15,7 @@ mod pov;
 mod scene;
 mod validate;
 
-pub use builtin::{builtin, default_scene, BUILTIN_NAMES};
+pub use builtin::{builtin, default_scene, forest, BUILTIN_NAMES, INSTANCES, PLANTS};
 pub use error::SceneError;
 pub use file::{load, parse, Format};
 pub use pov::parse_pov;

@@ -8,6 +8,7 @@ use crate::intervals::{self, Span, Spans};
 use crate::robust;
 use blobtree_field::{Aabb, BlobTree, CompileError, Field, Node, Shape, ShapeLeaf};
 use glam::{DAffine3, DMat3};
+use obvhs::cwbvh::{builder::build_cwbvh, CwBvh};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -16,7 +17,7 @@ enum TNode {
     Robust(Field),
     Shape(ShapeLeaf),
     Fractal(ShapeLeaf),
-    Union(Vec<TNode>),
+    Union(Vec<TNode>, Option<Tlas>),
     Intersection(Vec<TNode>),
     Difference(Vec<TNode>),
     Complement(Box<TNode>),
@@ -27,6 +28,74 @@ enum TNode {
         support: Aabb,
         child: Arc<TNode>,
     },
+}
+
+/// Unions of at least this many children get a top-level BVH.
+const TLAS_MIN: usize = 16;
+
+/// The top level of a two-level BVH: an obvhs CwBvh over a union's
+/// children's world boxes. Each child keeps its own structures (a blend's
+/// CwBvh over its supports, in the child's space behind its transform):
+/// the bottom level, shared by every instance of it.
+///
+/// obvhs's own `ray_traverse_tlas_blas` is not used: it leaves the ray in
+/// world space for the bottom level (its instance transform is a TODO),
+/// while instancing needs each child to see the ray in its own space.
+struct Tlas {
+    bvh: CwBvh,
+    /// Children with unbounded support: tested on every ray.
+    always: Vec<u32>,
+}
+
+impl Tlas {
+    fn new(children: &[TNode]) -> Option<Tlas> {
+        if children.len() < TLAS_MIN {
+            return None;
+        }
+        let mut boxes = Vec::new();
+        let mut ids = Vec::new();
+        let mut always = Vec::new();
+        for (i, c) in children.iter().enumerate() {
+            let s = support(c);
+            if s.is_finite() {
+                let pad = 1e-6 * (1.0 + s.size().max_element());
+                boxes.push(s.expand(pad).to_f32_outward());
+                ids.push(i as u32);
+            } else {
+                always.push(i as u32);
+            }
+        }
+        if boxes.is_empty() {
+            return None;
+        }
+        let mut t = std::time::Duration::ZERO;
+        let mut bvh = build_cwbvh(&boxes, obvhs::BvhBuildParams::medium_build(), &mut t);
+        // Map the BVH's primitive ids straight to child indices.
+        for p in bvh.primitive_indices.iter_mut() {
+            *p = ids[*p as usize];
+        }
+        Some(Tlas { bvh, always })
+    }
+
+    /// Children whose boxes the ray meets in `[t0, t1]`, by entry.
+    fn candidates(&self, children: &[TNode], ray: &Ray, t0: f64, t1: f64) -> Vec<(f64, u32)> {
+        let mut out: Vec<(f64, u32)> = self.always.iter().map(|&i| (t0, i)).collect();
+        let r = obvhs::ray::Ray::new(
+            ray.origin.as_vec3a(),
+            ray.dir.as_vec3a(),
+            (t0.max(0.0) as f32 - 1e-3).max(0.0),
+            (t1 as f32 * 1.001 + 1e-3).min(f32::MAX),
+        );
+        self.bvh.ray_traverse_anyhit(r, |_, id| {
+            let i = self.bvh.primitive_indices[id];
+            if let Some((a, _)) = robust::clip_to_box(ray, &support(&children[i as usize]), t0, t1)
+            {
+                out.push((a, i));
+            }
+        });
+        out.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        out
+    }
 }
 
 /// A model ready for ray queries: `Send + Sync`, built once per scene.
@@ -149,7 +218,11 @@ fn build(
                 None => robust_node(n, iso)?,
             }
         }
-        Node::Union { children } => TNode::Union(kids(children, memo)?),
+        Node::Union { children } => {
+            let c = kids(children, memo)?;
+            let tlas = Tlas::new(&c);
+            TNode::Union(c, tlas)
+        }
         Node::Intersection { children } => TNode::Intersection(kids(children, memo)?),
         Node::Difference { children } => TNode::Difference(kids(children, memo)?),
         Node::Complement { child } => TNode::Complement(Box::new(build(child, iso, memo)?)),
@@ -191,7 +264,7 @@ fn support(n: &TNode) -> Aabb {
         TNode::Shape(l) | TNode::Fractal(l) => l.support(),
         // Inside everywhere outside its child.
         TNode::Complement(_) => Aabb::INFINITE,
-        TNode::Union(c) | TNode::Intersection(c) | TNode::Difference(c) => {
+        TNode::Union(c, _) | TNode::Intersection(c) | TNode::Difference(c) => {
             c.iter().fold(Aabb::EMPTY, |a, k| a.union(&support(k)))
         }
         TNode::Transform { support, .. } => *support,
@@ -235,9 +308,20 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
             }];
             intervals::difference(&all, &spans(c, ray, t0, t1, iso, false, s))
         }
-        TNode::Union(c) => c.iter().fold(Spans::new(), |acc, k| {
+        TNode::Union(c, None) => c.iter().fold(Spans::new(), |acc, k| {
             intervals::union(&acc, &spans(k, ray, t0, t1, iso, first, s))
         }),
+        TNode::Union(c, Some(tlas)) => {
+            let mut acc = Spans::new();
+            for (enter, i) in tlas.candidates(c, ray, t0, t1) {
+                // A child entered later cannot enter first.
+                if first && acc.first().is_some_and(|f| f.enter.t <= enter) {
+                    break;
+                }
+                acc = intervals::union(&acc, &spans(&c[i as usize], ray, t0, t1, iso, first, s));
+            }
+            acc
+        }
         TNode::Intersection(c) | TNode::Difference(c) => {
             // Both shrink the first child's intervals: stop once none are left.
             let op = match n {

@@ -2,8 +2,11 @@
 
 use crate::{parse, Format, Scene, SceneError};
 
+mod forest;
+pub use forest::{forest, INSTANCES, PLANTS};
+
 /// Names accepted by [`builtin`].
-pub const BUILTIN_NAMES: [&str; 1] = ["default"];
+pub const BUILTIN_NAMES: [&str; 3] = ["default", "forest", "forest-flat"];
 
 const DEFAULT: &str = include_str!("default.ron");
 
@@ -11,6 +14,20 @@ const DEFAULT: &str = include_str!("default.ron");
 pub fn builtin(name: &str) -> Option<Result<Scene, SceneError>> {
     match name {
         "default" => Some(parse(DEFAULT, Format::Ron, "<builtin:default>")),
+        "forest" | "forest-flat" => {
+            let s = forest(INSTANCES, name == "forest-flat");
+            Some(
+                crate::validate::validate(&s)
+                    .map(|_| s)
+                    .map_err(|e| SceneError::Invalid {
+                        file: format!("<builtin:{name}>"),
+                        line: 1,
+                        column: 1,
+                        path: e.path,
+                        message: e.message,
+                    }),
+            )
+        }
         _ => None,
     }
 }
