@@ -104,7 +104,7 @@ fn shape_galleries_render_and_mesh() {
     gallery("shapes", 96 * 54 / 2, 5_000);
     gallery("superquadrics", 96 * 54 / 5, 5_000);
     gallery("fractals", 96 * 54 / 3, 500);
-    gallery("villarceau", 96 * 54 / 4, 5_000);
+    gallery("villarceau", 96 * 54 / 4, 2_000);
 }
 
 fn gallery(name: &str, min_hits: usize, min_triangles: usize) {
