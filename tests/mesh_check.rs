@@ -47,3 +47,72 @@ fn blobs_n100_mesh_matches_the_traced_surface() {
         r.silhouette_fraction() * 100.0
     );
 }
+
+/// The solid's volume by ray quadrature: `n × n` rays along z through the
+/// box, each adding its exact inside length (the tracer's interval list)
+/// times its cell's area. Independent of any mesh.
+fn traced_volume(name: &str, n: usize) -> f64 {
+    use rayon::prelude::*;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("data/scenes/{name}.ron"));
+    let scene = blobtree::scene::load(&path).unwrap();
+    let tracer = Tracer::new(&scene.blob_tree()).unwrap();
+    let b = scene.mesh.bounds.unwrap();
+    let (hx, hy) = (b.size().x / n as f64, b.size().y / n as f64);
+    let rows: Vec<f64> = (0..n)
+        .into_par_iter()
+        .map(|j| {
+            (0..n)
+                .map(|i| {
+                    let ray = blobtree::trace::Ray {
+                        origin: blobtree::glam::DVec3::new(
+                            b.min.x + (i as f64 + 0.5) * hx,
+                            b.min.y + (j as f64 + 0.5) * hy,
+                            b.min.z - 1.0,
+                        ),
+                        dir: blobtree::glam::DVec3::Z,
+                    };
+                    tracer
+                        .spans(&ray, 0.0, b.size().z + 2.0)
+                        .iter()
+                        .map(|s| s.exit.t - s.enter.t)
+                        .sum::<f64>()
+                })
+                .sum::<f64>()
+        })
+        .collect();
+    rows.iter().sum::<f64>() * hx * hy
+}
+
+/// The mesh's volume converges to the traced solid's from below (its
+/// vertices are on the surface, so it is inscribed): blobs_N100 at 256³
+/// within 0.05 % of a 768² ray quadrature (measured: 123.4722 against
+/// 123.5026, 0.025 %).
+#[test]
+fn blobs_n100_mesh_volume_matches_the_traced_volume() {
+    let traced = traced_volume("blobs_N100", 768);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenes/blobs_N100.ron");
+    let scene = blobtree::scene::load(&path).unwrap();
+    let field = blobtree::Field::compile(&scene.blob_tree()).unwrap();
+    let mesh = polygonize(&field, &scene.mesh.bounds.unwrap(), 256, None, &|_, _| {}).unwrap();
+    let v = mesh.topology().volume;
+    println!("blobs_N100: traced volume {traced:.4}, mesh at 256³ {v:.4}");
+    assert!(
+        v < traced && (traced - v) / traced < 5e-4,
+        "mesh {v} vs traced {traced}"
+    );
+}
+
+/// The measurement behind the note on the blobs_N1000 volume band: the
+/// traced volume at growing quadrature sizes (about a minute in release).
+/// Measured: 1272.1383 (512²), 1272.1351 (1024²), 1272.1389 (2048²), below
+/// the band of 1272.2–1273.2 that linearly interpolating peers land in.
+#[test]
+#[ignore = "a measurement, not a check"]
+fn blobs_n1000_traced_volume() {
+    for n in [512, 1024, 2048] {
+        println!(
+            "blobs_N1000: traced volume at {n}²: {:.4}",
+            traced_volume("blobs_N1000", n)
+        );
+    }
+}

@@ -160,11 +160,13 @@ fn blobs_n100_euler_and_volume() {
 /// The band (1272.2–1273.2, where every linearly interpolating peer
 /// lands). Our vertices lie on the true surface, so the mesh is inscribed
 /// and its volume converges from below: 1270.663 (128), 1271.759 (256),
-/// 1271.969 (384), 1272.043 (512), i.e. about 1272.13 extrapolated. The
-/// surface's own volume sits below the band, so this cannot pass as stated;
-/// it stays here, ignored, until the target is settled.
+/// 1271.969 (384), 1272.043 (512), i.e. about 1272.13 extrapolated, and
+/// the traced solid's volume by ray quadrature (tests/mesh_check.rs) is
+/// 1272.135–1272.139 at 512² to 2048² rays. The surface's own volume sits
+/// below the band, so this cannot pass as stated; it stays here, ignored,
+/// until the target is settled.
 #[test]
-#[ignore = "measured 1271.76 at 256³; the true volume extrapolates to ≈1272.13, below the band"]
+#[ignore = "measured 1271.76 at 256³; the traced volume is 1272.14, below the band"]
 fn blobs_n1000_volume_at_256() {
     let (f, b) = scene("blobs_N1000");
     let m = polygonize(&f, &b, 256, None, &|_, _| {}).unwrap();
