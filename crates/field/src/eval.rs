@@ -81,6 +81,21 @@ impl Tape {
             Op::Const(c) => (*c, DVec3::ZERO),
             Op::Shape(s) => self.shapes[*s as usize].value_gradient(x, self.iso),
             Op::Nary {
+                kind: Nary::Blend,
+                start,
+                end,
+                ..
+            } => {
+                // A sum needs no list of the parts (the hot case: meshing).
+                self.items[*start as usize..*end as usize].iter().fold(
+                    (0.0, DVec3::ZERO),
+                    |(v, g), &it| {
+                        let (a, b) = self.item_value_gradient(it, x);
+                        (v + a, g + b)
+                    },
+                )
+            }
+            Op::Nary {
                 kind, start, end, ..
             } => {
                 let items = &self.items[*start as usize..*end as usize];

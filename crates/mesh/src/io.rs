@@ -65,11 +65,6 @@ impl Mesh {
 
     /// Binary buffer (positions, normals, colours, indices) and its glTF JSON.
     fn gltf_parts(&self, uri: Option<String>) -> (json::Root, Vec<u8>) {
-        let f32s = |v: &[[f32; 3]]| {
-            v.iter()
-                .flat_map(|p| p.iter().flat_map(|c| c.to_le_bytes()))
-                .collect::<Vec<u8>>()
-        };
         let pos: Vec<[f32; 3]> = self
             .positions
             .iter()
@@ -80,22 +75,47 @@ impl Mesh {
             .iter()
             .map(|n| n.as_vec3().to_array())
             .collect();
-        let mut bin = Vec::new();
+        // Sections written in place, each padded to 4 bytes.
+        let sizes = [
+            12 * pos.len(),
+            12 * nrm.len(),
+            12 * self.colors.len(),
+            12 * self.triangles.len(),
+        ];
+        let mut bin = Vec::with_capacity(sizes.iter().map(|s| s.next_multiple_of(4)).sum());
         let mut views = Vec::new();
-        for (bytes, target) in [
-            (f32s(&pos), json::buffer::Target::ArrayBuffer),
-            (f32s(&nrm), json::buffer::Target::ArrayBuffer),
-            (f32s(&self.colors), json::buffer::Target::ArrayBuffer),
+        let sections: [(&dyn Fn(&mut Vec<u8>), json::buffer::Target); 4] = [
             (
-                self.triangles
-                    .iter()
-                    .flat_map(|t| t.iter().flat_map(|i| i.to_le_bytes()))
-                    .collect(),
+                &|b: &mut Vec<u8>| pos.iter().flatten().for_each(|c| b.extend(c.to_le_bytes())),
+                json::buffer::Target::ArrayBuffer,
+            ),
+            (
+                &|b: &mut Vec<u8>| nrm.iter().flatten().for_each(|c| b.extend(c.to_le_bytes())),
+                json::buffer::Target::ArrayBuffer,
+            ),
+            (
+                &|b: &mut Vec<u8>| {
+                    self.colors
+                        .iter()
+                        .flatten()
+                        .for_each(|c| b.extend(c.to_le_bytes()))
+                },
+                json::buffer::Target::ArrayBuffer,
+            ),
+            (
+                &|b: &mut Vec<u8>| {
+                    self.triangles
+                        .iter()
+                        .flatten()
+                        .for_each(|i| b.extend(i.to_le_bytes()))
+                },
                 json::buffer::Target::ElementArrayBuffer,
             ),
-        ] {
-            views.push((bin.len(), bytes.len(), target));
-            bin.extend_from_slice(&bytes);
+        ];
+        for (write, target) in sections {
+            let start = bin.len();
+            write(&mut bin);
+            views.push((start, bin.len() - start, target));
             while bin.len() % 4 != 0 {
                 bin.push(0);
             }

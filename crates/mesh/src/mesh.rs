@@ -62,35 +62,40 @@ impl Mesh {
             area += ar;
             degenerate += usize::from(ar == 0.0);
         }
-        // Directed edges as sorted u64 keys (a << 32 | b): counts and
-        // reverse lookups by binary search, without a hash map.
-        let mut directed: Vec<u64> = self
+        // Undirected edge keys (min << 33 | max << 1 | reversed), sorted
+        // once: each edge's directed uses are then one run, so counts need
+        // no lookups.
+        let mut keyed: Vec<u64> = self
             .triangles
-            .iter()
-            .flat_map(|t| (0..3).map(move |k| (u64::from(t[k]) << 32) | u64::from(t[(k + 1) % 3])))
+            .par_iter()
+            .flat_map_iter(|t| {
+                (0..3).map(move |k| {
+                    let (a, b) = (u64::from(t[k]), u64::from(t[(k + 1) % 3]));
+                    (a.min(b) << 33) | (a.max(b) << 1) | u64::from(a > b)
+                })
+            })
             .collect();
-        directed.par_sort_unstable();
+        keyed.par_sort_unstable();
         let mut edges = 0;
         let mut boundary = 0;
         let mut non_manifold = 0;
         let mut k = 0;
-        while k < directed.len() {
-            let e = directed[k];
-            let mut n = 1;
-            while k + n < directed.len() && directed[k + n] == e {
-                n += 1;
+        while k < keyed.len() {
+            let e = keyed[k] >> 1;
+            let (mut fwd, mut rev) = (0usize, 0usize);
+            while k < keyed.len() && keyed[k] >> 1 == e {
+                if keyed[k] & 1 == 0 {
+                    fwd += 1
+                } else {
+                    rev += 1
+                }
+                k += 1;
             }
-            let (a, b) = (e >> 32, e & 0xffff_ffff);
-            let rev = directed.binary_search(&((b << 32) | a)).is_ok();
-            if a < b || !rev {
-                edges += 1;
-            }
-            if n > 1 {
-                non_manifold += 1;
-            } else if !rev {
-                boundary += 1;
-            }
-            k += n;
+            edges += 1;
+            // A directed edge used twice is non-manifold; one used once
+            // without its reverse is a boundary.
+            non_manifold += usize::from(fwd > 1) + usize::from(rev > 1);
+            boundary += usize::from(fwd == 1 && rev == 0) + usize::from(rev == 1 && fwd == 0);
         }
         // Components by union-find over triangle vertices.
         let mut parent: Vec<u32> = (0..self.positions.len() as u32).collect();

@@ -247,37 +247,49 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
     view.values(&pts, &mut vals);
     let local =
         |i: u32, j: u32, k: u32| ((i - lo.x) + n.x * ((j - lo.y) + n.y * (k - lo.z))) as usize;
-    let on_face = |i: u32, j: u32, k: u32| {
-        i == 0 || j == 0 || k == 0 || i == last.x || j == last.y || k == last.z
-    };
-    let inside = |i: u32, j: u32, k: u32| vals[local(i, j, k)] > iso && !on_face(i, j, k);
+    // Per sample, once: inside or not, and the value the face decider
+    // sees. Points on the domain's faces count as outside.
+    let mut flag = vec![false; vals.len()];
+    let mut dv = vec![0.0; vals.len()];
+    for k in lo.z..=hi.z {
+        for j in lo.y..=hi.y {
+            for i in lo.x..=hi.x {
+                let s = local(i, j, k);
+                let face = i == 0 || j == 0 || k == 0 || i == last.x || j == last.y || k == last.z;
+                flag[s] = vals[s] > iso && !face;
+                dv[s] = if face {
+                    vals[s].min(iso) - 1.0
+                } else {
+                    vals[s]
+                };
+            }
+        }
+    }
+    if flag.iter().all(|&f| f == flag[0]) {
+        // All inside or all outside: no cell is crossed.
+        return BlockOut::default();
+    }
+    let inside = |i: u32, j: u32, k: u32| flag[local(i, j, k)];
+    // Sample offsets of a cell's corners from its lowest corner.
+    let corner = CORNERS.map(|o| {
+        usize::from(o[0]) + n.x as usize * (usize::from(o[1]) + n.y as usize * usize::from(o[2]))
+    });
     let mut out = BlockOut::default();
     let mut seen: HashMap<u64, u32> = HashMap::new();
     let h = g.step.x;
     for k in lo.z..hi.z {
         for j in lo.y..hi.y {
+            let row = local(lo.x, j, k);
             for i in lo.x..hi.x {
+                let base = row + (i - lo.x) as usize;
                 let mut mask = 0u8;
-                let mut cv = [0.0; 8];
-                for (c, o) in CORNERS.iter().enumerate() {
-                    let (x, y, z) = (
-                        i + u32::from(o[0]),
-                        j + u32::from(o[1]),
-                        k + u32::from(o[2]),
-                    );
-                    if inside(x, y, z) {
-                        mask |= 1 << c;
-                    }
-                    // Points on the domain's faces count as outside.
-                    cv[c] = if on_face(x, y, z) {
-                        vals[local(x, y, z)].min(iso) - 1.0
-                    } else {
-                        vals[local(x, y, z)]
-                    };
+                for (c, o) in corner.iter().enumerate() {
+                    mask |= u8::from(flag[base + o]) << c;
                 }
                 if mask == 0 || mask == 255 {
                     continue;
                 }
+                let cv = corner.map(|o| dv[base + o]);
                 let cs = case(mask, joined_faces(&cv, iso));
                 let mut edge_vertex = |e: u8, out: &mut BlockOut| -> u32 {
                     let [ca, cb] = EDGES[e as usize];
@@ -425,7 +437,7 @@ fn refine(f: &Field, xin: DVec3, xout: DVec3, gin: f64, gout: f64, iso: f64) -> 
     let (mut ga, mut gb) = (gin, gout);
     let mut side = 0;
     for _ in 0..100 {
-        if b - a <= 1e-10 {
+        if b - a <= 1e-7 {
             break;
         }
         let mut t = if ga != gb {
