@@ -37,6 +37,9 @@ impl Format {
     }
 }
 
+/// Appends one buffer section's bytes.
+type Writer<'a> = &'a dyn Fn(&mut Vec<u8>);
+
 impl Mesh {
     /// The file's bytes in `format`.
     pub fn encode(&self, format: Format) -> Vec<u8> {
@@ -84,7 +87,7 @@ impl Mesh {
         ];
         let mut bin = Vec::with_capacity(sizes.iter().map(|s| s.next_multiple_of(4)).sum());
         let mut views = Vec::new();
-        let sections: [(&dyn Fn(&mut Vec<u8>), json::buffer::Target); 4] = [
+        let sections: [(Writer<'_>, json::buffer::Target); 4] = [
             (
                 &|b: &mut Vec<u8>| pos.iter().flatten().for_each(|c| b.extend(c.to_le_bytes())),
                 json::buffer::Target::ArrayBuffer,
