@@ -37,9 +37,6 @@ impl Format {
     }
 }
 
-/// Appends one buffer section's bytes.
-type Writer<'a> = &'a dyn Fn(&mut Vec<u8>);
-
 impl Mesh {
     /// The file's bytes in `format`.
     pub fn encode(&self, format: Format) -> Vec<u8> {
@@ -66,67 +63,55 @@ impl Mesh {
         write_atomic(path, &self.encode(format))
     }
 
-    /// Binary buffer (positions, normals, colours, indices) and its glTF JSON.
-    fn gltf_parts(&self, uri: Option<String>) -> (json::Root, Vec<u8>) {
-        let pos: Vec<[f32; 3]> = self
-            .positions
-            .iter()
-            .map(|p| p.as_vec3().to_array())
-            .collect();
-        let nrm: Vec<[f32; 3]> = self
-            .normals
-            .iter()
-            .map(|n| n.as_vec3().to_array())
-            .collect();
-        // Sections written in place, each padded to 4 bytes.
-        let sizes = [
-            12 * pos.len(),
-            12 * nrm.len(),
+    /// Byte lengths of the buffer's sections: positions, normals,
+    /// colours, indices (each padded to 4 bytes in the buffer; all are
+    /// multiples of 4 already).
+    fn section_sizes(&self) -> [usize; 4] {
+        [
+            12 * self.positions.len(),
+            12 * self.normals.len(),
             12 * self.colors.len(),
             12 * self.triangles.len(),
-        ];
-        let mut bin = Vec::with_capacity(sizes.iter().map(|s| s.next_multiple_of(4)).sum());
-        let mut views = Vec::new();
-        let sections: [(Writer<'_>, json::buffer::Target); 4] = [
-            (
-                &|b: &mut Vec<u8>| pos.iter().flatten().for_each(|c| b.extend(c.to_le_bytes())),
-                json::buffer::Target::ArrayBuffer,
-            ),
-            (
-                &|b: &mut Vec<u8>| nrm.iter().flatten().for_each(|c| b.extend(c.to_le_bytes())),
-                json::buffer::Target::ArrayBuffer,
-            ),
-            (
-                &|b: &mut Vec<u8>| {
-                    self.colors
-                        .iter()
-                        .flatten()
-                        .for_each(|c| b.extend(c.to_le_bytes()))
-                },
-                json::buffer::Target::ArrayBuffer,
-            ),
-            (
-                &|b: &mut Vec<u8>| {
-                    self.triangles
-                        .iter()
-                        .flatten()
-                        .for_each(|i| b.extend(i.to_le_bytes()))
-                },
-                json::buffer::Target::ElementArrayBuffer,
-            ),
-        ];
-        for (write, target) in sections {
-            let start = bin.len();
-            write(&mut bin);
-            views.push((start, bin.len() - start, target));
-            while bin.len() % 4 != 0 {
-                bin.push(0);
-            }
+        ]
+    }
+
+    /// Appends the binary buffer: f32 positions, normals and colours, then
+    /// u32 indices, little endian.
+    fn write_bin(&self, b: &mut Vec<u8>) {
+        for p in self.positions.iter().chain(&self.normals) {
+            p.as_vec3()
+                .to_array()
+                .iter()
+                .for_each(|c| b.extend(c.to_le_bytes()));
         }
+        for c in self.colors.iter().flatten() {
+            b.extend(c.to_le_bytes());
+        }
+        for i in self.triangles.iter().flatten() {
+            b.extend(i.to_le_bytes());
+        }
+    }
+
+    /// The glTF JSON for the buffer [`Mesh::write_bin`] writes.
+    fn gltf_root(&self, uri: Option<String>) -> json::Root {
+        let sizes = self.section_sizes();
+        let targets = [
+            json::buffer::Target::ArrayBuffer,
+            json::buffer::Target::ArrayBuffer,
+            json::buffer::Target::ArrayBuffer,
+            json::buffer::Target::ElementArrayBuffer,
+        ];
+        let mut views = Vec::new();
+        let mut offset = 0;
+        for (len, target) in sizes.into_iter().zip(targets) {
+            views.push((offset, len, target));
+            offset += len;
+        }
+        let bin_len = offset;
         let mut root = json::Root::default();
         root.asset.generator = Some(format!("blobtree {}", env!("CARGO_PKG_VERSION")));
         let buffer = root.push(json::Buffer {
-            byte_length: USize64(bin.len() as u64),
+            byte_length: USize64(bin_len as u64),
             name: None,
             uri,
             extensions: None,
@@ -145,13 +130,14 @@ impl Mesh {
                 extras: Default::default(),
             }));
         }
-        let bounds = self.bounds();
-        let (lo, hi) = if pos.is_empty() {
+        // The f32 values written, so that min and max match them exactly.
+        let (lo, hi) = if self.positions.is_empty() {
             ([0.0f32; 3], [0.0f32; 3])
         } else {
             let mut lo = [f32::INFINITY; 3];
             let mut hi = [f32::NEG_INFINITY; 3];
-            for p in &pos {
+            for p in &self.positions {
+                let p = p.as_vec3().to_array();
                 for k in 0..3 {
                     lo[k] = lo[k].min(p[k]);
                     hi[k] = hi[k].max(p[k]);
@@ -159,7 +145,6 @@ impl Mesh {
             }
             (lo, hi)
         };
-        let _ = bounds;
         let accessor = |root: &mut json::Root,
                         view,
                         count: usize,
@@ -183,7 +168,7 @@ impl Mesh {
             })
         };
         use json::accessor::{ComponentType, Type};
-        let n = pos.len();
+        let n = self.positions.len();
         let a_pos = accessor(
             &mut root,
             view_ix[0],
@@ -254,17 +239,19 @@ impl Mesh {
             nodes: vec![node],
         });
         root.scene = Some(scene);
-        (root, bin)
+        root
     }
 
     /// Binary glTF: header, JSON chunk, BIN chunk.
     pub fn to_glb(&self) -> Vec<u8> {
-        let (root, bin) = self.gltf_parts(None);
+        let root = self.gltf_root(None);
         let mut js = json::serialize::to_vec(&root).expect("glTF JSON serialises");
         while js.len() % 4 != 0 {
             js.push(b' ');
         }
-        let total = 12 + 8 + js.len() + 8 + bin.len();
+        let bin_len: usize = self.section_sizes().iter().sum();
+        let total = 12 + 8 + js.len() + 8 + bin_len;
+        // One buffer, the binary chunk written straight into it.
         let mut out = Vec::with_capacity(total);
         out.extend_from_slice(b"glTF");
         out.extend_from_slice(&2u32.to_le_bytes());
@@ -272,17 +259,19 @@ impl Mesh {
         out.extend_from_slice(&(js.len() as u32).to_le_bytes());
         out.extend_from_slice(b"JSON");
         out.extend_from_slice(&js);
-        out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+        out.extend_from_slice(&(bin_len as u32).to_le_bytes());
         out.extend_from_slice(b"BIN\0");
-        out.extend_from_slice(&bin);
+        self.write_bin(&mut out);
+        debug_assert_eq!(out.len(), total);
         out
     }
 
     /// glTF JSON with the buffer embedded as a base64 data URI.
     pub fn to_gltf(&self) -> String {
-        let (_, bin) = self.gltf_parts(None);
+        let mut bin = Vec::with_capacity(self.section_sizes().iter().sum());
+        self.write_bin(&mut bin);
         let uri = format!("data:application/octet-stream;base64,{}", base64(&bin));
-        let (root, _) = self.gltf_parts(Some(uri));
+        let root = self.gltf_root(Some(uri));
         json::serialize::to_string_pretty(&root).expect("glTF JSON serialises")
     }
 

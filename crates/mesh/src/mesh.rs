@@ -65,16 +65,13 @@ impl Mesh {
         // Undirected edge keys (min << 33 | max << 1 | reversed), sorted
         // once: each edge's directed uses are then one run, so counts need
         // no lookups.
-        let mut keyed: Vec<u64> = self
-            .triangles
-            .par_iter()
-            .flat_map_iter(|t| {
-                (0..3).map(move |k| {
-                    let (a, b) = (u64::from(t[k]), u64::from(t[(k + 1) % 3]));
-                    (a.min(b) << 33) | (a.max(b) << 1) | u64::from(a > b)
-                })
+        let mut keyed: Vec<u64> = Vec::with_capacity(3 * self.triangles.len());
+        keyed.extend(self.triangles.iter().flat_map(|t| {
+            (0..3).map(move |k| {
+                let (a, b) = (u64::from(t[k]), u64::from(t[(k + 1) % 3]));
+                (a.min(b) << 33) | (a.max(b) << 1) | u64::from(a > b)
             })
-            .collect();
+        }));
         keyed.par_sort_unstable();
         let mut edges = 0;
         let mut boundary = 0;

@@ -178,29 +178,37 @@ pub fn polygonize(
     all.par_sort_unstable();
     let mut remap: Vec<Vec<u32>> = blocks.iter().map(|b| vec![0; b.vertices.len()]).collect();
     let mut mesh = Mesh::default();
-    mesh.positions.reserve(all.len());
-    mesh.normals.reserve(all.len());
+    let mut last_key = None;
+    let unique = all
+        .iter()
+        .filter(|&&(key, _, _)| {
+            let new = key == u64::MAX || last_key != Some(key);
+            last_key = Some(key);
+            new
+        })
+        .count();
+    mesh.positions.reserve_exact(unique);
+    mesh.normals.reserve_exact(unique);
     let mut last_key = None;
     for &(key, bi, li) in &all {
         if key == u64::MAX || last_key != Some(key) {
             let v = &blocks[bi as usize].vertices[li as usize];
             mesh.positions.push(v.pos);
-            mesh.normals.push(v.normal);
+            mesh.normals.push(v.normal.as_dvec3());
             last_key = Some(key);
         }
         remap[bi as usize][li as usize] = mesh.positions.len() as u32 - 1;
     }
-    let tris: Vec<Vec<[u32; 3]>> = blocks
-        .par_iter()
-        .zip(&remap)
-        .map(|(b, local)| {
-            b.triangles
-                .iter()
-                .map(|t| t.map(|i| local[i as usize]))
-                .collect()
-        })
-        .collect();
-    mesh.triangles = tris.concat();
+    drop(all);
+    // The blocks' vertices are copied out: free them before the triangles
+    // are gathered, to keep the peak low.
+    let block_tris: Vec<Vec<[u32; 3]>> = blocks.into_iter().map(|b| b.triangles).collect();
+    let count = block_tris.iter().map(Vec::len).sum();
+    mesh.triangles.reserve_exact(count);
+    for (tris, local) in block_tris.into_iter().zip(remap) {
+        mesh.triangles
+            .extend(tris.iter().map(|t| t.map(|i| local[i as usize])));
+    }
     if let Some(c) = color {
         mesh.colors = mesh.positions.par_iter().map(|p| c(*p)).collect();
     }
@@ -210,10 +218,11 @@ pub fn polygonize(
 struct BlockVertex {
     key: u64,
     pos: DVec3,
-    /// Unit outward normal.
-    normal: DVec3,
-    /// Outward normal of the domain face for vertices that close a cut.
-    cap: Option<DVec3>,
+    /// Unit outward normal (f32: the exports' precision, and a smaller
+    /// peak while thousands of blocks wait for the merge).
+    normal: glam::Vec3,
+    /// Closes a cut by the domain; `normal` is then the face's.
+    cap: bool,
 }
 
 #[derive(Default)]
@@ -323,8 +332,8 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                             BlockVertex {
                                 key,
                                 pos: xout + (xin - xout) * 1e-7,
-                                normal: n,
-                                cap: Some(n),
+                                normal: n.as_vec3(),
+                                cap: true,
                             }
                         } else {
                             let pos = refine(&view, xin, xout, vin - iso, vout - iso, iso);
@@ -332,8 +341,8 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                             BlockVertex {
                                 key,
                                 pos,
-                                normal,
-                                cap: None,
+                                normal: normal.as_vec3(),
+                                cap: false,
                             }
                         };
                         out.vertices.push(v);
@@ -347,8 +356,13 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                         .map(|&v| out.vertices[v as usize].pos)
                         .sum::<DVec3>()
                         / lp.len() as f64;
-                    let cap = lp.iter().find_map(|&v| out.vertices[v as usize].cap);
-                    let (pos, normal) = match cap {
+                    let capped = lp
+                        .iter()
+                        .map(|&v| &out.vertices[v as usize])
+                        .find(|v| v.cap)
+                        .map(|v| v.normal.as_dvec3());
+                    let cap = capped.is_some();
+                    let (pos, normal) = match capped {
                         Some(n) => (c, n),
                         None => {
                             let p = project(&view, c, iso, h);
@@ -358,7 +372,7 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                     out.vertices.push(BlockVertex {
                         key: u64::MAX,
                         pos,
-                        normal,
+                        normal: normal.as_vec3(),
                         cap,
                     });
                     out.vertices.len() as u32 - 1
@@ -366,6 +380,9 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
             }
         }
     }
+    // Thousands of blocks are held until the merge: no spare capacity.
+    out.vertices.shrink_to_fit();
+    out.triangles.shrink_to_fit();
     out
 }
 
@@ -537,8 +554,8 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
                         out.vertices.push(BlockVertex {
                             key,
                             pos: xa + (xb - xa) * t,
-                            normal: DVec3::ZERO,
-                            cap: None,
+                            normal: glam::Vec3::ZERO,
+                            cap: false,
                         });
                         out.vertices.len() as u32 - 1
                     })
@@ -552,8 +569,8 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
                     out.vertices.push(BlockVertex {
                         key: u64::MAX,
                         pos: c,
-                        normal: DVec3::ZERO,
-                        cap: None,
+                        normal: glam::Vec3::ZERO,
+                        cap: false,
                     });
                     out.vertices.len() as u32 - 1
                 });
@@ -561,7 +578,7 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
         }
     }
     let mesh = Mesh {
-        normals: out.vertices.iter().map(|v| v.normal).collect(),
+        normals: out.vertices.iter().map(|v| v.normal.as_dvec3()).collect(),
         positions: out.vertices.iter().map(|v| v.pos).collect(),
         colors: Vec::new(),
         triangles: out.triangles,
