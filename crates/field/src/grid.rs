@@ -79,6 +79,40 @@ impl Field {
     }
 }
 
+impl Field {
+    /// Values at the samples with indices in `[lo, hi)` of `grid`, x
+    /// fastest within the block: bit for bit `value(grid.point(i, j, k))`,
+    /// so neighbouring blocks agree on the samples they share. A plain sum
+    /// of point primitives takes the separable path. Panics if `out` does
+    /// not have one entry per sample.
+    pub fn values_on_block(&self, grid: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64]) {
+        let n = hi - lo;
+        assert_eq!(
+            out.len(),
+            (n.x * n.y * n.z) as usize,
+            "output length differs from the block's"
+        );
+        let mut s = Scratch::default();
+        match self.point_primitives() {
+            Some(prims) => {
+                let row = |j: u32, k: u32| ((j - lo.y) + n.y * (k - lo.z)) as usize * n.x as usize;
+                separable_points(prims, grid, lo, hi, out, &mut s, &row);
+            }
+            None => {
+                let mut pts = Vec::with_capacity(out.len());
+                for k in lo.z..hi.z {
+                    for j in lo.y..hi.y {
+                        for i in lo.x..hi.x {
+                            pts.push(grid.point(i, j, k));
+                        }
+                    }
+                }
+                self.values(&pts, out);
+            }
+        }
+    }
+}
+
 #[derive(Default)]
 struct Scratch {
     pts: Vec<DVec3>,
@@ -92,6 +126,7 @@ struct Scratch {
 /// squared distance separates, d² = (dx² + dy²) + dz², with the same
 /// operations in the same order as [`crate::Primitive::value`], so the same
 /// bits, at two additions per sample and primitive.
+/// `row(j, k)` is where the samples `(lo.x.., j, k)` start in `out`.
 fn separable_points(
     prims: &[crate::Primitive],
     g: &Grid,
@@ -99,11 +134,12 @@ fn separable_points(
     hi: UVec3,
     out: &mut [f64],
     s: &mut Scratch,
+    row: &dyn Fn(u32, u32) -> usize,
 ) {
     let nx = (hi.x - lo.x) as usize;
     for k in lo.z..hi.z {
         for j in lo.y..hi.y {
-            let row = g.index(lo.x, j, k);
+            let row = row(j, k);
             out[row..row + nx].fill(0.0);
         }
     }
@@ -126,7 +162,7 @@ fn separable_points(
         let quartic = p.potential == crate::Potential::Quartic;
         for (kk, dz2) in s.dz2.iter().enumerate() {
             for (jj, dy2) in s.dy2.iter().enumerate() {
-                let row = g.index(lo.x, lo.y + jj as u32, lo.z + kk as u32);
+                let row = row(lo.y + jj as u32, lo.z + kk as u32);
                 let o = &mut out[row..row + nx];
                 if quartic {
                     for (o, dx2) in o.iter_mut().zip(&s.dx2) {
@@ -158,7 +194,7 @@ fn fill(f: &Field, g: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64], s: &mut Scra
     }
     if n.x * n.y * n.z <= LEAF_SAMPLES || n.max_element() == 1 {
         if let Some(points) = view.point_primitives() {
-            separable_points(points, g, lo, hi, out, s);
+            separable_points(points, g, lo, hi, out, s, &|j, k| g.index(lo.x, j, k));
             return;
         }
         s.pts.clear();

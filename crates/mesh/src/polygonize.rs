@@ -244,16 +244,8 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
     }
     // Sample the block's points exactly as the whole grid would.
     let n = hi - lo + UVec3::ONE;
-    let mut pts = Vec::with_capacity((n.x * n.y * n.z) as usize);
-    for k in lo.z..=hi.z {
-        for j in lo.y..=hi.y {
-            for i in lo.x..=hi.x {
-                pts.push(g.point(i, j, k));
-            }
-        }
-    }
-    let mut vals = vec![0.0; pts.len()];
-    view.values(&pts, &mut vals);
+    let mut vals = vec![0.0; (n.x * n.y * n.z) as usize];
+    view.values_on_block(g, lo, hi + UVec3::ONE, &mut vals);
     let local =
         |i: u32, j: u32, k: u32| ((i - lo.x) + n.x * ((j - lo.y) + n.y * (k - lo.z))) as usize;
     // Per sample, once: inside or not, and the value the face decider
@@ -286,6 +278,8 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
     let mut out = BlockOut::default();
     let mut seen: HashMap<u64, u32> = HashMap::new();
     let h = g.step.x;
+    let terms = view.blend_terms();
+    let mut near: Vec<usize> = Vec::new();
     for k in lo.z..hi.z {
         for j in lo.y..hi.y {
             let row = local(lo.x, j, k);
@@ -336,8 +330,37 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                                 cap: true,
                             }
                         } else {
-                            let pos = refine(&view, xin, xout, vin - iso, vout - iso, iso);
-                            let normal = (-view.gradient(pos)).normalize_or_zero();
+                            let (pos, grad) = match terms {
+                                // Only the few primitives that reach this
+                                // edge: the same sums, in the same order.
+                                Some((prims, boxes)) => {
+                                    let edge = Aabb::new(xin, xout);
+                                    near.clear();
+                                    near.extend(
+                                        (0..prims.len()).filter(|&k| boxes[k].intersects(&edge)),
+                                    );
+                                    let f = |x: DVec3| {
+                                        near.iter().fold(0.0, |s, &k| s + prims[k].value(x))
+                                    };
+                                    let pos = refine(&f, xin, xout, vin - iso, vout - iso, iso);
+                                    let g = near
+                                        .iter()
+                                        .fold(DVec3::ZERO, |g, &k| g + prims[k].gradient(pos));
+                                    (pos, g)
+                                }
+                                None => {
+                                    let pos = refine(
+                                        &|x| view.value(x),
+                                        xin,
+                                        xout,
+                                        vin - iso,
+                                        vout - iso,
+                                        iso,
+                                    );
+                                    (pos, view.gradient(pos))
+                                }
+                            };
+                            let normal = (-grad).normalize_or_zero();
                             BlockVertex {
                                 key,
                                 pos,
@@ -448,8 +471,15 @@ fn face_normal(p: UVec3, last: UVec3) -> DVec3 {
 /// by the Illinois variant of regula falsi on the true field, to 1e-10 of
 /// the edge; kept 1e-7 of the edge away from its ends so that no triangle
 /// collapses when a corner value equals iso.
-fn refine(f: &Field, xin: DVec3, xout: DVec3, gin: f64, gout: f64, iso: f64) -> DVec3 {
-    let g = |t: f64| f.value(xin + (xout - xin) * t) - iso;
+fn refine(
+    f: &dyn Fn(DVec3) -> f64,
+    xin: DVec3,
+    xout: DVec3,
+    gin: f64,
+    gout: f64,
+    iso: f64,
+) -> DVec3 {
+    let g = |t: f64| f(xin + (xout - xin) * t) - iso;
     let (mut a, mut b) = (0.0f64, 1.0f64);
     let (mut ga, mut gb) = (gin, gout);
     let mut side = 0;
