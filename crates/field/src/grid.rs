@@ -297,5 +297,31 @@ mod tests {
             }
         }
         assert!(nonzero > g.len() / 10);
+        // Blocks of a pruned view: the separable path, bit for bit; and a
+        // sum over only the terms whose boxes meet a point equals it too.
+        let (lo, hi) = (UVec3::new(3, 5, 2), UVec3::new(20, 19, 30));
+        let b = Aabb::new(
+            g.point(lo.x, lo.y, lo.z),
+            g.point(hi.x - 1, hi.y - 1, hi.z - 1),
+        );
+        let view = f.prune(&b);
+        let n = hi - lo;
+        let mut block = vec![f64::NAN; (n.x * n.y * n.z) as usize];
+        view.values_on_block(&g, lo, hi, &mut block);
+        let (prims, boxes) = view.blend_terms().expect("a plain sum");
+        for k in lo.z..hi.z {
+            for j in lo.y..hi.y {
+                for i in lo.x..hi.x {
+                    let p = g.point(i, j, k);
+                    let want = f.value(p).to_bits();
+                    let at = ((i - lo.x) + n.x * ((j - lo.y) + n.y * (k - lo.z))) as usize;
+                    assert_eq!(block[at].to_bits(), want, "({i}, {j}, {k})");
+                    let near = (0..prims.len())
+                        .filter(|&q| boxes[q].contains(p))
+                        .fold(0.0, |s, q| s + prims[q].value(p));
+                    assert_eq!(near.to_bits(), want, "({i}, {j}, {k})");
+                }
+            }
+        }
     }
 }
