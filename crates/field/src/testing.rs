@@ -361,10 +361,19 @@ pub fn random_shape_node(r: &mut Rng) -> Node {
 /// intersection and difference.
 pub fn shape_csg_model(r: &mut Rng) -> BlobTree {
     let leaf = |r: &mut Rng| {
-        if r.unit() < 0.2 {
+        let n = if r.unit() < 0.2 {
             blend(r, 2)
         } else {
             random_shape_node(r)
+        };
+        // Now and then the complement (POV-Ray's inverse), moved.
+        if r.unit() < 0.12 {
+            Node::Transform {
+                transform: Transform::translate(r.vec(0.3)),
+                child: Arc::new(Node::Complement { child: Box::new(n) }),
+            }
+        } else {
+            n
         }
     };
     let pick = r.next_u64() % 3;
@@ -386,7 +395,7 @@ pub fn shape_csg_model(r: &mut Rng) -> BlobTree {
     BlobTree { root, iso: 0.3 }
 }
 
-pub const NODE_KINDS: [&str; 11] = [
+pub const NODE_KINDS: [&str; 12] = [
     "blend",
     "blend-many",
     "union",
@@ -398,6 +407,7 @@ pub const NODE_KINDS: [&str; 11] = [
     "warp-twist",
     "warp-taper-bend",
     "shapes",
+    "complement",
 ];
 
 /// A model exercising one node type.
@@ -502,6 +512,15 @@ pub fn node_model(kind: &str, r: &mut Rng) -> BlobTree {
                 },
                 child: Arc::new(blend(r, 3)),
             }),
+        },
+        // A blob with a smaller one's complement kept: hollowed out.
+        "complement" => Node::Intersection {
+            children: vec![
+                blend(r, 3),
+                Node::Complement {
+                    child: Box::new(blend(r, 1)),
+                },
+            ],
         },
         "shapes" => Node::Union {
             children: vec![
