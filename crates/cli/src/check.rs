@@ -22,6 +22,10 @@ pub(crate) struct Args {
     /// Random rays through the domain, besides the camera's.
     #[arg(long, default_value_t = 20_000)]
     rays: usize,
+    /// The mesh box the mesh was made with, as MINX,MINY,MINZ,MAXX,MAXY,MAXZ
+    /// (default: the scene's, else the field's support).
+    #[arg(long, value_parser = crate::parse_bounds, allow_hyphen_values = true)]
+    bounds: Option<blobtree_field::Aabb>,
 }
 
 /// Runs the check; `Ok(false)` means the mesh failed it.
@@ -35,11 +39,21 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
     let mesh = Mesh::read(&mesh_path)
         .with_context(|| format!("{}: cannot read the mesh", mesh_path.display()))?;
     let tracer = Tracer::new(&scene.blob_tree())?;
-    let bounds = scene.mesh.bounds.unwrap_or(tracer.field().support());
+    let bounds = a
+        .bounds
+        .or(scene.mesh.bounds)
+        .unwrap_or(tracer.field().support());
     if !bounds.is_finite() {
-        anyhow::bail!("{name}: the field is unbounded; give mesh.bounds in the scene");
+        anyhow::bail!("{name}: the field is unbounded; give --bounds or mesh.bounds in the scene");
     }
     let resolution = a.resolution.unwrap_or(scene.mesh.resolution).max(2);
+    // The mesh is the surface inside its grid, closed where the grid cuts
+    // it: the reference is the traced surface clipped the same way.
+    let grid = blobtree_field::Grid::covering(&bounds, resolution);
+    let domain = blobtree_field::Aabb::new(
+        grid.origin,
+        grid.point(grid.dims.x - 1, grid.dims.y - 1, grid.dims.z - 1),
+    );
     let cell = bounds.size().max_element() / f64::from(resolution - 1);
     let cam = scene.camera.basis();
     let mut rays: Vec<_> = (0..160 * 120)
@@ -49,10 +63,19 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
         })
         .collect();
     rays.extend(random_rays(&bounds, a.rays, 7));
-    let oracle = |o, d| {
-        tracer
-            .first_hit(&Ray { origin: o, dir: d }, 0.0, f64::INFINITY)
-            .map(|h| (h.t, h.normal))
+    let oracle = |o: glam::DVec3, d: glam::DVec3| {
+        let ray = Ray { origin: o, dir: d };
+        let (t0, t1) = clip(&ray, &domain)?;
+        let s = *tracer.spans(&ray, t0, t1).first()?;
+        let n = if s.enter.t <= t0 {
+            // Inside where the ray enters the domain: the cap there.
+            -d
+        } else if s.enter.normal.length_squared() > 0.0 {
+            s.enter.normal
+        } else {
+            -tracer.field().gradient(ray.at(s.enter.t))
+        };
+        Some((s.enter.t, n.normalize_or_zero()))
     };
     let r = check(&mesh, &rays, &oracle, cell);
     let t = &r.topology;
@@ -89,4 +112,22 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
         }
     }
     Ok(ok)
+}
+
+/// The part of the ray (t ≥ 0) inside the box, by slabs.
+fn clip(ray: &Ray, b: &blobtree_field::Aabb) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+    for i in 0..3 {
+        let (o, d) = (ray.origin[i], ray.dir[i]);
+        if d == 0.0 {
+            if o < b.min[i] || o > b.max[i] {
+                return None;
+            }
+            continue;
+        }
+        let (u, v) = ((b.min[i] - o) / d, (b.max[i] - o) / d);
+        lo = lo.max(u.min(v));
+        hi = hi.min(u.max(v));
+    }
+    (lo < hi).then_some((lo, hi))
 }

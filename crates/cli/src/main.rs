@@ -72,3 +72,26 @@ pub(crate) fn load_scene(
         None => Ok(("<builtin:default>".into(), blobtree_scene::default_scene())),
     }
 }
+
+/// `--bounds MINX,MINY,MINZ,MAXX,MAXY,MAXZ`.
+pub(crate) fn parse_bounds(s: &str) -> Result<blobtree_field::Aabb, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("expected six numbers MINX,MINY,MINZ,MAXX,MAXY,MAXZ: {e}"))?;
+    if v.len() != 6 {
+        return Err(format!(
+            "expected six numbers MINX,MINY,MINZ,MAXX,MAXY,MAXZ, got {}",
+            v.len()
+        ));
+    }
+    let (lo, hi) = (
+        glam::DVec3::new(v[0], v[1], v[2]),
+        glam::DVec3::new(v[3], v[4], v[5]),
+    );
+    if !(lo.is_finite() && hi.is_finite() && lo.cmplt(hi).all()) {
+        return Err(format!("expected finite bounds with min < max, got {s}"));
+    }
+    Ok(blobtree_field::Aabb::new(lo, hi))
+}

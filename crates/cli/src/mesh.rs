@@ -22,30 +22,8 @@ pub(crate) struct Args {
     cell_size: Option<f64>,
     /// Mesh box as MINX,MINY,MINZ,MAXX,MAXY,MAXZ (default: the scene's, else
     /// the field's support); needed for unbounded shapes such as planes.
-    #[arg(long, value_parser = parse_bounds, allow_hyphen_values = true)]
+    #[arg(long, value_parser = crate::parse_bounds, allow_hyphen_values = true)]
     bounds: Option<blobtree_field::Aabb>,
-}
-
-fn parse_bounds(s: &str) -> Result<blobtree_field::Aabb, String> {
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|p| p.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|e| format!("expected six numbers MINX,MINY,MINZ,MAXX,MAXY,MAXZ: {e}"))?;
-    if v.len() != 6 {
-        return Err(format!(
-            "expected six numbers MINX,MINY,MINZ,MAXX,MAXY,MAXZ, got {}",
-            v.len()
-        ));
-    }
-    let (lo, hi) = (
-        glam::DVec3::new(v[0], v[1], v[2]),
-        glam::DVec3::new(v[3], v[4], v[5]),
-    );
-    if !(lo.is_finite() && hi.is_finite() && lo.cmplt(hi).all()) {
-        return Err(format!("expected finite bounds with min < max, got {s}"));
-    }
-    Ok(blobtree_field::Aabb::new(lo, hi))
 }
 
 /// Memory the kernel says is available, in bytes.

@@ -230,6 +230,27 @@ fn pov_scenes_render_mesh_and_check() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(stdout.contains("closed and manifold"), "{stdout}");
+    // The reference is clipped to the same box: the plane beyond it is not
+    // counted as missed.
+    let (code, stdout, err) = blobtree(&[
+        "check",
+        "data/pov/features.pov",
+        glb.to_str().unwrap(),
+        "--resolution",
+        "48",
+        "--bounds",
+        "-4,-1.5,-4,4,3,4",
+        "--rays",
+        "2000",
+    ]);
+    assert_eq!(code, 0, "{stdout}{err}");
+    let silhouette: f64 = stdout
+        .split(" % silhouette")
+        .next()
+        .and_then(|s| s.rsplit('(').next())
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or_else(|| panic!("{stdout}"));
+    assert!(silhouette < 10.0, "{stdout}");
     let (code, _, err) = blobtree(&["render", "data/pov/iso.pov", "-o", png.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(
