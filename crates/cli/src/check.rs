@@ -65,7 +65,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
     rays.extend(random_rays(&bounds, a.rays, 7));
     let oracle = |o: glam::DVec3, d: glam::DVec3| {
         let ray = Ray { origin: o, dir: d };
-        let (t0, t1) = clip(&ray, &domain)?;
+        let (t0, t1) = domain.clip_ray(o, d, 0.0, f64::INFINITY)?;
         let s = *tracer.spans(&ray, t0, t1).first()?;
         let n = if s.enter.t <= t0 {
             // Inside where the ray enters the domain: the cap there.
@@ -112,22 +112,4 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
         }
     }
     Ok(ok)
-}
-
-/// The part of the ray (t ≥ 0) inside the box, by slabs.
-fn clip(ray: &Ray, b: &blobtree_field::Aabb) -> Option<(f64, f64)> {
-    let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
-    for i in 0..3 {
-        let (o, d) = (ray.origin[i], ray.dir[i]);
-        if d == 0.0 {
-            if o < b.min[i] || o > b.max[i] {
-                return None;
-            }
-            continue;
-        }
-        let (u, v) = ((b.min[i] - o) / d, (b.max[i] - o) / d);
-        lo = lo.max(u.min(v));
-        hi = hi.min(u.max(v));
-    }
-    (lo < hi).then_some((lo, hi))
 }

@@ -156,6 +156,31 @@ impl Aabb {
         Aabb { min, max }
     }
 
+    /// The part of `[t0, t1]` where the ray `origin + t · dir` is inside the
+    /// box (slab test), if any.
+    pub fn clip_ray(&self, origin: DVec3, dir: DVec3, t0: f64, t1: f64) -> Option<(f64, f64)> {
+        if self.is_empty() {
+            return None;
+        }
+        let (mut lo, mut hi) = (t0, t1);
+        for i in 0..3 {
+            let (o, d) = (origin[i], dir[i]);
+            if d == 0.0 {
+                if o < self.min[i] || o > self.max[i] {
+                    return None;
+                }
+                continue;
+            }
+            let (u, v) = ((self.min[i] - o) / d, (self.max[i] - o) / d);
+            lo = lo.max(u.min(v));
+            hi = hi.min(u.max(v));
+            if lo > hi {
+                return None;
+            }
+        }
+        Some((lo, hi))
+    }
+
     /// Squared distance from `p` to the box (0 inside).
     pub fn distance_squared(&self, p: DVec3) -> f64 {
         let d = (self.min - p).max(p - self.max).max(DVec3::ZERO);

@@ -157,27 +157,11 @@ impl Field {
     /// The primitives of a field that is a plain sum of point primitives,
     /// in order; `None` for any other shape of tape.
     pub(crate) fn point_primitives(&self) -> Option<&[Primitive]> {
-        let t = &self.tape;
-        let Op::Nary {
-            kind: Nary::Blend,
-            start,
-            end,
-            ..
-        } = t.nodes[t.root as usize].op
-        else {
-            return None;
-        };
-        let items = &t.items[start as usize..end as usize];
-        // Pruned and compiled tapes list a root blend's primitives in order.
-        let all = items
+        let (prims, _) = self.blend_terms()?;
+        prims
             .iter()
-            .enumerate()
-            .all(|(k, it)| *it == Item::Prim(k as u32))
-            && items.len() == t.prims.len()
-            && t.prims
-                .iter()
-                .all(|p| matches!(p.skeleton, crate::Skeleton::Point { .. }));
-        all.then_some(&t.prims[..])
+            .all(|p| matches!(p.skeleton, crate::Skeleton::Point { .. }))
+            .then_some(prims)
     }
 
     /// The primitives and support boxes of a field that is one plain sum of

@@ -69,6 +69,29 @@ impl Transform {
         }
     }
 
+    /// A transform given by its affine map (as a `matrix`).
+    pub fn from_affine(a: &DAffine3) -> Self {
+        let r = |i: usize| a.matrix3.row(i);
+        let t = a.translation;
+        Transform {
+            matrix: Some([
+                r(0).x,
+                r(0).y,
+                r(0).z,
+                t.x,
+                r(1).x,
+                r(1).y,
+                r(1).z,
+                t.y,
+                r(2).x,
+                r(2).y,
+                r(2).z,
+                t.z,
+            ]),
+            ..Default::default()
+        }
+    }
+
     /// The map from child space to parent space.
     pub fn to_affine(&self) -> DAffine3 {
         if let Some(m) = self.matrix {

@@ -160,24 +160,5 @@ impl Walk<'_> {
 
 /// The part of `[t0, t1]` where the ray is inside the box (slab test).
 pub(crate) fn clip_to_box(ray: &Ray, b: &Aabb, t0: f64, t1: f64) -> Option<(f64, f64)> {
-    if b.is_empty() {
-        return None;
-    }
-    let (mut lo, mut hi) = (t0, t1);
-    for i in 0..3 {
-        let (o, d) = (ray.origin[i], ray.dir[i]);
-        if d == 0.0 {
-            if o < b.min[i] || o > b.max[i] {
-                return None;
-            }
-            continue;
-        }
-        let (u, v) = ((b.min[i] - o) / d, (b.max[i] - o) / d);
-        lo = lo.max(u.min(v));
-        hi = hi.min(u.max(v));
-        if lo > hi {
-            return None;
-        }
-    }
-    Some((lo, hi))
+    b.clip_ray(ray.origin, ray.dir, t0, t1)
 }

@@ -139,26 +139,8 @@ pub fn forest(count: usize, flat: bool) -> Scene {
                         .collect(),
                 }
             } else {
-                let r = |i: usize| m.matrix3.row(i);
-                let t = m.translation;
                 Node::Transform {
-                    transform: Transform {
-                        matrix: Some([
-                            r(0).x,
-                            r(0).y,
-                            r(0).z,
-                            t.x,
-                            r(1).x,
-                            r(1).y,
-                            r(1).z,
-                            t.y,
-                            r(2).x,
-                            r(2).y,
-                            r(2).z,
-                            t.z,
-                        ]),
-                        ..Default::default()
-                    },
+                    transform: Transform::from_affine(m),
                     child: shared[*k].clone(),
                 }
             }

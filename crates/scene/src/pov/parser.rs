@@ -453,28 +453,8 @@ pub(crate) fn transformed(node: Node, m: &DAffine3) -> Node {
         Node::Transform { transform, child } => (transform.to_affine(), child),
         n => (DAffine3::IDENTITY, Arc::new(n)),
     };
-    let a = *m * inner;
-    let r = |i: usize| a.matrix3.row(i);
-    let t = a.translation;
-    let matrix = [
-        r(0).x,
-        r(0).y,
-        r(0).z,
-        t.x,
-        r(1).x,
-        r(1).y,
-        r(1).z,
-        t.y,
-        r(2).x,
-        r(2).y,
-        r(2).z,
-        t.z,
-    ];
     Node::Transform {
-        transform: Transform {
-            matrix: Some(matrix),
-            ..Default::default()
-        },
+        transform: Transform::from_affine(&(*m * inner)),
         child,
     }
 }
