@@ -114,9 +114,9 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         },
     )?;
     bar.finish_and_clear();
-    mesh.write(&a.output)
-        .with_context(|| format!("{}: cannot write", a.output.display()))?;
-    let t = mesh.topology();
+    // The report is worked out while the file is written.
+    let (written, t) = rayon::join(|| mesh.write(&a.output), || mesh.topology());
+    written.with_context(|| format!("{}: cannot write", a.output.display()))?;
     println!(
         "meshed {name} at resolution {resolution} ({:?}) to {}: {} vertices, {} triangles (estimated {}), {} components, Euler {}, {}; volume {:.4}, area {:.4}; {:.3} s",
         format,

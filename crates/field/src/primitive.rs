@@ -27,6 +27,16 @@ impl Primitive {
             * (self.strength * self.potential.derivative_q(q) * k)
     }
 
+    /// Value and gradient at `x`; the value is bit for bit [`Self::value`].
+    #[inline]
+    pub fn value_and_gradient(&self, x: DVec3) -> (f64, DVec3) {
+        let k = self.inv_radius_squared();
+        let q = self.skeleton.distance_squared(x) * k;
+        let g = self.skeleton.distance_squared_gradient(x)
+            * (self.strength * self.potential.derivative_q(q) * k);
+        (self.strength * self.potential.value_q(q), g)
+    }
+
     /// Conservative bound of the field over a box.
     pub fn bound(&self, b: &Aabb) -> Interval {
         let d = self.skeleton.distance_squared_bound(b);

@@ -5,6 +5,7 @@
 use crate::Mesh;
 use gltf_json as json;
 use json::validation::{Checked::Valid, USize64};
+use std::io::Write;
 use std::path::Path;
 
 /// A mesh file format.
@@ -40,12 +41,21 @@ impl Format {
 impl Mesh {
     /// The file's bytes in `format`.
     pub fn encode(&self, format: Format) -> Vec<u8> {
+        let mut out = Vec::new();
+        self.write_to(format, &mut out)
+            .expect("writing to a Vec cannot fail");
+        out
+    }
+
+    /// Streams the file in `format` to `w`: no copy of the whole file is
+    /// held in memory.
+    pub fn write_to(&self, format: Format, w: &mut dyn Write) -> std::io::Result<()> {
         match format {
-            Format::Glb => self.to_glb(),
-            Format::Gltf => self.to_gltf().into_bytes(),
-            Format::Obj => self.to_obj().into_bytes(),
-            Format::Ply => self.to_ply(),
-            Format::Stl => self.to_stl(),
+            Format::Glb => self.write_glb(w),
+            Format::Gltf => w.write_all(self.to_gltf().as_bytes()),
+            Format::Obj => self.write_obj(w),
+            Format::Ply => self.write_ply(w),
+            Format::Stl => self.write_stl(w),
         }
     }
 
@@ -60,7 +70,7 @@ impl Mesh {
                 ),
             )
         })?;
-        write_atomic(path, &self.encode(format))
+        write_atomic(path, |w| self.write_to(format, w))
     }
 
     /// Byte lengths of the buffer's sections: positions, normals,
@@ -75,21 +85,20 @@ impl Mesh {
         ]
     }
 
-    /// Appends the binary buffer: f32 positions, normals and colours, then
+    /// Writes the binary buffer: f32 positions, normals and colours, then
     /// u32 indices, little endian.
-    fn write_bin(&self, b: &mut Vec<u8>) {
+    fn write_bin(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        let mut b = Chunked::new(w);
         for p in self.positions.iter().chain(&self.normals) {
-            p.as_vec3()
-                .to_array()
-                .iter()
-                .for_each(|c| b.extend(c.to_le_bytes()));
+            b.put_f32s(p.as_vec3().to_array())?;
         }
-        for c in self.colors.iter().flatten() {
-            b.extend(c.to_le_bytes());
+        for c in &self.colors {
+            b.put_f32s(*c)?;
         }
-        for i in self.triangles.iter().flatten() {
-            b.extend(i.to_le_bytes());
+        for t in &self.triangles {
+            b.put(&le12(t.map(u32::to_le_bytes)))?;
         }
+        b.finish()
     }
 
     /// The glTF JSON for the buffer [`Mesh::write_bin`] writes.
@@ -243,58 +252,58 @@ impl Mesh {
     }
 
     /// Binary glTF: header, JSON chunk, BIN chunk.
-    pub fn to_glb(&self) -> Vec<u8> {
+    fn write_glb(&self, w: &mut dyn Write) -> std::io::Result<()> {
         let root = self.gltf_root(None);
-        let mut js = json::serialize::to_vec(&root).expect("glTF JSON serialises");
+        let mut js = json::serialize::to_vec(&root).map_err(std::io::Error::other)?;
         while js.len() % 4 != 0 {
             js.push(b' ');
         }
         let bin_len: usize = self.section_sizes().iter().sum();
         let total = 12 + 8 + js.len() + 8 + bin_len;
-        // One buffer, the binary chunk written straight into it.
-        let mut out = Vec::with_capacity(total);
-        out.extend_from_slice(b"glTF");
-        out.extend_from_slice(&2u32.to_le_bytes());
-        out.extend_from_slice(&(total as u32).to_le_bytes());
-        out.extend_from_slice(&(js.len() as u32).to_le_bytes());
-        out.extend_from_slice(b"JSON");
-        out.extend_from_slice(&js);
-        out.extend_from_slice(&(bin_len as u32).to_le_bytes());
-        out.extend_from_slice(b"BIN\0");
-        self.write_bin(&mut out);
-        debug_assert_eq!(out.len(), total);
-        out
+        let too_big = || std::io::Error::other("the mesh is too large for a .glb (4 GiB)");
+        let total32 = u32::try_from(total).map_err(|_| too_big())?;
+        let mut head = Vec::with_capacity(28 + js.len());
+        head.extend_from_slice(b"glTF");
+        head.extend_from_slice(&2u32.to_le_bytes());
+        head.extend_from_slice(&total32.to_le_bytes());
+        head.extend_from_slice(&(js.len() as u32).to_le_bytes());
+        head.extend_from_slice(b"JSON");
+        head.extend_from_slice(&js);
+        head.extend_from_slice(&(bin_len as u32).to_le_bytes());
+        head.extend_from_slice(b"BIN\0");
+        w.write_all(&head)?;
+        self.write_bin(w)
     }
 
     /// glTF JSON with the buffer embedded as a base64 data URI.
     pub fn to_gltf(&self) -> String {
         let mut bin = Vec::with_capacity(self.section_sizes().iter().sum());
-        self.write_bin(&mut bin);
+        self.write_bin(&mut bin)
+            .expect("writing to a Vec cannot fail");
         let uri = format!("data:application/octet-stream;base64,{}", base64(&bin));
         let root = self.gltf_root(Some(uri));
         json::serialize::to_string_pretty(&root).expect("glTF JSON serialises")
     }
 
     /// Wavefront OBJ with `vn` normals (1-based `f v//vn`).
-    pub fn to_obj(&self) -> String {
-        use std::fmt::Write;
-        let mut s = String::with_capacity(self.positions.len() * 80);
-        s.push_str("# blobtree mesh\n");
+    fn write_obj(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, w);
+        writeln!(w, "# blobtree mesh")?;
         for p in &self.positions {
-            let _ = writeln!(s, "v {} {} {}", p.x as f32, p.y as f32, p.z as f32);
+            writeln!(w, "v {} {} {}", p.x as f32, p.y as f32, p.z as f32)?;
         }
         for n in &self.normals {
-            let _ = writeln!(s, "vn {} {} {}", n.x as f32, n.y as f32, n.z as f32);
+            writeln!(w, "vn {} {} {}", n.x as f32, n.y as f32, n.z as f32)?;
         }
         for t in &self.triangles {
             let [a, b, c] = t.map(|i| i + 1);
-            let _ = writeln!(s, "f {a}//{a} {b}//{b} {c}//{c}");
+            writeln!(w, "f {a}//{a} {b}//{b} {c}//{c}")?;
         }
-        s
+        w.flush()
     }
 
     /// Binary little-endian PLY with normals (and colours when present).
-    pub fn to_ply(&self) -> Vec<u8> {
+    fn write_ply(&self, w: &mut dyn Write) -> std::io::Result<()> {
         let colors = !self.colors.is_empty();
         let mut h = format!(
             "ply\nformat binary_little_endian 1.0\ncomment blobtree mesh\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n",
@@ -307,40 +316,91 @@ impl Mesh {
             "element face {}\nproperty list uchar int vertex_indices\nend_header\n",
             self.triangles.len()
         ));
-        let mut out = h.into_bytes();
+        w.write_all(h.as_bytes())?;
+        let mut b = Chunked::new(w);
         for (i, (p, n)) in self.positions.iter().zip(&self.normals).enumerate() {
-            for v in [p.x, p.y, p.z, n.x, n.y, n.z] {
-                out.extend_from_slice(&(v as f32).to_le_bytes());
-            }
+            b.put_f32s(p.as_vec3().to_array())?;
+            b.put_f32s(n.as_vec3().to_array())?;
             if colors {
-                out.extend(self.colors[i].map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8));
+                b.put(&self.colors[i].map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8))?;
             }
         }
         for t in &self.triangles {
-            out.push(3);
+            b.put(&[3])?;
             for i in t {
-                out.extend_from_slice(&(*i as i32).to_le_bytes());
+                b.put(&(*i as i32).to_le_bytes())?;
             }
         }
-        out
+        b.finish()
     }
 
     /// Binary STL (facet normals from the winding).
-    pub fn to_stl(&self) -> Vec<u8> {
-        let mut out = vec![0u8; 80];
-        out[..16].copy_from_slice(b"blobtree mesh   ");
-        out.extend_from_slice(&(self.triangles.len() as u32).to_le_bytes());
+    fn write_stl(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        let mut head = [0u8; 84];
+        head[..16].copy_from_slice(b"blobtree mesh   ");
+        let count = u32::try_from(self.triangles.len())
+            .map_err(|_| std::io::Error::other("too many triangles for STL"))?;
+        head[80..].copy_from_slice(&count.to_le_bytes());
+        w.write_all(&head)?;
+        let mut b = Chunked::new(w);
         for t in &self.triangles {
-            let [a, b, c] = t.map(|i| self.positions[i as usize]);
-            let n = (b - a).cross(c - a).normalize_or_zero();
-            for v in [n, a, b, c] {
-                for k in 0..3 {
-                    out.extend_from_slice(&(v[k] as f32).to_le_bytes());
-                }
+            let [a, c1, c2] = t.map(|i| self.positions[i as usize]);
+            let n = (c1 - a).cross(c2 - a).normalize_or_zero();
+            for v in [n, a, c1, c2] {
+                b.put_f32s(v.as_vec3().to_array())?;
             }
-            out.extend_from_slice(&[0, 0]);
+            b.put(&[0, 0])?;
         }
-        out
+        b.finish()
+    }
+}
+
+/// Three 4-byte values side by side.
+#[inline]
+fn le12(v: [[u8; 4]; 3]) -> [u8; 12] {
+    let mut out = [0; 12];
+    for (k, b) in v.iter().enumerate() {
+        out[4 * k..4 * k + 4].copy_from_slice(b);
+    }
+    out
+}
+
+/// A fixed buffer in front of a writer, for the many small little-endian
+/// values of binary formats.
+struct Chunked<'a> {
+    w: &'a mut dyn Write,
+    buf: Vec<u8>,
+}
+
+impl<'a> Chunked<'a> {
+    const SIZE: usize = 1 << 16;
+
+    fn new(w: &'a mut dyn Write) -> Self {
+        Chunked {
+            w,
+            buf: Vec::with_capacity(Self::SIZE),
+        }
+    }
+
+    #[inline]
+    fn put(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        if self.buf.len() + bytes.len() > Self::SIZE {
+            self.w.write_all(&self.buf)?;
+            self.buf.clear();
+        }
+        self.buf.extend_from_slice(bytes);
+        Ok(())
+    }
+
+    #[inline]
+    fn put_f32s(&mut self, v: [f32; 3]) -> std::io::Result<()> {
+        self.put(&le12(v.map(f32::to_le_bytes)))
+    }
+
+    fn finish(mut self) -> std::io::Result<()> {
+        self.w.write_all(&self.buf)?;
+        self.buf.clear();
+        Ok(())
     }
 }
 
@@ -364,13 +424,22 @@ fn base64(data: &[u8]) -> String {
 
 /// Writes through a temporary file beside `path`, then renames it over
 /// `path`: an interrupted run never leaves a partial file there.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let r = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
+    let r = std::fs::File::create(&tmp)
+        .and_then(|f| {
+            let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
+            write(&mut w)?;
+            w.into_inner().map_err(|e| e.into_error())
+        })
+        .and_then(|_| std::fs::rename(&tmp, path));
     if r.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }

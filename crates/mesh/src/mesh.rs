@@ -51,7 +51,6 @@ impl Topology {
 impl Mesh {
     /// The topology report.
     pub fn topology(&self) -> Topology {
-        use rayon::prelude::*;
         let mut volume = 0.0;
         let mut area = 0.0;
         let mut degenerate = 0;
@@ -62,38 +61,26 @@ impl Mesh {
             area += ar;
             degenerate += usize::from(ar == 0.0);
         }
-        // Undirected edge keys (min << 33 | max << 1 | reversed), sorted
-        // once: each edge's directed uses are then one run, so counts need
-        // no lookups.
-        let mut keyed: Vec<u64> = Vec::with_capacity(3 * self.triangles.len());
-        keyed.extend(self.triangles.iter().flat_map(|t| {
-            (0..3).map(move |k| {
-                let (a, b) = (u64::from(t[k]), u64::from(t[(k + 1) % 3]));
-                (a.min(b) << 33) | (a.max(b) << 1) | u64::from(a > b)
-            })
-        }));
-        keyed.par_sort_unstable();
-        let mut edges = 0;
-        let mut boundary = 0;
-        let mut non_manifold = 0;
-        let mut k = 0;
-        while k < keyed.len() {
-            let e = keyed[k] >> 1;
-            let (mut fwd, mut rev) = (0usize, 0usize);
-            while k < keyed.len() && keyed[k] >> 1 == e {
-                if keyed[k] & 1 == 0 {
-                    fwd += 1
-                } else {
-                    rev += 1
-                }
-                k += 1;
+        // Directed edge uses bucketed by their lower vertex (a counting
+        // sort): each bucket holds `higher << 1 | reversed` and is tiny, so
+        // sorting it makes each edge's uses one run without a global sort.
+        let nv = self.positions.len();
+        let mut start = vec![0usize; nv + 1];
+        for t in &self.triangles {
+            for k in 0..3 {
+                start[t[k].min(t[(k + 1) % 3]) as usize + 1] += 1;
             }
-            edges += 1;
-            // A directed edge used twice is non-manifold; one used once
-            // without its reverse is a boundary.
-            non_manifold += usize::from(fwd > 1) + usize::from(rev > 1);
-            boundary += usize::from(fwd == 1 && rev == 0) + usize::from(rev == 1 && fwd == 0);
         }
+        for v in 0..nv {
+            start[v + 1] += start[v];
+        }
+        // `higher << 1 | reversed` fits in u32 below 2^31 vertices.
+        let (edges, boundary, non_manifold) = if nv < 1 << 31 {
+            count_edges::<u32>(&self.triangles, &start)
+        } else {
+            count_edges::<u64>(&self.triangles, &start)
+        };
+        drop(start);
         // Components by union-find over triangle vertices.
         let mut parent: Vec<u32> = (0..self.positions.len() as u32).collect();
         fn find(p: &mut [u32], mut x: u32) -> u32 {
@@ -118,12 +105,9 @@ impl Mesh {
                 used[v as usize] = true;
             }
         }
-        let mut roots = std::collections::HashSet::new();
-        for v in 0..self.positions.len() as u32 {
-            if used[v as usize] {
-                roots.insert(find(&mut parent, v));
-            }
-        }
+        let roots = (0..nv)
+            .filter(|&v| used[v] && parent[v] == v as u32)
+            .count();
         let vertices = used.iter().filter(|u| **u).count();
         Topology {
             vertices,
@@ -131,7 +115,7 @@ impl Mesh {
             edges,
             boundary_edges: boundary,
             non_manifold_edges: non_manifold,
-            components: roots.len(),
+            components: roots,
             euler: vertices as i64 - edges as i64 + self.triangles.len() as i64,
             volume,
             area,
@@ -143,4 +127,54 @@ impl Mesh {
     pub fn bounds(&self) -> blobtree_field::Aabb {
         blobtree_field::Aabb::from_points(self.positions.iter().copied())
     }
+}
+
+/// Edges, boundary edges and non-manifold edges, from the directed edge
+/// uses bucketed by lower vertex (`start` is the buckets' prefix sum).
+fn count_edges<T>(triangles: &[[u32; 3]], start: &[usize]) -> (usize, usize, usize)
+where
+    T: Copy
+        + Ord
+        + Default
+        + From<u32>
+        + std::ops::Shl<u32, Output = T>
+        + std::ops::BitOr<Output = T>,
+{
+    let mut fill = start.to_vec();
+    let mut uses = vec![T::default(); 3 * triangles.len()];
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let slot = &mut fill[a.min(b) as usize];
+            uses[*slot] = (T::from(a.max(b)) << 1) | T::from(u32::from(a > b));
+            *slot += 1;
+        }
+    }
+    drop(fill);
+    let (mut edges, mut boundary, mut non_manifold) = (0, 0, 0);
+    let one = T::from(1);
+    for w in start.windows(2) {
+        let bucket = &mut uses[w[0]..w[1]];
+        bucket.sort_unstable();
+        // Uses of one edge are adjacent: `x` and `x | 1` (forward, reversed).
+        let mut k = 0;
+        while k < bucket.len() {
+            let fwd_key = bucket[k] | one;
+            let (mut fwd, mut rev) = (0usize, 0usize);
+            while k < bucket.len() && (bucket[k] | one) == fwd_key {
+                if bucket[k] == fwd_key {
+                    rev += 1
+                } else {
+                    fwd += 1
+                }
+                k += 1;
+            }
+            edges += 1;
+            // A directed edge used twice is non-manifold; one used once
+            // without its reverse is a boundary.
+            non_manifold += usize::from(fwd > 1) + usize::from(rev > 1);
+            boundary += usize::from(fwd == 1 && rev == 0) + usize::from(rev == 1 && fwd == 0);
+        }
+    }
+    (edges, boundary, non_manifold)
 }

@@ -8,7 +8,7 @@
 
 use crate::cases::{case, joined_faces, Case, CORNERS, EDGES};
 use crate::Mesh;
-use blobtree_field::{Aabb, Field, Grid};
+use blobtree_field::{Aabb, Field, Grid, Potential};
 use glam::{DVec3, UVec3};
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -71,7 +71,7 @@ pub struct Estimate {
 /// colour), the edge map entry, and the per-block buffers.
 const BYTES_PER_TRIANGLE: u64 = 160;
 /// Coarse cells per axis for the estimate.
-const COARSE: u32 = 64;
+const COARSE: u32 = 32;
 
 fn check_settings(bounds: &Aabb, resolution: u32) -> Result<(), MeshError> {
     if !bounds.is_finite() || bounds.min.cmpge(bounds.max).any() {
@@ -92,8 +92,17 @@ fn check_settings(bounds: &Aabb, resolution: u32) -> Result<(), MeshError> {
 /// grows with the square of the resolution.
 pub fn estimate(field: &Field, bounds: &Aabb, resolution: u32) -> Result<Estimate, MeshError> {
     check_settings(bounds, resolution)?;
-    let mut cells = 0u64;
-    field.surface_cells(bounds, COARSE.trailing_zeros(), &mut |_| cells += 1);
+    // The octree's first two levels split the work: 64 boxes in parallel,
+    // the same cells as one descent.
+    let quarter: Vec<Aabb> = bounds.octants().iter().flat_map(|o| o.octants()).collect();
+    let cells: u64 = quarter
+        .par_iter()
+        .map(|b| {
+            let mut n = 0u64;
+            field.surface_cells(b, COARSE.trailing_zeros() - 2, &mut |_| n += 1);
+            n
+        })
+        .sum();
     let scale = f64::from(resolution) / f64::from(COARSE);
     let triangles = (cells as f64 * 2.5 * scale * scale) as u64;
     Ok(Estimate {
@@ -160,75 +169,241 @@ pub fn polygonize(
             out
         })
         .collect();
-    // Merge: sort every block's vertices by edge key (in parallel) and keep
-    // one per key; a shared edge's vertex is the same from either block.
-    // Cell-local centre vertices (key MAX) stay distinct. Sorting by
-    // (key, block, local) is a total order, so the result is the same for
-    // any thread count.
-    let mut all: Vec<(u64, u32, u32)> = blocks
-        .iter()
-        .enumerate()
-        .flat_map(|(bi, b)| {
-            b.vertices
+    Ok(merge(blocks, color))
+}
+
+/// Joins the blocks in block order, so the mesh is the same for any
+/// thread count. Each block adds its own vertices (those on edges whose
+/// lower end lies in it, below its upper faces) and its loop centres; a
+/// vertex on an upper face is the neighbour's, found in the neighbour's
+/// lower-face table. No global sort or hash: the cost is linear.
+fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
+    let mut base = Vec::with_capacity(blocks.len() + 1);
+    base.push(0usize);
+    for b in &blocks {
+        base.push(base.last().copied().unwrap_or(0) + b.added());
+    }
+    // Each copied vertex's index in the mesh; a copy its owner lacks (it
+    // cannot happen while neighbours sample alike) is added after all
+    // blocks rather than lost.
+    let mut remote: Vec<Vec<u32>> = blocks
+        .par_iter()
+        .map(|b| {
+            b.foreign
                 .iter()
-                .enumerate()
-                .map(move |(li, v)| (v.key, bi as u32, li as u32))
+                .map(|&(key, owner)| {
+                    let o = &blocks[owner as usize];
+                    match o.lower.binary_search_by_key(&key, |&(k, _)| k) {
+                        Ok(at) => (base[owner as usize] + o.lower[at].1 as usize) as u32,
+                        Err(_) => u32::MAX,
+                    }
+                })
+                .collect()
         })
         .collect();
-    all.par_sort_unstable();
-    let mut remap: Vec<Vec<u32>> = blocks.iter().map(|b| vec![0; b.vertices.len()]).collect();
-    let mut mesh = Mesh::default();
-    let mut last_key = None;
-    let unique = all
-        .iter()
-        .filter(|&&(key, _, _)| {
-            let new = key == u64::MAX || last_key != Some(key);
-            last_key = Some(key);
-            new
-        })
-        .count();
-    mesh.positions.reserve_exact(unique);
-    mesh.normals.reserve_exact(unique);
-    let mut last_key = None;
-    for &(key, bi, li) in &all {
-        if key == u64::MAX || last_key != Some(key) {
-            let v = &blocks[bi as usize].vertices[li as usize];
-            mesh.positions.push(v.pos);
-            mesh.normals.push(v.normal.as_dvec3());
-            last_key = Some(key);
+    let mut orphans: Vec<(DVec3, glam::Vec3)> = Vec::new();
+    let mut next = base[blocks.len()];
+    for (b, r) in blocks.iter().zip(&mut remote) {
+        for (j, ix) in r.iter_mut().enumerate() {
+            if *ix == u32::MAX {
+                let l = b.own_edges as usize + j;
+                orphans.push((b.pos[l], b.normal[l]));
+                *ix = next as u32;
+                next += 1;
+            }
         }
-        remap[bi as usize][li as usize] = mesh.positions.len() as u32 - 1;
     }
-    drop(all);
-    // The blocks' vertices are copied out: free them before the triangles
-    // are gathered, to keep the peak low.
-    let block_tris: Vec<Vec<[u32; 3]>> = blocks.into_iter().map(|b| b.triangles).collect();
-    let count = block_tris.iter().map(Vec::len).sum();
-    mesh.triangles.reserve_exact(count);
-    for (tris, local) in block_tris.into_iter().zip(remap) {
-        mesh.triangles
-            .extend(tris.iter().map(|t| t.map(|i| local[i as usize])));
+    let vertices = next;
+    let triangles: usize = blocks.iter().map(|b| b.triangles.len()).sum();
+    let mut mesh = Mesh {
+        positions: vec![DVec3::ZERO; vertices],
+        normals: vec![DVec3::ZERO; vertices],
+        colors: Vec::new(),
+        triangles: vec![[0; 3]; triangles],
+    };
+    {
+        let mut pos_rest = &mut mesh.positions[..];
+        let mut nrm_rest = &mut mesh.normals[..];
+        let mut tri_rest = &mut mesh.triangles[..];
+        let mut parts = Vec::with_capacity(blocks.len());
+        for (bi, (b, r)) in blocks.into_iter().zip(remote).enumerate() {
+            let (p, pr) = pos_rest.split_at_mut(b.added());
+            let (n, nr) = nrm_rest.split_at_mut(b.added());
+            let (t, tr) = tri_rest.split_at_mut(b.triangles.len());
+            (pos_rest, nrm_rest, tri_rest) = (pr, nr, tr);
+            parts.push((b, r, base[bi], p, n, t));
+        }
+        let (po, no) = pos_rest.split_at_mut(orphans.len());
+        for ((p, n), (op, on)) in po.iter_mut().zip(no.iter_mut()).zip(&orphans) {
+            *p = *op;
+            *n = on.as_dvec3();
+        }
+        parts.into_par_iter().for_each(|(b, r, base, p, n, t)| {
+            let own = b.own_edges as usize;
+            let copies = b.foreign.len();
+            let kept = b.pos[..own].iter().chain(&b.pos[own + copies..]);
+            let kept_n = b.normal[..own].iter().chain(&b.normal[own + copies..]);
+            for ((d, dn), (s, sn)) in p.iter_mut().zip(n.iter_mut()).zip(kept.zip(kept_n)) {
+                *d = *s;
+                *dn = sn.as_dvec3();
+            }
+            let map = |i: u32| {
+                let i = i as usize;
+                if i < own {
+                    (base + i) as u32
+                } else if i < own + copies {
+                    r[i - own]
+                } else {
+                    (base + i - copies) as u32
+                }
+            };
+            for (d, s) in t.iter_mut().zip(&b.triangles) {
+                *d = s.map(map);
+            }
+        });
     }
     if let Some(c) = color {
         mesh.colors = mesh.positions.par_iter().map(|p| c(*p)).collect();
     }
-    Ok(mesh)
+    mesh
 }
 
-struct BlockVertex {
-    key: u64,
-    pos: DVec3,
-    /// Unit outward normal (f32: the exports' precision, and a smaller
-    /// peak while thousands of blocks wait for the merge).
-    normal: glam::Vec3,
-    /// Closes a cut by the domain; `normal` is then the face's.
-    cap: bool,
-}
-
+/// One block's share of the mesh.
 #[derive(Default)]
 struct BlockOut {
-    vertices: Vec<BlockVertex>,
+    /// Vertices: the block's own edge vertices (by ascending edge key),
+    /// then copies of the vertices on its upper faces (its neighbours'),
+    /// then its loop centres.
+    pos: Vec<DVec3>,
+    /// Unit outward normals (f32: the exports' precision, and a smaller
+    /// peak while thousands of blocks wait for the merge).
+    normal: Vec<glam::Vec3>,
+    own_edges: u32,
+    /// Per copy: its edge key and the block that owns it.
+    foreign: Vec<(u64, u32)>,
+    /// Own vertices on the block's lower faces, as (edge key, index), by
+    /// key: where the neighbours below find their copies.
+    lower: Vec<(u64, u32)>,
+    /// Triangles over the indices of `pos`.
     triangles: Vec<[u32; 3]>,
+}
+
+impl BlockOut {
+    /// Vertices this block adds to the mesh.
+    fn added(&self) -> usize {
+        self.pos.len() - self.foreign.len()
+    }
+}
+
+/// Cells per side of the bins that list the primitives near a vertex.
+const BIN: u32 = 4;
+
+/// The primitives whose boxes meet each bin of `BIN³` cells of a block,
+/// in evaluation order (a compressed row per bin).
+struct Bins {
+    dims: UVec3,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Bins {
+    fn new(boxes: &[Aabb], g: &Grid, lo: UVec3, hi: UVec3) -> Bins {
+        let cells = hi - lo;
+        let dims = UVec3::new(
+            cells.x.div_ceil(BIN).max(1),
+            cells.y.div_ceil(BIN).max(1),
+            cells.z.div_ceil(BIN).max(1),
+        );
+        // Per axis, the bins a box meets (closed bin boxes).
+        let span = |b: &Aabb, a: usize| {
+            let at = |t: u32| {
+                let mut c = lo;
+                c[a] = (lo[a] + t * BIN).min(hi[a]);
+                g.point(c.x, c.y, c.z)[a]
+            };
+            let first = (0..dims[a]).find(|&t| b.min[a] <= at(t + 1));
+            let last = (0..dims[a]).rev().find(|&t| b.max[a] >= at(t));
+            match (first, last) {
+                (Some(f), Some(l)) if f <= l => Some((f, l)),
+                _ => None,
+            }
+        };
+        let nbins = (dims.x * dims.y * dims.z) as usize;
+        let mut count = vec![0u32; nbins + 1];
+        let spans: Vec<Option<[(u32, u32); 3]>> = boxes
+            .iter()
+            .map(|b| Some([span(b, 0)?, span(b, 1)?, span(b, 2)?]))
+            .collect();
+        let each = |s: &[(u32, u32); 3], f: &mut dyn FnMut(usize)| {
+            for z in s[2].0..=s[2].1 {
+                for y in s[1].0..=s[1].1 {
+                    for x in s[0].0..=s[0].1 {
+                        f((x + dims.x * (y + dims.y * z)) as usize);
+                    }
+                }
+            }
+        };
+        for s in spans.iter().flatten() {
+            each(s, &mut |b| count[b + 1] += 1);
+        }
+        for b in 0..nbins {
+            count[b + 1] += count[b];
+        }
+        let mut fill = count.clone();
+        let mut items = vec![0u32; count[nbins] as usize];
+        for (k, s) in spans.iter().enumerate() {
+            if let Some(s) = s {
+                each(s, &mut |b| {
+                    items[fill[b] as usize] = k as u32;
+                    fill[b] += 1;
+                });
+            }
+        }
+        Bins {
+            dims,
+            start: count,
+            items,
+        }
+    }
+
+    /// The primitives near the edge whose lower end has block-local
+    /// coordinates `p`.
+    fn near(&self, p: UVec3) -> &[u32] {
+        let b = (p / BIN).min(self.dims - UVec3::ONE);
+        let b = (b.x + self.dims.x * (b.y + self.dims.y * b.z)) as usize;
+        &self.items[self.start[b] as usize..self.start[b + 1] as usize]
+    }
+}
+
+/// One point primitive, unpacked for the vertex refinement's inner loop:
+/// the same operations as [`blobtree_field::Primitive::value_and_gradient`],
+/// without the skeleton's dispatch or the division.
+#[derive(Clone, Copy)]
+struct PointTerm {
+    center: DVec3,
+    inv_r2: f64,
+    strength: f64,
+    potential: Potential,
+}
+
+impl PointTerm {
+    #[inline]
+    fn value_and_gradient(&self, x: DVec3) -> (f64, DVec3) {
+        let d = x - self.center;
+        let q = d.length_squared() * self.inv_r2;
+        let g = 2.0 * d * (self.strength * self.potential.derivative_q(q) * self.inv_r2);
+        (self.strength * self.potential.value_q(q), g)
+    }
+}
+
+/// How a block evaluates the field near a vertex.
+enum Terms<'a> {
+    /// A plain sum of point primitives, binned.
+    Points(Vec<PointTerm>, Bins),
+    /// A plain sum of other primitives, binned.
+    Prims(&'a [blobtree_field::Primitive], Bins),
+    /// Anything else: the pruned view.
+    View,
 }
 
 /// Marching cubes over the cells `[lo, hi)` of the grid.
@@ -244,147 +419,235 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
     }
     // Sample the block's points exactly as the whole grid would.
     let n = hi - lo + UVec3::ONE;
-    let mut vals = vec![0.0; (n.x * n.y * n.z) as usize];
+    let len = (n.x * n.y * n.z) as usize;
+    let mut vals = vec![0.0; len];
     view.values_on_block(g, lo, hi + UVec3::ONE, &mut vals);
-    let local =
-        |i: u32, j: u32, k: u32| ((i - lo.x) + n.x * ((j - lo.y) + n.y * (k - lo.z))) as usize;
-    // Per sample, once: inside or not, and the value the face decider
-    // sees. Points on the domain's faces count as outside.
-    let mut flag = vec![false; vals.len()];
-    let mut dv = vec![0.0; vals.len()];
-    for k in lo.z..=hi.z {
-        for j in lo.y..=hi.y {
-            for i in lo.x..=hi.x {
-                let s = local(i, j, k);
-                let face = i == 0 || j == 0 || k == 0 || i == last.x || j == last.y || k == last.z;
-                flag[s] = vals[s] > iso && !face;
-                dv[s] = if face {
-                    vals[s].min(iso) - 1.0
-                } else {
-                    vals[s]
-                };
+    let stride = [1, n.x as usize, (n.x * n.y) as usize];
+    // Points on the domain's faces count as outside.
+    let face: [Vec<bool>; 3] = std::array::from_fn(|a| {
+        (0..n[a])
+            .map(|i| lo[a] + i == 0 || lo[a] + i == last[a])
+            .collect()
+    });
+    // Inside flags as bit rows: bit i of `rows[j + n.y · k]` is sample
+    // (i, j, k). Whole rows at once find the crossed edges and cells.
+    let mut rows = vec![0u64; (n.y * n.z) as usize];
+    for k in 0..n.z as usize {
+        for j in 0..n.y as usize {
+            if face[1][j] || face[2][k] {
+                continue;
             }
+            let s0 = j * stride[1] + k * stride[2];
+            let mut r = 0u64;
+            for i in 0..n.x as usize {
+                r |= u64::from(vals[s0 + i] > iso && !face[0][i]) << i;
+            }
+            rows[j + n.y as usize * k] = r;
         }
     }
-    if flag.iter().all(|&f| f == flag[0]) {
+    let full = (1u64 << n.x) - 1;
+    if rows.iter().all(|&r| r == 0) || rows.iter().all(|&r| r == full) {
         // All inside or all outside: no cell is crossed.
         return BlockOut::default();
     }
-    let inside = |i: u32, j: u32, k: u32| flag[local(i, j, k)];
-    // Sample offsets of a cell's corners from its lowest corner.
-    let corner = CORNERS.map(|o| {
-        usize::from(o[0]) + n.x as usize * (usize::from(o[1]) + n.y as usize * usize::from(o[2]))
-    });
-    let mut out = BlockOut::default();
-    let mut seen: HashMap<u64, u32> = HashMap::new();
+    let row = |j: u32, k: u32| rows[(j + n.y * k) as usize];
+    // The crossed edges, by code `3 · sample + axis` in ascending order:
+    // the block's own, and those on its upper faces (the neighbours').
+    let mut own: Vec<u32> = Vec::new();
+    let mut foreign: Vec<u32> = Vec::new();
+    let inner_x = (1u64 << (n.x - 1)) - 1;
+    for k in 0..n.z {
+        for j in 0..n.y {
+            let r = row(j, k);
+            let cross = [
+                (r ^ (r >> 1)) & inner_x,
+                if j + 1 < n.y { r ^ row(j + 1, k) } else { 0 },
+                if k + 1 < n.z { r ^ row(j, k + 1) } else { 0 },
+            ];
+            let mut any = cross[0] | cross[1] | cross[2];
+            while any != 0 {
+                let i = any.trailing_zeros();
+                any &= any - 1;
+                let s = i as usize + j as usize * stride[1] + k as usize * stride[2];
+                let l = [i, j, k];
+                for (a, c) in cross.iter().enumerate() {
+                    if c >> i & 1 == 1 {
+                        let code = 3 * s as u32 + a as u32;
+                        if (0..3).any(|q| q != a && l[q] + 1 == n[q]) {
+                            foreign.push(code);
+                        } else {
+                            own.push(code);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut edge_ix = vec![u32::MAX; 3 * len];
+    for (v, &c) in own.iter().chain(&foreign).enumerate() {
+        edge_ix[c as usize] = v as u32;
+    }
+    let local_of = |s: usize| {
+        let s = s as u32;
+        UVec3::new(s % n.x, (s / n.x) % n.y, s / (n.x * n.y))
+    };
+    let key_of = |p: UVec3, a: usize| g.index(p.x, p.y, p.z) as u64 * 3 + a as u64;
+    // Every crossed edge's vertex, on the true surface.
+    let terms = match view.blend_terms() {
+        Some((prims, boxes)) => {
+            let bins = Bins::new(boxes, g, lo, hi);
+            let points: Option<Vec<PointTerm>> = prims
+                .iter()
+                .map(|p| match p.skeleton {
+                    blobtree_field::Skeleton::Point { center } => Some(PointTerm {
+                        center,
+                        inv_r2: p.inv_radius_squared(),
+                        strength: p.strength,
+                        potential: p.potential,
+                    }),
+                    _ => None,
+                })
+                .collect();
+            match points {
+                Some(pts) => Terms::Points(pts, bins),
+                None => Terms::Prims(prims, bins),
+            }
+        }
+        None => Terms::View,
+    };
+    let edges = own.len() + foreign.len();
+    let mut out = BlockOut {
+        pos: Vec::with_capacity(edges),
+        normal: Vec::with_capacity(edges),
+        own_edges: own.len() as u32,
+        ..BlockOut::default()
+    };
+    let mut cap = Vec::with_capacity(edges);
+    for &c in own.iter().chain(&foreign) {
+        let (sa, a) = (c as usize / 3, c as usize % 3);
+        let sb = sa + stride[a];
+        let la = local_of(sa);
+        let a_inside = row(la.y, la.z) >> la.x & 1 == 1;
+        let (sin, sout) = if a_inside { (sa, sb) } else { (sb, sa) };
+        let (pin, pout) = (lo + local_of(sin), lo + local_of(sout));
+        let (xin, xout) = (
+            g.point(pin.x, pin.y, pin.z),
+            g.point(pout.x, pout.y, pout.z),
+        );
+        let (gin, gout) = (vals[sin] - iso, vals[sout] - iso);
+        let (pos, normal, is_cap) = if gout > 0.0 {
+            // Outside only because it lies on the domain's face: a cap.
+            (xout + (xin - xout) * 1e-7, face_normal(pout, last), true)
+        } else {
+            // Only the few primitives near this edge: the same sums, in the
+            // same order, as the whole field's.
+            let (pos, grad) = match &terms {
+                Terms::Points(pts, bins) => {
+                    let near = bins.near(la);
+                    refine(
+                        |x| {
+                            near.iter().fold((0.0, DVec3::ZERO), |(v, gr), &k| {
+                                let (pv, pg) = pts[k as usize].value_and_gradient(x);
+                                (v + pv, gr + pg)
+                            })
+                        },
+                        xin,
+                        xout,
+                        gin,
+                        gout,
+                        iso,
+                    )
+                }
+                Terms::Prims(prims, bins) => {
+                    let near = bins.near(la);
+                    refine(
+                        |x| {
+                            near.iter().fold((0.0, DVec3::ZERO), |(v, gr), &k| {
+                                let (pv, pg) = prims[k as usize].value_and_gradient(x);
+                                (v + pv, gr + pg)
+                            })
+                        },
+                        xin,
+                        xout,
+                        gin,
+                        gout,
+                        iso,
+                    )
+                }
+                Terms::View => refine(|x| view.value_and_gradient(x), xin, xout, gin, gout, iso),
+            };
+            (pos, (-grad).normalize_or_zero(), false)
+        };
+        out.pos.push(pos);
+        out.normal.push(normal.as_vec3());
+        cap.push(is_cap);
+    }
+    drop(terms);
+    // Lower-face vertices for the neighbours below, and where each copy's
+    // owner is.
+    for (v, &c) in own.iter().enumerate() {
+        let (s, a) = (c as usize / 3, c as usize % 3);
+        let l = local_of(s);
+        if (0..3).any(|q| q != a && l[q] == 0) {
+            out.lower.push((key_of(lo + l, a), v as u32));
+        }
+    }
+    let nblocks = (last + UVec3::splat(BLOCK - 1)) / BLOCK;
+    out.foreign = foreign
+        .iter()
+        .map(|&c| {
+            let (s, a) = (c as usize / 3, c as usize % 3);
+            let p = lo + local_of(s);
+            let o = p / BLOCK;
+            let owner = o.x + nblocks.x * (o.y + nblocks.y * o.z);
+            (key_of(p, a), owner)
+        })
+        .collect();
+    drop(own);
+    drop(foreign);
+    // Sample offsets of a cell's corners from its lowest corner, and of
+    // its edges' codes from its lowest corner's.
+    let corner = CORNERS
+        .map(|o| usize::from(o[0]) + stride[1] * usize::from(o[1]) + stride[2] * usize::from(o[2]));
+    let edge_code: [usize; 12] = std::array::from_fn(|e| 3 * corner[EDGES[e][0] as usize] + e / 4);
+    // The value the face decider sees at a sample.
+    let decider = |s: usize| {
+        let l = local_of(s);
+        if face[0][l.x as usize] || face[1][l.y as usize] || face[2][l.z as usize] {
+            vals[s].min(iso) - 1.0
+        } else {
+            vals[s]
+        }
+    };
     let h = g.step.x;
-    let terms = view.blend_terms();
-    let mut near: Vec<usize> = Vec::new();
-    for k in lo.z..hi.z {
-        for j in lo.y..hi.y {
-            let row = local(lo.x, j, k);
-            for i in lo.x..hi.x {
-                let base = row + (i - lo.x) as usize;
+    for k in 0..n.z - 1 {
+        for j in 0..n.y - 1 {
+            // The four rows of the cells' corners; a cell is crossed when
+            // its eight bits are neither all set nor all clear.
+            let rr = [row(j, k), row(j + 1, k), row(j, k + 1), row(j + 1, k + 1)];
+            let or = rr[0] | rr[1] | rr[2] | rr[3];
+            let and = rr[0] & rr[1] & rr[2] & rr[3];
+            let mut crossed = (or | or >> 1) & !(and & and >> 1) & inner_x;
+            while crossed != 0 {
+                let i = crossed.trailing_zeros();
+                crossed &= crossed - 1;
                 let mut mask = 0u8;
-                for (c, o) in corner.iter().enumerate() {
-                    mask |= u8::from(flag[base + o]) << c;
+                for c in 0..8 {
+                    mask |= (((rr[c >> 1] >> (i as usize + (c & 1))) & 1) as u8) << c;
                 }
-                if mask == 0 || mask == 255 {
-                    continue;
-                }
-                let cv = corner.map(|o| dv[base + o]);
+                let base = i as usize + stride[1] * j as usize + stride[2] * k as usize;
+                let cv = corner.map(|o| decider(base + o));
                 let cs = case(mask, joined_faces(&cv, iso));
-                let mut edge_vertex = |e: u8, out: &mut BlockOut| -> u32 {
-                    let [ca, cb] = EDGES[e as usize];
-                    let (oa, ob) = (CORNERS[ca as usize], CORNERS[cb as usize]);
-                    let a = UVec3::new(
-                        i + u32::from(oa[0]),
-                        j + u32::from(oa[1]),
-                        k + u32::from(oa[2]),
-                    );
-                    let b = UVec3::new(
-                        i + u32::from(ob[0]),
-                        j + u32::from(ob[1]),
-                        k + u32::from(ob[2]),
-                    );
-                    let key = g.index(a.x, a.y, a.z) as u64 * 3 + u64::from(e / 4);
-                    *seen.entry(key).or_insert_with(|| {
-                        let (pin, pout) = if inside(a.x, a.y, a.z) {
-                            (a, b)
-                        } else {
-                            (b, a)
-                        };
-                        let vin = vals[local(pin.x, pin.y, pin.z)];
-                        let vout = vals[local(pout.x, pout.y, pout.z)];
-                        let (xin, xout) = (
-                            g.point(pin.x, pin.y, pin.z),
-                            g.point(pout.x, pout.y, pout.z),
-                        );
-                        let v = if vout > iso {
-                            // Outside only because it lies on the domain's face: a cap.
-                            let n = face_normal(pout, last);
-                            BlockVertex {
-                                key,
-                                pos: xout + (xin - xout) * 1e-7,
-                                normal: n.as_vec3(),
-                                cap: true,
-                            }
-                        } else {
-                            let (pos, grad) = match terms {
-                                // Only the few primitives that reach this
-                                // edge: the same sums, in the same order.
-                                Some((prims, boxes)) => {
-                                    let edge = Aabb::new(xin, xout);
-                                    near.clear();
-                                    near.extend(
-                                        (0..prims.len()).filter(|&k| boxes[k].intersects(&edge)),
-                                    );
-                                    let f = |x: DVec3| {
-                                        near.iter().fold(0.0, |s, &k| s + prims[k].value(x))
-                                    };
-                                    let pos = refine(&f, xin, xout, vin - iso, vout - iso, iso);
-                                    let g = near
-                                        .iter()
-                                        .fold(DVec3::ZERO, |g, &k| g + prims[k].gradient(pos));
-                                    (pos, g)
-                                }
-                                None => {
-                                    let pos = refine(
-                                        &|x| view.value(x),
-                                        xin,
-                                        xout,
-                                        vin - iso,
-                                        vout - iso,
-                                        iso,
-                                    );
-                                    (pos, view.gradient(pos))
-                                }
-                            };
-                            let normal = (-grad).normalize_or_zero();
-                            BlockVertex {
-                                key,
-                                pos,
-                                normal: normal.as_vec3(),
-                                cap: false,
-                            }
-                        };
-                        out.vertices.push(v);
-                        out.vertices.len() as u32 - 1
-                    })
-                };
+                let mut edge_vertex =
+                    |e: u8, _: &mut BlockOut| edge_ix[3 * base + edge_code[e as usize]];
                 emit(cs, &mut out, &mut edge_vertex, |out, lp| {
-                    // A loop's centre, moved onto the surface (cell-local: no key).
-                    let c = lp
-                        .iter()
-                        .map(|&v| out.vertices[v as usize].pos)
-                        .sum::<DVec3>()
-                        / lp.len() as f64;
+                    // A loop's centre, moved onto the surface (cell-local).
+                    let c =
+                        lp.iter().map(|&v| out.pos[v as usize]).sum::<DVec3>() / lp.len() as f64;
                     let capped = lp
                         .iter()
-                        .map(|&v| &out.vertices[v as usize])
-                        .find(|v| v.cap)
-                        .map(|v| v.normal.as_dvec3());
-                    let cap = capped.is_some();
+                        .find(|&&v| cap[v as usize])
+                        .map(|&v| out.normal[v as usize].as_dvec3());
                     let (pos, normal) = match capped {
                         Some(n) => (c, n),
                         None => {
@@ -392,19 +655,17 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                             (p, (-view.gradient(p)).normalize_or_zero())
                         }
                     };
-                    out.vertices.push(BlockVertex {
-                        key: u64::MAX,
-                        pos,
-                        normal: normal.as_vec3(),
-                        cap,
-                    });
-                    out.vertices.len() as u32 - 1
+                    out.pos.push(pos);
+                    out.normal.push(normal.as_vec3());
+                    cap.push(capped.is_some());
+                    out.pos.len() as u32 - 1
                 });
             }
         }
     }
     // Thousands of blocks are held until the merge: no spare capacity.
-    out.vertices.shrink_to_fit();
+    out.pos.shrink_to_fit();
+    out.normal.shrink_to_fit();
     out.triangles.shrink_to_fit();
     out
 }
@@ -415,7 +676,7 @@ fn emit(
     cs: &Case,
     out: &mut BlockOut,
     edge: &mut dyn FnMut(u8, &mut BlockOut) -> u32,
-    centre: impl Fn(&mut BlockOut, &[u32]) -> u32,
+    mut centre: impl FnMut(&mut BlockOut, &[u32]) -> u32,
 ) {
     let centres: Vec<u32> = cs
         .centres
@@ -468,55 +729,54 @@ fn face_normal(p: UVec3, last: UVec3) -> DVec3 {
 }
 
 /// The crossing of `F = iso` between an inside point and an outside one,
-/// by the Illinois variant of regula falsi on the true field, to 1e-10 of
-/// the edge; kept 1e-7 of the edge away from its ends so that no triangle
-/// collapses when a corner value equals iso.
+/// on the true field, and the gradient there: Newton steps from the
+/// linear estimate, kept inside a shrinking bracket (a bisection when a
+/// step leaves it). A step under 1e-5 of the edge is the last: Newton's
+/// error after it is of the order of its square, far below the 1e-6 of a
+/// cell asked for. The result stays 1e-7 of the edge away from its ends,
+/// so that no triangle collapses when a corner value equals iso.
 fn refine(
-    f: &dyn Fn(DVec3) -> f64,
+    f: impl Fn(DVec3) -> (f64, DVec3),
     xin: DVec3,
     xout: DVec3,
     gin: f64,
     gout: f64,
     iso: f64,
-) -> DVec3 {
-    let g = |t: f64| f(xin + (xout - xin) * t) - iso;
+) -> (DVec3, DVec3) {
+    let d = xout - xin;
     let (mut a, mut b) = (0.0f64, 1.0f64);
-    let (mut ga, mut gb) = (gin, gout);
-    let mut side = 0;
-    for _ in 0..100 {
-        if b - a <= 1e-7 {
-            break;
-        }
-        let mut t = if ga != gb {
-            a + (b - a) * ga / (ga - gb)
-        } else {
-            0.5 * (a + b)
-        };
-        if !(t > a && t < b) {
-            t = 0.5 * (a + b);
-        }
-        let gt = g(t);
-        if gt > 0.0 {
-            a = t;
-            ga = gt;
-            if side == 1 {
-                gb *= 0.5;
-            }
-            side = 1;
-        } else {
-            b = t;
-            gb = gt;
-            if side == -1 {
-                ga *= 0.5;
-            }
-            side = -1;
-        }
+    let mut t = gin / (gin - gout);
+    if !(t > a && t < b) {
+        t = 0.5;
+    }
+    let (mut v, mut grad) = f(xin + d * t);
+    for _ in 0..60 {
+        let gt = v - iso;
         if gt == 0.0 {
             break;
         }
+        if gt > 0.0 {
+            a = t;
+        } else {
+            b = t;
+        }
+        let step = gt / grad.dot(d);
+        let next = t - step;
+        if next > a && next < b {
+            if step.abs() <= 1e-5 {
+                t = next;
+                break;
+            }
+            t = next;
+        } else if b - a <= 1e-9 {
+            break;
+        } else {
+            t = 0.5 * (a + b);
+        }
+        (v, grad) = f(xin + d * t);
     }
-    let t = (if ga.abs() < gb.abs() { a } else { b }).clamp(1e-7, 1.0 - 1e-7);
-    xin + (xout - xin) * t
+    let t = t.clamp(1e-7, 1.0 - 1e-7);
+    (xin + d * t, grad)
 }
 
 /// Marching cubes over sampled values (x fastest, `dims` per axis) at unit
@@ -581,35 +841,22 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
                         );
                         let t = ((va - iso) / (va - vb)).clamp(1e-7, 1.0 - 1e-7);
                         let (xa, xb) = (pa.as_dvec3(), pb.as_dvec3());
-                        out.vertices.push(BlockVertex {
-                            key,
-                            pos: xa + (xb - xa) * t,
-                            normal: glam::Vec3::ZERO,
-                            cap: false,
-                        });
-                        out.vertices.len() as u32 - 1
+                        out.pos.push(xa + (xb - xa) * t);
+                        out.pos.len() as u32 - 1
                     })
                 };
                 emit(cs, &mut out, &mut edge, |out, lp| {
-                    let c = lp
-                        .iter()
-                        .map(|&v| out.vertices[v as usize].pos)
-                        .sum::<DVec3>()
-                        / lp.len() as f64;
-                    out.vertices.push(BlockVertex {
-                        key: u64::MAX,
-                        pos: c,
-                        normal: glam::Vec3::ZERO,
-                        cap: false,
-                    });
-                    out.vertices.len() as u32 - 1
+                    let c =
+                        lp.iter().map(|&v| out.pos[v as usize]).sum::<DVec3>() / lp.len() as f64;
+                    out.pos.push(c);
+                    out.pos.len() as u32 - 1
                 });
             }
         }
     }
     let mesh = Mesh {
-        normals: out.vertices.iter().map(|v| v.normal.as_dvec3()).collect(),
-        positions: out.vertices.iter().map(|v| v.pos).collect(),
+        normals: vec![DVec3::ZERO; out.pos.len()],
+        positions: out.pos,
         colors: Vec::new(),
         triangles: out.triangles,
     };
