@@ -160,18 +160,43 @@ fn separable_points(
         let kr = p.inv_radius_squared();
         let st = p.strength;
         let quartic = p.potential == crate::Potential::Quartic;
-        for (kk, dz2) in s.dz2.iter().enumerate() {
-            for (jj, dy2) in s.dy2.iter().enumerate() {
+        // A compact potential adds exactly zero where q >= 1: only the
+        // samples of the support's box, plus one on each side, are
+        // visited. Beyond them q exceeds 1 by far more than rounding, so
+        // the sums keep their bits.
+        let span = |a: usize| -> (usize, usize) {
+            let (l, h) = (lo[a], hi[a]);
+            match p.potential.support() {
+                Some(r) => {
+                    let r = r * p.radius;
+                    let at = |x: f64| (x - g.origin[a]) / g.step[a];
+                    let i0 = (at(c[a] - r).floor() - 1.0).max(f64::from(l));
+                    let i1 = (at(c[a] + r).ceil() + 2.0).min(f64::from(h));
+                    if i0 >= i1 {
+                        (0, 0)
+                    } else {
+                        ((i0 as u32 - l) as usize, (i1 as u32 - l) as usize)
+                    }
+                }
+                None => (0, (h - l) as usize),
+            }
+        };
+        let (x0, x1) = span(0);
+        let (y0, y1) = span(1);
+        let (z0, z1) = span(2);
+        let dx2 = &s.dx2[x0..x1];
+        for (kk, dz2) in s.dz2.iter().enumerate().take(z1).skip(z0) {
+            for (jj, dy2) in s.dy2.iter().enumerate().take(y1).skip(y0) {
                 let row = row(lo.y + jj as u32, lo.z + kk as u32);
-                let o = &mut out[row..row + nx];
+                let o = &mut out[row + x0..row + x1];
                 if quartic {
-                    for (o, dx2) in o.iter_mut().zip(&s.dx2) {
+                    for (o, dx2) in o.iter_mut().zip(dx2) {
                         let q = ((dx2 + dy2) + dz2) * kr;
                         let t = (1.0 - q).max(0.0);
                         *o += st * (t * t);
                     }
                 } else {
-                    for (o, dx2) in o.iter_mut().zip(&s.dx2) {
+                    for (o, dx2) in o.iter_mut().zip(dx2) {
                         *o += st * p.potential.value_q(((dx2 + dy2) + dz2) * kr);
                     }
                 }

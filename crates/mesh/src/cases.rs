@@ -79,6 +79,31 @@ pub const FACES: [[u8; 4]; 6] = [
     [4, 5, 7, 6],
 ];
 
+/// Bit f set when face f (of [`FACES`]) of a cell with corner mask `mask`
+/// is ambiguous: its diagonal corners alike, its neighbouring corners not.
+/// Only those faces need [`joined_faces`]'s values.
+pub fn ambiguous_faces(mask: u8) -> u8 {
+    const T: [u8; 256] = {
+        let mut t = [0u8; 256];
+        let mut m = 0;
+        while m < 256 {
+            let mut f = 0;
+            while f < 6 {
+                let c = FACES[f];
+                let (a, b) = ((m >> c[0]) & 1, (m >> c[1]) & 1);
+                let (cc, d) = ((m >> c[2]) & 1, (m >> c[3]) & 1);
+                if a == cc && b == d && a != b {
+                    t[m] |= 1 << f;
+                }
+                f += 1;
+            }
+            m += 1;
+        }
+        t
+    };
+    T[mask as usize]
+}
+
 /// Bits of the ambiguous faces whose inside corners the bilinear
 /// interpolant joins: its saddle value `(a c − b d) / (a + c − b − d)`
 /// (corners in cyclic order) lies inside.

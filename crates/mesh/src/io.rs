@@ -89,8 +89,11 @@ impl Mesh {
     /// u32 indices, little endian.
     fn write_bin(&self, w: &mut dyn Write) -> std::io::Result<()> {
         let mut b = Chunked::new(w);
-        for p in self.positions.iter().chain(&self.normals) {
+        for p in &self.positions {
             b.put_f32s(p.as_vec3().to_array())?;
+        }
+        for n in &self.normals {
+            b.put_f32s(n.to_array())?;
         }
         for c in &self.colors {
             b.put_f32s(*c)?;
@@ -293,7 +296,7 @@ impl Mesh {
             writeln!(w, "v {} {} {}", p.x as f32, p.y as f32, p.z as f32)?;
         }
         for n in &self.normals {
-            writeln!(w, "vn {} {} {}", n.x as f32, n.y as f32, n.z as f32)?;
+            writeln!(w, "vn {} {} {}", n.x, n.y, n.z)?;
         }
         for t in &self.triangles {
             let [a, b, c] = t.map(|i| i + 1);
@@ -320,7 +323,7 @@ impl Mesh {
         let mut b = Chunked::new(w);
         for (i, (p, n)) in self.positions.iter().zip(&self.normals).enumerate() {
             b.put_f32s(p.as_vec3().to_array())?;
-            b.put_f32s(n.as_vec3().to_array())?;
+            b.put_f32s(n.to_array())?;
             if colors {
                 b.put(&self.colors[i].map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8))?;
             }

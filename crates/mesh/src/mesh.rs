@@ -8,8 +8,9 @@ use glam::DVec3;
 pub struct Mesh {
     /// Vertex positions.
     pub positions: Vec<DVec3>,
-    /// Unit outward normals, one per vertex.
-    pub normals: Vec<DVec3>,
+    /// Unit outward normals, one per vertex, in f32: the precision every
+    /// export writes, at half the memory.
+    pub normals: Vec<glam::Vec3>,
     /// Linear RGB colours, one per vertex (may be empty).
     pub colors: Vec<[f32; 3]>,
     /// Triangles as vertex indices.

@@ -6,7 +6,7 @@
 //! the domain are closed there. Blocks run in parallel and merge in order:
 //! the mesh is the same for any thread count.
 
-use crate::cases::{case, joined_faces, Case, CORNERS, EDGES};
+use crate::cases::{ambiguous_faces, case, joined_faces, Case, CORNERS, EDGES};
 use crate::Mesh;
 use blobtree_field::{Aabb, Field, Grid, Potential};
 use glam::{DVec3, UVec3};
@@ -217,7 +217,7 @@ fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
     let triangles: usize = blocks.iter().map(|b| b.triangles.len()).sum();
     let mut mesh = Mesh {
         positions: vec![DVec3::ZERO; vertices],
-        normals: vec![DVec3::ZERO; vertices],
+        normals: vec![glam::Vec3::ZERO; vertices],
         colors: Vec::new(),
         triangles: vec![[0; 3]; triangles],
     };
@@ -233,10 +233,9 @@ fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
             (pos_rest, nrm_rest, tri_rest) = (pr, nr, tr);
             parts.push((b, r, base[bi], p, n, t));
         }
-        let (po, no) = pos_rest.split_at_mut(orphans.len());
-        for ((p, n), (op, on)) in po.iter_mut().zip(no.iter_mut()).zip(&orphans) {
+        for ((p, n), (op, on)) in pos_rest.iter_mut().zip(nrm_rest).zip(&orphans) {
             *p = *op;
-            *n = on.as_dvec3();
+            *n = *on;
         }
         parts.into_par_iter().for_each(|(b, r, base, p, n, t)| {
             let own = b.own_edges as usize;
@@ -245,7 +244,7 @@ fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
             let kept_n = b.normal[..own].iter().chain(&b.normal[own + copies..]);
             for ((d, dn), (s, sn)) in p.iter_mut().zip(n.iter_mut()).zip(kept.zip(kept_n)) {
                 *d = *s;
-                *dn = sn.as_dvec3();
+                *dn = *sn;
             }
             let map = |i: u32| {
                 let i = i as usize;
@@ -387,12 +386,52 @@ struct PointTerm {
 }
 
 impl PointTerm {
+    /// The sum over `near` of the terms' values and gradients at `x`. With
+    /// `QUARTIC` every term is [`Potential::Quartic`], written out: the
+    /// same operations as its general form, so the same bits.
+    #[inline]
+    fn sum<const QUARTIC: bool>(terms: &[PointTerm], near: &[u32], x: DVec3) -> (f64, DVec3) {
+        let (mut v, mut g) = (0.0, DVec3::ZERO);
+        for &k in near {
+            let t = &terms[k as usize];
+            if QUARTIC {
+                let d = x - t.center;
+                let q = d.length_squared() * t.inv_r2;
+                if q < 1.0 {
+                    let s = 1.0 - q;
+                    v += t.strength * (s * s);
+                    g += 2.0 * d * (t.strength * (-2.0 * s) * t.inv_r2);
+                }
+            } else {
+                let (tv, tg) = t.value_and_gradient(x);
+                v += tv;
+                g += tg;
+            }
+        }
+        (v, g)
+    }
+
     #[inline]
     fn value_and_gradient(&self, x: DVec3) -> (f64, DVec3) {
         let d = x - self.center;
         let q = d.length_squared() * self.inv_r2;
         let g = 2.0 * d * (self.strength * self.potential.derivative_q(q) * self.inv_r2);
         (self.strength * self.potential.value_q(q), g)
+    }
+}
+
+/// A crossed edge of a block: its code `3 · sample + axis`, its lower
+/// end's block-local coordinates, and its axis.
+#[derive(Clone, Copy)]
+struct Edge {
+    code: u32,
+    at: [u8; 3],
+    axis: u8,
+}
+
+impl Edge {
+    fn at(&self) -> UVec3 {
+        UVec3::from(self.at.map(u32::from))
     }
 }
 
@@ -453,8 +492,8 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
     let row = |j: u32, k: u32| rows[(j + n.y * k) as usize];
     // The crossed edges, by code `3 · sample + axis` in ascending order:
     // the block's own, and those on its upper faces (the neighbours').
-    let mut own: Vec<u32> = Vec::new();
-    let mut foreign: Vec<u32> = Vec::new();
+    let mut own: Vec<Edge> = Vec::new();
+    let mut foreign: Vec<Edge> = Vec::new();
     let inner_x = (1u64 << (n.x - 1)) - 1;
     for k in 0..n.z {
         for j in 0..n.y {
@@ -472,11 +511,15 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                 let l = [i, j, k];
                 for (a, c) in cross.iter().enumerate() {
                     if c >> i & 1 == 1 {
-                        let code = 3 * s as u32 + a as u32;
+                        let e = Edge {
+                            code: 3 * s as u32 + a as u32,
+                            at: l.map(|c| c as u8),
+                            axis: a as u8,
+                        };
                         if (0..3).any(|q| q != a && l[q] + 1 == n[q]) {
-                            foreign.push(code);
+                            foreign.push(e);
                         } else {
-                            own.push(code);
+                            own.push(e);
                         }
                     }
                 }
@@ -484,13 +527,9 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
         }
     }
     let mut edge_ix = vec![u32::MAX; 3 * len];
-    for (v, &c) in own.iter().chain(&foreign).enumerate() {
-        edge_ix[c as usize] = v as u32;
+    for (v, e) in own.iter().chain(&foreign).enumerate() {
+        edge_ix[e.code as usize] = v as u32;
     }
-    let local_of = |s: usize| {
-        let s = s as u32;
-        UVec3::new(s % n.x, (s / n.x) % n.y, s / (n.x * n.y))
-    };
     let key_of = |p: UVec3, a: usize| g.index(p.x, p.y, p.z) as u64 * 3 + a as u64;
     // Every crossed edge's vertex, on the true surface.
     let terms = match view.blend_terms() {
@@ -515,6 +554,7 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
         }
         None => Terms::View,
     };
+    let quartic = matches!(&terms, Terms::Points(pts, _) if pts.iter().all(|t| t.potential == Potential::Quartic));
     let edges = own.len() + foreign.len();
     let mut out = BlockOut {
         pos: Vec::with_capacity(edges),
@@ -523,18 +563,36 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
         ..BlockOut::default()
     };
     let mut cap = Vec::with_capacity(edges);
-    for &c in own.iter().chain(&foreign) {
-        let (sa, a) = (c as usize / 3, c as usize % 3);
+    for e in own.iter().chain(&foreign) {
+        let (sa, a, la) = (e.code as usize / 3, e.axis as usize, e.at());
         let sb = sa + stride[a];
-        let la = local_of(sa);
+        let mut lb = la;
+        lb[a] += 1;
         let a_inside = row(la.y, la.z) >> la.x & 1 == 1;
-        let (sin, sout) = if a_inside { (sa, sb) } else { (sb, sa) };
-        let (pin, pout) = (lo + local_of(sin), lo + local_of(sout));
+        let (sout, pin, pout) = if a_inside {
+            (sb, lo + la, lo + lb)
+        } else {
+            (sa, lo + lb, lo + la)
+        };
         let (xin, xout) = (
             g.point(pin.x, pin.y, pin.z),
             g.point(pout.x, pout.y, pout.z),
         );
-        let (gin, gout) = (vals[sin] - iso, vals[sout] - iso);
+        let gout = vals[sout] - iso;
+        // The start: the root of the cubic through the four samples on
+        // the edge's line (the linear one at a block's side).
+        let (fa, fb) = (vals[sa], vals[sb]);
+        let u = if la[a] > 0 && lb[a] + 1 < n[a] {
+            cubic_root(
+                vals[sa - stride[a]] - iso,
+                fa - iso,
+                fb - iso,
+                vals[sb + stride[a]] - iso,
+            )
+        } else {
+            (fa - iso) / (fa - fb)
+        };
+        let t0 = if a_inside { u } else { 1.0 - u };
         let (pos, normal, is_cap) = if gout > 0.0 {
             // Outside only because it lies on the domain's face: a cap.
             (xout + (xin - xout) * 1e-7, face_normal(pout, last), true)
@@ -544,19 +602,17 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
             let (pos, grad) = match &terms {
                 Terms::Points(pts, bins) => {
                     let near = bins.near(la);
-                    refine(
-                        |x| {
-                            near.iter().fold((0.0, DVec3::ZERO), |(v, gr), &k| {
-                                let (pv, pg) = pts[k as usize].value_and_gradient(x);
-                                (v + pv, gr + pg)
-                            })
-                        },
-                        xin,
-                        xout,
-                        gin,
-                        gout,
-                        iso,
-                    )
+                    if quartic {
+                        refine(|x| PointTerm::sum::<true>(pts, near, x), xin, xout, t0, iso)
+                    } else {
+                        refine(
+                            |x| PointTerm::sum::<false>(pts, near, x),
+                            xin,
+                            xout,
+                            t0,
+                            iso,
+                        )
+                    }
                 }
                 Terms::Prims(prims, bins) => {
                     let near = bins.near(la);
@@ -569,12 +625,11 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                         },
                         xin,
                         xout,
-                        gin,
-                        gout,
+                        t0,
                         iso,
                     )
                 }
-                Terms::View => refine(|x| view.value_and_gradient(x), xin, xout, gin, gout, iso),
+                Terms::View => refine(|x| view.value_and_gradient(x), xin, xout, t0, iso),
             };
             (pos, (-grad).normalize_or_zero(), false)
         };
@@ -585,22 +640,20 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
     drop(terms);
     // Lower-face vertices for the neighbours below, and where each copy's
     // owner is.
-    for (v, &c) in own.iter().enumerate() {
-        let (s, a) = (c as usize / 3, c as usize % 3);
-        let l = local_of(s);
-        if (0..3).any(|q| q != a && l[q] == 0) {
-            out.lower.push((key_of(lo + l, a), v as u32));
+    for (v, e) in own.iter().enumerate() {
+        if (0..3).any(|q| q != e.axis as usize && e.at[q] == 0) {
+            out.lower
+                .push((key_of(lo + e.at(), e.axis as usize), v as u32));
         }
     }
     let nblocks = (last + UVec3::splat(BLOCK - 1)) / BLOCK;
     out.foreign = foreign
         .iter()
-        .map(|&c| {
-            let (s, a) = (c as usize / 3, c as usize % 3);
-            let p = lo + local_of(s);
+        .map(|e| {
+            let p = lo + e.at();
             let o = p / BLOCK;
             let owner = o.x + nblocks.x * (o.y + nblocks.y * o.z);
-            (key_of(p, a), owner)
+            (key_of(p, e.axis as usize), owner)
         })
         .collect();
     drop(own);
@@ -610,10 +663,11 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
     let corner = CORNERS
         .map(|o| usize::from(o[0]) + stride[1] * usize::from(o[1]) + stride[2] * usize::from(o[2]));
     let edge_code: [usize; 12] = std::array::from_fn(|e| 3 * corner[EDGES[e][0] as usize] + e / 4);
-    // The value the face decider sees at a sample.
-    let decider = |s: usize| {
-        let l = local_of(s);
-        if face[0][l.x as usize] || face[1][l.y as usize] || face[2][l.z as usize] {
+    // The value the face decider sees at a cell's corner.
+    let decider = |base: usize, i: usize, j: usize, k: usize, c: usize| {
+        let [ox, oy, oz] = CORNERS[c].map(usize::from);
+        let s = base + corner[c];
+        if face[0][i + ox] || face[1][j + oy] || face[2][k + oz] {
             vals[s].min(iso) - 1.0
         } else {
             vals[s]
@@ -636,11 +690,18 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                     mask |= (((rr[c >> 1] >> (i as usize + (c & 1))) & 1) as u8) << c;
                 }
                 let base = i as usize + stride[1] * j as usize + stride[2] * k as usize;
-                let cv = corner.map(|o| decider(base + o));
-                let cs = case(mask, joined_faces(&cv, iso));
-                let mut edge_vertex =
+                let joined = if ambiguous_faces(mask) == 0 {
+                    0
+                } else {
+                    let cv: [f64; 8] = std::array::from_fn(|c| {
+                        decider(base, i as usize, j as usize, k as usize, c)
+                    });
+                    joined_faces(&cv, iso)
+                };
+                let cs = case(mask, joined);
+                let edge_vertex =
                     |e: u8, _: &mut BlockOut| edge_ix[3 * base + edge_code[e as usize]];
-                emit(cs, &mut out, &mut edge_vertex, |out, lp| {
+                emit(cs, &mut out, edge_vertex, |out, lp| {
                     // A loop's centre, moved onto the surface (cell-local).
                     let c =
                         lp.iter().map(|&v| out.pos[v as usize]).sum::<DVec3>() / lp.len() as f64;
@@ -672,10 +733,11 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
 
 /// Emits a case's triangles: `edge` gives the vertex on a cell edge,
 /// `centre` makes the centre vertex of a loop (given its loop vertices).
+#[inline]
 fn emit(
     cs: &Case,
     out: &mut BlockOut,
-    edge: &mut dyn FnMut(u8, &mut BlockOut) -> u32,
+    mut edge: impl FnMut(u8, &mut BlockOut) -> u32,
     mut centre: impl FnMut(&mut BlockOut, &[u32]) -> u32,
 ) {
     let centres: Vec<u32> = cs
@@ -728,6 +790,27 @@ fn face_normal(p: UVec3, last: UVec3) -> DVec3 {
     n.normalize_or_zero()
 }
 
+/// The root in (0, 1) of the cubic through `(-1, m)`, `(0, a)`, `(1, b)`,
+/// `(2, p)` (with `a > 0 >= b`), by Newton from the linear estimate; the
+/// linear estimate when that leaves the edge.
+fn cubic_root(m: f64, a: f64, b: f64, p: f64) -> f64 {
+    let lin = a / (a - b);
+    let c1 = -m / 3.0 - a / 2.0 + b - p / 6.0;
+    let c2 = m / 2.0 - a + b / 2.0;
+    let c3 = (p - m) / 6.0 + (a - b) / 2.0;
+    let mut u = lin;
+    for _ in 0..4 {
+        let v = a + u * (c1 + u * (c2 + u * c3));
+        let dv = c1 + u * (2.0 * c2 + u * 3.0 * c3);
+        u -= v / dv;
+    }
+    if u > 0.0 && u < 1.0 {
+        u
+    } else {
+        lin
+    }
+}
+
 /// The crossing of `F = iso` between an inside point and an outside one,
 /// on the true field, and the gradient there: Newton steps from the
 /// linear estimate, kept inside a shrinking bracket (a bisection when a
@@ -739,13 +822,12 @@ fn refine(
     f: impl Fn(DVec3) -> (f64, DVec3),
     xin: DVec3,
     xout: DVec3,
-    gin: f64,
-    gout: f64,
+    t0: f64,
     iso: f64,
 ) -> (DVec3, DVec3) {
     let d = xout - xin;
     let (mut a, mut b) = (0.0f64, 1.0f64);
-    let mut t = gin / (gin - gout);
+    let mut t = t0;
     if !(t > a && t < b) {
         t = 0.5;
     }
@@ -855,7 +937,7 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
         }
     }
     let mesh = Mesh {
-        normals: vec![DVec3::ZERO; out.pos.len()],
+        normals: vec![glam::Vec3::ZERO; out.pos.len()],
         positions: out.pos,
         colors: Vec::new(),
         triangles: out.triangles,

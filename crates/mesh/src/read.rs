@@ -32,7 +32,7 @@ impl Mesh {
                         m.positions
                             .extend(pos.map(|p| DVec3::from(p.map(f64::from))));
                         if let Some(n) = r.read_normals() {
-                            m.normals.extend(n.map(|p| DVec3::from(p.map(f64::from))));
+                            m.normals.extend(n.map(glam::Vec3::from));
                         }
                         let idx: Vec<u32> = match r.read_indices() {
                             Some(i) => i.into_u32().collect(),
@@ -65,7 +65,7 @@ impl Mesh {
                     m.normals.extend(
                         mm.normals
                             .chunks_exact(3)
-                            .map(|c| DVec3::new(c[0].into(), c[1].into(), c[2].into())),
+                            .map(|c| glam::Vec3::new(c[0], c[1], c[2])),
                     );
                     m.triangles.extend(
                         mm.indices
@@ -121,7 +121,7 @@ fn read_ply(path: &Path, b: &[u8]) -> std::io::Result<Mesh> {
         };
         m.positions.push(DVec3::new(v(0)?, v(1)?, v(2)?));
         if floats >= 6 {
-            m.normals.push(DVec3::new(v(3)?, v(4)?, v(5)?));
+            m.normals.push(DVec3::new(v(3)?, v(4)?, v(5)?).as_vec3());
         }
         at += stride;
     }

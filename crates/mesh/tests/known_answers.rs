@@ -41,7 +41,7 @@ fn unit_sphere_at_64() {
     assert!(worst < 1e-6, "vertex off the sphere by {worst}");
     // Outward normals.
     for (p, n) in m.positions.iter().zip(&m.normals) {
-        assert!((p.normalize() - *n).length() < 1e-6);
+        assert!((p.normalize() - n.as_dvec3()).length() < 1e-6);
     }
 }
 
@@ -306,5 +306,79 @@ fn analytic_shapes_mesh_to_their_volumes() {
             100.0 * err
         );
         assert!(err < tol, "{kind}: volume {} vs {want}", t.volume);
+    }
+}
+
+/// Blob scenes like the benchmark's: point and segment primitives with
+/// mixed potentials and some negative strengths (deterministic).
+fn blob_scene(n: usize, segments: bool) -> Field {
+    let mut s = 0x9e37_79b9_7f4a_7c15u64;
+    let mut unit = move || {
+        s = s.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let pots = [
+        Potential::Quartic,
+        Potential::Wyvill,
+        Potential::Sextic,
+        Potential::Nishimura,
+    ];
+    let half = 1.4 * (n as f64 / 10.0).cbrt();
+    let children = (0..n)
+        .map(|i| {
+            let mut v = || DVec3::new(unit(), unit(), unit()) * 2.0 * half - half;
+            let c = v();
+            let skeleton = if segments && i % 3 == 0 {
+                Skeleton::Segment {
+                    a: c,
+                    b: c + (v() - c).normalize() * 0.8,
+                }
+            } else {
+                Skeleton::Point { center: c }
+            };
+            Node::Primitive(Primitive {
+                skeleton,
+                potential: pots[i % pots.len()],
+                radius: 0.9 + 0.7 * unit(),
+                strength: if i % 10 == 7 {
+                    -0.7
+                } else {
+                    0.6 + 0.8 * unit()
+                },
+                material: None,
+            })
+        })
+        .collect();
+    Field::compile(&BlobTree {
+        root: Node::Blend { children },
+        iso: 0.5,
+    })
+    .unwrap()
+}
+
+#[test]
+fn blob_vertices_sit_on_the_surface() {
+    // |F(v) − iso| ≤ 1e-6 · |∇F| · cell at every vertex, on the true field.
+    for segments in [false, true] {
+        let f = blob_scene(60, segments);
+        let bounds = f.support();
+        let m = polygonize(&f, &bounds, 64, None, &|_, _| {}).unwrap();
+        let h = bounds.size().max_element() / 63.0;
+        let t = m.topology();
+        assert!(t.is_closed_manifold(), "{t:?}");
+        assert!(m.positions.len() > 5000, "{}", m.positions.len());
+        let worst = m
+            .positions
+            .iter()
+            .map(|&p| {
+                let (v, g) = f.value_and_gradient(p);
+                (v - f.iso()).abs() / (g.length() * h)
+            })
+            .fold(0.0, f64::max);
+        assert!(worst <= 1e-6, "segments {segments}: worst {worst:e}");
+        eprintln!("segments {segments}: worst |F - iso| / (|grad F| h) = {worst:e}");
     }
 }
