@@ -306,7 +306,15 @@ struct Bins {
 }
 
 impl Bins {
-    fn new(boxes: &[Aabb], g: &Grid, lo: UVec3, hi: UVec3) -> Bins {
+    /// `meets(k, bin)` may drop primitive `k` from a bin its box meets
+    /// when it is exactly zero all over that bin.
+    fn new(
+        boxes: &[Aabb],
+        g: &Grid,
+        lo: UVec3,
+        hi: UVec3,
+        meets: impl Fn(usize, &Aabb) -> bool,
+    ) -> Bins {
         let cells = hi - lo;
         let dims = UVec3::new(
             cells.x.div_ceil(BIN).max(1),
@@ -333,17 +341,26 @@ impl Bins {
             .iter()
             .map(|b| Some([span(b, 0)?, span(b, 1)?, span(b, 2)?]))
             .collect();
-        let each = |s: &[(u32, u32); 3], f: &mut dyn FnMut(usize)| {
+        let corner = |t: UVec3| {
+            let c = (lo + t * BIN).min(hi);
+            g.point(c.x, c.y, c.z)
+        };
+        let each = |k: usize, s: &[(u32, u32); 3], f: &mut dyn FnMut(usize)| {
             for z in s[2].0..=s[2].1 {
                 for y in s[1].0..=s[1].1 {
                     for x in s[0].0..=s[0].1 {
-                        f((x + dims.x * (y + dims.y * z)) as usize);
+                        let t = UVec3::new(x, y, z);
+                        if meets(k, &Aabb::new(corner(t), corner(t + UVec3::ONE))) {
+                            f((x + dims.x * (y + dims.y * z)) as usize);
+                        }
                     }
                 }
             }
         };
-        for s in spans.iter().flatten() {
-            each(s, &mut |b| count[b + 1] += 1);
+        for (k, s) in spans.iter().enumerate() {
+            if let Some(s) = s {
+                each(k, s, &mut |b| count[b + 1] += 1);
+            }
         }
         for b in 0..nbins {
             count[b + 1] += count[b];
@@ -352,7 +369,7 @@ impl Bins {
         let mut items = vec![0u32; count[nbins] as usize];
         for (k, s) in spans.iter().enumerate() {
             if let Some(s) = s {
-                each(s, &mut |b| {
+                each(k, s, &mut |b| {
                     items[fill[b] as usize] = k as u32;
                     fill[b] += 1;
                 });
@@ -395,13 +412,12 @@ impl PointTerm {
         for &k in near {
             let t = &terms[k as usize];
             if QUARTIC {
+                // Branch-free: out of reach, s = 0 adds exact zeros.
                 let d = x - t.center;
                 let q = d.length_squared() * t.inv_r2;
-                if q < 1.0 {
-                    let s = 1.0 - q;
-                    v += t.strength * (s * s);
-                    g += 2.0 * d * (t.strength * (-2.0 * s) * t.inv_r2);
-                }
+                let s = (1.0 - q).max(0.0);
+                v += t.strength * (s * s);
+                g += 2.0 * d * (t.strength * (-2.0 * s) * t.inv_r2);
             } else {
                 let (tv, tg) = t.value_and_gradient(x);
                 v += tv;
@@ -534,7 +550,6 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
     // Every crossed edge's vertex, on the true surface.
     let terms = match view.blend_terms() {
         Some((prims, boxes)) => {
-            let bins = Bins::new(boxes, g, lo, hi);
             let points: Option<Vec<PointTerm>> = prims
                 .iter()
                 .map(|p| match p.skeleton {
@@ -548,21 +563,40 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
                 })
                 .collect();
             match points {
-                Some(pts) => Terms::Points(pts, bins),
-                None => Terms::Prims(prims, bins),
+                Some(pts) => {
+                    // A point's field is zero beyond its radius: bins out
+                    // of reach (with a margin far above rounding) drop it.
+                    let reach: Vec<Option<f64>> = prims
+                        .iter()
+                        .map(|p| p.potential.support().map(|r| r * p.radius * (1.0 + 1e-9)))
+                        .collect();
+                    let bins = Bins::new(boxes, g, lo, hi, |k, b| match reach[k] {
+                        Some(r) => {
+                            let c = pts[k].center;
+                            (c.clamp(b.min, b.max) - c).length_squared() <= r * r
+                        }
+                        None => true,
+                    });
+                    Terms::Points(pts, bins)
+                }
+                None => Terms::Prims(prims, Bins::new(boxes, g, lo, hi, |_, _| true)),
             }
         }
         None => Terms::View,
     };
     let quartic = matches!(&terms, Terms::Points(pts, _) if pts.iter().all(|t| t.potential == Potential::Quartic));
     let edges = own.len() + foreign.len();
+    // Room for a few loop centres, and for the usual two triangles per
+    // vertex: the blocks wait for the merge without reallocating.
+    let room = edges + edges / 32 + 2;
     let mut out = BlockOut {
-        pos: Vec::with_capacity(edges),
-        normal: Vec::with_capacity(edges),
+        pos: Vec::with_capacity(room),
+        normal: Vec::with_capacity(room),
+        triangles: Vec::with_capacity(2 * edges),
         own_edges: own.len() as u32,
         ..BlockOut::default()
     };
-    let mut cap = Vec::with_capacity(edges);
+    let mut cap = Vec::with_capacity(room);
     for e in own.iter().chain(&foreign) {
         let (sa, a, la) = (e.code as usize / 3, e.axis as usize, e.at());
         let sb = sa + stride[a];
@@ -724,10 +758,6 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
             }
         }
     }
-    // Thousands of blocks are held until the merge: no spare capacity.
-    out.pos.shrink_to_fit();
-    out.normal.shrink_to_fit();
-    out.triangles.shrink_to_fit();
     out
 }
 
@@ -799,7 +829,7 @@ fn cubic_root(m: f64, a: f64, b: f64, p: f64) -> f64 {
     let c2 = m / 2.0 - a + b / 2.0;
     let c3 = (p - m) / 6.0 + (a - b) / 2.0;
     let mut u = lin;
-    for _ in 0..4 {
+    for _ in 0..2 {
         let v = a + u * (c1 + u * (c2 + u * c3));
         let dv = c1 + u * (2.0 * c2 + u * 3.0 * c3);
         u -= v / dv;
