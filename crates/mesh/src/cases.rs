@@ -54,13 +54,48 @@ pub struct Case {
 /// ambiguous faces whose inside corners are joined (bit f of `joined` for
 /// face f of [`FACES`]; other bits are ignored).
 pub fn case(mask: u8, joined: u8) -> &'static Case {
-    static T: OnceLock<Vec<Case>> = OnceLock::new();
-    let t = T.get_or_init(|| {
-        (0..256 * 64)
-            .map(|i| triangles((i >> 6) as u8, (i & 63) as u8))
-            .collect()
+    // One case per mask and subset of its ambiguous faces (a few hundred
+    // in all), built on first use.
+    static T: OnceLock<(Vec<u32>, Vec<Case>)> = OnceLock::new();
+    let (offset, cases) = T.get_or_init(|| {
+        let mut offset = Vec::with_capacity(257);
+        let mut cases = Vec::new();
+        for m in 0..=255u8 {
+            offset.push(cases.len() as u32);
+            let amb = ambiguous_faces(m);
+            for sub in 0..1u32 << amb.count_ones() {
+                cases.push(triangles(m, spread(sub, amb)));
+            }
+        }
+        offset.push(cases.len() as u32);
+        (offset, cases)
     });
-    &t[(mask as usize) << 6 | (joined & 63) as usize]
+    let amb = ambiguous_faces(mask);
+    &cases[(offset[mask as usize] + gather(joined, amb)) as usize]
+}
+
+/// The bits of `bits` at the set positions of `of`, packed low.
+fn gather(bits: u8, of: u8) -> u32 {
+    let (mut out, mut k, mut of) = (0u32, 0, of);
+    while of != 0 {
+        let f = of.trailing_zeros();
+        out |= u32::from(bits >> f & 1) << k;
+        k += 1;
+        of &= of - 1;
+    }
+    out
+}
+
+/// The inverse of [`gather`]: packed bits spread to the set positions of `of`.
+fn spread(packed: u32, of: u8) -> u8 {
+    let (mut out, mut k, mut of) = (0u8, 0, of);
+    while of != 0 {
+        let f = of.trailing_zeros();
+        out |= ((packed >> k & 1) as u8) << f;
+        k += 1;
+        of &= of - 1;
+    }
+    out
 }
 
 /// The cases for every mask with every ambiguous face separated.
@@ -300,6 +335,20 @@ mod tests {
             bad.len(),
             &bad[..bad.len().min(5)]
         );
+    }
+
+    #[test]
+    fn the_compact_table_holds_every_case() {
+        // Joined bits of faces that are not ambiguous change nothing, so
+        // one entry per subset of the ambiguous faces serves all 64.
+        for i in 0..256 * 64 {
+            let (m, joined) = ((i >> 6) as u8, (i & 63) as u8);
+            assert_eq!(
+                *case(m, joined),
+                triangles(m, joined),
+                "mask {m:#010b} joined {joined:#08b}"
+            );
+        }
     }
 
     #[test]

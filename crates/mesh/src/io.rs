@@ -88,20 +88,12 @@ impl Mesh {
     /// Writes the binary buffer: f32 positions, normals and colours, then
     /// u32 indices, little endian.
     fn write_bin(&self, w: &mut dyn Write) -> std::io::Result<()> {
-        let mut b = Chunked::new(w);
-        for p in &self.positions {
-            b.put_f32s(p.as_vec3().to_array())?;
-        }
-        for n in &self.normals {
-            b.put_f32s(n.to_array())?;
-        }
-        for c in &self.colors {
-            b.put_f32s(*c)?;
-        }
-        for t in &self.triangles {
-            b.put(&le12(t.map(u32::to_le_bytes)))?;
-        }
-        b.finish()
+        put_triples(w, &self.positions, |p| {
+            p.as_vec3().to_array().map(f32::to_le_bytes)
+        })?;
+        put_triples(w, &self.normals, |n| n.to_array().map(f32::to_le_bytes))?;
+        put_triples(w, &self.colors, |c| c.map(f32::to_le_bytes))?;
+        put_triples(w, &self.triangles, |t| t.map(u32::to_le_bytes))
     }
 
     /// The glTF JSON for the buffer [`Mesh::write_bin`] writes.
@@ -356,6 +348,24 @@ impl Mesh {
         }
         b.finish()
     }
+}
+
+/// Writes three 4-byte values per item, encoded a chunk at a time into a
+/// fixed buffer (a loop the compiler unrolls, one write per chunk).
+fn put_triples<T>(
+    w: &mut dyn Write,
+    items: &[T],
+    enc: impl Fn(&T) -> [[u8; 4]; 3],
+) -> std::io::Result<()> {
+    const CHUNK: usize = 4096;
+    let mut buf = vec![0u8; 12 * CHUNK];
+    for part in items.chunks(CHUNK) {
+        for (out, item) in buf.chunks_exact_mut(12).zip(part) {
+            out.copy_from_slice(&le12(enc(item)));
+        }
+        w.write_all(&buf[..12 * part.len()])?;
+    }
+    Ok(())
 }
 
 /// Three 4-byte values side by side.

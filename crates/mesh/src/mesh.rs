@@ -52,6 +52,28 @@ impl Topology {
 impl Mesh {
     /// The topology report.
     pub fn topology(&self) -> Topology {
+        // Three independent passes, side by side.
+        let ((volume, area, degenerate), ((edges, boundary, non_manifold), (vertices, roots))) =
+            rayon::join(
+                || self.measures(),
+                || rayon::join(|| self.edge_counts(), || self.vertex_components()),
+            );
+        Topology {
+            vertices,
+            triangles: self.triangles.len(),
+            edges,
+            boundary_edges: boundary,
+            non_manifold_edges: non_manifold,
+            components: roots,
+            euler: vertices as i64 - edges as i64 + self.triangles.len() as i64,
+            volume,
+            area,
+            degenerate_triangles: degenerate,
+        }
+    }
+
+    /// Signed volume, area and zero-area triangles.
+    fn measures(&self) -> (f64, f64, usize) {
         let mut volume = 0.0;
         let mut area = 0.0;
         let mut degenerate = 0;
@@ -62,6 +84,11 @@ impl Mesh {
             area += ar;
             degenerate += usize::from(ar == 0.0);
         }
+        (volume, area, degenerate)
+    }
+
+    /// Edges, boundary edges and non-manifold edges.
+    fn edge_counts(&self) -> (usize, usize, usize) {
         // Directed edge uses bucketed by their lower vertex (a counting
         // sort): each bucket holds `higher << 1 | reversed` and is tiny, so
         // sorting it makes each edge's uses one run without a global sort.
@@ -81,7 +108,12 @@ impl Mesh {
         } else {
             count_edges::<u64>(&self.triangles, &start)
         };
-        drop(start);
+        (edges, boundary, non_manifold)
+    }
+
+    /// Used vertices and connected components.
+    fn vertex_components(&self) -> (usize, usize) {
+        let nv = self.positions.len();
         // Components by union-find over triangle vertices.
         let mut parent: Vec<u32> = (0..self.positions.len() as u32).collect();
         fn find(p: &mut [u32], mut x: u32) -> u32 {
@@ -109,19 +141,7 @@ impl Mesh {
         let roots = (0..nv)
             .filter(|&v| used[v] && parent[v] == v as u32)
             .count();
-        let vertices = used.iter().filter(|u| **u).count();
-        Topology {
-            vertices,
-            triangles: self.triangles.len(),
-            edges,
-            boundary_edges: boundary,
-            non_manifold_edges: non_manifold,
-            components: roots,
-            euler: vertices as i64 - edges as i64 + self.triangles.len() as i64,
-            volume,
-            area,
-            degenerate_triangles: degenerate,
-        }
+        (used.iter().filter(|u| **u).count(), roots)
     }
 
     /// Bounds of the vertex positions.
@@ -156,7 +176,16 @@ where
     let one = T::from(1);
     for w in start.windows(2) {
         let bucket = &mut uses[w[0]..w[1]];
-        bucket.sort_unstable();
+        // Buckets hold a handful of uses: an insertion sort, in place.
+        for i in 1..bucket.len() {
+            let x = bucket[i];
+            let mut j = i;
+            while j > 0 && bucket[j - 1] > x {
+                bucket[j] = bucket[j - 1];
+                j -= 1;
+            }
+            bucket[j] = x;
+        }
         // Uses of one edge are adjacent: `x` and `x | 1` (forward, reversed).
         let mut k = 0;
         while k < bucket.len() {

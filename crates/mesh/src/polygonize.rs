@@ -158,12 +158,12 @@ pub fn polygonize(
     let done = std::sync::atomic::AtomicUsize::new(0);
     let blocks: Vec<BlockOut> = (0..total)
         .into_par_iter()
-        .map(|b| {
+        .map_init(Scratch::default, |scratch, b| {
             let b = b as u32;
             let bi = UVec3::new(b % nb.x, (b / nb.x) % nb.y, b / (nb.x * nb.y));
             let lo = bi * BLOCK;
             let hi = (lo + UVec3::splat(BLOCK)).min(cells);
-            let out = block(field, &grid, lo, hi);
+            let out = block(field, &grid, lo, hi, scratch);
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(n, total);
             out
@@ -183,9 +183,10 @@ fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
     for b in &blocks {
         base.push(base.last().copied().unwrap_or(0) + b.added());
     }
-    // Each copied vertex's index in the mesh; a copy its owner lacks (it
-    // cannot happen while neighbours sample alike) is added after all
-    // blocks rather than lost.
+    // Each copied vertex's index in the mesh. A copy its owner lacks
+    // cannot happen while neighbours sample alike (`values_on_block` is
+    // bit for bit); should it, the copy is added after all blocks, at its
+    // unrefined start, rather than leave a hole.
     let mut remote: Vec<Vec<u32>> = blocks
         .par_iter()
         .map(|b| {
@@ -257,7 +258,7 @@ fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
                 }
             };
             for (d, s) in t.iter_mut().zip(&b.triangles) {
-                *d = s.map(map);
+                *d = [map(s[0]), map(s[1]), map(s[2])];
             }
         });
     }
@@ -292,6 +293,14 @@ impl BlockOut {
     fn added(&self) -> usize {
         self.pos.len() - self.foreign.len()
     }
+}
+
+/// Buffers a thread reuses from block to block.
+#[derive(Default)]
+struct Scratch {
+    vals: Vec<f64>,
+    rows: Vec<u64>,
+    edge_ix: Vec<u32>,
 }
 
 /// Cells per side of the bins that list the primitives near a vertex.
@@ -462,7 +471,7 @@ enum Terms<'a> {
 }
 
 /// Marching cubes over the cells `[lo, hi)` of the grid.
-fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
+fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3, scratch: &mut Scratch) -> BlockOut {
     let iso = field.iso();
     let bx = Aabb::new(g.point(lo.x, lo.y, lo.z), g.point(hi.x, hi.y, hi.z));
     let view = field.prune(&bx);
@@ -475,8 +484,14 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
     // Sample the block's points exactly as the whole grid would.
     let n = hi - lo + UVec3::ONE;
     let len = (n.x * n.y * n.z) as usize;
-    let mut vals = vec![0.0; len];
-    view.values_on_block(g, lo, hi + UVec3::ONE, &mut vals);
+    let Scratch {
+        vals,
+        rows,
+        edge_ix,
+    } = scratch;
+    vals.resize(len, 0.0);
+    let vals = &mut vals[..len];
+    view.values_on_block(g, lo, hi + UVec3::ONE, vals);
     let stride = [1, n.x as usize, (n.x * n.y) as usize];
     // Points on the domain's faces count as outside.
     let face: [Vec<bool>; 3] = std::array::from_fn(|a| {
@@ -486,10 +501,12 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
     });
     // Inside flags as bit rows: bit i of `rows[j + n.y · k]` is sample
     // (i, j, k). Whole rows at once find the crossed edges and cells.
-    let mut rows = vec![0u64; (n.y * n.z) as usize];
+    rows.resize((n.y * n.z) as usize, 0);
+    let rows = &mut rows[..(n.y * n.z) as usize];
     for k in 0..n.z as usize {
         for j in 0..n.y as usize {
             if face[1][j] || face[2][k] {
+                rows[j + n.y as usize * k] = 0;
                 continue;
             }
             let s0 = j * stride[1] + k * stride[2];
@@ -542,7 +559,8 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
             }
         }
     }
-    let mut edge_ix = vec![u32::MAX; 3 * len];
+    // Only crossed edges are ever looked up: stale entries do no harm.
+    edge_ix.resize(3 * len, u32::MAX);
     for (v, e) in own.iter().chain(&foreign).enumerate() {
         edge_ix[e.code as usize] = v as u32;
     }
@@ -597,7 +615,10 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
         ..BlockOut::default()
     };
     let mut cap = Vec::with_capacity(room);
-    for e in own.iter().chain(&foreign) {
+    // Copies of the neighbours' vertices only seed loop centres here (the
+    // mesh takes the owner's): they keep the start, unrefined.
+    for (v, e) in own.iter().chain(&foreign).enumerate() {
+        let copy = v >= own.len();
         let (sa, a, la) = (e.code as usize / 3, e.axis as usize, e.at());
         let sb = sa + stride[a];
         let mut lb = la;
@@ -630,6 +651,12 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3) -> BlockOut {
         let (pos, normal, is_cap) = if gout > 0.0 {
             // Outside only because it lies on the domain's face: a cap.
             (xout + (xin - xout) * 1e-7, face_normal(pout, last), true)
+        } else if copy {
+            (
+                xin + (xout - xin) * t0.clamp(1e-7, 1.0 - 1e-7),
+                DVec3::ZERO,
+                false,
+            )
         } else {
             // Only the few primitives near this edge: the same sums, in the
             // same order, as the whole field's.
@@ -779,13 +806,14 @@ fn emit(
         })
         .collect();
     for tri in &cs.triangles {
-        let t = tri.map(|e| {
+        let mut v = |e: u8| {
             if e < 12 {
                 edge(e, out)
             } else {
                 centres[(e - 12) as usize]
             }
-        });
+        };
+        let t = [v(tri[0]), v(tri[1]), v(tri[2])];
         out.triangles.push(t);
     }
 }
