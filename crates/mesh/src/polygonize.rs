@@ -71,7 +71,7 @@ pub struct Estimate {
 /// colour), the edge map entry, and the per-block buffers.
 const BYTES_PER_TRIANGLE: u64 = 160;
 /// Coarse cells per axis for the estimate.
-const COARSE: u32 = 32;
+const COARSE: u32 = 16;
 
 fn check_settings(bounds: &Aabb, resolution: u32) -> Result<(), MeshError> {
     if !bounds.is_finite() || bounds.min.cmpge(bounds.max).any() {
@@ -104,7 +104,7 @@ pub fn estimate(field: &Field, bounds: &Aabb, resolution: u32) -> Result<Estimat
         })
         .sum();
     let scale = f64::from(resolution) / f64::from(COARSE);
-    let triangles = (cells as f64 * 2.5 * scale * scale) as u64;
+    let triangles = (cells as f64 * 3.5 * scale * scale) as u64;
     Ok(Estimate {
         triangles,
         bytes: triangles * BYTES_PER_TRIANGLE + (64 << 20),

@@ -382,3 +382,23 @@ fn blob_vertices_sit_on_the_surface() {
         eprintln!("segments {segments}: worst |F - iso| / (|grad F| h) = {worst:e}");
     }
 }
+
+#[test]
+fn the_estimate_does_not_undercount() {
+    // The memory check refuses by the estimate, so it must not fall short
+    // of the real count; it may run over by a modest factor.
+    for segments in [false, true] {
+        let f = blob_scene(60, segments);
+        let bounds = f.support();
+        for res in [48, 128] {
+            let e = blobtree_mesh::estimate(&f, &bounds, res).unwrap();
+            let m = polygonize(&f, &bounds, res, None, &|_, _| {}).unwrap();
+            let real = m.triangles.len() as u64;
+            assert!(
+                e.triangles >= real && e.triangles <= 8 * real,
+                "segments {segments} at {res}: estimated {} for {real}",
+                e.triangles
+            );
+        }
+    }
+}
