@@ -186,6 +186,16 @@ where
             }
             bucket[j] = x;
         }
+        // A closed manifold's bucket is pairs `(x, x | 1)`: each edge once
+        // each way. Checked first, without branching per use.
+        let paired = bucket.len() % 2 == 0
+            && bucket
+                .chunks_exact(2)
+                .fold(true, |ok, p| ok & (p[0] | one == p[1]) & (p[0] != p[1]));
+        if paired {
+            edges += bucket.len() / 2;
+            continue;
+        }
         // Uses of one edge are adjacent: `x` and `x | 1` (forward, reversed).
         let mut k = 0;
         while k < bucket.len() {
