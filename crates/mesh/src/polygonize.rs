@@ -1002,3 +1002,44 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
     };
     Ok(mesh)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: f64) -> DVec3 {
+        DVec3::splat(x)
+    }
+
+    #[test]
+    fn merge_resolves_copies_and_keeps_an_orphan() {
+        // Block 0: own vertices 0 and 1, copies of keys 7 (block 1 owns it)
+        // and 9 (block 1 lacks it), one centre.
+        let b0 = BlockOut {
+            pos: vec![v(0.0), v(1.0), v(7.0), v(9.0), v(5.0)],
+            normal: vec![glam::Vec3::X; 5],
+            own_edges: 2,
+            foreign: vec![(7, 1), (9, 1)],
+            lower: vec![],
+            triangles: vec![[0, 1, 2], [1, 3, 4]],
+        };
+        // Block 1: own vertices with keys 3 and 7 on its lower face.
+        let b1 = BlockOut {
+            pos: vec![v(3.0), v(7.5)],
+            normal: vec![glam::Vec3::Y; 2],
+            own_edges: 2,
+            foreign: vec![],
+            lower: vec![(3, 0), (7, 1)],
+            triangles: vec![[0, 1, 0]],
+        };
+        let m = merge(vec![b0, b1], None);
+        // Block 0 adds 0, 1 and its centre; block 1 adds 3 and 7.5; the
+        // orphan copy of key 9 comes last, where it was.
+        assert_eq!(
+            m.positions,
+            vec![v(0.0), v(1.0), v(5.0), v(3.0), v(7.5), v(9.0)]
+        );
+        assert_eq!(m.normals[5], glam::Vec3::X);
+        assert_eq!(m.triangles, vec![[0, 1, 4], [1, 5, 2], [3, 4, 3]]);
+    }
+}
