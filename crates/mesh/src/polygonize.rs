@@ -305,6 +305,10 @@ struct Scratch {
 
 /// Cells per side of the bins that list the primitives near a vertex.
 const BIN: u32 = 4;
+const _: () = assert!(
+    BLOCK / BIN <= 16 && BLOCK < 256,
+    "Bins and Edge hold a block's coordinates in small arrays"
+);
 
 /// The primitives whose boxes meet each bin of `BIN³` cells of a block,
 /// in evaluation order (a compressed row per bin).
@@ -315,14 +319,14 @@ struct Bins {
 }
 
 impl Bins {
-    /// `meets(k, bin)` may drop primitive `k` from a bin its box meets
-    /// when it is exactly zero all over that bin.
+    /// `ball(k)`, when given, is a ball outside of which primitive `k` is
+    /// exactly zero: bins its box meets but its ball does not drop it.
     fn new(
         boxes: &[Aabb],
         g: &Grid,
         lo: UVec3,
         hi: UVec3,
-        meets: impl Fn(usize, &Aabb) -> bool,
+        ball: impl Fn(usize) -> Option<(DVec3, f64)>,
     ) -> Bins {
         let cells = hi - lo;
         let dims = UVec3::new(
@@ -330,59 +334,69 @@ impl Bins {
             cells.y.div_ceil(BIN).max(1),
             cells.z.div_ceil(BIN).max(1),
         );
-        // Per axis, the bins a box meets (closed bin boxes).
-        let span = |b: &Aabb, a: usize| {
-            let at = |t: u32| {
-                let mut c = lo;
-                c[a] = (lo[a] + t * BIN).min(hi[a]);
-                g.point(c.x, c.y, c.z)[a]
-            };
-            let first = (0..dims[a]).find(|&t| b.min[a] <= at(t + 1));
-            let last = (0..dims[a]).rev().find(|&t| b.max[a] >= at(t));
-            match (first, last) {
-                (Some(f), Some(l)) if f <= l => Some((f, l)),
-                _ => None,
+        // Bin boundaries per axis: bin t spans [edge[a][t], edge[a][t + 1]].
+        let edge: [Vec<f64>; 3] = std::array::from_fn(|a| {
+            (0..=dims[a])
+                .map(|t| {
+                    let mut c = lo;
+                    c[a] = (lo[a] + t * BIN).min(hi[a]);
+                    g.point(c.x, c.y, c.z)[a]
+                })
+                .collect()
+        });
+        // (bin, primitive) pairs, primitives in order within each bin.
+        let mut pairs: Vec<(u32, u32)> = Vec::new();
+        for (k, b) in boxes.iter().enumerate() {
+            // Per axis, the bins the box meets, and each one's squared
+            // distance from the ball's centre (zero when it holds it).
+            let mut range = [(0u32, 0u32); 3];
+            let mut d2 = [[0.0f64; 16]; 3];
+            let c = ball(k);
+            let mut empty = false;
+            for a in 0..3 {
+                let e = &edge[a];
+                let first = (0..dims[a]).find(|&t| b.min[a] <= e[t as usize + 1]);
+                let last = (0..dims[a]).rev().find(|&t| b.max[a] >= e[t as usize]);
+                match (first, last) {
+                    (Some(f), Some(l)) if f <= l => range[a] = (f, l),
+                    _ => empty = true,
+                }
+                if let Some((cc, _)) = c {
+                    for t in range[a].0..=range[a].1 {
+                        let (s0, s1) = (e[t as usize], e[t as usize + 1]);
+                        let d = (s0 - cc[a]).max(cc[a] - s1).max(0.0);
+                        d2[a][t as usize] = d * d;
+                    }
+                }
             }
-        };
-        let nbins = (dims.x * dims.y * dims.z) as usize;
-        let mut count = vec![0u32; nbins + 1];
-        let spans: Vec<Option<[(u32, u32); 3]>> = boxes
-            .iter()
-            .map(|b| Some([span(b, 0)?, span(b, 1)?, span(b, 2)?]))
-            .collect();
-        let corner = |t: UVec3| {
-            let c = (lo + t * BIN).min(hi);
-            g.point(c.x, c.y, c.z)
-        };
-        let each = |k: usize, s: &[(u32, u32); 3], f: &mut dyn FnMut(usize)| {
-            for z in s[2].0..=s[2].1 {
-                for y in s[1].0..=s[1].1 {
-                    for x in s[0].0..=s[0].1 {
-                        let t = UVec3::new(x, y, z);
-                        if meets(k, &Aabb::new(corner(t), corner(t + UVec3::ONE))) {
-                            f((x + dims.x * (y + dims.y * z)) as usize);
+            if empty {
+                continue;
+            }
+            let r2 = c.map_or(f64::INFINITY, |(_, r)| r * r);
+            for z in range[2].0..=range[2].1 {
+                for y in range[1].0..=range[1].1 {
+                    let dyz = d2[2][z as usize] + d2[1][y as usize];
+                    for x in range[0].0..=range[0].1 {
+                        if dyz + d2[0][x as usize] <= r2 {
+                            pairs.push((x + dims.x * (y + dims.y * z), k as u32));
                         }
                     }
                 }
             }
-        };
-        for (k, s) in spans.iter().enumerate() {
-            if let Some(s) = s {
-                each(k, s, &mut |b| count[b + 1] += 1);
-            }
+        }
+        let nbins = (dims.x * dims.y * dims.z) as usize;
+        let mut count = vec![0u32; nbins + 1];
+        for &(b, _) in &pairs {
+            count[b as usize + 1] += 1;
         }
         for b in 0..nbins {
             count[b + 1] += count[b];
         }
         let mut fill = count.clone();
-        let mut items = vec![0u32; count[nbins] as usize];
-        for (k, s) in spans.iter().enumerate() {
-            if let Some(s) = s {
-                each(k, s, &mut |b| {
-                    items[fill[b] as usize] = k as u32;
-                    fill[b] += 1;
-                });
-            }
+        let mut items = vec![0u32; pairs.len()];
+        for &(b, k) in &pairs {
+            items[fill[b as usize] as usize] = k;
+            fill[b as usize] += 1;
         }
         Bins {
             dims,
@@ -588,16 +602,11 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3, scratch: &mut Scratch) -
                         .iter()
                         .map(|p| p.potential.support().map(|r| r * p.radius * (1.0 + 1e-9)))
                         .collect();
-                    let bins = Bins::new(boxes, g, lo, hi, |k, b| match reach[k] {
-                        Some(r) => {
-                            let c = pts[k].center;
-                            (c.clamp(b.min, b.max) - c).length_squared() <= r * r
-                        }
-                        None => true,
-                    });
+                    let bins =
+                        Bins::new(boxes, g, lo, hi, |k| reach[k].map(|r| (pts[k].center, r)));
                     Terms::Points(pts, bins)
                 }
-                None => Terms::Prims(prims, Bins::new(boxes, g, lo, hi, |_, _| true)),
+                None => Terms::Prims(prims, Bins::new(boxes, g, lo, hi, |_| None)),
             }
         }
         None => Terms::View,
