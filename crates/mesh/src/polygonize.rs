@@ -513,6 +513,10 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3, scratch: &mut Scratch) -
             .map(|i| lo[a] + i == 0 || lo[a] + i == last[a])
             .collect()
     });
+    let face_x = face[0]
+        .iter()
+        .enumerate()
+        .fold(0u64, |m, (i, &f)| m | u64::from(f) << i);
     // Inside flags as bit rows: bit i of `rows[j + n.y · k]` is sample
     // (i, j, k). Whole rows at once find the crossed edges and cells.
     rows.resize((n.y * n.z) as usize, 0);
@@ -525,10 +529,10 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3, scratch: &mut Scratch) -
             }
             let s0 = j * stride[1] + k * stride[2];
             let mut r = 0u64;
-            for i in 0..n.x as usize {
-                r |= u64::from(vals[s0 + i] > iso && !face[0][i]) << i;
+            for (i, &v) in vals[s0..s0 + n.x as usize].iter().enumerate() {
+                r |= u64::from(v > iso) << i;
             }
-            rows[j + n.y as usize * k] = r;
+            rows[j + n.y as usize * k] = r & !face_x;
         }
     }
     let full = (1u64 << n.x) - 1;
