@@ -2,7 +2,8 @@
 # blobtree mesh (whole process, glb written) beside numpy sampling +
 # scikit-image marching cubes (the peer harness's mc_peers.py), on
 # blobs_N100 and blobs_N1000 at 256 samples per axis, in one run.
-# fidget runs separately: REPS=1 DEPTHS=8 bash PEERS_DIR/bench_fidget.sh
+# With FIDGET=path/to/fidget-peer (built by PEERS_DIR/bench_fidget.sh), fidget
+# at depth 8 on 2 threads runs in the same script (FIDGET_REPS, default 1).
 #
 #   bash benches/peers/mesh_vs_peers.sh PATH/TO/peers [REPS]
 #
@@ -21,4 +22,10 @@ for n in 100 1000; do
       target/release/blobtree mesh "data/scenes/blobs_N$n.ron" --resolution 256 -o "$tmp/out.glb" >/dev/null
   done
 done
+if [ -n "${FIDGET:-}" ]; then
+  for n in 100 1000; do
+    RAYON_NUM_THREADS=2 "$FIDGET" "$tmp/scenes/blobs_N$n.json" 8 2 "${FIDGET_REPS:-1}" jit |
+      python3 -c 'import json,sys; r=json.loads(sys.stdin.read()); print("fidget depth 8, 2 threads, %s: %.3f s median, %d triangles" % (r["scene"], r["mesh_total_s_median"], r["triangles"]))'
+  done
+fi
 rm -rf "$tmp"
