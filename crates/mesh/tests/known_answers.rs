@@ -162,9 +162,12 @@ fn blobs_n100_euler_and_volume() {
 /// and its volume converges from below: 1270.663 (128), 1271.759 (256),
 /// 1271.969 (384), 1272.043 (512), i.e. about 1272.13 extrapolated, and
 /// the traced solid's volume by ray quadrature (tests/mesh_check.rs) is
-/// 1272.135–1272.139 at 512² to 2048² rays. The surface's own volume sits
-/// below the band, so this cannot pass as stated; it stays here, ignored,
-/// until the target is settled.
+/// 1272.135–1272.139 at 512² to 2048² rays. scikit-image's linear
+/// interpolation on the same grids (the peers' mc_peers.py) gives 1272.44
+/// (128³), 1272.21 (256³) and 1272.16 (512³): it converges to the same
+/// volume from above, and leaves the band itself at 512³. The surface's own
+/// volume sits below the band, so this cannot pass as stated; it stays
+/// here, ignored, until the target is settled.
 #[test]
 #[ignore = "measured 1271.76 at 256³; the traced volume is 1272.14, below the band"]
 fn blobs_n1000_volume_at_256() {
