@@ -95,8 +95,8 @@ impl Field {
         let mut s = Scratch::default();
         match self.point_primitives() {
             Some(prims) => {
-                let row = |j: u32, k: u32| ((j - lo.y) + n.y * (k - lo.z)) as usize * n.x as usize;
-                separable_points(prims, grid, lo, hi, out, &mut s, &row);
+                let rows = (n.x as usize, (n.x * n.y) as usize);
+                separable_points(prims, grid, lo, hi, out, &mut s, rows);
             }
             None => {
                 let mut pts = Vec::with_capacity(out.len());
@@ -126,7 +126,8 @@ struct Scratch {
 /// squared distance separates, d² = (dx² + dy²) + dz², with the same
 /// operations in the same order as [`crate::Primitive::value`], so the same
 /// bits, at two additions per sample and primitive.
-/// `row(j, k)` is where the samples `(lo.x.., j, k)` start in `out`.
+/// Row `(j, k)`'s samples `(lo.x.., j, k)` start in `out` at
+/// `(j - lo.y) · rows.0 + (k - lo.z) · rows.1`.
 fn separable_points(
     prims: &[crate::Primitive],
     g: &Grid,
@@ -134,8 +135,9 @@ fn separable_points(
     hi: UVec3,
     out: &mut [f64],
     s: &mut Scratch,
-    row: &dyn Fn(u32, u32) -> usize,
+    rows: (usize, usize),
 ) {
+    let row = |j: u32, k: u32| (j - lo.y) as usize * rows.0 + (k - lo.z) as usize * rows.1;
     let nx = (hi.x - lo.x) as usize;
     for k in lo.z..hi.z {
         for j in lo.y..hi.y {
@@ -185,8 +187,16 @@ fn separable_points(
         let (y0, y1) = span(1);
         let (z0, z1) = span(2);
         let dx2 = &s.dx2[x0..x1];
+        // A row whose (dy² + dz²) alone is past the support adds zeros.
+        let past = p
+            .potential
+            .support()
+            .map_or(f64::INFINITY, |r| (r * p.radius).powi(2) * (1.0 + 1e-9));
         for (kk, dz2) in s.dz2.iter().enumerate().take(z1).skip(z0) {
             for (jj, dy2) in s.dy2.iter().enumerate().take(y1).skip(y0) {
+                if dy2 + dz2 > past {
+                    continue;
+                }
                 let row = row(lo.y + jj as u32, lo.z + kk as u32);
                 let o = &mut out[row + x0..row + x1];
                 if quartic {
@@ -219,7 +229,9 @@ fn fill(f: &Field, g: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64], s: &mut Scra
     }
     if n.x * n.y * n.z <= LEAF_SAMPLES || n.max_element() == 1 {
         if let Some(points) = view.point_primitives() {
-            separable_points(points, g, lo, hi, out, s, &|j, k| g.index(lo.x, j, k));
+            let base = g.index(lo.x, lo.y, lo.z);
+            let rows = (g.dims.x as usize, (g.dims.x * g.dims.y) as usize);
+            separable_points(points, g, lo, hi, &mut out[base..], s, rows);
             return;
         }
         s.pts.clear();
