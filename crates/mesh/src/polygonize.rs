@@ -862,8 +862,9 @@ fn face_normal(p: UVec3, last: UVec3) -> DVec3 {
 }
 
 /// The root in (0, 1) of the cubic through `(-1, m)`, `(0, a)`, `(1, b)`,
-/// `(2, p)` (with `a > 0 >= b`), by Newton from the linear estimate; the
-/// linear estimate when that leaves the edge.
+/// `(2, p)` (`a` and `b` of opposite signs), by two Newton steps from the
+/// linear estimate; the linear estimate when they leave the edge. Only a
+/// start: [`refine`] settles the root on the true field.
 fn cubic_root(m: f64, a: f64, b: f64, p: f64) -> f64 {
     let lin = a / (a - b);
     let c1 = -m / 3.0 - a / 2.0 + b - p / 6.0;
@@ -883,8 +884,8 @@ fn cubic_root(m: f64, a: f64, b: f64, p: f64) -> f64 {
 }
 
 /// The crossing of `F = iso` between an inside point and an outside one,
-/// on the true field, and the gradient there: Newton steps from the
-/// linear estimate, kept inside a shrinking bracket (a bisection when a
+/// on the true field, and the gradient there: Newton steps from the start
+/// `t0` (in edge units), kept inside a shrinking bracket (a bisection when a
 /// step leaves it). A step under 1e-5 of the edge is the last: Newton's
 /// error after it is of the order of its square, far below the 1e-6 of a
 /// cell asked for. The result stays 1e-7 of the edge away from its ends,
@@ -1022,6 +1023,17 @@ mod tests {
 
     fn v(x: f64) -> DVec3 {
         DVec3::splat(x)
+    }
+
+    #[test]
+    fn cubic_start_finds_a_cubic_root() {
+        // f(u) = (u - 0.3)(u + 2)(u - 4) through -1, 0, 1, 2.
+        let f = |u: f64| (u - 0.3) * (u + 2.0) * (u - 4.0);
+        let u = cubic_root(f(-1.0), f(0.0), f(1.0), f(2.0));
+        assert!((u - 0.3).abs() < 1e-6, "{u}");
+        // Outer samples that send Newton off the edge: the line's root.
+        assert_eq!(cubic_root(1e9, 1.0, -1.0, 5.0), 0.5);
+        assert_eq!(cubic_root(1e3, 1.0, -3.0, -1e3), 0.25);
     }
 
     #[test]
