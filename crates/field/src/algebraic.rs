@@ -172,6 +172,11 @@ pub struct Term {
 }
 
 impl Term {
+    /// The term `c · xˣ yʸ zᶻ`.
+    pub const fn new(c: f64, x: u32, y: u32, z: u32) -> Term {
+        Term { c, x, y, z }
+    }
+
     /// Total degree.
     pub fn degree(&self) -> u32 {
         self.x + self.y + self.z
@@ -319,30 +324,10 @@ mod tests {
     #[test]
     fn along_the_ray_equals_evaluation() {
         let terms = [
-            Term {
-                c: 1.0,
-                x: 4,
-                y: 0,
-                z: 0,
-            },
-            Term {
-                c: -2.0,
-                x: 1,
-                y: 2,
-                z: 3,
-            },
-            Term {
-                c: 0.5,
-                x: 0,
-                y: 0,
-                z: 0,
-            },
-            Term {
-                c: 3.0,
-                x: 2,
-                y: 3,
-                z: 3,
-            },
+            Term::new(1.0, 4, 0, 0),
+            Term::new(-2.0, 1, 2, 3),
+            Term::new(0.5, 0, 0, 0),
+            Term::new(3.0, 2, 3, 3),
         ];
         let (o, d) = (DVec3::new(0.3, -0.2, 0.5), DVec3::new(0.1, 0.7, -0.4));
         let c = poly_along(&terms, o, d);
@@ -363,24 +348,9 @@ mod tests {
     #[test]
     fn bounds_hold_and_gradients_match() {
         let terms = [
-            Term {
-                c: 1.0,
-                x: 3,
-                y: 1,
-                z: 0,
-            },
-            Term {
-                c: -2.0,
-                x: 0,
-                y: 2,
-                z: 2,
-            },
-            Term {
-                c: 0.25,
-                x: 1,
-                y: 0,
-                z: 5,
-            },
+            Term::new(1.0, 3, 1, 0),
+            Term::new(-2.0, 0, 2, 2),
+            Term::new(0.25, 1, 0, 5),
         ];
         let q = Quadric::Matrix {
             q: [
@@ -415,12 +385,7 @@ mod tests {
     #[test]
     fn bad_parameters_are_named() {
         assert!(poly_parameter_error(&[]).unwrap().contains("at least one"));
-        let t9 = [Term {
-            c: 1.0,
-            x: 9,
-            y: 0,
-            z: 0,
-        }];
+        let t9 = [Term::new(1.0, 9, 0, 0)];
         assert!(poly_parameter_error(&t9).unwrap().contains("degree 9"));
         let plane = Quadric::Matrix {
             q: [

@@ -596,24 +596,9 @@ mod tests {
             },
             Shape::Polynomial {
                 terms: vec![
-                    Term {
-                        c: 1.0,
-                        x: 4,
-                        y: 0,
-                        z: 0,
-                    },
-                    Term {
-                        c: 1.0,
-                        x: 0,
-                        y: 2,
-                        z: 2,
-                    },
-                    Term {
-                        c: -1.0,
-                        x: 0,
-                        y: 0,
-                        z: 0,
-                    },
+                    Term::new(1.0, 4, 0, 0),
+                    Term::new(1.0, 0, 2, 2),
+                    Term::new(-1.0, 0, 0, 0),
                 ],
                 clip: None,
             },

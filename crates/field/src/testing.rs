@@ -274,30 +274,10 @@ pub fn shape(kind: &str, r: &mut Rng) -> Shape {
             // A rounded cube x⁴ + y⁴ + z⁴ − s⁴ with small mixed terms.
             let s = r.range(0.6, 1.1);
             let mut terms = vec![
-                Term {
-                    c: 1.0,
-                    x: 4,
-                    y: 0,
-                    z: 0,
-                },
-                Term {
-                    c: 1.0,
-                    x: 0,
-                    y: 4,
-                    z: 0,
-                },
-                Term {
-                    c: 1.0,
-                    x: 0,
-                    y: 0,
-                    z: 4,
-                },
-                Term {
-                    c: -s.powi(4),
-                    x: 0,
-                    y: 0,
-                    z: 0,
-                },
+                Term::new(1.0, 4, 0, 0),
+                Term::new(1.0, 0, 4, 0),
+                Term::new(1.0, 0, 0, 4),
+                Term::new(-s.powi(4), 0, 0, 0),
             ];
             terms.push(Term {
                 c: r.range(-0.3, 0.3),

@@ -168,30 +168,10 @@ fn hits_match_closed_forms() {
     // x = (1 − 1/16)^(1/4).
     let quartic = leaf(Shape::Polynomial {
         terms: vec![
-            Term {
-                c: 1.0,
-                x: 4,
-                y: 0,
-                z: 0,
-            },
-            Term {
-                c: 1.0,
-                x: 0,
-                y: 4,
-                z: 0,
-            },
-            Term {
-                c: 1.0,
-                x: 0,
-                y: 0,
-                z: 4,
-            },
-            Term {
-                c: -1.0,
-                x: 0,
-                y: 0,
-                z: 0,
-            },
+            Term::new(1.0, 4, 0, 0),
+            Term::new(1.0, 0, 4, 0),
+            Term::new(1.0, 0, 0, 4),
+            Term::new(-1.0, 0, 0, 0),
         ],
         clip: None,
     });
@@ -204,20 +184,10 @@ fn hits_match_closed_forms() {
         for j in 0..=4 - i {
             let k = 4 - i - j;
             let f = |n: u32| (1..=n).product::<u32>() as f64;
-            terms.push(Term {
-                c: f(4) / (f(i) * f(j) * f(k)),
-                x: 2 * i,
-                y: 2 * j,
-                z: 2 * k,
-            });
+            terms.push(Term::new(f(4) / (f(i) * f(j) * f(k)), 2 * i, 2 * j, 2 * k));
         }
     }
-    terms.push(Term {
-        c: -1.5f64.powi(8),
-        x: 0,
-        y: 0,
-        z: 0,
-    });
+    terms.push(Term::new(-1.5f64.powi(8), 0, 0, 0));
     let octic = leaf(Shape::Polynomial { terms, clip: None });
     let got = ts(&octic, from, x);
     assert_eq!(got.len(), 1, "{got:?}");
