@@ -81,6 +81,33 @@ pub(crate) struct Tape {
     pub bvhs: Vec<ItemBvh>,
     pub root: u32,
     pub iso: f64,
+    /// The median extent of the primitives' supports (see
+    /// [`Field::feature_size`]).
+    pub feature: f64,
+}
+
+impl Tape {
+    /// Sets the root and the feature size once the tape is complete.
+    pub fn finish(&mut self, root: u32) {
+        self.root = root;
+        let mut ext: Vec<f64> = self
+            .prim_support
+            .iter()
+            .filter(|b| b.is_finite() && !b.is_empty())
+            .map(|b| b.size().max_element())
+            .collect();
+        self.feature = if ext.is_empty() {
+            let s = self.nodes[root as usize].support;
+            if s.is_finite() && !s.is_empty() {
+                s.size().max_element()
+            } else {
+                f64::INFINITY
+            }
+        } else {
+            let mid = ext.len() / 2;
+            *ext.select_nth_unstable_by(mid, f64::total_cmp).1
+        };
+    }
 }
 
 /// A compiled BlobTree: immutable, `Send + Sync`, cheap to clone.
@@ -123,7 +150,7 @@ impl Field {
         tree.validate_at("tree")?;
         let mut b = Builder::new(tree.iso);
         let root = b.node(&tree.root);
-        b.tape.root = root;
+        b.tape.finish(root);
         Ok(Field {
             tape: Arc::new(b.tape),
         })
@@ -147,6 +174,13 @@ impl Field {
     /// A box outside of which the field is the constant [`Field::outside`].
     pub fn support(&self) -> Aabb {
         self.tape.nodes[self.tape.root as usize].support
+    }
+
+    /// The size of the model's features: the median extent of its
+    /// primitives' supports (the whole support when it has none; infinite
+    /// when that is unbounded). Robust ray walks start from pieces this long.
+    pub fn feature_size(&self) -> f64 {
+        self.tape.feature
     }
 
     /// The field's value outside [`Field::support`].

@@ -11,12 +11,18 @@ use crate::Interval;
 /// near the skeleton at 1/Q_MIN - 1, so the field stays finite.
 pub const INVERSE_SQUARE_Q_MIN: f64 = 1e-4;
 
+/// The Gaussian is cut to zero where `b r² ≥ GAUSSIAN_CUT`: there
+/// e^(−b r²) < 4.3e-18, below the rounding of any field value above 0.05,
+/// and the cut gives it a finite support (r < √(40 / b)) that pruning,
+/// bins and BVHs can use like every other potential's.
+pub const GAUSSIAN_CUT: f64 = 40.0;
+
 /// A falloff function of the normalised distance.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub enum Potential {
-    /// Blinn's Gaussian e^(-b r²). Unbounded support.
+    /// Blinn's Gaussian e^(-b r²), cut to zero at b r² = [`GAUSSIAN_CUT`].
     Gaussian {
         /// Sharpness b > 0.
         b: f64,
@@ -57,7 +63,13 @@ impl Potential {
     #[inline]
     pub fn value_q(&self, q: f64) -> f64 {
         match *self {
-            Potential::Gaussian { b } => (-b * q).exp(),
+            Potential::Gaussian { b } => {
+                if b * q < GAUSSIAN_CUT {
+                    (-b * q).exp()
+                } else {
+                    0.0
+                }
+            }
             _ if q >= 1.0 => 0.0,
             Potential::InverseSquare => 1.0 / q.max(INVERSE_SQUARE_Q_MIN) - 1.0,
             Potential::Nishimura => {
@@ -88,7 +100,13 @@ impl Potential {
     #[inline]
     pub fn derivative_q(&self, q: f64) -> f64 {
         match *self {
-            Potential::Gaussian { b } => -b * (-b * q).exp(),
+            Potential::Gaussian { b } => {
+                if b * q < GAUSSIAN_CUT {
+                    -b * (-b * q).exp()
+                } else {
+                    0.0
+                }
+            }
             _ if q >= 1.0 => 0.0,
             Potential::InverseSquare => {
                 if q < INVERSE_SQUARE_Q_MIN {
@@ -129,10 +147,11 @@ impl Potential {
         2.0 * r * self.derivative_q(r * r)
     }
 
-    /// The r beyond which p is zero, or `None` for unbounded support.
+    /// The r beyond which p is zero, or `None` for unbounded support
+    /// (none is unbounded now: the Gaussian is cut at [`GAUSSIAN_CUT`]).
     pub fn support(&self) -> Option<f64> {
-        match self {
-            Potential::Gaussian { .. } => None,
+        match *self {
+            Potential::Gaussian { b } => Some((GAUSSIAN_CUT / b).sqrt()),
             _ => Some(1.0),
         }
     }
@@ -204,9 +223,10 @@ mod tests {
         assert_relative_eq!(Potential::Gaussian { b: 2.0 }.value(1.0), (-2.0f64).exp());
         assert_relative_eq!(Potential::Rational { d: 1.0 }.value(0.5), 0.5625 / 1.25);
         for p in ALL_POTENTIALS {
-            if p.support().is_some() {
-                assert_eq!(p.value(1.0), 0.0, "{p:?}");
-                assert_eq!(p.value(1.5), 0.0, "{p:?}");
+            if let Some(r) = p.support() {
+                assert_eq!(p.value(r), 0.0, "{p:?}");
+                assert_eq!(p.value(1.5 * r), 0.0, "{p:?}");
+                assert!(p.value(0.999 * r) > 0.0, "{p:?}");
             }
         }
     }

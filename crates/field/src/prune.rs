@@ -21,7 +21,7 @@ impl Field {
             Pruned::Const(c) => b.constant(c),
             Pruned::Node(id) => id,
         };
-        b.tape.root = root;
+        b.tape.finish(root);
         Field {
             tape: Arc::new(b.tape),
         }

@@ -1,14 +1,18 @@
-//! Exact spans of a blend of point (and anisotropic point) primitives
-//! whose potentials are polynomials in r²: along a ray each one is a
-//! polynomial in t inside its support. Entry and exit events come from an
-//! obvhs BVH over the supports; between events the sum is one polynomial,
-//! rebuilt in s = (t − ta)/(tb − ta) ∈ [0, 1] for conditioning, skipped when
-//! its Bernstein coefficients share a sign, and solved otherwise.
+//! Exact spans of a blend of primitives whose potentials are polynomials
+//! in r² and whose squared distance along a line is piecewise quadratic
+//! (points, ellipsoids, segments, triangles, polygons, boxes, planes): along
+//! a ray each one is a polynomial in t on each piece of its support. Entry
+//! and exit events (supports and the field crate's piece boundaries) come
+//! from an obvhs BVH over the supports; between events the sum is one
+//! polynomial, rebuilt in s = (t − ta)/(tb − ta) ∈ [0, 1] for conditioning,
+//! skipped when its Bernstein coefficients share a sign, and solved
+//! otherwise.
 
 use crate::camera::Ray;
 use crate::intervals::{End, Span, Spans};
 use crate::roots;
-use blobtree_field::{Aabb, Primitive, Skeleton};
+use crate::roots::bernstein::{bernstein_sign, bernstein_variations};
+use blobtree_field::{Aabb, Primitive, QuadraticPiece};
 use glam::DVec3;
 use obvhs::cwbvh::{builder::build_cwbvh, CwBvh};
 
@@ -18,52 +22,49 @@ const MAX_DEGREE: usize = 6;
 /// A primitive of an exact blend.
 #[derive(Clone, Debug)]
 pub(crate) struct PolyPrim {
-    center: DVec3,
-    /// Per-axis metric (1 for a point, 1/axes for an ellipsoid), times 1/R.
-    metric: DVec3,
+    /// `Some((center, metric))` when q is one quadratic everywhere with a
+    /// diagonal metric (points, ellipsoids): the fast, piece-free case.
+    diagonal: Option<(DVec3, DVec3)>,
     strength: f64,
     coeffs: &'static [f64],
-    /// The source primitive, for gradients and materials.
+    /// The source primitive, for pieces, gradients and materials.
     pub prim: Primitive,
 }
 
 impl PolyPrim {
-    /// `Some` for point and ellipsoid skeletons with polynomial potentials.
+    /// `Some` for polynomial potentials on skeletons with quadratic pieces.
     pub fn new(p: &Primitive) -> Option<PolyPrim> {
         let coeffs = p.potential.coefficients()?;
         // The written-out quadratic-in-q path below assumes (1 − q)².
         debug_assert!(coeffs.len() != 3 || coeffs == [1.0, -2.0, 1.0]);
-        let (center, axes) = match p.skeleton {
-            Skeleton::Point { center } => (center, DVec3::ONE),
-            Skeleton::Ellipsoid { center, axes } => (center, axes),
-            _ => return None,
-        };
+        if !p.has_quadratic_pieces() {
+            return None;
+        }
         Some(PolyPrim {
-            center,
-            metric: 1.0 / (axes * p.radius),
+            diagonal: p.diagonal_metric(),
             strength: p.strength,
             coeffs,
             prim: p.clone(),
         })
     }
+}
 
-    /// q(t) = A t² + B t + C along the ray, as (A, B, C).
-    #[inline]
-    fn q_along(&self, origin: DVec3, dir: DVec3) -> (f64, f64, f64) {
-        if self.metric.x == self.metric.y && self.metric.y == self.metric.z {
-            // A point: one scale for every axis.
-            let m2 = self.metric.x * self.metric.x;
-            let e = origin - self.center;
-            return (
-                dir.length_squared() * m2,
-                2.0 * e.dot(dir) * m2,
-                e.length_squared() * m2,
-            );
-        }
-        let e = (origin - self.center) * self.metric;
-        let d = dir * self.metric;
-        (d.length_squared(), 2.0 * e.dot(d), e.length_squared())
+/// q(t) = A t² + B t + C along `o + t d` for a diagonal metric, as (A, B, C).
+#[inline]
+fn q_diagonal(center: DVec3, metric: DVec3, origin: DVec3, dir: DVec3) -> (f64, f64, f64) {
+    if metric.x == metric.y && metric.y == metric.z {
+        // A point: one scale for every axis.
+        let m2 = metric.x * metric.x;
+        let e = origin - center;
+        return (
+            dir.length_squared() * m2,
+            2.0 * e.dot(dir) * m2,
+            e.length_squared() * m2,
+        );
     }
+    let e = (origin - center) * metric;
+    let d = dir * metric;
+    (d.length_squared(), 2.0 * e.dot(d), e.length_squared())
 }
 
 /// An exact blend: the primitives and a BVH over their supports.
@@ -148,20 +149,47 @@ impl ExactBlend {
         first: bool,
         scratch: &mut Scratch,
     ) -> Spans {
-        let Scratch { entries, active } = scratch;
+        let Scratch {
+            entries,
+            active,
+            pieces,
+            cut,
+        } = scratch;
         entries.clear();
         active.clear();
+        pieces.clear();
+        let n = self.prims.len() as u32;
         let mut push = |i: usize| {
             let p = &self.prims[i];
-            let (a, b, c) = p.q_along(ray.origin, ray.dir);
-            if let Some((t_in, t_out)) = support_span(a, b, c) {
-                if t_out > t0 && t_in < t1 {
-                    // The most this primitive adds anywhere on the ray: at
-                    // its closest approach, where q is least.
-                    let q_min = (c - b * b / (4.0 * a)).max(0.0);
-                    let peak = (p.strength * p.prim.potential.value_q(q_min)).max(0.0);
-                    entries.push((t_in.max(t0), i as u32, t_out, peak));
+            let value_q = |q: f64| (p.strength * p.prim.potential.value_q(q)).max(0.0);
+            if let Some((center, metric)) = p.diagonal {
+                let (a, b, c) = q_diagonal(center, metric, ray.origin, ray.dir);
+                if let Some((t_in, t_out)) = support_span(a, b, c) {
+                    if t_out > t0 && t_in < t1 {
+                        // The most this primitive adds anywhere on the ray: at
+                        // its closest approach, where q is least.
+                        let q_min = (c - b * b / (4.0 * a)).max(0.0);
+                        entries.push((t_in.max(t0), i as u32, t_out, value_q(q_min)));
+                    }
                 }
+                return;
+            }
+            cut.clear();
+            p.prim.quadratic_pieces(ray.origin, ray.dir, t0, t1, cut);
+            for pc in cut.iter() {
+                let (a, b, c) = pc.along(ray.origin, ray.dir);
+                let Some((t_in, t_out)) = piece_support(a, b, c, pc.t0, pc.t1) else {
+                    continue;
+                };
+                let tm = if a > 0.0 {
+                    (-b / (2.0 * a)).clamp(t_in, t_out)
+                } else {
+                    t_in
+                };
+                let q_min = ((a * tm + b) * tm + c).max(0.0);
+                let id = n + pieces.len() as u32;
+                pieces.push((*pc, i as u32));
+                entries.push((t_in.max(t0), id, t_out, value_q(q_min)));
             }
         };
         match &self.bvh {
@@ -177,6 +205,7 @@ impl ExactBlend {
         // Entries are >= t0 >= 0 here, so their bit patterns sort like the
         // values; the index breaks ties for determinism.
         entries.sort_unstable_by_key(|e| (e.0.to_bits(), e.1));
+        let pieces = &*pieces;
         let mut out = Spans::new();
         let mut open: Option<End> = None;
         // Empty space is inside when iso < 0.
@@ -199,10 +228,21 @@ impl ExactBlend {
             let tb = next_entry.min(next_exit).min(t1);
             if tb > ta {
                 if active.is_empty() {
-                    if self.set_state(empty_inside, ta, ray, active, &mut open, &mut out, first) {
+                    if self.set_state(
+                        empty_inside,
+                        ta,
+                        ray,
+                        active,
+                        pieces,
+                        &mut open,
+                        &mut out,
+                        first,
+                    ) {
                         return out;
                     }
-                } else if self.solve_span(ray, ta, tb, iso, active, &mut open, &mut out, first) {
+                } else if self
+                    .solve_span(ray, ta, tb, iso, active, pieces, &mut open, &mut out, first)
+                {
                     return out;
                 }
                 ta = tb;
@@ -239,6 +279,7 @@ impl ExactBlend {
         t: f64,
         ray: &Ray,
         active: &[(u32, f64, f64)],
+        pieces: &[(QuadraticPiece, u32)],
         open: &mut Option<End>,
         out: &mut Spans,
         first: bool,
@@ -247,7 +288,7 @@ impl ExactBlend {
             (true, false) => {
                 let enter = End {
                     t,
-                    normal: self.normal(ray, t, active),
+                    normal: self.normal(ray, t, active, pieces),
                 };
                 if first {
                     out.push(Span {
@@ -267,7 +308,7 @@ impl ExactBlend {
                     enter,
                     exit: End {
                         t,
-                        normal: self.normal(ray, t, active),
+                        normal: self.normal(ray, t, active, pieces),
                     },
                 });
             }
@@ -277,11 +318,27 @@ impl ExactBlend {
     }
 
     /// Outward normal (−∇F) at `t`.
-    fn normal(&self, ray: &Ray, t: f64, active: &[(u32, f64, f64)]) -> DVec3 {
+    fn normal(
+        &self,
+        ray: &Ray,
+        t: f64,
+        active: &[(u32, f64, f64)],
+        pieces: &[(QuadraticPiece, u32)],
+    ) -> DVec3 {
         let x = ray.at(t);
-        -active.iter().fold(DVec3::ZERO, |g, &(i, _, _)| {
-            g + self.prims[i as usize].prim.gradient(x)
+        -active.iter().fold(DVec3::ZERO, |g, &(id, _, _)| {
+            g + self.prims[self.prim_of(id, pieces)].prim.gradient(x)
         })
+    }
+
+    /// The primitive behind an active term (a primitive or one of its pieces).
+    #[inline]
+    fn prim_of(&self, id: u32, pieces: &[(QuadraticPiece, u32)]) -> usize {
+        let n = self.prims.len();
+        match (id as usize).checked_sub(n) {
+            None => id as usize,
+            Some(k) => pieces[k].1 as usize,
+        }
     }
 
     /// One span between events. Returns true when `first` is satisfied.
@@ -293,6 +350,7 @@ impl ExactBlend {
         tb: f64,
         iso: f64,
         active: &[(u32, f64, f64)],
+        pieces: &[(QuadraticPiece, u32)],
         open: &mut Option<End>,
         out: &mut Spans,
         first: bool,
@@ -308,9 +366,16 @@ impl ExactBlend {
         let mut poly = [0.0f64; MAX_DEGREE + 1];
         poly[0] = -iso;
         let mut deg = 0;
-        for &(i, _, _) in active {
-            let p = &self.prims[i as usize];
-            let (a, b, c) = p.q_along(o, d);
+        let n = self.prims.len();
+        for &(id, _, _) in active {
+            let p = &self.prims[self.prim_of(id, pieces)];
+            let (a, b, c) = match (id as usize).checked_sub(n) {
+                None => {
+                    let (center, metric) = p.diagonal.expect("a diagonal term");
+                    q_diagonal(center, metric, o, d)
+                }
+                Some(k) => pieces[k].0.along(o, d),
+            };
             if p.coeffs.len() == 3 {
                 // (1 − q)², the common blob potential, written out:
                 // 1 − q = u + v s + w s².
@@ -345,7 +410,7 @@ impl ExactBlend {
         let inside_at = |s: f64| roots::eval(poly, s) > 0.0;
         // Bernstein coefficients of one sign: no root in the span.
         if let Some(positive) = bernstein_sign(poly) {
-            return self.set_state(positive, ta, ray, active, open, out, first);
+            return self.set_state(positive, ta, ray, active, pieces, open, out, first);
         }
         let rs = span_roots(poly);
         let mut cuts = Vec::with_capacity(rs.len() + 2);
@@ -356,7 +421,7 @@ impl ExactBlend {
             let mid = 0.5 * (w[0] + w[1]);
             let inside = inside_at(mid);
             let t = ta + w[0] * len;
-            if self.set_state(inside, t, ray, active, open, out, first) {
+            if self.set_state(inside, t, ray, active, pieces, open, out, first) {
                 return true;
             }
         }
@@ -370,9 +435,15 @@ pub(crate) struct Scratch {
     /// (t_in clamped to t0, primitive, t_out, peak contribution) of the
     /// supports the ray meets.
     entries: Vec<(f64, u32, f64, f64)>,
-    /// Primitives whose support holds the current span, with their exits
-    /// and peak contributions.
+    /// Terms whose support holds the current span, with their exits and
+    /// peak contributions. A term below the primitive count is that
+    /// primitive; above, it is `pieces[term - count]`.
     active: Vec<(u32, f64, f64)>,
+    /// The pieces of piecewise skeletons that this ray meets, with their
+    /// primitives.
+    pieces: Vec<(QuadraticPiece, u32)>,
+    /// One primitive's pieces, before the support test.
+    cut: Vec<QuadraticPiece>,
 }
 
 /// Where `q(t) = a t² + b t + c` is below 1 (the support), without
@@ -389,6 +460,23 @@ fn support_span(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
     Some((r1.min(r2), r1.max(r2)))
 }
 
+/// Where a piece's `q(t) = a t² + b t + c` is below 1 within `[lo, hi]`;
+/// a piece along which q is constant or linear (a ray parallel to a plane
+/// or a line skeleton) is handled too.
+#[inline]
+fn piece_support(a: f64, b: f64, c: f64, lo: f64, hi: f64) -> Option<(f64, f64)> {
+    let (t_in, t_out) = if a > 0.0 {
+        support_span(a, b, c)?
+    } else if c < 1.0 {
+        // q ≥ 0 everywhere, so a = 0 forces b = 0 up to rounding.
+        (f64::NEG_INFINITY, f64::INFINITY)
+    } else {
+        return None;
+    };
+    let (t_in, t_out) = (t_in.max(lo), t_out.min(hi));
+    (t_in < t_out).then_some((t_in, t_out))
+}
+
 /// `p(s) · q(s)` with q of degree 2 and p of degree `pd`.
 fn mul_q(p: &[f64; MAX_DEGREE + 1], pd: usize, q: &[f64; 3]) -> [f64; MAX_DEGREE + 1] {
     let mut r = [0.0; MAX_DEGREE + 1];
@@ -403,75 +491,23 @@ fn mul_q(p: &[f64; MAX_DEGREE + 1], pd: usize, q: &[f64; 3]) -> [f64; MAX_DEGREE
 }
 
 /// Roots in [0, 1]. The Bernstein coefficients' sign changes V bound the
-/// root count (count ≤ V, same parity): when the closed form or Laguerre
-/// finds V roots the count is certain; otherwise the Sturm-certified path
-/// decides.
+/// root count (count ≤ V, same parity). Below degree 5, when the closed
+/// form finds V roots the count is certain; from degree 5 on, Descartes
+/// isolation on the Bernstein form (one sign change: one root, refined by
+/// safeguarded Newton) replaces Laguerre's complex iterations. Whatever
+/// neither settles goes to the Sturm-certified path.
 fn span_roots(poly: &[f64]) -> Vec<f64> {
-    let rs = roots::polished_roots(poly, 0.0, 1.0);
-    if rs.len() == bernstein_variations(poly) {
-        return rs;
-    }
-    roots::real_roots(poly, 0.0, 1.0)
-}
-
-/// Bernstein coefficients on [0, 1] of a polynomial of degree ≤ 6:
-/// `b_i = Σ_{j ≤ i} C(i, j) / C(n, j) a_j`. The polynomial's values lie in
-/// their convex hull.
-fn bernstein(a: &[f64]) -> ([f64; MAX_DEGREE + 1], usize) {
-    let n = a.len() - 1;
-    let mut b = [0.0; MAX_DEGREE + 1];
-    for (i, bi) in b.iter_mut().enumerate().take(n + 1) {
-        *bi = a
-            .iter()
-            .enumerate()
-            .take(i + 1)
-            .map(|(j, aj)| binom(i, j) / binom(n, j) * aj)
-            .sum();
-    }
-    (b, n + 1)
-}
-
-/// Sign changes of the Bernstein coefficients on [0, 1].
-fn bernstein_variations(a: &[f64]) -> usize {
-    let (b, len) = bernstein(a);
-    let mut last = 0.0f64;
-    let mut v = 0;
-    for &x in &b[..len] {
-        if x != 0.0 {
-            if last != 0.0 && (x < 0.0) != (last < 0.0) {
-                v += 1;
-            }
-            last = x;
+    if poly.len() > 5 {
+        if let Some(rs) = roots::bernstein::isolate_unit(poly) {
+            return rs;
+        }
+    } else {
+        let rs = roots::polished_roots(poly, 0.0, 1.0);
+        if rs.len() == bernstein_variations(poly) {
+            return rs;
         }
     }
-    v
-}
-
-/// `Some(true)` when all Bernstein coefficients on [0, 1] are > 0,
-/// `Some(false)` when all are < 0, else `None` (a root is possible).
-fn bernstein_sign(a: &[f64]) -> Option<bool> {
-    let (b, len) = bernstein(a);
-    let b = &b[..len];
-    if b.iter().all(|&x| x > 0.0) {
-        Some(true)
-    } else if b.iter().all(|&x| x < 0.0) {
-        Some(false)
-    } else {
-        None
-    }
-}
-
-fn binom(n: usize, k: usize) -> f64 {
-    const T: [[f64; 7]; 7] = [
-        [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [1.0, 2.0, 1.0, 0.0, 0.0, 0.0, 0.0],
-        [1.0, 3.0, 3.0, 1.0, 0.0, 0.0, 0.0],
-        [1.0, 4.0, 6.0, 4.0, 1.0, 0.0, 0.0],
-        [1.0, 5.0, 10.0, 10.0, 5.0, 1.0, 0.0],
-        [1.0, 6.0, 15.0, 20.0, 15.0, 6.0, 1.0],
-    ];
-    T[n][k]
+    roots::real_roots(poly, 0.0, 1.0)
 }
 
 #[cfg(test)]

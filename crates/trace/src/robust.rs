@@ -1,10 +1,13 @@
-//! Robust spans for any field (Gaussian, 1/r², Nishimura, segments and
-//! polygons, smooth unions, warps): the ray is cut into pieces, each
-//! piece's box is bounded by interval arithmetic, pieces that are surely
-//! inside or outside are settled at once, and the rest are split. A piece
-//! that reaches the resolution with a sign change is refined by regula
-//! falsi. No user-tuned gradient bound is needed, and a feature thinner
-//! than a piece is still caught because its bound straddles iso.
+//! Robust spans for any field (Gaussian, 1/r², Nishimura, discs and
+//! circles, smooth unions, warps, superquadrics): the ray is cut into
+//! pieces a few features long, and each piece's box is bounded by the field
+//! crate's interval bounds of the value and of the slope along the ray.
+//! Pieces that are surely inside or outside are settled at once; a piece
+//! whose slope bound excludes zero is monotone, so one regula falsi solve
+//! settles it; the rest are split. A piece that reaches the resolution
+//! with a sign change is refined the same way. No user-tuned gradient
+//! bound is needed, and a feature thinner than a piece is still caught
+//! because its bounds straddle iso and zero.
 
 use crate::camera::Ray;
 use crate::intervals::{End, Span, Spans};
@@ -52,7 +55,6 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
     let min_piece = RESOLUTION * size / dlen;
     let tol = ROOT_TOL * size / dlen;
     let mut w = Walk {
-        field,
         ray,
         iso: field.iso(),
         min_piece,
@@ -62,7 +64,22 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
         first,
         done: false,
     };
-    w.piece(t0, t1);
+    // Pieces a couple of features long keep the boxes (and the bounds'
+    // candidate lists) small from the start.
+    let step = 2.0 * field.feature_size() / dlen;
+    let mut a = t0;
+    while a < t1 && !w.done {
+        let b = if step.is_finite() && step > 0.0 && a + step < t1 {
+            a + step
+        } else {
+            t1
+        };
+        // The field restricted to this piece: equal to it there, with
+        // only the primitives that reach it.
+        let local = field.prune(&Aabb::new(ray.at(a), ray.at(b)));
+        w.piece(&local, a, b);
+        a = b;
+    }
     if let Some(enter) = w.open.take() {
         out.push(Span {
             enter,
@@ -77,7 +94,6 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
 }
 
 struct Walk<'a> {
-    field: &'a Field,
     ray: &'a Ray,
     iso: f64,
     min_piece: f64,
@@ -89,16 +105,14 @@ struct Walk<'a> {
 }
 
 impl Walk<'_> {
-    fn normal(&self, t: f64) -> DVec3 {
-        -self.field.gradient(self.ray.at(t))
-    }
-
-    fn set(&mut self, inside: bool, t: f64) {
+    fn set(&mut self, local: &Field, inside: bool, t: f64) {
+        // The local view equals the field on its piece, gradients included.
+        let normal = |t: f64| -local.gradient(self.ray.at(t));
         match (inside, self.open.is_some()) {
             (true, false) => {
                 let enter = End {
                     t,
-                    normal: self.normal(t),
+                    normal: normal(t),
                 };
                 if self.first {
                     self.out.push(Span {
@@ -119,7 +133,7 @@ impl Walk<'_> {
                     enter,
                     exit: End {
                         t,
-                        normal: self.normal(t),
+                        normal: normal(t),
                     },
                 });
             }
@@ -127,34 +141,36 @@ impl Walk<'_> {
         }
     }
 
-    fn piece(&mut self, a: f64, b: f64) {
+    fn piece(&mut self, local: &Field, a: f64, b: f64) {
         if self.done {
             return;
         }
         let bx = Aabb::new(self.ray.at(a), self.ray.at(b));
-        let iv = self.field.bound(&bx);
+        let (iv, slope) = local.bound_slope(&bx, self.ray.dir);
         if iv.lo > self.iso {
-            self.set(true, a);
+            self.set(local, true, a);
             return;
         }
         if iv.hi <= self.iso {
-            self.set(false, a);
+            self.set(local, false, a);
             return;
         }
-        if b - a <= self.min_piece {
-            let (field, ray, iso) = (self.field, self.ray, self.iso);
+        // Monotone along the piece: at most one crossing, between the ends.
+        if slope.lo > 0.0 || slope.hi < 0.0 || b - a <= self.min_piece {
+            let (ray, iso) = (self.ray, self.iso);
+            let field = local;
             let g = move |t: f64| field.value(ray.at(t)) - iso;
             let (ga, gb) = (g(a), g(b));
-            self.set(ga > 0.0, a);
+            self.set(local, ga > 0.0, a);
             if (ga > 0.0) != (gb > 0.0) {
                 let r = regula_falsi(g, a, b, self.tol);
-                self.set(gb > 0.0, r);
+                self.set(local, gb > 0.0, r);
             }
             return;
         }
         let m = 0.5 * (a + b);
-        self.piece(a, m);
-        self.piece(m, b);
+        self.piece(local, a, m);
+        self.piece(local, m, b);
     }
 }
 

@@ -18,8 +18,8 @@ fn ball(c: DVec3, pot: Potential, r: f64) -> Node {
 fn surface_radius(pot: Potential, big_r: f64, iso: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, 1.0);
     let mut r = big_r;
-    if pot.support().is_none() {
-        hi = 10.0;
+    if let Some(r) = pot.support() {
+        hi = r.min(10.0);
     }
     for _ in 0..200 {
         let m = 0.5 * (lo + hi);

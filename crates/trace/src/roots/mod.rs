@@ -12,6 +12,7 @@
 //! precision cannot promise 1e-9 relative accuracy (multiple roots have
 //! κ = ∞).
 
+pub(crate) mod bernstein;
 mod closed;
 mod complex;
 mod laguerre;
