@@ -179,7 +179,7 @@ impl Warp {
             return Aabb::EMPTY;
         }
         match *self {
-            Warp::Twist { .. } => twist_box(b),
+            Warp::Twist { rate } => twist_box(b, rate),
             Warp::Taper { y0, y1, s0, s1 } => {
                 let (lo, hi) = taper_range(b, y0, y1, s0, s1);
                 scale_xz_box(b, 1.0 / hi, 1.0 / lo)
@@ -230,7 +230,7 @@ impl Warp {
             return Aabb::EMPTY;
         }
         match *self {
-            Warp::Twist { .. } => twist_box(b),
+            Warp::Twist { rate } => twist_box(b, -rate),
             Warp::Taper { y0, y1, s0, s1 } => {
                 let (lo, hi) = taper_range(b, y0, y1, s0, s1);
                 scale_xz_box(b, lo, hi)
@@ -278,11 +278,43 @@ impl Warp {
 }
 
 /// Both twist directions: the xz disc through the box's farthest corner.
-fn twist_box(b: &Aabb) -> Aabb {
+/// A box holding the images of `b`'s points rotated about the y axis by
+/// `rate · y` (the inverse twist; `-rate` gives the forward one). Over the
+/// box's heights the angle stays within δ of its middle θ, and a rotation
+/// by at most δ moves a point at distance ρ from the axis by at most ρ δ:
+/// the rotated corners' box grown by ρ_max δ holds the image. It is cut
+/// to the disc box, which holds it for any twist.
+fn twist_box(b: &Aabb, rate: f64) -> Aabb {
     let rx = b.min.x.abs().max(b.max.x.abs());
     let rz = b.min.z.abs().max(b.max.z.abs());
     let r = rx.hypot(rz);
-    Aabb::new(DVec3::new(-r, b.min.y, -r), DVec3::new(r, b.max.y, r))
+    let disc = Aabb::new(DVec3::new(-r, b.min.y, -r), DVec3::new(r, b.max.y, r));
+    let (a0, a1) = (rate * b.min.y, rate * b.max.y);
+    let mid = 0.5 * (a0 + a1);
+    let delta = 0.5 * (a1 - a0).abs();
+    if !(mid.is_finite() && delta.is_finite() && r.is_finite()) || delta > 0.5 {
+        return disc;
+    }
+    let (s, c) = mid.sin_cos();
+    let corners = [
+        (b.min.x, b.min.z),
+        (b.max.x, b.min.z),
+        (b.min.x, b.max.z),
+        (b.max.x, b.max.z),
+    ];
+    let mut lo = DVec3::new(f64::INFINITY, b.min.y, f64::INFINITY);
+    let mut hi = DVec3::new(f64::NEG_INFINITY, b.max.y, f64::NEG_INFINITY);
+    for (x, z) in corners {
+        let (u, w) = (x * c - z * s, x * s + z * c);
+        lo.x = lo.x.min(u);
+        hi.x = hi.x.max(u);
+        lo.z = lo.z.min(w);
+        hi.z = hi.z.max(w);
+    }
+    // Grown for the angle's spread, and for rounding.
+    let grow = r * delta + 1e-12 * (1.0 + r);
+    let g = DVec3::new(grow, 0.0, grow);
+    Aabb::new(lo - g, hi + g).intersection(&disc)
 }
 
 /// Range of the taper scale over the box's heights.
@@ -312,8 +344,10 @@ fn scale_xz_box(b: &Aabb, lo: f64, hi: f64) -> Aabb {
 mod tests {
     use super::*;
 
-    const WARPS: [Warp; 4] = [
+    const WARPS: [Warp; 5] = [
         Warp::Twist { rate: 0.8 },
+        // Slow enough that small boxes take the tight rotated-corner bound.
+        Warp::Twist { rate: 0.05 },
         Warp::Taper {
             y0: -1.0,
             y1: 1.5,
@@ -362,6 +396,16 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn slow_twist_boxes_are_tight() {
+        let w = Warp::Twist { rate: 0.02 };
+        let b = Aabb::new(DVec3::new(5.0, 1.0, 5.0), DVec3::new(5.5, 1.5, 5.5));
+        let ib = w.inverse_box(&b);
+        // The disc box would be 15.6 wide; the rotation by 0.02-0.03 rad
+        // moves this box by about a fifth of a unit.
+        assert!(ib.size().x < 1.0 && ib.size().z < 1.0, "{ib:?}");
     }
 
     #[test]

@@ -1,13 +1,16 @@
-//! Exact spans of a blend of primitives whose potentials are polynomials
-//! in r² and whose squared distance along a line is piecewise quadratic
-//! (points, ellipsoids, segments, triangles, polygons, boxes, planes): along
-//! a ray each one is a polynomial in t on each piece of its support. Entry
+//! Spans of a blend of primitives whose squared distance along a line is
+//! piecewise quadratic (points, ellipsoids, segments, triangles, polygons,
+//! boxes, planes). With a potential that is a polynomial in r², each one
+//! is a polynomial in t on each piece of its support, solved exactly; with
+//! any other potential a span goes to [`crate::bounded`], which bisects on
+//! the terms' tight bounds along the ray. Entry
 //! and exit events (supports and the field crate's piece boundaries) come
 //! from an obvhs BVH over the supports; between events the sum is one
 //! polynomial, rebuilt in s = (t − ta)/(tb − ta) ∈ [0, 1] for conditioning,
 //! skipped when its Bernstein coefficients share a sign, and solved
 //! otherwise.
 
+use crate::bounded::{self, Term};
 use crate::camera::Ray;
 use crate::intervals::{End, Span, Spans};
 use crate::roots;
@@ -26,24 +29,29 @@ pub(crate) struct PolyPrim {
     /// diagonal metric (points, ellipsoids): the fast, piece-free case.
     diagonal: Option<(DVec3, DVec3)>,
     strength: f64,
-    coeffs: &'static [f64],
+    /// The potential's coefficients in q, when it is a polynomial.
+    coeffs: Option<&'static [f64]>,
+    /// q at the edge of the support.
+    q_cut: f64,
     /// The source primitive, for pieces, gradients and materials.
     pub prim: Primitive,
 }
 
 impl PolyPrim {
-    /// `Some` for polynomial potentials on skeletons with quadratic pieces.
+    /// `Some` for compact potentials on skeletons with quadratic pieces.
     pub fn new(p: &Primitive) -> Option<PolyPrim> {
-        let coeffs = p.potential.coefficients()?;
+        let coeffs = p.potential.coefficients();
         // The written-out quadratic-in-q path below assumes (1 − q)².
-        debug_assert!(coeffs.len() != 3 || coeffs == [1.0, -2.0, 1.0]);
-        if !p.has_quadratic_pieces() {
+        debug_assert!(coeffs.is_none_or(|c| c.len() != 3 || c == [1.0, -2.0, 1.0]));
+        let r = p.potential.support()?;
+        if !p.has_quadratic_pieces() || !(r * r).is_finite() {
             return None;
         }
         Some(PolyPrim {
             diagonal: p.diagonal_metric(),
             strength: p.strength,
             coeffs,
+            q_cut: r * r,
             prim: p.clone(),
         })
     }
@@ -154,6 +162,7 @@ impl ExactBlend {
             active,
             pieces,
             cut,
+            terms,
         } = scratch;
         entries.clear();
         active.clear();
@@ -164,7 +173,7 @@ impl ExactBlend {
             let value_q = |q: f64| (p.strength * p.prim.potential.value_q(q)).max(0.0);
             if let Some((center, metric)) = p.diagonal {
                 let (a, b, c) = q_diagonal(center, metric, ray.origin, ray.dir);
-                if let Some((t_in, t_out)) = support_span(a, b, c) {
+                if let Some((t_in, t_out)) = support_span(a, b, c - p.q_cut) {
                     if t_out > t0 && t_in < t1 {
                         // The most this primitive adds anywhere on the ray: at
                         // its closest approach, where q is least.
@@ -178,7 +187,7 @@ impl ExactBlend {
             p.prim.quadratic_pieces(ray.origin, ray.dir, t0, t1, cut);
             for pc in cut.iter() {
                 let (a, b, c) = pc.along(ray.origin, ray.dir);
-                let Some((t_in, t_out)) = piece_support(a, b, c, pc.t0, pc.t1) else {
+                let Some((t_in, t_out)) = piece_support(a, b, c - p.q_cut, pc.t0, pc.t1) else {
                     continue;
                 };
                 let tm = if a > 0.0 {
@@ -240,9 +249,9 @@ impl ExactBlend {
                     ) {
                         return out;
                     }
-                } else if self
-                    .solve_span(ray, ta, tb, iso, active, pieces, &mut open, &mut out, first)
-                {
+                } else if self.solve_span(
+                    ray, ta, tb, iso, active, pieces, terms, &mut open, &mut out, first,
+                ) {
                     return out;
                 }
                 ta = tb;
@@ -351,6 +360,7 @@ impl ExactBlend {
         iso: f64,
         active: &[(u32, f64, f64)],
         pieces: &[(QuadraticPiece, u32)],
+        terms: &mut Vec<Term>,
         open: &mut Option<End>,
         out: &mut Spans,
         first: bool,
@@ -376,7 +386,11 @@ impl ExactBlend {
                 }
                 Some(k) => pieces[k].0.along(o, d),
             };
-            if p.coeffs.len() == 3 {
+            let Some(coeffs) = p.coeffs else {
+                return self
+                    .solve_bounded(ray, ta, tb, iso, active, pieces, terms, open, out, first);
+            };
+            if coeffs.len() == 3 {
                 // (1 − q)², the common blob potential, written out:
                 // 1 − q = u + v s + w s².
                 let (u, v, w) = (1.0 - c, -b, -a);
@@ -394,7 +408,7 @@ impl ExactBlend {
             let mut pow = [0.0f64; MAX_DEGREE + 1];
             pow[0] = 1.0;
             let mut pd = 0;
-            for (k, &ck) in p.coeffs.iter().enumerate() {
+            for (k, &ck) in coeffs.iter().enumerate() {
                 if k > 0 {
                     pow = mul_q(&pow, pd, &q);
                     pd += 2;
@@ -429,6 +443,49 @@ impl ExactBlend {
     }
 }
 
+impl ExactBlend {
+    /// A span with a non-polynomial term: solved by [`bounded::solve`] on
+    /// the active terms' quadratics in s.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_bounded(
+        &self,
+        ray: &Ray,
+        ta: f64,
+        tb: f64,
+        iso: f64,
+        active: &[(u32, f64, f64)],
+        pieces: &[(QuadraticPiece, u32)],
+        terms: &mut Vec<Term>,
+        open: &mut Option<End>,
+        out: &mut Spans,
+        first: bool,
+    ) -> bool {
+        let len = tb - ta;
+        let o = ray.at(ta);
+        let d = ray.dir * len;
+        let n = self.prims.len();
+        terms.clear();
+        terms.extend(active.iter().map(|&(id, _, _)| {
+            let p = &self.prims[self.prim_of(id, pieces)];
+            let q = match (id as usize).checked_sub(n) {
+                None => {
+                    let (center, metric) = p.diagonal.expect("a diagonal term");
+                    q_diagonal(center, metric, o, d)
+                }
+                Some(k) => pieces[k].0.along(o, d),
+            };
+            Term {
+                q,
+                strength: p.strength,
+                potential: p.prim.potential,
+            }
+        }));
+        bounded::solve(terms, iso, &mut |inside, s| {
+            self.set_state(inside, ta + s * len, ray, active, pieces, open, out, first)
+        })
+    }
+}
+
 /// Per-ray working memory, reused between rays.
 #[derive(Default)]
 pub(crate) struct Scratch {
@@ -444,13 +501,14 @@ pub(crate) struct Scratch {
     pieces: Vec<(QuadraticPiece, u32)>,
     /// One primitive's pieces, before the support test.
     cut: Vec<QuadraticPiece>,
+    /// The terms of a span solved by bounds.
+    terms: Vec<Term>,
 }
 
-/// Where `q(t) = a t² + b t + c` is below 1 (the support), without
-/// cancellation.
+/// Where `a t² + b t + c` is below 0 (with `c` already less the support's
+/// q), without cancellation.
 #[inline]
 fn support_span(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
-    let c = c - 1.0;
     let disc = b * b - 4.0 * a * c;
     if disc <= 0.0 || a <= 0.0 {
         return None;
@@ -460,14 +518,15 @@ fn support_span(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
     Some((r1.min(r2), r1.max(r2)))
 }
 
-/// Where a piece's `q(t) = a t² + b t + c` is below 1 within `[lo, hi]`;
+/// Where a piece's `a t² + b t + c` (q less the support's q) is below 0
+/// within `[lo, hi]`;
 /// a piece along which q is constant or linear (a ray parallel to a plane
 /// or a line skeleton) is handled too.
 #[inline]
 fn piece_support(a: f64, b: f64, c: f64, lo: f64, hi: f64) -> Option<(f64, f64)> {
     let (t_in, t_out) = if a > 0.0 {
         support_span(a, b, c)?
-    } else if c < 1.0 {
+    } else if c < 0.0 {
         // q ≥ 0 everywhere, so a = 0 forces b = 0 up to rounding.
         (f64::NEG_INFINITY, f64::INFINITY)
     } else {

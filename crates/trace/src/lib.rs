@@ -12,6 +12,7 @@
 //! - [`render()`] shades with Blinn-Phong, hard shadows and reflections,
 //!   in parallel over tiles and deterministically.
 
+mod bounded;
 mod camera;
 mod exact;
 mod fractal;
