@@ -188,41 +188,6 @@ impl Field {
         self.tape.nodes[self.tape.root as usize].outside
     }
 
-    /// The primitives of a field that is a plain sum of point primitives,
-    /// in order; `None` for any other shape of tape.
-    pub(crate) fn point_primitives(&self) -> Option<&[Primitive]> {
-        let (prims, _) = self.blend_terms()?;
-        prims
-            .iter()
-            .all(|p| matches!(p.skeleton, crate::Skeleton::Point { .. }))
-            .then_some(prims)
-    }
-
-    /// The primitives and support boxes of a field that is one plain sum of
-    /// primitives (such as a blob scene's pruned view), in evaluation
-    /// order; `None` for any other shape of tape. Each primitive is exactly
-    /// zero outside its box, so a sum over the ones whose boxes meet a
-    /// region, in this order, equals [`Field::value`] there bit for bit.
-    pub fn blend_terms(&self) -> Option<(&[Primitive], &[Aabb])> {
-        let t = &self.tape;
-        let Op::Nary {
-            kind: Nary::Blend,
-            start,
-            end,
-            ..
-        } = t.nodes[t.root as usize].op
-        else {
-            return None;
-        };
-        let items = &t.items[start as usize..end as usize];
-        let plain = items.len() == t.prims.len()
-            && items
-                .iter()
-                .enumerate()
-                .all(|(k, it)| *it == Item::Prim(k as u32));
-        plain.then_some((&t.prims[..], &t.prim_support[..]))
-    }
-
     /// `Some(c)` when the field is the constant `c` everywhere.
     pub fn as_constant(&self) -> Option<f64> {
         match self.tape.nodes[self.tape.root as usize].op {

@@ -74,148 +74,11 @@ impl Field {
             grid.len(),
             "output length differs from the grid's"
         );
-        let mut scratch = Scratch::default();
-        fill(self, grid, UVec3::ZERO, grid.dims, out, &mut scratch);
+        fill(self, grid, UVec3::ZERO, grid.dims, out);
     }
 }
 
-impl Field {
-    /// Values at the samples with indices in `[lo, hi)` of `grid`, x
-    /// fastest within the block: bit for bit `value(grid.point(i, j, k))`,
-    /// so neighbouring blocks agree on the samples they share. A plain sum
-    /// of point primitives takes the separable path. Panics if `out` does
-    /// not have one entry per sample.
-    pub fn values_on_block(&self, grid: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64]) {
-        let n = hi - lo;
-        assert_eq!(
-            out.len(),
-            (n.x * n.y * n.z) as usize,
-            "output length differs from the block's"
-        );
-        let mut s = Scratch::default();
-        match self.point_primitives() {
-            Some(prims) => {
-                let rows = (n.x as usize, (n.x * n.y) as usize);
-                separable_points(prims, grid, lo, hi, out, &mut s, rows);
-            }
-            None => {
-                let mut pts = Vec::with_capacity(out.len());
-                for k in lo.z..hi.z {
-                    for j in lo.y..hi.y {
-                        for i in lo.x..hi.x {
-                            pts.push(grid.point(i, j, k));
-                        }
-                    }
-                }
-                self.values(&pts, out);
-            }
-        }
-    }
-}
-
-#[derive(Default)]
-struct Scratch {
-    pts: Vec<DVec3>,
-    vals: Vec<f64>,
-    dx2: Vec<f64>,
-    dy2: Vec<f64>,
-    dz2: Vec<f64>,
-}
-
-/// A block whose field is a plain sum of point primitives: on a grid the
-/// squared distance separates, d² = (dx² + dy²) + dz², with the same
-/// operations in the same order as [`crate::Primitive::value`], so the same
-/// bits, at two additions per sample and primitive.
-/// Row `(j, k)`'s samples `(lo.x.., j, k)` start in `out` at
-/// `(j - lo.y) · rows.0 + (k - lo.z) · rows.1`.
-fn separable_points(
-    prims: &[crate::Primitive],
-    g: &Grid,
-    lo: UVec3,
-    hi: UVec3,
-    out: &mut [f64],
-    s: &mut Scratch,
-    rows: (usize, usize),
-) {
-    let row = |j: u32, k: u32| (j - lo.y) as usize * rows.0 + (k - lo.z) as usize * rows.1;
-    let nx = (hi.x - lo.x) as usize;
-    for k in lo.z..hi.z {
-        for j in lo.y..hi.y {
-            let row = row(j, k);
-            out[row..row + nx].fill(0.0);
-        }
-    }
-    for p in prims {
-        let crate::Skeleton::Point { center: c } = p.skeleton else {
-            unreachable!("point_primitives returns points only")
-        };
-        let axis = |v: &mut Vec<f64>, a: u32, b: u32, o: f64, h: f64, c: f64| {
-            v.clear();
-            v.extend((a..b).map(|i| {
-                let d = (o + h * f64::from(i)) - c;
-                d * d
-            }));
-        };
-        axis(&mut s.dx2, lo.x, hi.x, g.origin.x, g.step.x, c.x);
-        axis(&mut s.dy2, lo.y, hi.y, g.origin.y, g.step.y, c.y);
-        axis(&mut s.dz2, lo.z, hi.z, g.origin.z, g.step.z, c.z);
-        let kr = p.inv_radius_squared();
-        let st = p.strength;
-        let quartic = p.potential == crate::Potential::Quartic;
-        // A compact potential adds exactly zero where q >= 1: only the
-        // samples of the support's box, plus one on each side, are
-        // visited. Beyond them q exceeds 1 by far more than rounding, so
-        // the sums keep their bits.
-        let span = |a: usize| -> (usize, usize) {
-            let (l, h) = (lo[a], hi[a]);
-            match p.potential.support() {
-                Some(r) => {
-                    let r = r * p.radius;
-                    let at = |x: f64| (x - g.origin[a]) / g.step[a];
-                    let i0 = (at(c[a] - r).floor() - 1.0).max(f64::from(l));
-                    let i1 = (at(c[a] + r).ceil() + 2.0).min(f64::from(h));
-                    if i0 >= i1 {
-                        (0, 0)
-                    } else {
-                        ((i0 as u32 - l) as usize, (i1 as u32 - l) as usize)
-                    }
-                }
-                None => (0, (h - l) as usize),
-            }
-        };
-        let (x0, x1) = span(0);
-        let (y0, y1) = span(1);
-        let (z0, z1) = span(2);
-        let dx2 = &s.dx2[x0..x1];
-        // A row whose (dy² + dz²) alone is past the support adds zeros.
-        let past = p
-            .potential
-            .support()
-            .map_or(f64::INFINITY, |r| (r * p.radius).powi(2) * (1.0 + 1e-9));
-        for (kk, dz2) in s.dz2.iter().enumerate().take(z1).skip(z0) {
-            for (jj, dy2) in s.dy2.iter().enumerate().take(y1).skip(y0) {
-                if dy2 + dz2 > past {
-                    continue;
-                }
-                let row = row(lo.y + jj as u32, lo.z + kk as u32);
-                let o = &mut out[row + x0..row + x1];
-                if quartic {
-                    for (o, dx2) in o.iter_mut().zip(dx2) {
-                        let q = ((dx2 + dy2) + dz2) * kr;
-                        let t = (1.0 - q).max(0.0);
-                        *o += st * (t * t);
-                    }
-                } else {
-                    for (o, dx2) in o.iter_mut().zip(dx2) {
-                        *o += st * p.potential.value_q(((dx2 + dy2) + dz2) * kr);
-                    }
-                }
-            }
-        }
-    }
-}
-
-fn fill(f: &Field, g: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64], s: &mut Scratch) {
+fn fill(f: &Field, g: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64]) {
     let view = f.prune(&g.block_box(lo, hi));
     let n = hi - lo;
     if let Some(c) = view.as_constant() {
@@ -228,31 +91,15 @@ fn fill(f: &Field, g: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64], s: &mut Scra
         return;
     }
     if n.x * n.y * n.z <= LEAF_SAMPLES || n.max_element() == 1 {
-        if let Some(points) = view.point_primitives() {
-            let base = g.index(lo.x, lo.y, lo.z);
-            let rows = (g.dims.x as usize, (g.dims.x * g.dims.y) as usize);
-            separable_points(points, g, lo, hi, &mut out[base..], s, rows);
-            return;
-        }
-        s.pts.clear();
-        for k in lo.z..hi.z {
-            for j in lo.y..hi.y {
-                for i in lo.x..hi.x {
-                    s.pts.push(g.point(i, j, k));
-                }
-            }
-        }
-        s.vals.resize(s.pts.len(), 0.0);
-        view.values(&s.pts, &mut s.vals);
-        let mut v = s.vals.iter();
-        for k in lo.z..hi.z {
-            for j in lo.y..hi.y {
-                let row = g.index(lo.x, j, k);
-                for o in &mut out[row..row + n.x as usize] {
-                    *o = *v.next().expect("one value per point");
-                }
-            }
-        }
+        // The block evaluator's sampling: separable for points.
+        let base = g.index(lo.x, lo.y, lo.z);
+        let rows = (g.dims.x as usize, (g.dims.x * g.dims.y) as usize);
+        crate::BlockField::of_view(view, g, lo, hi - UVec3::ONE, false).sample_into(
+            lo,
+            hi,
+            &mut out[base..],
+            rows,
+        );
         return;
     }
     // Split the longest axes in half.
@@ -275,7 +122,7 @@ fn fill(f: &Field, g: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64], s: &mut Scra
             }
         }
         if !skip {
-            fill(&view, g, a, b, out, s);
+            fill(&view, g, a, b, out);
         }
     }
 }
@@ -334,29 +181,24 @@ mod tests {
             }
         }
         assert!(nonzero > g.len() / 10);
-        // Blocks of a pruned view: the separable path, bit for bit; and a
-        // sum over only the terms whose boxes meet a point equals it too.
-        let (lo, hi) = (UVec3::new(3, 5, 2), UVec3::new(20, 19, 30));
-        let b = Aabb::new(
-            g.point(lo.x, lo.y, lo.z),
-            g.point(hi.x - 1, hi.y - 1, hi.z - 1),
-        );
-        let view = f.prune(&b);
-        let n = hi - lo;
+        // A block's evaluator: samples bit for bit, and values and
+        // gradients near each cell from its bins equal the field's.
+        let (lo, hi) = (UVec3::new(3, 5, 2), UVec3::new(19, 18, 29));
+        let blk = f.block(&g, lo, hi);
+        let n = hi - lo + UVec3::ONE;
         let mut block = vec![f64::NAN; (n.x * n.y * n.z) as usize];
-        view.values_on_block(&g, lo, hi, &mut block);
-        let (prims, boxes) = view.blend_terms().expect("a plain sum");
-        for k in lo.z..hi.z {
-            for j in lo.y..hi.y {
-                for i in lo.x..hi.x {
+        blk.sample(&mut block);
+        for k in lo.z..=hi.z {
+            for j in lo.y..=hi.y {
+                for i in lo.x..=hi.x {
                     let p = g.point(i, j, k);
                     let want = f.value(p).to_bits();
                     let at = ((i - lo.x) + n.x * ((j - lo.y) + n.y * (k - lo.z))) as usize;
                     assert_eq!(block[at].to_bits(), want, "({i}, {j}, {k})");
-                    let near = (0..prims.len())
-                        .filter(|&q| boxes[q].contains(p))
-                        .fold(0.0, |s, q| s + prims[q].value(p));
-                    assert_eq!(near.to_bits(), want, "({i}, {j}, {k})");
+                    let cell = (UVec3::new(i, j, k) - lo).min(hi - lo - UVec3::ONE);
+                    let (v, gr) = blk.value_and_gradient(p, cell);
+                    assert_eq!(v.to_bits(), want, "({i}, {j}, {k})");
+                    assert!((gr - f.gradient(p)).length() <= 1e-12 * (1.0 + gr.length()));
                 }
             }
         }

@@ -1,6 +1,6 @@
 //! Sparse marching cubes: the grid is cut into blocks, a block whose field
 //! bound cannot straddle iso is skipped, and the others are sampled through
-//! a view pruned to the block. Vertices sit on the true surface (refined
+//! the field crate's block evaluator ([`Field::block`]). Vertices sit on the true surface (refined
 //! along each crossed edge), one per grid edge, shared by its triangles.
 //! Grid points on the domain's faces count as outside, so shapes cut by
 //! the domain are closed there. Blocks run in parallel and merge in order:
@@ -8,7 +8,7 @@
 
 use crate::cases::{ambiguous_faces, case, joined_faces, Case, CORNERS, EDGES};
 use crate::Mesh;
-use blobtree_field::{Aabb, Field, Grid, Potential};
+use blobtree_field::{Aabb, Field, Grid};
 use glam::{DVec3, UVec3};
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -303,162 +303,6 @@ struct Scratch {
     edge_ix: Vec<u32>,
 }
 
-/// Cells per side of the bins that list the primitives near a vertex.
-const BIN: u32 = 4;
-const _: () = assert!(
-    BLOCK / BIN <= 16 && BLOCK < 256,
-    "Bins and Edge hold a block's coordinates in small arrays"
-);
-
-/// The primitives whose boxes meet each bin of `BIN³` cells of a block,
-/// in evaluation order (a compressed row per bin).
-struct Bins {
-    dims: UVec3,
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl Bins {
-    /// `ball(k)`, when given, is a ball outside of which primitive `k` is
-    /// exactly zero: bins its box meets but its ball does not drop it.
-    fn new(
-        boxes: &[Aabb],
-        g: &Grid,
-        lo: UVec3,
-        hi: UVec3,
-        ball: impl Fn(usize) -> Option<(DVec3, f64)>,
-    ) -> Bins {
-        let cells = hi - lo;
-        let dims = UVec3::new(
-            cells.x.div_ceil(BIN).max(1),
-            cells.y.div_ceil(BIN).max(1),
-            cells.z.div_ceil(BIN).max(1),
-        );
-        // Bin boundaries per axis: bin t spans [edge[a][t], edge[a][t + 1]].
-        let edge: [Vec<f64>; 3] = std::array::from_fn(|a| {
-            (0..=dims[a])
-                .map(|t| {
-                    let mut c = lo;
-                    c[a] = (lo[a] + t * BIN).min(hi[a]);
-                    g.point(c.x, c.y, c.z)[a]
-                })
-                .collect()
-        });
-        // (bin, primitive) pairs, primitives in order within each bin.
-        let mut pairs: Vec<(u32, u32)> = Vec::new();
-        for (k, b) in boxes.iter().enumerate() {
-            // Per axis, the bins the box meets, and each one's squared
-            // distance from the ball's centre (zero when it holds it).
-            let mut range = [(0u32, 0u32); 3];
-            let mut d2 = [[0.0f64; 16]; 3];
-            let c = ball(k);
-            let mut empty = false;
-            for a in 0..3 {
-                let e = &edge[a];
-                let first = (0..dims[a]).find(|&t| b.min[a] <= e[t as usize + 1]);
-                let last = (0..dims[a]).rev().find(|&t| b.max[a] >= e[t as usize]);
-                match (first, last) {
-                    (Some(f), Some(l)) if f <= l => range[a] = (f, l),
-                    _ => empty = true,
-                }
-                if let Some((cc, _)) = c {
-                    for t in range[a].0..=range[a].1 {
-                        let (s0, s1) = (e[t as usize], e[t as usize + 1]);
-                        let d = (s0 - cc[a]).max(cc[a] - s1).max(0.0);
-                        d2[a][t as usize] = d * d;
-                    }
-                }
-            }
-            if empty {
-                continue;
-            }
-            let r2 = c.map_or(f64::INFINITY, |(_, r)| r * r);
-            for z in range[2].0..=range[2].1 {
-                for y in range[1].0..=range[1].1 {
-                    let dyz = d2[2][z as usize] + d2[1][y as usize];
-                    for x in range[0].0..=range[0].1 {
-                        if dyz + d2[0][x as usize] <= r2 {
-                            pairs.push((x + dims.x * (y + dims.y * z), k as u32));
-                        }
-                    }
-                }
-            }
-        }
-        let nbins = (dims.x * dims.y * dims.z) as usize;
-        let mut count = vec![0u32; nbins + 1];
-        for &(b, _) in &pairs {
-            count[b as usize + 1] += 1;
-        }
-        for b in 0..nbins {
-            count[b + 1] += count[b];
-        }
-        let mut fill = count.clone();
-        let mut items = vec![0u32; pairs.len()];
-        for &(b, k) in &pairs {
-            items[fill[b as usize] as usize] = k;
-            fill[b as usize] += 1;
-        }
-        Bins {
-            dims,
-            start: count,
-            items,
-        }
-    }
-
-    /// The primitives near the edge whose lower end has block-local
-    /// coordinates `p`.
-    fn near(&self, p: UVec3) -> &[u32] {
-        let b = (p / BIN).min(self.dims - UVec3::ONE);
-        let b = (b.x + self.dims.x * (b.y + self.dims.y * b.z)) as usize;
-        &self.items[self.start[b] as usize..self.start[b + 1] as usize]
-    }
-}
-
-/// One point primitive, unpacked for the vertex refinement's inner loop:
-/// the same operations as [`blobtree_field::Primitive::value_and_gradient`],
-/// without the skeleton's dispatch or the division.
-#[derive(Clone, Copy)]
-struct PointTerm {
-    center: DVec3,
-    inv_r2: f64,
-    strength: f64,
-    potential: Potential,
-}
-
-impl PointTerm {
-    /// The sum over `near` of the terms' values and gradients at `x`. With
-    /// `QUARTIC` every term is [`Potential::Quartic`], written out: the
-    /// same operations as its general form, so the same bits.
-    #[inline]
-    fn sum<const QUARTIC: bool>(terms: &[PointTerm], near: &[u32], x: DVec3) -> (f64, DVec3) {
-        let (mut v, mut g) = (0.0, DVec3::ZERO);
-        for &k in near {
-            let t = &terms[k as usize];
-            if QUARTIC {
-                // Branch-free: out of reach, s = 0 adds exact zeros.
-                let d = x - t.center;
-                let q = d.length_squared() * t.inv_r2;
-                let s = (1.0 - q).max(0.0);
-                v += t.strength * (s * s);
-                g += 2.0 * d * (t.strength * (-2.0 * s) * t.inv_r2);
-            } else {
-                let (tv, tg) = t.value_and_gradient(x);
-                v += tv;
-                g += tg;
-            }
-        }
-        (v, g)
-    }
-
-    #[inline]
-    fn value_and_gradient(&self, x: DVec3) -> (f64, DVec3) {
-        let d = x - self.center;
-        let q = d.length_squared() * self.inv_r2;
-        let g = 2.0 * d * (self.strength * self.potential.derivative_q(q) * self.inv_r2);
-        (self.strength * self.potential.value_q(q), g)
-    }
-}
-
 /// A crossed edge of a block: its code `3 · sample + axis`, its lower
 /// end's block-local coordinates, and its axis.
 #[derive(Clone, Copy)]
@@ -474,22 +318,13 @@ impl Edge {
     }
 }
 
-/// How a block evaluates the field near a vertex.
-enum Terms<'a> {
-    /// A plain sum of point primitives, binned.
-    Points(Vec<PointTerm>, Bins),
-    /// A plain sum of other primitives, binned.
-    Prims(&'a [blobtree_field::Primitive], Bins),
-    /// Anything else: the pruned view.
-    View,
-}
-
 /// Marching cubes over the cells `[lo, hi)` of the grid.
 fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3, scratch: &mut Scratch) -> BlockOut {
     let iso = field.iso();
-    let bx = Aabb::new(g.point(lo.x, lo.y, lo.z), g.point(hi.x, hi.y, hi.z));
-    let view = field.prune(&bx);
-    let iv = view.bound(&bx);
+    // The field near this block (pruned, peeled and binned by the field
+    // crate): every tree shape gets the same fast paths.
+    let local = field.block(g, lo, hi);
+    let iv = local.bound();
     let last = g.dims - UVec3::ONE;
     let touches = lo.cmpeq(UVec3::ZERO).any() || hi.cmpeq(last).any();
     if iv.hi <= iso || (iv.lo > iso && !touches) {
@@ -505,7 +340,7 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3, scratch: &mut Scratch) -
     } = scratch;
     vals.resize(len, 0.0);
     let vals = &mut vals[..len];
-    view.values_on_block(g, lo, hi + UVec3::ONE, vals);
+    local.sample(vals);
     let stride = [1, n.x as usize, (n.x * n.y) as usize];
     // Points on the domain's faces count as outside.
     let face: [Vec<bool>; 3] = std::array::from_fn(|a| {
@@ -584,38 +419,6 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3, scratch: &mut Scratch) -
     }
     let key_of = |p: UVec3, a: usize| g.index(p.x, p.y, p.z) as u64 * 3 + a as u64;
     // Every crossed edge's vertex, on the true surface.
-    let terms = match view.blend_terms() {
-        Some((prims, boxes)) => {
-            let points: Option<Vec<PointTerm>> = prims
-                .iter()
-                .map(|p| match p.skeleton {
-                    blobtree_field::Skeleton::Point { center } => Some(PointTerm {
-                        center,
-                        inv_r2: p.inv_radius_squared(),
-                        strength: p.strength,
-                        potential: p.potential,
-                    }),
-                    _ => None,
-                })
-                .collect();
-            match points {
-                Some(pts) => {
-                    // A point's field is zero beyond its radius: bins out
-                    // of reach (with a margin far above rounding) drop it.
-                    let reach: Vec<Option<f64>> = prims
-                        .iter()
-                        .map(|p| p.potential.support().map(|r| r * p.radius * (1.0 + 1e-9)))
-                        .collect();
-                    let bins =
-                        Bins::new(boxes, g, lo, hi, |k| reach[k].map(|r| (pts[k].center, r)));
-                    Terms::Points(pts, bins)
-                }
-                None => Terms::Prims(prims, Bins::new(boxes, g, lo, hi, |_| None)),
-            }
-        }
-        None => Terms::View,
-    };
-    let quartic = matches!(&terms, Terms::Points(pts, _) if pts.iter().all(|t| t.potential == Potential::Quartic));
     let edges = own.len() + foreign.len();
     // Room for a few loop centres, and for the usual two triangles per
     // vertex: the blocks wait for the merge without reallocating.
@@ -671,47 +474,14 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3, scratch: &mut Scratch) -
                 false,
             )
         } else {
-            // Only the few primitives near this edge: the same sums, in the
-            // same order, as the whole field's.
-            let (pos, grad) = match &terms {
-                Terms::Points(pts, bins) => {
-                    let near = bins.near(la);
-                    if quartic {
-                        refine(|x| PointTerm::sum::<true>(pts, near, x), xin, xout, t0, iso)
-                    } else {
-                        refine(
-                            |x| PointTerm::sum::<false>(pts, near, x),
-                            xin,
-                            xout,
-                            t0,
-                            iso,
-                        )
-                    }
-                }
-                Terms::Prims(prims, bins) => {
-                    let near = bins.near(la);
-                    refine(
-                        |x| {
-                            near.iter().fold((0.0, DVec3::ZERO), |(v, gr), &k| {
-                                let (pv, pg) = prims[k as usize].value_and_gradient(x);
-                                (v + pv, gr + pg)
-                            })
-                        },
-                        xin,
-                        xout,
-                        t0,
-                        iso,
-                    )
-                }
-                Terms::View => refine(|x| view.value_and_gradient(x), xin, xout, t0, iso),
-            };
+            // Only the few primitives near this edge (the block's bins).
+            let (pos, grad) = refine(|x| local.value_and_gradient(x, la), xin, xout, t0, iso);
             (pos, (-grad).normalize_or_zero(), false)
         };
         out.pos.push(pos);
         out.normal.push(normal.as_vec3());
         cap.push(is_cap);
     }
-    drop(terms);
     // Lower-face vertices for the neighbours below, and where each copy's
     // owner is.
     for (v, e) in own.iter().enumerate() {
@@ -786,8 +556,10 @@ fn block(field: &Field, g: &Grid, lo: UVec3, hi: UVec3, scratch: &mut Scratch) -
                     let (pos, normal) = match capped {
                         Some(n) => (c, n),
                         None => {
-                            let p = project(&view, c, iso, h);
-                            (p, (-view.gradient(p)).normalize_or_zero())
+                            let cell = UVec3::new(i, j, k);
+                            let f = |x| local.value_and_gradient(x, cell);
+                            let p = project(f, c, iso, h);
+                            (p, (-f(p).1).normalize_or_zero())
                         }
                     };
                     out.pos.push(pos);
@@ -832,10 +604,10 @@ fn emit(
 }
 
 /// Newton steps along the gradient onto `F = iso`, kept within the cell.
-fn project(f: &Field, mut x: DVec3, iso: f64, h: f64) -> DVec3 {
+fn project(f: impl Fn(DVec3) -> (f64, DVec3), mut x: DVec3, iso: f64, h: f64) -> DVec3 {
     let start = x;
     for _ in 0..8 {
-        let (v, g) = f.value_and_gradient(x);
+        let (v, g) = f(x);
         let g2 = g.length_squared();
         if g2 == 0.0 || (v - iso).abs() <= 1e-12 * g2.sqrt() * h {
             break;

@@ -1,0 +1,605 @@
+//! The field near one block of a grid: the evaluator the mesher uses for
+//! every tree. The field is pruned to the block; transforms and n-ary
+//! nodes whose other children are constants there are peeled off as
+//! wrappers; what is left (the core) is, when it is a plain sum of
+//! primitives, binned by `BIN³` cells so that a value near a cell sums only
+//! the primitives that reach it, and sampled primitive by primitive over
+//! only the samples in its support (separably for points under a
+//! translation). Anything else is evaluated through the pruned tape.
+//!
+//! Samples are the same bits as [`Field::value`], so neighbouring blocks
+//! agree on the samples they share whatever their pruned views look like.
+
+use crate::compile::{combine, Item, Nary, Op, Tape};
+use crate::{ops, Aabb, Field, Grid, Interval, Potential, Skeleton};
+use glam::{DAffine3, DMat3, DVec3, UVec3};
+
+/// Cells per side of the bins that list the primitives near a point.
+const BIN: u32 = 4;
+
+/// A field restricted to the cells `[lo, hi)` of a grid (samples `lo..=hi`).
+pub struct BlockField {
+    view: Field,
+    grid: Grid,
+    lo: UVec3,
+    hi: UVec3,
+    /// Outermost first.
+    wraps: Vec<Wrap>,
+    core: Core,
+}
+
+// Wrappers are few per block; the matrices stay inline.
+#[allow(clippy::large_enum_variant)]
+enum Wrap {
+    /// A transform: child space is `inv · x`; gradients map by `grad`.
+    Affine {
+        fwd: DAffine3,
+        inv: DAffine3,
+        grad: DMat3,
+        /// `inv`'s linear part is exactly the identity.
+        translation: bool,
+    },
+    /// An n-ary node whose children are constants but one (`None`).
+    Combine { kind: Nary, slots: Vec<Option<f64>> },
+}
+
+enum Core {
+    /// A sum of primitives (indices into the view's tape), binned; `points`
+    /// when every one is a point primitive, unpacked.
+    Sum {
+        prims: Vec<u32>,
+        points: Option<Vec<PointTerm>>,
+        quartic: bool,
+        bins: Bins,
+    },
+    /// Any other node of the view's tape.
+    Node(u32),
+}
+
+impl Field {
+    /// The field near the cells `[lo, hi)` of `grid` (its samples with
+    /// indices `lo..=hi`).
+    pub fn block(&self, grid: &Grid, lo: UVec3, hi: UVec3) -> BlockField {
+        let bx = Aabb::new(grid.point(lo.x, lo.y, lo.z), grid.point(hi.x, hi.y, hi.z));
+        BlockField::of_view(self.prune(&bx), grid, lo, hi, true)
+    }
+}
+
+impl BlockField {
+    /// The evaluator of a view already pruned to the cells `[lo, hi)`;
+    /// without `bins` it can only sample.
+    pub(crate) fn of_view(
+        view: Field,
+        grid: &Grid,
+        lo: UVec3,
+        hi: UVec3,
+        bins: bool,
+    ) -> BlockField {
+        let t = &view.tape;
+        let mut wraps = Vec::new();
+        let mut id = t.root;
+        // Peel wrappers down to the core.
+        let core_items: Vec<u32> = loop {
+            match &t.nodes[id as usize].op {
+                Op::Transform {
+                    fwd,
+                    inv,
+                    grad,
+                    child,
+                } => {
+                    wraps.push(Wrap::Affine {
+                        fwd: *fwd,
+                        inv: *inv,
+                        grad: *grad,
+                        translation: inv.matrix3 == DMat3::IDENTITY,
+                    });
+                    id = *child;
+                }
+                Op::Nary {
+                    kind: Nary::Blend,
+                    start,
+                    end,
+                    ..
+                } if t.items[*start as usize..*end as usize]
+                    .iter()
+                    .all(|it| matches!(it, Item::Prim(_))) =>
+                {
+                    break t.items[*start as usize..*end as usize]
+                        .iter()
+                        .map(|it| match it {
+                            Item::Prim(i) => *i,
+                            Item::Node(_) => unreachable!("all primitives"),
+                        })
+                        .collect();
+                }
+                Op::Nary {
+                    kind, start, end, ..
+                } => {
+                    let items = &t.items[*start as usize..*end as usize];
+                    let constant = |it: &Item| match it {
+                        Item::Node(n) => match t.nodes[*n as usize].op {
+                            Op::Const(c) => Some(c),
+                            _ => None,
+                        },
+                        Item::Prim(_) => None,
+                    };
+                    let open: Vec<&Item> =
+                        items.iter().filter(|it| constant(it).is_none()).collect();
+                    if open.len() != 1 {
+                        break Vec::new();
+                    }
+                    wraps.push(Wrap::Combine {
+                        kind: *kind,
+                        slots: items.iter().map(constant).collect(),
+                    });
+                    match open[0] {
+                        Item::Node(n) => id = *n,
+                        Item::Prim(i) => break vec![*i],
+                    }
+                }
+                _ => break Vec::new(),
+            }
+        };
+        let core = if core_items.is_empty() {
+            Core::Node(id)
+        } else {
+            sum_core(t, core_items, &wraps, grid, lo, hi, bins)
+        };
+        BlockField {
+            view,
+            grid: *grid,
+            lo,
+            hi,
+            wraps,
+            core,
+        }
+    }
+}
+
+/// Bins and unpacks a core sum of primitives.
+fn sum_core(
+    t: &Tape,
+    prims: Vec<u32>,
+    wraps: &[Wrap],
+    g: &Grid,
+    lo: UVec3,
+    hi: UVec3,
+    with_bins: bool,
+) -> Core {
+    let translation = wraps.iter().all(|w| match w {
+        Wrap::Affine { translation, .. } => *translation,
+        Wrap::Combine { .. } => true,
+    });
+    // Core space to world space, for the bins.
+    let fwd: DAffine3 = wraps.iter().fold(DAffine3::IDENTITY, |m, w| match w {
+        Wrap::Affine { fwd, .. } => m * *fwd,
+        Wrap::Combine { .. } => m,
+    });
+    let points: Option<Vec<PointTerm>> = prims
+        .iter()
+        .map(|&i| {
+            let p = &t.prims[i as usize];
+            match p.skeleton {
+                Skeleton::Point { center } => Some(PointTerm {
+                    center,
+                    radius: p.radius,
+                    inv_r2: p.inv_radius_squared(),
+                    strength: p.strength,
+                    potential: p.potential,
+                }),
+                _ => None,
+            }
+        })
+        .collect();
+    let boxes: Vec<Aabb> = if with_bins {
+        prims
+            .iter()
+            .map(|&i| t.prim_support[i as usize].transform(&fwd))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    // A point's field is zero beyond its reach: bins out of reach (with a
+    // margin far above rounding) drop it. Kept to translations, where the
+    // ball stays a ball of the same radius.
+    let ball = |k: usize| -> Option<(DVec3, f64)> {
+        let pts = points.as_ref()?;
+        if !translation {
+            return None;
+        }
+        let p = &t.prims[prims[k] as usize];
+        let r = p.potential.support()? * p.radius * (1.0 + 1e-9);
+        Some((fwd.transform_point3(pts[k].center), r))
+    };
+    let bins = Bins::new(&boxes, g, lo, hi, ball);
+    let quartic = points
+        .as_ref()
+        .is_some_and(|p| p.iter().all(|t| t.potential == Potential::Quartic));
+    Core::Sum {
+        prims,
+        points,
+        quartic,
+        bins,
+    }
+}
+
+impl BlockField {
+    /// A bound of the field over the block's box.
+    pub fn bound(&self) -> Interval {
+        let (lo, hi) = (self.lo, self.hi);
+        let g = &self.grid;
+        self.view.bound(&Aabb::new(
+            g.point(lo.x, lo.y, lo.z),
+            g.point(hi.x, hi.y, hi.z),
+        ))
+    }
+
+    /// Values at the samples `lo..=hi`, x fastest: bit for bit
+    /// [`Field::value`] there. Panics if `out` has not one entry per sample.
+    pub fn sample(&self, out: &mut [f64]) {
+        let n = self.hi - self.lo + UVec3::ONE;
+        assert_eq!(
+            out.len(),
+            (n.x * n.y * n.z) as usize,
+            "one value per sample"
+        );
+        let rows = (n.x as usize, (n.x * n.y) as usize);
+        self.sample_into(self.lo, self.hi + UVec3::ONE, out, rows);
+    }
+
+    /// Samples `[lo, hi)` into `out`, row `(j, k)` starting at
+    /// `(j − lo.y) · rows.0 + (k − lo.z) · rows.1`.
+    pub(crate) fn sample_into(&self, lo: UVec3, hi: UVec3, out: &mut [f64], rows: (usize, usize)) {
+        let t = &self.view.tape;
+        let g = &self.grid;
+        let row = |j: u32, k: u32| (j - lo.y) as usize * rows.0 + (k - lo.z) as usize * rows.1;
+        let to_core = |p: DVec3| {
+            self.wraps.iter().fold(p, |p, w| match w {
+                Wrap::Affine { inv, .. } => inv.transform_point3(p),
+                Wrap::Combine { .. } => p,
+            })
+        };
+        let nx = (hi.x - lo.x) as usize;
+        let translation = self.wraps.iter().all(|w| match w {
+            Wrap::Affine { translation, .. } => *translation,
+            Wrap::Combine { .. } => true,
+        });
+        match &self.core {
+            Core::Sum {
+                points: Some(pts), ..
+            } if translation => {
+                // An identity linear part maps each axis on its own, with
+                // the very operations of the tape's transforms.
+                let axis = |a: usize, l: u32, h: u32| -> Vec<f64> {
+                    (l..h)
+                        .map(|i| {
+                            let mut c = [lo.x, lo.y, lo.z];
+                            c[a] = i;
+                            to_core(g.point(c[0], c[1], c[2]))[a]
+                        })
+                        .collect()
+                };
+                let xs = [
+                    axis(0, lo.x, hi.x),
+                    axis(1, lo.y, hi.y),
+                    axis(2, lo.z, hi.z),
+                ];
+                for k in lo.z..hi.z {
+                    for j in lo.y..hi.y {
+                        out[row(j, k)..row(j, k) + nx].fill(0.0);
+                    }
+                }
+                for p in pts {
+                    separable_point(p, &xs, out, rows);
+                }
+            }
+            _ => {
+                let mut pts = Vec::with_capacity(out.len());
+                for k in lo.z..hi.z {
+                    for j in lo.y..hi.y {
+                        for i in lo.x..hi.x {
+                            pts.push(to_core(g.point(i, j, k)));
+                        }
+                    }
+                }
+                let mut vals = vec![0.0; pts.len()];
+                match &self.core {
+                    Core::Sum { prims, .. } => {
+                        for &i in prims {
+                            let p = &t.prims[i as usize];
+                            let s = t.prim_support[i as usize];
+                            // Outside its support a primitive adds exact zeros.
+                            for (v, x) in vals.iter_mut().zip(&pts) {
+                                if s.contains(*x) {
+                                    *v += p.value(*x);
+                                }
+                            }
+                        }
+                    }
+                    Core::Node(id) => t.values(*id, &pts, &mut vals),
+                }
+                let mut v = vals.iter();
+                for k in lo.z..hi.z {
+                    for j in lo.y..hi.y {
+                        for o in &mut out[row(j, k)..row(j, k) + nx] {
+                            *o = *v.next().expect("one value per point");
+                        }
+                    }
+                }
+            }
+        }
+        // The wrappers' constants, innermost first.
+        for w in self.wraps.iter().rev() {
+            if let Wrap::Combine { kind, slots } = w {
+                for k in lo.z..hi.z {
+                    for j in lo.y..hi.y {
+                        for o in &mut out[row(j, k)..row(j, k) + nx] {
+                            let v = *o;
+                            *o = combine(*kind, slots.iter().map(|s| s.unwrap_or(v)), t.iso);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Value and gradient at `x`, which lies in the cell with block-local
+    /// coordinates `cell` (or on its faces).
+    pub fn value_and_gradient(&self, x: DVec3, cell: UVec3) -> (f64, DVec3) {
+        let t = &self.view.tape;
+        let local = self.wraps.iter().fold(x, |p, w| match w {
+            Wrap::Affine { inv, .. } => inv.transform_point3(p),
+            Wrap::Combine { .. } => p,
+        });
+        let (mut v, mut g) = match &self.core {
+            Core::Sum {
+                prims,
+                points,
+                quartic,
+                bins,
+            } => {
+                let near = bins.near(cell);
+                match points {
+                    Some(pts) if *quartic => PointTerm::sum::<true>(pts, near, local),
+                    Some(pts) => PointTerm::sum::<false>(pts, near, local),
+                    None => near.iter().fold((0.0, DVec3::ZERO), |(v, gr), &k| {
+                        let (pv, pg) =
+                            t.prims[prims[k as usize] as usize].value_and_gradient(local);
+                        (v + pv, gr + pg)
+                    }),
+                }
+            }
+            Core::Node(id) => t.value_gradient(*id, local),
+        };
+        for w in self.wraps.iter().rev() {
+            match w {
+                Wrap::Affine { grad, .. } => g = *grad * g,
+                Wrap::Combine { kind, slots } => {
+                    let inner = v;
+                    v = combine(*kind, slots.iter().map(|s| s.unwrap_or(inner)), t.iso);
+                    let at = slots.iter().position(Option::is_none).unwrap_or(0);
+                    g = match kind {
+                        Nary::Blend => g,
+                        Nary::Union | Nary::Intersection if v == inner => g,
+                        Nary::Difference if at == 0 && v == inner => g,
+                        Nary::Difference if at > 0 && v == 2.0 * t.iso - inner => -g,
+                        Nary::SmoothUnion(n) => {
+                            let vals: Vec<(f64, DVec3)> = slots
+                                .iter()
+                                .map(|s| s.map_or((inner, g), |c| (c, DVec3::ZERO)))
+                                .collect();
+                            ops::smooth_union_gradient(&vals, *n)
+                        }
+                        _ => DVec3::ZERO,
+                    };
+                }
+            }
+        }
+        (v, g)
+    }
+}
+
+/// Adds one point primitive's values to a block of samples whose core-space
+/// coordinates are `xs[axis][index]`: d² = (dx² + dy²) + dz², with the
+/// same operations in the same order as [`crate::Primitive::value`], so the same
+/// bits, at two additions per sample, over only the samples of its
+/// support's box (plus one on each side) and the rows it reaches.
+fn separable_point(p: &PointTerm, xs: &[Vec<f64>; 3], out: &mut [f64], rows: (usize, usize)) {
+    let c = p.center;
+    let d2 = |a: usize| -> Vec<f64> {
+        xs[a]
+            .iter()
+            .map(|x| {
+                let d = x - c[a];
+                d * d
+            })
+            .collect()
+    };
+    let reach = p.potential.support().map(|r| r * p.radius);
+    let span = |a: usize| -> (usize, usize) {
+        let v = &xs[a];
+        match reach {
+            Some(r) => {
+                let i0 = v.partition_point(|x| *x < c[a] - r).saturating_sub(1);
+                let i1 = (v.partition_point(|x| *x <= c[a] + r) + 1).min(v.len());
+                (i0, i1.max(i0))
+            }
+            None => (0, v.len()),
+        }
+    };
+    let (x0, x1) = span(0);
+    let (y0, y1) = span(1);
+    let (z0, z1) = span(2);
+    if x0 >= x1 || y0 >= y1 || z0 >= z1 {
+        return;
+    }
+    let (dx2, dy2, dz2) = (d2(0), d2(1), d2(2));
+    let dx2 = &dx2[x0..x1];
+    // A row whose (dy² + dz²) alone is past the support adds zeros.
+    let past = reach.map_or(f64::INFINITY, |r| r * r * (1.0 + 1e-9));
+    let (kr, st) = (p.inv_r2, p.strength);
+    let quartic = p.potential == Potential::Quartic;
+    for (kk, dz2) in dz2.iter().enumerate().take(z1).skip(z0) {
+        for (jj, dy2) in dy2.iter().enumerate().take(y1).skip(y0) {
+            if dy2 + dz2 > past {
+                continue;
+            }
+            let row = jj * rows.0 + kk * rows.1;
+            let o = &mut out[row + x0..row + x1];
+            if quartic {
+                for (o, dx2) in o.iter_mut().zip(dx2) {
+                    let q = ((dx2 + dy2) + dz2) * kr;
+                    let t = (1.0 - q).max(0.0);
+                    *o += st * (t * t);
+                }
+            } else {
+                for (o, dx2) in o.iter_mut().zip(dx2) {
+                    *o += st * p.potential.value_q(((dx2 + dy2) + dz2) * kr);
+                }
+            }
+        }
+    }
+}
+
+/// One point primitive, unpacked for the inner loops: the same operations
+/// as [`crate::Primitive::value_and_gradient`], without the skeleton's dispatch.
+#[derive(Clone, Copy)]
+struct PointTerm {
+    center: DVec3,
+    radius: f64,
+    inv_r2: f64,
+    strength: f64,
+    potential: Potential,
+}
+
+impl PointTerm {
+    /// The sum over `near` of the terms' values and gradients at `x`. With
+    /// `QUARTIC` every term is [`Potential::Quartic`], written out.
+    #[inline]
+    fn sum<const QUARTIC: bool>(terms: &[PointTerm], near: &[u32], x: DVec3) -> (f64, DVec3) {
+        let (mut v, mut g) = (0.0, DVec3::ZERO);
+        for &k in near {
+            let t = &terms[k as usize];
+            if QUARTIC {
+                // Branch-free: out of reach, s = 0 adds exact zeros.
+                let d = x - t.center;
+                let q = d.length_squared() * t.inv_r2;
+                let s = (1.0 - q).max(0.0);
+                v += t.strength * (s * s);
+                g += 2.0 * d * (t.strength * (-2.0 * s) * t.inv_r2);
+            } else {
+                let d = x - t.center;
+                let q = d.length_squared() * t.inv_r2;
+                v += t.strength * t.potential.value_q(q);
+                g += 2.0 * d * (t.strength * t.potential.derivative_q(q) * t.inv_r2);
+            }
+        }
+        (v, g)
+    }
+}
+
+/// The primitives whose boxes meet each bin of `BIN³` cells of a block, in
+/// evaluation order (a compressed row per bin).
+struct Bins {
+    dims: UVec3,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Bins {
+    /// `ball(k)`, when given, is a ball outside of which primitive `k` is
+    /// exactly zero: bins its box meets but its ball does not drop it.
+    fn new(
+        boxes: &[Aabb],
+        g: &Grid,
+        lo: UVec3,
+        hi: UVec3,
+        ball: impl Fn(usize) -> Option<(DVec3, f64)>,
+    ) -> Bins {
+        let cells = hi - lo;
+        let dims = UVec3::new(
+            cells.x.div_ceil(BIN).max(1),
+            cells.y.div_ceil(BIN).max(1),
+            cells.z.div_ceil(BIN).max(1),
+        );
+        // Bin boundaries per axis: bin t spans [edge[a][t], edge[a][t + 1]].
+        let edge: [Vec<f64>; 3] = std::array::from_fn(|a| {
+            (0..=dims[a])
+                .map(|t| {
+                    let mut c = lo;
+                    c[a] = (lo[a] + t * BIN).min(hi[a]);
+                    g.point(c.x, c.y, c.z)[a]
+                })
+                .collect()
+        });
+        let mut d2: [Vec<f64>; 3] = std::array::from_fn(|a| vec![0.0; dims[a] as usize]);
+        // (bin, primitive) pairs, primitives in order within each bin.
+        let mut pairs: Vec<(u32, u32)> = Vec::new();
+        for (k, b) in boxes.iter().enumerate() {
+            // Per axis, the bins the box meets, and each one's squared
+            // distance from the ball's centre (zero when it holds it).
+            let mut range = [(0u32, 0u32); 3];
+            let c = ball(k);
+            let mut empty = false;
+            for a in 0..3 {
+                let e = &edge[a];
+                let first = (0..dims[a]).find(|&t| b.min[a] <= e[t as usize + 1]);
+                let last = (0..dims[a]).rev().find(|&t| b.max[a] >= e[t as usize]);
+                match (first, last) {
+                    (Some(f), Some(l)) if f <= l => range[a] = (f, l),
+                    _ => empty = true,
+                }
+                for t in range[a].0..=range[a].1 {
+                    d2[a][t as usize] = match c {
+                        Some((cc, _)) => {
+                            let (s0, s1) = (e[t as usize], e[t as usize + 1]);
+                            let d = (s0 - cc[a]).max(cc[a] - s1).max(0.0);
+                            d * d
+                        }
+                        None => 0.0,
+                    };
+                }
+            }
+            if empty {
+                continue;
+            }
+            let r2 = c.map_or(f64::INFINITY, |(_, r)| r * r);
+            for z in range[2].0..=range[2].1 {
+                for y in range[1].0..=range[1].1 {
+                    let dyz = d2[2][z as usize] + d2[1][y as usize];
+                    for x in range[0].0..=range[0].1 {
+                        if dyz + d2[0][x as usize] <= r2 {
+                            pairs.push((x + dims.x * (y + dims.y * z), k as u32));
+                        }
+                    }
+                }
+            }
+        }
+        let nbins = (dims.x * dims.y * dims.z) as usize;
+        let mut count = vec![0u32; nbins + 1];
+        for &(b, _) in &pairs {
+            count[b as usize + 1] += 1;
+        }
+        for b in 0..nbins {
+            count[b + 1] += count[b];
+        }
+        let mut fill = count.clone();
+        let mut items = vec![0u32; pairs.len()];
+        for &(b, k) in &pairs {
+            items[fill[b as usize] as usize] = k;
+            fill[b as usize] += 1;
+        }
+        Bins {
+            dims,
+            start: count,
+            items,
+        }
+    }
+
+    /// The primitives near the cell with block-local coordinates `p`.
+    fn near(&self, p: UVec3) -> &[u32] {
+        let b = (p / BIN).min(self.dims - UVec3::ONE);
+        let b = (b.x + self.dims.x * (b.y + self.dims.y * b.z)) as usize;
+        &self.items[self.start[b] as usize..self.start[b + 1] as usize]
+    }
+}
