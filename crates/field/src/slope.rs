@@ -233,9 +233,19 @@ impl Tape {
                 kind, start, end, ..
             } => {
                 let items = &self.items[*start as usize..*end as usize];
-                let parts: Vec<(Interval, Interval)> =
-                    items.iter().map(|&i| self.item_slope(i, b, dir)).collect();
-                combine_slopes(*kind, &parts, self.iso)
+                // Most nodes have a few children: no allocation for them.
+                let mut few = [(Interval::point(0.0), Interval::point(0.0)); 8];
+                let mut many = Vec::new();
+                let parts: &mut [(Interval, Interval)] = if items.len() <= few.len() {
+                    &mut few[..items.len()]
+                } else {
+                    many.resize(items.len(), few[0]);
+                    &mut many
+                };
+                for (p, &i) in parts.iter_mut().zip(items) {
+                    *p = self.item_slope(i, b, dir);
+                }
+                combine_slopes(*kind, parts, self.iso)
             }
             Op::Transform { inv, child, .. } => {
                 self.slope(*child, &b.transform(inv), &mat_dir(&inv.matrix3, dir))
@@ -265,25 +275,21 @@ fn combine_slopes(kind: Nary, parts: &[(Interval, Interval)], iso: f64) -> (Inte
         Nary::Union | Nary::Intersection | Nary::Difference => {
             // Each part as a term of a max or a min (a difference is the
             // min of the first child and 2 iso − the others).
-            let terms: Vec<(Interval, Interval)> = parts
-                .iter()
-                .enumerate()
-                .map(|(k, p)| {
-                    if kind == Nary::Difference && k > 0 {
-                        (p.0.sub_from(2.0 * iso), neg(p.1))
-                    } else {
-                        *p
-                    }
-                })
-                .collect();
+            let term = |(k, p): (usize, &(Interval, Interval))| {
+                if kind == Nary::Difference && k > 0 {
+                    (p.0.sub_from(2.0 * iso), neg(p.1))
+                } else {
+                    *p
+                }
+            };
+            let terms = || parts.iter().enumerate().map(term);
             let is_max = kind == Nary::Union;
             let value = if is_max {
-                crate::ops::bound_max(terms.iter().map(|t| t.0))
+                crate::ops::bound_max(terms().map(|t| t.0))
             } else {
-                crate::ops::bound_min(terms.iter().map(|t| t.0))
+                crate::ops::bound_min(terms().map(|t| t.0))
             };
-            let slope = terms
-                .iter()
+            let slope = terms()
                 .filter(|t| {
                     if is_max {
                         t.0.hi >= value.lo

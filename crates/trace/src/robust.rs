@@ -17,6 +17,8 @@ use glam::DVec3;
 
 /// Pieces of a ray are split down to this fraction of the field's support.
 const RESOLUTION: f64 = 1e-5;
+/// Fields with fewer primitives than this are walked unpruned.
+const PRUNE_MIN: usize = 16;
 /// Roots are refined to this fraction of the support.
 const ROOT_TOL: f64 = 1e-12;
 
@@ -65,8 +67,11 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
         done: false,
     };
     // Pieces a couple of features long keep the boxes (and the bounds'
-    // candidate lists) small from the start.
-    let step = 2.0 * field.feature_size() / dlen;
+    // candidate lists) small from the start. Along an unbounded support
+    // (a plane) they double, so that a ray a million sizes long takes a
+    // few dozen.
+    let mut step = 2.0 * field.feature_size() / dlen;
+    let grow = if support.is_finite() { 1.0 } else { 2.0 };
     let mut a = t0;
     while a < t1 && !w.done {
         let b = if step.is_finite() && step > 0.0 && a + step < t1 {
@@ -74,10 +79,16 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
         } else {
             t1
         };
+        step *= grow;
         // The field restricted to this piece: equal to it there, with
-        // only the primitives that reach it.
-        let local = field.prune(&Aabb::new(ray.at(a), ray.at(b)));
-        w.piece(&local, a, b);
+        // only the primitives that reach it (worth its cost once there are
+        // enough primitives for the bounds to need a BVH).
+        if field.primitive_count() >= PRUNE_MIN {
+            let local = field.prune(&Aabb::new(ray.at(a), ray.at(b)));
+            w.piece(&local, a, b);
+        } else {
+            w.piece(field, a, b);
+        }
         a = b;
     }
     if let Some(enter) = w.open.take() {

@@ -1,0 +1,62 @@
+//! The tree variants of blobs_N1000 (data/scenes/variants, from
+//! tools/variants.py) mesh closed and manifold at the scenes' own 256
+//! through the field crate's block evaluator, and each mesh matches the
+//! traced surface over rays that do not graze it: RMS ≤ 0.025 cell, max ≤
+//! 0.4 cell, silhouette disagreements ≤ 0.1 % of rays. Measured: RMS
+//! 0.0138-0.0209 (inverse square the highest: its cap and cut-off are
+//! kinks), max 0.126-0.357 (segments the highest), silhouette ≤ 0.1 %.
+
+use blobtree::mesh::{check, polygonize, random_rays};
+use blobtree::trace::Tracer;
+use rayon::prelude::*;
+use std::path::Path;
+
+const RESOLUTION: u32 = 256;
+
+#[test]
+fn variants_mesh_closed_and_match_the_traced_surface() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenes/variants");
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 10, "{names:?}");
+    names.par_iter().for_each(|path| {
+        let scene = blobtree::scene::load(path).unwrap();
+        let tracer = Tracer::new(&scene.blob_tree()).unwrap();
+        let bounds = scene.mesh.bounds.unwrap();
+        let mesh = polygonize(tracer.field(), &bounds, RESOLUTION, None, &|_, _| {}).unwrap();
+        let cell = bounds.size().max_element() / f64::from(RESOLUTION - 1);
+        let rays = random_rays(&bounds, 4000, 11);
+        let oracle = |o, d| {
+            tracer
+                .first_hit(
+                    &blobtree::trace::Ray { origin: o, dir: d },
+                    0.0,
+                    f64::INFINITY,
+                )
+                .map(|h| (h.t, h.normal))
+        };
+        let r = check(&mesh, &rays, &oracle, cell);
+        let name = path.file_name().unwrap().to_string_lossy();
+        println!(
+            "{name}: rms {:.4}, max {:.4}, silhouette {:.3} %, {} compared, {} grazing",
+            r.rms,
+            r.max,
+            r.silhouette_fraction() * 100.0,
+            r.compared,
+            r.grazing
+        );
+        assert!(r.topology.is_closed_manifold(), "{name}: {:?}", r.topology);
+        assert!(r.compared > 3000, "{name}: {r:?}");
+        assert!(r.rms <= 0.025, "{name}: rms {} cells", r.rms);
+        assert!(r.max <= 0.4, "{name}: max {} cells", r.max);
+        assert!(
+            r.silhouette_fraction() <= 0.001,
+            "{name}: silhouette {:.4} %",
+            r.silhouette_fraction() * 100.0
+        );
+    });
+}
