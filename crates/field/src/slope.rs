@@ -123,8 +123,13 @@ impl Potential {
 }
 
 impl Primitive {
-    /// Bounds of the value and of `∇f · dir` over a box.
-    fn bound_slope(&self, b: &Aabb, dir: &Dir) -> (Interval, Interval) {
+    /// Bounds of the primitive's value and of its slope `∇f · dir` over a
+    /// box (for tracers that sweep a ray through a blend).
+    pub fn bound_slope(&self, b: &Aabb, dir: DVec3) -> (Interval, Interval) {
+        self.bound_slope_dir(b, &point_dir(dir))
+    }
+
+    fn bound_slope_dir(&self, b: &Aabb, dir: &Dir) -> (Interval, Interval) {
         let value = self.bound(b);
         let k = self.inv_radius_squared();
         let d2 = self.skeleton.distance_squared_bound(b);
@@ -194,7 +199,7 @@ impl Tape {
         match it {
             Item::Prim(i) => {
                 if self.prim_support[i as usize].intersects(b) {
-                    self.prims[i as usize].bound_slope(b, dir)
+                    self.prims[i as usize].bound_slope_dir(b, dir)
                 } else {
                     (Interval::point(0.0), Interval::point(0.0))
                 }

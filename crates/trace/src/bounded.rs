@@ -7,22 +7,56 @@
 //! crossing and take one regula falsi solve, and the rest are halved.
 
 use crate::roots::regula_falsi;
-use blobtree_field::{Interval, Potential};
+use blobtree_field::{Aabb, Interval, Potential, Primitive};
+use glam::DVec3;
 
 /// Parts are halved down to this fraction of the span.
 const MIN_PART: f64 = 1e-9;
 /// Roots are refined to this fraction of the span.
 const ROOT_TOL: f64 = 1e-14;
 
-/// A term of the span: `strength · potential(a s² + b s + c)`.
+/// A term of the span.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Term {
+pub(crate) enum Term {
+    /// `strength · potential(a s² + b s + c)`.
+    Quadratic(Quadratic),
+    /// A primitive whose q is not piecewise quadratic along a line (discs,
+    /// circles), at `o + s d`: bounded through the field crate's box
+    /// bounds of its value and slope. The index is the caller's.
+    Field { prim: u32, o: DVec3, d: DVec3 },
+}
+
+/// The primitives behind [`Term::Field`]s, by index.
+pub(crate) type Prims<'p> = dyn Fn(u32) -> &'p Primitive + 'p;
+
+/// `strength · potential(a s² + b s + c)`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Quadratic {
     pub q: (f64, f64, f64),
     pub strength: f64,
     pub potential: Potential,
 }
 
 impl Term {
+    #[inline]
+    fn value(&self, s: f64, prim: &Prims<'_>) -> f64 {
+        match self {
+            Term::Quadratic(t) => t.value(s),
+            Term::Field { prim: k, o, d } => prim(*k).value(*o + *d * s),
+        }
+    }
+
+    fn bounds(&self, s0: f64, s1: f64, prim: &Prims<'_>) -> (Interval, Interval) {
+        match self {
+            Term::Quadratic(t) => t.bounds(s0, s1),
+            Term::Field { prim: k, o, d } => {
+                prim(*k).bound_slope(&Aabb::new(*o + *d * s0, *o + *d * s1), *d)
+            }
+        }
+    }
+}
+
+impl Quadratic {
     #[inline]
     fn q_at(&self, s: f64) -> f64 {
         let (a, b, c) = self.q;
@@ -71,13 +105,20 @@ fn mul(a: Interval, b: Interval) -> Interval {
 /// Calls `set(inside, s)` at every change of inside state (`Σ terms > iso`)
 /// over `[0, 1]`, in order, starting with the state at 0. `set` returns
 /// true to stop early (a first hit found); so does this.
-pub(crate) fn solve(terms: &[Term], iso: f64, set: &mut dyn FnMut(bool, f64) -> bool) -> bool {
-    part(terms, iso, 0.0, 1.0, set)
+/// `prim(k)` is the primitive of a [`Term::Field`].
+pub(crate) fn solve(
+    terms: &[Term],
+    iso: f64,
+    prim: &Prims<'_>,
+    set: &mut dyn FnMut(bool, f64) -> bool,
+) -> bool {
+    part(terms, iso, prim, 0.0, 1.0, set)
 }
 
 fn part(
     terms: &[Term],
     iso: f64,
+    prim: &Prims<'_>,
     s0: f64,
     s1: f64,
     set: &mut dyn FnMut(bool, f64) -> bool,
@@ -85,7 +126,7 @@ fn part(
     let (v, d) = terms
         .iter()
         .fold((Interval::point(0.0), Interval::point(0.0)), |(v, d), t| {
-            let (a, b) = t.bounds(s0, s1);
+            let (a, b) = t.bounds(s0, s1, prim);
             (v + a, d + b)
         });
     if v.lo > iso {
@@ -96,7 +137,7 @@ fn part(
     }
     if d.lo > 0.0 || d.hi < 0.0 || s1 - s0 <= MIN_PART {
         // Monotone (or as small as it gets): the ends decide.
-        let g = |s: f64| terms.iter().map(|t| t.value(s)).sum::<f64>() - iso;
+        let g = |s: f64| terms.iter().map(|t| t.value(s, prim)).sum::<f64>() - iso;
         let (g0, g1) = (g(s0), g(s1));
         if set(g0 > 0.0, s0) {
             return true;
@@ -108,7 +149,7 @@ fn part(
         return false;
     }
     let m = 0.5 * (s0 + s1);
-    part(terms, iso, s0, m, set) || part(terms, iso, m, s1, set)
+    part(terms, iso, prim, s0, m, set) || part(terms, iso, prim, m, s1, set)
 }
 
 #[cfg(test)]
@@ -119,15 +160,18 @@ mod tests {
     /// found, and they are where the sum equals iso.
     #[test]
     fn finds_both_crossings() {
-        let t = |c: f64| Term {
-            q: (16.0, -32.0 * c, 16.0 * c * c),
-            strength: 1.0,
-            potential: Potential::Nishimura,
+        let t = |c: f64| {
+            Term::Quadratic(Quadratic {
+                q: (16.0, -32.0 * c, 16.0 * c * c),
+                strength: 1.0,
+                potential: Potential::Nishimura,
+            })
         };
         let terms = [t(0.4), t(0.6)];
         let iso = 0.5;
         let mut seen = Vec::new();
-        solve(&terms, iso, &mut |inside, s| {
+        let none = |_: u32| -> &Primitive { unreachable!("no field terms") };
+        solve(&terms, iso, &none, &mut |inside, s| {
             if seen.last().map(|x: &(bool, f64)| x.0) != Some(inside) {
                 seen.push((inside, s));
             }
@@ -136,7 +180,7 @@ mod tests {
         let states: Vec<bool> = seen.iter().map(|x| x.0).collect();
         assert_eq!(states, [false, true, false], "{seen:?}");
         for &(_, s) in &seen[1..] {
-            let f: f64 = terms.iter().map(|x| x.value(s)).sum();
+            let f: f64 = terms.iter().map(|x| x.value(s, &none)).sum();
             assert!((f - iso).abs() < 1e-9, "{s}: {f}");
         }
     }

@@ -10,7 +10,7 @@
 //! skipped when its Bernstein coefficients share a sign, and solved
 //! otherwise.
 
-use crate::bounded::{self, Term};
+use crate::bounded::{self, Quadratic, Term};
 use crate::camera::Ray;
 use crate::intervals::{End, Span, Spans};
 use crate::roots;
@@ -33,6 +33,9 @@ pub(crate) struct PolyPrim {
     coeffs: Option<&'static [f64]>,
     /// q at the edge of the support.
     q_cut: f64,
+    /// q is not piecewise quadratic along a line (discs, circles): spans
+    /// holding it are solved by the field's box bounds.
+    opaque: bool,
     /// The source primitive, for pieces, gradients and materials.
     pub prim: Primitive,
 }
@@ -44,7 +47,7 @@ impl PolyPrim {
         // The written-out quadratic-in-q path below assumes (1 − q)².
         debug_assert!(coeffs.is_none_or(|c| c.len() != 3 || c == [1.0, -2.0, 1.0]));
         let r = p.potential.support()?;
-        if !p.has_quadratic_pieces() || !(r * r).is_finite() {
+        if !(r * r).is_finite() {
             return None;
         }
         Some(PolyPrim {
@@ -52,6 +55,7 @@ impl PolyPrim {
             strength: p.strength,
             coeffs,
             q_cut: r * r,
+            opaque: !p.has_quadratic_pieces(),
             prim: p.clone(),
         })
     }
@@ -79,7 +83,11 @@ fn q_diagonal(center: DVec3, metric: DVec3, origin: DVec3, dir: DVec3) -> (f64, 
 pub(crate) struct ExactBlend {
     pub prims: Vec<PolyPrim>,
     bvh: Option<CwBvh>,
+    /// With a BVH: the primitives it does not hold (unbounded supports).
+    always: Vec<u32>,
     pub support: Aabb,
+    /// The union of the bounded supports.
+    bounded: Aabb,
     /// First window of a first-hit sweep: a few support diameters.
     window: f64,
 }
@@ -91,11 +99,15 @@ impl ExactBlend {
     pub fn new(prims: Vec<PolyPrim>) -> ExactBlend {
         let boxes: Vec<Aabb> = prims.iter().map(|p| p.prim.support()).collect();
         let support = boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(b));
-        let pad = 1e-5 * (1.0 + support.size().max_element());
-        let bvh = (prims.len() >= BVH_MIN).then(|| {
-            let f32_boxes: Vec<_> = boxes
+        // Unbounded supports (planes) stay out of the BVH: every ray tests them.
+        let (finite, always): (Vec<usize>, Vec<usize>) =
+            (0..boxes.len()).partition(|&i| boxes[i].is_finite());
+        let bounded = finite.iter().fold(Aabb::EMPTY, |a, &i| a.union(&boxes[i]));
+        let pad = 1e-5 * (1.0 + bounded.size().max_element());
+        let bvh = (finite.len() >= BVH_MIN).then(|| {
+            let f32_boxes: Vec<_> = finite
                 .iter()
-                .map(|b| b.expand(pad).to_f32_outward())
+                .map(|&i| boxes[i].expand(pad).to_f32_outward())
                 .collect();
             let mut t = std::time::Duration::ZERO;
             // A compressed wide BVH (8 children per node) traverses faster
@@ -105,16 +117,28 @@ impl ExactBlend {
                 max_prims_per_leaf: 2,
                 ..obvhs::BvhBuildParams::medium_build()
             };
-            build_cwbvh(&f32_boxes, params, &mut t)
+            let mut bvh = build_cwbvh(&f32_boxes, params, &mut t);
+            // The BVH's primitive ids become primitive indices.
+            for p in bvh.primitive_indices.iter_mut() {
+                *p = finite[*p as usize] as u32;
+            }
+            bvh
         });
-        let diameter = boxes
+        let diameter = finite
             .iter()
-            .map(|b| b.size().max_element())
+            .map(|&i| boxes[i].size().max_element())
             .fold(0.0, f64::max);
+        let always = if bvh.is_some() {
+            always.into_iter().map(|i| i as u32).collect()
+        } else {
+            Vec::new()
+        };
         ExactBlend {
             prims,
             bvh,
+            always,
             support,
+            bounded,
             window: 2.0 * diameter,
         }
     }
@@ -137,8 +161,13 @@ impl ExactBlend {
         // stop in the first, and the BVH culls everything beyond it.
         let mut a = t0;
         let mut w = self.window / ray.dir.length().max(1e-300);
+        // Past the bounded supports only unbounded ones are left: one sweep.
+        let last = self
+            .bounded
+            .clip_ray(ray.origin, ray.dir, t0, t1)
+            .map_or(t0, |r| r.1);
         loop {
-            let b = (a + w).min(t1);
+            let b = if a + w >= last { t1 } else { a + w };
             let v = self.sweep(ray, a, b, iso, true, scratch);
             if !v.is_empty() || b >= t1 {
                 return v;
@@ -183,6 +212,15 @@ impl ExactBlend {
                 }
                 return;
             }
+            if p.opaque {
+                let s = p.prim.support();
+                if let Some((t_in, t_out)) = s.clip_ray(ray.origin, ray.dir, t0, t1) {
+                    let seg = Aabb::new(ray.at(t_in), ray.at(t_out));
+                    let peak = p.prim.bound(&seg).hi.max(0.0);
+                    entries.push((t_in, i as u32, t_out, peak));
+                }
+                return;
+            }
             cut.clear();
             p.prim.quadratic_pieces(ray.origin, ray.dir, t0, t1, cut);
             for pc in cut.iter() {
@@ -208,6 +246,7 @@ impl ExactBlend {
                 let r =
                     obvhs::ray::Ray::new(o, d, t0.max(0.0) as f32 - 1e-3, t1 as f32 * 1.001 + 1e-3);
                 bvh.ray_traverse_anyhit(r, |_, id| push(bvh.primitive_indices[id] as usize));
+                self.always.iter().for_each(|&i| push(i as usize));
             }
             None => (0..self.prims.len()).for_each(&mut push),
         }
@@ -379,16 +418,16 @@ impl ExactBlend {
         let n = self.prims.len();
         for &(id, _, _) in active {
             let p = &self.prims[self.prim_of(id, pieces)];
+            let (Some(coeffs), false) = (p.coeffs, p.opaque) else {
+                return self
+                    .solve_bounded(ray, ta, tb, iso, active, pieces, terms, open, out, first);
+            };
             let (a, b, c) = match (id as usize).checked_sub(n) {
                 None => {
                     let (center, metric) = p.diagonal.expect("a diagonal term");
                     q_diagonal(center, metric, o, d)
                 }
                 Some(k) => pieces[k].0.along(o, d),
-            };
-            let Some(coeffs) = p.coeffs else {
-                return self
-                    .solve_bounded(ray, ta, tb, iso, active, pieces, terms, open, out, first);
             };
             if coeffs.len() == 3 {
                 // (1 − q)², the common blob potential, written out:
@@ -466,7 +505,15 @@ impl ExactBlend {
         let n = self.prims.len();
         terms.clear();
         terms.extend(active.iter().map(|&(id, _, _)| {
-            let p = &self.prims[self.prim_of(id, pieces)];
+            let k = self.prim_of(id, pieces);
+            let p = &self.prims[k];
+            if p.opaque {
+                return Term::Field {
+                    prim: k as u32,
+                    o,
+                    d,
+                };
+            }
             let q = match (id as usize).checked_sub(n) {
                 None => {
                     let (center, metric) = p.diagonal.expect("a diagonal term");
@@ -474,13 +521,14 @@ impl ExactBlend {
                 }
                 Some(k) => pieces[k].0.along(o, d),
             };
-            Term {
+            Term::Quadratic(Quadratic {
                 q,
                 strength: p.strength,
                 potential: p.prim.potential,
-            }
+            })
         }));
-        bounded::solve(terms, iso, &mut |inside, s| {
+        let prim = |k: u32| &self.prims[k as usize].prim;
+        bounded::solve(terms, iso, &prim, &mut |inside, s| {
             self.set_state(inside, ta + s * len, ray, active, pieces, open, out, first)
         })
     }
