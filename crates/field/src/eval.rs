@@ -215,6 +215,17 @@ impl Tape {
         }
     }
 
+    /// The offsets, in item order, of a blend's items whose supports meet
+    /// `b` (by its BVH `h`), with those the BVH does not hold.
+    pub(crate) fn candidates(&self, h: u32, b: &Aabb) -> Vec<u32> {
+        let h = &self.bvhs[h as usize];
+        let mut cand = Vec::new();
+        h.query(b, &mut cand);
+        cand.extend_from_slice(&h.always);
+        cand.sort_unstable();
+        cand
+    }
+
     fn item_bound(&self, it: Item, b: &Aabb) -> Interval {
         match it {
             Item::Prim(i) => {
@@ -244,12 +255,8 @@ impl Tape {
             } if *kind == Nary::Blend => {
                 // Large blends: only the items the BVH finds can be non-zero.
                 let items = &self.items[*start as usize..*end as usize];
-                let h = &self.bvhs[*h as usize];
-                let mut cand = Vec::new();
-                h.query(b, &mut cand);
-                cand.extend_from_slice(&h.always);
-                cand.sort_unstable();
-                cand.iter()
+                self.candidates(*h, b)
+                    .iter()
                     .map(|&o| self.item_bound(items[o as usize], b))
                     .fold(Interval::point(0.0), |s, v| s + v)
             }

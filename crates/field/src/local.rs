@@ -264,33 +264,40 @@ impl BlockField {
             Wrap::Affine { translation, .. } => *translation,
             Wrap::Combine { .. } => true,
         });
+        // An identity linear part maps each axis on its own, with the very
+        // operations of the tape's transforms: core coordinates per axis.
+        let axes = || -> [Vec<f64>; 3] {
+            let axis = |a: usize, l: u32, h: u32| -> Vec<f64> {
+                (l..h)
+                    .map(|i| {
+                        let mut c = [lo.x, lo.y, lo.z];
+                        c[a] = i;
+                        to_core(g.point(c[0], c[1], c[2]))[a]
+                    })
+                    .collect()
+            };
+            [
+                axis(0, lo.x, hi.x),
+                axis(1, lo.y, hi.y),
+                axis(2, lo.z, hi.z),
+            ]
+        };
         match &self.core {
-            Core::Sum {
-                points: Some(pts), ..
-            } if translation => {
-                // An identity linear part maps each axis on its own, with
-                // the very operations of the tape's transforms.
-                let axis = |a: usize, l: u32, h: u32| -> Vec<f64> {
-                    (l..h)
-                        .map(|i| {
-                            let mut c = [lo.x, lo.y, lo.z];
-                            c[a] = i;
-                            to_core(g.point(c[0], c[1], c[2]))[a]
-                        })
-                        .collect()
-                };
-                let xs = [
-                    axis(0, lo.x, hi.x),
-                    axis(1, lo.y, hi.y),
-                    axis(2, lo.z, hi.z),
-                ];
+            Core::Sum { prims, points, .. } if translation => {
+                let xs = axes();
                 for k in lo.z..hi.z {
                     for j in lo.y..hi.y {
                         out[row(j, k)..row(j, k) + nx].fill(0.0);
                     }
                 }
-                for p in pts {
-                    separable_point(p, &xs, out, rows);
+                match points {
+                    Some(pts) => pts.iter().for_each(|p| separable_point(p, &xs, out, rows)),
+                    None => {
+                        for &i in prims {
+                            let (p, s) = (&t.prims[i as usize], &t.prim_support[i as usize]);
+                            boxed_prim(p, s, &xs, out, rows);
+                        }
+                    }
                 }
             }
             _ => {
@@ -456,6 +463,34 @@ fn separable_point(p: &PointTerm, xs: &[Vec<f64>; 3], out: &mut [f64], rows: (us
                 for (o, dx2) in o.iter_mut().zip(dx2) {
                     *o += st * p.potential.value_q(((dx2 + dy2) + dz2) * kr);
                 }
+            }
+        }
+    }
+}
+
+/// Adds one primitive's values to the samples (core coordinates
+/// `xs[axis][index]`) inside its support box: outside it adds exact zeros,
+/// so the sums keep the bits of [`crate::Primitive::value`] summed over all.
+fn boxed_prim(
+    p: &crate::Primitive,
+    s: &Aabb,
+    xs: &[Vec<f64>; 3],
+    out: &mut [f64],
+    rows: (usize, usize),
+) {
+    let span = |a: usize| {
+        let v = &xs[a];
+        (
+            v.partition_point(|x| *x < s.min[a]),
+            v.partition_point(|x| *x <= s.max[a]),
+        )
+    };
+    let ((x0, x1), (y0, y1), (z0, z1)) = (span(0), span(1), span(2));
+    for k in z0..z1 {
+        for j in y0..y1 {
+            let row = j * rows.0 + k * rows.1;
+            for i in x0..x1 {
+                out[row + i] += p.value(DVec3::new(xs[0][i], xs[1][j], xs[2][k]));
             }
         }
     }

@@ -225,12 +225,8 @@ impl Tape {
                 bvh: Some(h),
             } => {
                 let items = &self.items[*start as usize..*end as usize];
-                let h = &self.bvhs[*h as usize];
-                let mut cand = Vec::new();
-                h.query(b, &mut cand);
-                cand.extend_from_slice(&h.always);
-                cand.sort_unstable();
-                cand.iter()
+                self.candidates(*h, b)
+                    .iter()
                     .map(|&o| self.item_slope(items[o as usize], b, dir))
                     .fold(zero, sum)
             }

@@ -379,6 +379,24 @@ impl ExactBlend {
         })
     }
 
+    /// q of an active term along `o + s d`, as (a, b, c).
+    #[inline]
+    fn term_q(
+        &self,
+        id: u32,
+        pieces: &[(QuadraticPiece, u32)],
+        o: DVec3,
+        d: DVec3,
+    ) -> (f64, f64, f64) {
+        match (id as usize).checked_sub(self.prims.len()) {
+            None => {
+                let (center, metric) = self.prims[id as usize].diagonal.expect("a diagonal term");
+                q_diagonal(center, metric, o, d)
+            }
+            Some(k) => pieces[k].0.along(o, d),
+        }
+    }
+
     /// The primitive behind an active term (a primitive or one of its pieces).
     #[inline]
     fn prim_of(&self, id: u32, pieces: &[(QuadraticPiece, u32)]) -> usize {
@@ -415,20 +433,13 @@ impl ExactBlend {
         let mut poly = [0.0f64; MAX_DEGREE + 1];
         poly[0] = -iso;
         let mut deg = 0;
-        let n = self.prims.len();
         for &(id, _, _) in active {
             let p = &self.prims[self.prim_of(id, pieces)];
             let (Some(coeffs), false) = (p.coeffs, p.opaque) else {
                 return self
                     .solve_bounded(ray, ta, tb, iso, active, pieces, terms, open, out, first);
             };
-            let (a, b, c) = match (id as usize).checked_sub(n) {
-                None => {
-                    let (center, metric) = p.diagonal.expect("a diagonal term");
-                    q_diagonal(center, metric, o, d)
-                }
-                Some(k) => pieces[k].0.along(o, d),
-            };
+            let (a, b, c) = self.term_q(id, pieces, o, d);
             if coeffs.len() == 3 {
                 // (1 − q)², the common blob potential, written out:
                 // 1 − q = u + v s + w s².
@@ -502,7 +513,6 @@ impl ExactBlend {
         let len = tb - ta;
         let o = ray.at(ta);
         let d = ray.dir * len;
-        let n = self.prims.len();
         terms.clear();
         terms.extend(active.iter().map(|&(id, _, _)| {
             let k = self.prim_of(id, pieces);
@@ -514,13 +524,7 @@ impl ExactBlend {
                     d,
                 };
             }
-            let q = match (id as usize).checked_sub(n) {
-                None => {
-                    let (center, metric) = p.diagonal.expect("a diagonal term");
-                    q_diagonal(center, metric, o, d)
-                }
-                Some(k) => pieces[k].0.along(o, d),
-            };
+            let q = self.term_q(id, pieces, o, d);
             Term::Quadratic(Quadratic {
                 q,
                 strength: p.strength,

@@ -12,11 +12,13 @@
 use crate::camera::Ray;
 use crate::intervals::{End, Span, Spans};
 use crate::roots::regula_falsi;
-use blobtree_field::{Aabb, Field};
+use blobtree_field::{Aabb, Field, Interval};
 use glam::DVec3;
 
 /// Pieces of a ray are split down to this fraction of the field's support.
 const RESOLUTION: f64 = 1e-5;
+/// "Any slope": what the field answers where it knows no slope bound.
+const ANY: Interval = Interval::new(f64::NEG_INFINITY, f64::INFINITY);
 /// Fields with fewer primitives than this are walked unpruned.
 const PRUNE_MIN: usize = 16;
 /// Roots are refined to this fraction of the support.
@@ -57,6 +59,7 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
     let min_piece = RESOLUTION * size / dlen;
     let tol = ROOT_TOL * size / dlen;
     let mut w = Walk {
+        slopes: true,
         ray,
         iso: field.iso(),
         min_piece,
@@ -105,6 +108,8 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
 }
 
 struct Walk<'a> {
+    /// Whether slope bounds have been informative on this ray.
+    slopes: bool,
     ray: &'a Ray,
     iso: f64,
     min_piece: f64,
@@ -157,7 +162,16 @@ impl Walk<'_> {
             return;
         }
         let bx = Aabb::new(self.ray.at(a), self.ray.at(b));
-        let (iv, slope) = local.bound_slope(&bx, self.ray.dir);
+        // Trees whose slopes are unknown (analytic shapes) take the plain
+        // bound once the first piece has shown it.
+        let (iv, slope) = if self.slopes {
+            local.bound_slope(&bx, self.ray.dir)
+        } else {
+            (local.bound(&bx), ANY)
+        };
+        if slope == ANY {
+            self.slopes = false;
+        }
         if iv.lo > self.iso {
             self.set(local, true, a);
             return;
