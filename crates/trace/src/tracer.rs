@@ -328,14 +328,39 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
                 TNode::Intersection(_) => intervals::intersection,
                 _ => intervals::difference,
             };
-            let mut acc = spans(&c[0], ray, t0, t1, iso, false, s);
-            for k in &c[1..] {
-                if acc.is_empty() {
-                    break;
+            let cut = |a: f64, b: f64, s: &mut Scratch| {
+                let mut acc = spans(&c[0], ray, a, b, iso, false, s);
+                for k in &c[1..] {
+                    if acc.is_empty() {
+                        break;
+                    }
+                    acc = op(&acc, &spans(k, ray, a, b, iso, false, s));
                 }
-                acc = op(&acc, &spans(k, ray, t0, t1, iso, false, s));
+                acc
+            };
+            // For the first hit, windows from the front (set operations on
+            // interval lists are local in t): most rays settle in the first,
+            // instead of every interval along the ray.
+            let sup = support(&c[0]);
+            let w = sup.size().max_element() / 8.0 / ray.dir.length();
+            let clip = robust::clip_to_box(ray, &sup, t0, t1);
+            let (Some((start, end)), true) = (clip, first && w.is_finite() && w > 0.0) else {
+                return cut(t0, t1, s);
+            };
+            // The first window also holds everything before the support.
+            let mut a = t0;
+            let mut b = start + w;
+            loop {
+                if b >= end {
+                    b = t1;
+                }
+                let v = cut(a, b, s);
+                if !v.is_empty() || b >= t1 {
+                    return v;
+                }
+                a = b;
+                b = a + w;
             }
-            acc
         }
         TNode::Transform {
             inv,
