@@ -143,6 +143,12 @@ impl ExactBlend {
         }
     }
 
+    /// Whether the blend is large enough to have a BVH: its sweeps cost
+    /// in proportion to the length of ray they cover.
+    pub fn is_large(&self) -> bool {
+        self.bvh.is_some()
+    }
+
     /// Inside intervals of `Σ fields > iso` along the ray in `[t0, t1]`.
     /// With `first`, stops at the first entry (its exit is then `t1`).
     pub fn spans(

@@ -341,10 +341,18 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
             // For the first hit, windows from the front (set operations on
             // interval lists are local in t): most rays settle in the first,
             // instead of every interval along the ray.
-            let sup = support(&c[0]);
+            // Only large sweeps pay for it: shapes and small blends solve the
+            // whole ray at once.
+            let large = match &c[0] {
+                TNode::Exact(e) if first && e.is_large() => Some(e.support),
+                _ => None,
+            };
+            let Some(sup) = large else {
+                return cut(t0, t1, s);
+            };
             let w = sup.size().max_element() / 8.0 / ray.dir.length();
             let clip = robust::clip_to_box(ray, &sup, t0, t1);
-            let (Some((start, end)), true) = (clip, first && w.is_finite() && w > 0.0) else {
+            let (Some((start, end)), true) = (clip, w.is_finite() && w > 0.0) else {
                 return cut(t0, t1, s);
             };
             // The first window also holds everything before the support.
