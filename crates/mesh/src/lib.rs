@@ -10,6 +10,7 @@ mod io;
 mod mesh;
 mod polygonize;
 mod read;
+mod refine;
 
 pub use check::{check, random_rays, CheckReport, MeshBvh, Oracle, GRAZING_COS, SHEET_CELLS};
 pub use io::{write_atomic, Format};
