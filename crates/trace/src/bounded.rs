@@ -160,11 +160,16 @@ mod tests {
     /// found, and they are where the sum equals iso.
     #[test]
     fn finds_both_crossings() {
+        let nishimura = blobtree_field::ALL_POTENTIALS
+            .into_iter()
+            .find(|p| p.kind() == "nishimura")
+            .expect("listed");
         let t = |c: f64| {
             Term::Quadratic(Quadratic {
                 q: (16.0, -32.0 * c, 16.0 * c * c),
                 strength: 1.0,
-                potential: Potential::Nishimura,
+                // Nishimura's metaball, the field crate's own test value.
+                potential: nishimura,
             })
         };
         let terms = [t(0.4), t(0.6)];
