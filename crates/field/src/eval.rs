@@ -103,27 +103,7 @@ impl Tape {
                     .iter()
                     .map(|&it| self.item_value_gradient(it, x))
                     .collect();
-                let v = combine(*kind, vg.iter().map(|p| p.0), self.iso);
-                let g = match kind {
-                    Nary::Blend => vg.iter().fold(DVec3::ZERO, |g, p| g + p.1),
-                    Nary::Union | Nary::Intersection => {
-                        // The child that attains the max / min.
-                        vg.iter().find(|p| p.0 == v).map_or(DVec3::ZERO, |p| p.1)
-                    }
-                    Nary::Difference => {
-                        if vg[0].0 == v {
-                            vg[0].1
-                        } else {
-                            let iso2 = 2.0 * self.iso;
-                            vg[1..]
-                                .iter()
-                                .find(|p| iso2 - p.0 == v)
-                                .map_or(DVec3::ZERO, |p| -p.1)
-                        }
-                    }
-                    Nary::SmoothUnion(n) => ops::smooth_union_gradient(&vg, *n),
-                };
-                (v, g)
+                combine_gradient(*kind, &vg, self.iso)
             }
             Op::Transform {
                 inv, grad, child, ..
@@ -173,9 +153,9 @@ impl Tape {
                             self.item_values(it, pts, &mut tmp);
                             out.iter_mut()
                                 .zip(&tmp)
-                                .for_each(|(o, v)| *o += v.max(0.0).powf(*n));
+                                .for_each(|(o, v)| *o += ops::pow_n(v.max(0.0), *n));
                         }
-                        out.iter_mut().for_each(|o| *o = o.powf(1.0 / n));
+                        out.iter_mut().for_each(|o| *o = ops::root_n(*o, *n));
                     }
                     _ => {
                         self.item_values(items[0], pts, out);
@@ -363,4 +343,29 @@ impl Tape {
             Op::Warp { warp, child } => self.contributions(*child, warp.inverse(x), f),
         }
     }
+}
+
+/// Value and gradient of an n-ary node from its children's.
+pub(crate) fn combine_gradient(kind: Nary, vg: &[(f64, DVec3)], iso: f64) -> (f64, DVec3) {
+    let v = combine(kind, vg.iter().map(|p| p.0), iso);
+    let g = match kind {
+        Nary::Blend => vg.iter().fold(DVec3::ZERO, |g, p| g + p.1),
+        Nary::Union | Nary::Intersection => {
+            // The child that attains the max / min.
+            vg.iter().find(|p| p.0 == v).map_or(DVec3::ZERO, |p| p.1)
+        }
+        Nary::Difference => {
+            if vg[0].0 == v {
+                vg[0].1
+            } else {
+                let iso2 = 2.0 * iso;
+                vg[1..]
+                    .iter()
+                    .find(|p| iso2 - p.0 == v)
+                    .map_or(DVec3::ZERO, |p| -p.1)
+            }
+        }
+        Nary::SmoothUnion(n) => ops::smooth_union_gradient(vg, n),
+    };
+    (v, g)
 }

@@ -155,11 +155,64 @@ mod tests {
                 material: None,
             }));
         }
-        let f = Field::compile(&BlobTree {
-            root: Node::Blend { children },
-            iso: 0.5,
-        })
-        .unwrap();
+        // Sums under an n-ary node (smooth union, union, CSG), with a
+        // segment (no separable path) and under a translation and a
+        // rotation: the block evaluator's cores of several sums.
+        let half = |r: std::ops::Range<usize>| Node::Blend {
+            children: children[r].to_vec(),
+        };
+        let segment = Node::Primitive(Primitive {
+            skeleton: Skeleton::Segment {
+                a: DVec3::new(-2.0, 0.0, 0.0),
+                b: DVec3::new(2.0, 1.0, 0.5),
+            },
+            potential: Potential::Quartic,
+            radius: 1.2,
+            strength: 1.0,
+            material: None,
+        });
+        let moved = |child: Node, t: crate::Transform| Node::Transform {
+            transform: t,
+            child: std::sync::Arc::new(child),
+        };
+        let smooth = Node::SmoothUnion {
+            n: 3.0,
+            children: vec![half(0..20), half(20..40), segment.clone()],
+        };
+        let roots = [
+            Node::Blend {
+                children: children.clone(),
+            },
+            smooth.clone(),
+            Node::SmoothUnion {
+                n: 2.5,
+                children: vec![half(0..25), half(25..40)],
+            },
+            Node::Union {
+                children: vec![half(0..20), half(20..40)],
+            },
+            Node::Difference {
+                children: vec![half(0..30), segment],
+            },
+            moved(
+                smooth.clone(),
+                crate::Transform::translate(DVec3::new(0.3, -0.2, 0.1)),
+            ),
+            moved(
+                smooth,
+                crate::Transform::from_affine(&glam::DAffine3::from_rotation_z(0.4)),
+            ),
+        ];
+        for root in roots {
+            let kind = root.kind();
+            samples_equal_point_values(&BlobTree { root, iso: 0.5 }, kind);
+        }
+    }
+
+    /// Grid and block samples are the bits of `Field::value`; block values
+    /// and gradients equal the field's.
+    fn samples_equal_point_values(tree: &BlobTree, kind: &str) {
+        let f = Field::compile(tree).unwrap();
         let g = Grid::covering(
             &Aabb::new(DVec3::splat(-4.5), DVec3::new(4.5, 4.0, 3.0)),
             37,
@@ -174,13 +227,13 @@ mod tests {
                     assert_eq!(
                         v.to_bits(),
                         f.value(g.point(i, j, k)).to_bits(),
-                        "({i}, {j}, {k})"
+                        "{kind}: ({i}, {j}, {k})"
                     );
                     nonzero += usize::from(v != 0.0);
                 }
             }
         }
-        assert!(nonzero > g.len() / 10);
+        assert!(nonzero > g.len() / 10, "{kind}: {nonzero}");
         // A block's evaluator: samples bit for bit, and values and
         // gradients near each cell from its bins equal the field's.
         let (lo, hi) = (UVec3::new(3, 5, 2), UVec3::new(19, 18, 29));
@@ -194,11 +247,15 @@ mod tests {
                     let p = g.point(i, j, k);
                     let want = f.value(p).to_bits();
                     let at = ((i - lo.x) + n.x * ((j - lo.y) + n.y * (k - lo.z))) as usize;
-                    assert_eq!(block[at].to_bits(), want, "({i}, {j}, {k})");
+                    assert_eq!(block[at].to_bits(), want, "{kind}: ({i}, {j}, {k})");
                     let cell = (UVec3::new(i, j, k) - lo).min(hi - lo - UVec3::ONE);
                     let (v, gr) = blk.value_and_gradient(p, cell);
-                    assert_eq!(v.to_bits(), want, "({i}, {j}, {k})");
-                    assert!((gr - f.gradient(p)).length() <= 1e-12 * (1.0 + gr.length()));
+                    assert_eq!(v.to_bits(), want, "{kind}: ({i}, {j}, {k})");
+                    let e = (gr - f.gradient(p)).length();
+                    assert!(
+                        e <= 1e-12 * (1.0 + gr.length()),
+                        "{kind}: ({i}, {j}, {k}) {e}"
+                    );
                 }
             }
         }

@@ -5,12 +5,15 @@
 //! primitives, binned by `BIN³` cells so that a value near a cell sums only
 //! the primitives that reach it, and sampled primitive by primitive over
 //! only the samples in its support (separably for points under a
-//! translation). Anything else is evaluated through the pruned tape.
+//! translation). A core that is an n-ary node (smooth union, union, CSG)
+//! of such sums and constants gets the same treatment per sum, combined
+//! per sample. Anything else is evaluated through the pruned tape.
 //!
 //! Samples are the same bits as [`Field::value`], so neighbouring blocks
 //! agree on the samples they share whatever their pruned views look like.
 
 use crate::compile::{combine, Item, Nary, Op, Tape};
+use crate::eval::combine_gradient;
 use crate::{ops, Aabb, Field, Grid, Interval, Potential, Skeleton};
 use glam::{DAffine3, DMat3, DVec3, UVec3};
 
@@ -43,17 +46,37 @@ enum Wrap {
     Combine { kind: Nary, slots: Vec<Option<f64>> },
 }
 
+/// A sum of primitives (indices into the view's tape), binned; `points`
+/// when every one is a point primitive, unpacked.
+struct Sum {
+    prims: Vec<u32>,
+    points: Option<Vec<PointTerm>>,
+    quartic: bool,
+    bins: Bins,
+}
+
 enum Core {
-    /// A sum of primitives (indices into the view's tape), binned; `points`
-    /// when every one is a point primitive, unpacked.
-    Sum {
-        prims: Vec<u32>,
-        points: Option<Vec<PointTerm>>,
-        quartic: bool,
-        bins: Bins,
+    Sum(Sum),
+    /// An n-ary node of sums and constants, in the node's order.
+    Nary {
+        kind: Nary,
+        slots: Vec<Slot>,
     },
     /// Any other node of the view's tape.
     Node(u32),
+}
+
+enum Slot {
+    Const(f64),
+    Sum(Sum),
+}
+
+/// What the peeling stopped at.
+enum Found {
+    Sum(Vec<u32>),
+    /// Per child: a constant, or the primitives of a sum.
+    Nary(Nary, Vec<Result<f64, Vec<u32>>>),
+    Node,
 }
 
 impl Field {
@@ -79,7 +102,7 @@ impl BlockField {
         let mut wraps = Vec::new();
         let mut id = t.root;
         // Peel wrappers down to the core.
-        let core_items: Vec<u32> = loop {
+        let found = loop {
             match &t.nodes[id as usize].op {
                 Op::Transform {
                     fwd,
@@ -104,13 +127,7 @@ impl BlockField {
                     .iter()
                     .all(|it| matches!(it, Item::Prim(_))) =>
                 {
-                    break t.items[*start as usize..*end as usize]
-                        .iter()
-                        .map(|it| match it {
-                            Item::Prim(i) => *i,
-                            Item::Node(_) => unreachable!("all primitives"),
-                        })
-                        .collect();
+                    break Found::Sum(t.blend_prims(id).expect("all primitives"));
                 }
                 Op::Nary {
                     kind, start, end, ..
@@ -126,7 +143,16 @@ impl BlockField {
                     let open: Vec<&Item> =
                         items.iter().filter(|it| constant(it).is_none()).collect();
                     if open.len() != 1 {
-                        break Vec::new();
+                        // Children that are all sums or constants: the core.
+                        let slots: Option<Vec<_>> = items
+                            .iter()
+                            .map(|it| match (constant(it), it) {
+                                (Some(c), _) => Some(Ok(c)),
+                                (None, Item::Prim(i)) => Some(Err(vec![*i])),
+                                (None, Item::Node(n)) => t.blend_prims(*n).map(Err),
+                            })
+                            .collect();
+                        break slots.map_or(Found::Node, |s| Found::Nary(*kind, s));
                     }
                     wraps.push(Wrap::Combine {
                         kind: *kind,
@@ -134,16 +160,23 @@ impl BlockField {
                     });
                     match open[0] {
                         Item::Node(n) => id = *n,
-                        Item::Prim(i) => break vec![*i],
+                        Item::Prim(i) => break Found::Sum(vec![*i]),
                     }
                 }
-                _ => break Vec::new(),
+                _ => break Found::Node,
             }
         };
-        let core = if core_items.is_empty() {
-            Core::Node(id)
-        } else {
-            sum_core(t, core_items, &wraps, grid, lo, hi, bins)
+        let sum = |prims| sum_core(t, prims, &wraps, grid, lo, hi, bins);
+        let core = match found {
+            Found::Sum(prims) => Core::Sum(sum(prims)),
+            Found::Nary(kind, slots) => Core::Nary {
+                kind,
+                slots: slots
+                    .into_iter()
+                    .map(|s| s.map_or_else(|p| Slot::Sum(sum(p)), Slot::Const))
+                    .collect(),
+            },
+            Found::Node => Core::Node(id),
         };
         BlockField {
             view,
@@ -165,7 +198,7 @@ fn sum_core(
     lo: UVec3,
     hi: UVec3,
     with_bins: bool,
-) -> Core {
+) -> Sum {
     let translation = wraps.iter().all(|w| match w {
         Wrap::Affine { translation, .. } => *translation,
         Wrap::Combine { .. } => true,
@@ -215,11 +248,33 @@ fn sum_core(
     let quartic = points
         .as_ref()
         .is_some_and(|p| p.iter().all(|t| t.potential == Potential::Quartic));
-    Core::Sum {
+    Sum {
         prims,
         points,
         quartic,
         bins,
+    }
+}
+
+impl Tape {
+    /// The primitives of node `id` when it is a sum of primitives only.
+    fn blend_prims(&self, id: u32) -> Option<Vec<u32>> {
+        let Op::Nary {
+            kind: Nary::Blend,
+            start,
+            end,
+            ..
+        } = &self.nodes[id as usize].op
+        else {
+            return None;
+        };
+        self.items[*start as usize..*end as usize]
+            .iter()
+            .map(|it| match it {
+                Item::Prim(i) => Some(*i),
+                Item::Node(_) => None,
+            })
+            .collect()
     }
 }
 
@@ -283,19 +338,50 @@ impl BlockField {
             ]
         };
         match &self.core {
-            Core::Sum { prims, points, .. } if translation => {
+            Core::Sum(sum) if translation => {
                 let xs = axes();
-                for k in lo.z..hi.z {
-                    for j in lo.y..hi.y {
-                        out[row(j, k)..row(j, k) + nx].fill(0.0);
+                let zero = |out: &mut [f64]| {
+                    for k in lo.z..hi.z {
+                        for j in lo.y..hi.y {
+                            out[row(j, k)..row(j, k) + nx].fill(0.0);
+                        }
+                    }
+                };
+                zero(out);
+                sum.add_separable(t, &xs, out, rows);
+            }
+            Core::Nary { kind, slots } if translation => {
+                let xs = axes();
+                // Child by child into `out`, through one buffer laid out
+                // like it.
+                let mut buf = vec![0.0; out.len()];
+                for (c, slot) in slots.iter().enumerate() {
+                    if let Slot::Sum(sum) = slot {
+                        for k in lo.z..hi.z {
+                            for j in lo.y..hi.y {
+                                buf[row(j, k)..row(j, k) + nx].fill(0.0);
+                            }
+                        }
+                        sum.add_separable(t, &xs, &mut buf, rows);
+                    }
+                    for k in lo.z..hi.z {
+                        for j in lo.y..hi.y {
+                            for i in row(j, k)..row(j, k) + nx {
+                                let v = match slot {
+                                    Slot::Const(v) => *v,
+                                    Slot::Sum(_) => buf[i],
+                                };
+                                out[i] = fold_child(*kind, c == 0, out[i], v, t.iso);
+                            }
+                        }
                     }
                 }
-                match points {
-                    Some(pts) => pts.iter().for_each(|p| separable_point(p, &xs, out, rows)),
-                    None => {
-                        for &i in prims {
-                            let (p, s) = (&t.prims[i as usize], &t.prim_support[i as usize]);
-                            boxed_prim(p, s, &xs, out, rows);
+                if let Nary::SmoothUnion(n) = kind {
+                    for k in lo.z..hi.z {
+                        for j in lo.y..hi.y {
+                            for o in &mut out[row(j, k)..row(j, k) + nx] {
+                                *o = ops::root_n(*o, *n);
+                            }
                         }
                     }
                 }
@@ -311,16 +397,25 @@ impl BlockField {
                 }
                 let mut vals = vec![0.0; pts.len()];
                 match &self.core {
-                    Core::Sum { prims, .. } => {
-                        for &i in prims {
-                            let p = &t.prims[i as usize];
-                            let s = t.prim_support[i as usize];
-                            // Outside its support a primitive adds exact zeros.
-                            for (v, x) in vals.iter_mut().zip(&pts) {
-                                if s.contains(*x) {
-                                    *v += p.value(*x);
+                    Core::Sum(sum) => sum.add_values(t, &pts, &mut vals),
+                    Core::Nary { kind, slots } => {
+                        let parts: Vec<Result<f64, Vec<f64>>> = slots
+                            .iter()
+                            .map(|s| match s {
+                                Slot::Const(c) => Ok(*c),
+                                Slot::Sum(sum) => {
+                                    let mut b = vec![0.0; pts.len()];
+                                    sum.add_values(t, &pts, &mut b);
+                                    Err(b)
                                 }
-                            }
+                            })
+                            .collect();
+                        for (i, v) in vals.iter_mut().enumerate() {
+                            let it = parts.iter().map(|p| match p {
+                                Ok(c) => *c,
+                                Err(b) => b[i],
+                            });
+                            *v = combine(*kind, it, t.iso);
                         }
                     }
                     Core::Node(id) => t.values(*id, &pts, &mut vals),
@@ -359,22 +454,16 @@ impl BlockField {
             Wrap::Combine { .. } => p,
         });
         let (mut v, mut g) = match &self.core {
-            Core::Sum {
-                prims,
-                points,
-                quartic,
-                bins,
-            } => {
-                let near = bins.near(cell);
-                match points {
-                    Some(pts) if *quartic => PointTerm::sum::<true>(pts, near, local),
-                    Some(pts) => PointTerm::sum::<false>(pts, near, local),
-                    None => near.iter().fold((0.0, DVec3::ZERO), |(v, gr), &k| {
-                        let (pv, pg) =
-                            t.prims[prims[k as usize] as usize].value_and_gradient(local);
-                        (v + pv, gr + pg)
-                    }),
-                }
+            Core::Sum(sum) => sum.value_and_gradient(t, local, cell),
+            Core::Nary { kind, slots } => {
+                let vg: Vec<(f64, DVec3)> = slots
+                    .iter()
+                    .map(|s| match s {
+                        Slot::Const(c) => (*c, DVec3::ZERO),
+                        Slot::Sum(sum) => sum.value_and_gradient(t, local, cell),
+                    })
+                    .collect();
+                combine_gradient(*kind, &vg, t.iso)
             }
             Core::Node(id) => t.value_gradient(*id, local),
         };
@@ -403,6 +492,66 @@ impl BlockField {
             }
         }
         (v, g)
+    }
+}
+
+/// [`combine`] one child at a time: the accumulator after child `v`, the
+/// first when `first`, with the very operations of `combine` (a smooth
+/// union's root is left to the caller).
+#[inline]
+fn fold_child(kind: Nary, first: bool, acc: f64, v: f64, iso: f64) -> f64 {
+    match kind {
+        Nary::Blend if first => 0.0 + v,
+        Nary::Blend => acc + v,
+        Nary::SmoothUnion(n) if first => 0.0 + ops::pow_n(v.max(0.0), n),
+        Nary::SmoothUnion(n) => acc + ops::pow_n(v.max(0.0), n),
+        _ if first => v,
+        Nary::Union => acc.max(v),
+        Nary::Intersection => acc.min(v),
+        Nary::Difference => acc.min(2.0 * iso - v),
+    }
+}
+
+impl Sum {
+    /// Adds the sum's values at the samples with core coordinates
+    /// `xs[axis][index]` (a translated grid) to `out`.
+    fn add_separable(&self, t: &Tape, xs: &[Vec<f64>; 3], out: &mut [f64], rows: (usize, usize)) {
+        match &self.points {
+            Some(pts) => pts.iter().for_each(|p| separable_point(p, xs, out, rows)),
+            None => {
+                for &i in &self.prims {
+                    let (p, s) = (&t.prims[i as usize], &t.prim_support[i as usize]);
+                    boxed_prim(p, s, xs, out, rows);
+                }
+            }
+        }
+    }
+
+    /// Adds the sum's values at `pts` to `out`.
+    fn add_values(&self, t: &Tape, pts: &[DVec3], out: &mut [f64]) {
+        for &i in &self.prims {
+            let p = &t.prims[i as usize];
+            let s = t.prim_support[i as usize];
+            // Outside its support a primitive adds exact zeros.
+            for (v, x) in out.iter_mut().zip(pts) {
+                if s.contains(*x) {
+                    *v += p.value(*x);
+                }
+            }
+        }
+    }
+
+    /// Value and gradient at core point `x` in the block-local `cell`.
+    fn value_and_gradient(&self, t: &Tape, x: DVec3, cell: UVec3) -> (f64, DVec3) {
+        let near = self.bins.near(cell);
+        match &self.points {
+            Some(pts) if self.quartic => PointTerm::sum::<true>(pts, near, x),
+            Some(pts) => PointTerm::sum::<false>(pts, near, x),
+            None => near.iter().fold((0.0, DVec3::ZERO), |(v, gr), &k| {
+                let (pv, pg) = t.prims[self.prims[k as usize] as usize].value_and_gradient(x);
+                (v + pv, gr + pg)
+            }),
+        }
     }
 }
 

@@ -10,7 +10,7 @@
 //! skipped when its Bernstein coefficients share a sign, and solved
 //! otherwise.
 
-use crate::bounded::{self, Quadratic, Term};
+use crate::bounded::{self, Combine, Quadratic, Term, MAX_GROUPS};
 use crate::camera::Ray;
 use crate::intervals::{End, Span, Spans};
 use crate::roots;
@@ -36,6 +36,8 @@ pub(crate) struct PolyPrim {
     /// q is not piecewise quadratic along a line (discs, circles): spans
     /// holding it are solved by the field's box bounds.
     opaque: bool,
+    /// The child of a smooth union that holds it (0 in a plain blend).
+    group: u32,
     /// The source primitive, for pieces, gradients and materials.
     pub prim: Primitive,
 }
@@ -56,8 +58,14 @@ impl PolyPrim {
             coeffs,
             q_cut: r * r,
             opaque: !p.has_quadratic_pieces(),
+            group: 0,
             prim: p.clone(),
         })
+    }
+
+    /// The same primitive in group `g` of a smooth union.
+    pub fn in_group(self, g: u32) -> PolyPrim {
+        PolyPrim { group: g, ..self }
     }
 }
 
@@ -90,6 +98,8 @@ pub(crate) struct ExactBlend {
     bounded: Aabb,
     /// First window of a first-hit sweep: a few support diameters.
     window: f64,
+    /// How the primitives' fields make the blend's.
+    combine: Combine,
 }
 
 /// Below this many primitives a linear scan beats the BVH.
@@ -140,6 +150,18 @@ impl ExactBlend {
             support,
             bounded,
             window: 2.0 * diameter,
+            combine: Combine::Sum,
+        }
+    }
+
+    /// A smooth union with exponent `n ≥ 1` of the sums of the primitives'
+    /// groups (fewer than [`MAX_GROUPS`]): every span is solved by bounds,
+    /// the union being no polynomial.
+    pub fn smooth(prims: Vec<PolyPrim>, n: f64) -> ExactBlend {
+        debug_assert!(n >= 1.0 && prims.iter().all(|p| (p.group as usize) < MAX_GROUPS));
+        ExactBlend {
+            combine: Combine::Smooth(n),
+            ..ExactBlend::new(prims)
         }
     }
 
@@ -380,9 +402,21 @@ impl ExactBlend {
         pieces: &[(QuadraticPiece, u32)],
     ) -> DVec3 {
         let x = ray.at(t);
-        -active.iter().fold(DVec3::ZERO, |g, &(id, _, _)| {
-            g + self.prims[self.prim_of(id, pieces)].prim.gradient(x)
-        })
+        let prims = active
+            .iter()
+            .map(|&(id, _, _)| &self.prims[self.prim_of(id, pieces)]);
+        match self.combine {
+            Combine::Sum => -prims.fold(DVec3::ZERO, |g, p| g + p.prim.gradient(x)),
+            Combine::Smooth(n) => {
+                let mut g = [(0.0, DVec3::ZERO); MAX_GROUPS];
+                for p in prims {
+                    let (v, d) = p.prim.value_and_gradient(x);
+                    let k = &mut g[p.group as usize];
+                    *k = (k.0 + v, k.1 + d);
+                }
+                -blobtree_field::ops::smooth_union_gradient(&g, n)
+            }
+        }
     }
 
     /// q of an active term along `o + s d`, as (a, b, c).
@@ -423,58 +457,47 @@ impl ExactBlend {
         iso: f64,
         active: &[(u32, f64, f64)],
         pieces: &[(QuadraticPiece, u32)],
-        terms: &mut Vec<Term>,
+        terms: &mut (Vec<Term>, Vec<u32>),
         open: &mut Option<End>,
         out: &mut Spans,
         first: bool,
     ) -> bool {
         // The positive peaks bound the sum from above: when they cannot
         // reach iso the span is outside, with no polynomial to build.
+        // (A smooth union with n ≥ 1 is at most the sum of its groups.)
         if open.is_none() && active.iter().map(|a| a.2).sum::<f64>() <= iso {
             return false;
         }
         let len = tb - ta;
         let o = ray.at(ta);
         let d = ray.dir * len;
+        let polynomial = |&(id, _, _): &(u32, f64, f64)| {
+            let p = &self.prims[self.prim_of(id, pieces)];
+            p.coeffs.is_some() && !p.opaque
+        };
+        if !active.iter().all(polynomial) {
+            return self.solve_bounded(ray, ta, tb, iso, active, pieces, terms, open, out, first);
+        }
+        if let Combine::Smooth(n) = self.combine {
+            let mut polys = [[0.0f64; MAX_DEGREE + 1]; MAX_GROUPS];
+            let mut deg = 0;
+            let mut groups = 0;
+            for &(id, _, _) in active {
+                let p = &self.prims[self.prim_of(id, pieces)];
+                let g = p.group as usize;
+                add_term(&mut polys[g], &mut deg, p, self.term_q(id, pieces, o, d));
+                groups = groups.max(g + 1);
+            }
+            return bounded::solve_groups(&polys[..groups], deg, n, iso, &mut |inside, s| {
+                self.set_state(inside, ta + s * len, ray, active, pieces, open, out, first)
+            });
+        }
         let mut poly = [0.0f64; MAX_DEGREE + 1];
         poly[0] = -iso;
         let mut deg = 0;
         for &(id, _, _) in active {
             let p = &self.prims[self.prim_of(id, pieces)];
-            let (Some(coeffs), false) = (p.coeffs, p.opaque) else {
-                return self
-                    .solve_bounded(ray, ta, tb, iso, active, pieces, terms, open, out, first);
-            };
-            let (a, b, c) = self.term_q(id, pieces, o, d);
-            if coeffs.len() == 3 {
-                // (1 − q)², the common blob potential, written out:
-                // 1 − q = u + v s + w s².
-                let (u, v, w) = (1.0 - c, -b, -a);
-                let st = p.strength;
-                poly[0] += st * u * u;
-                poly[1] += st * 2.0 * u * v;
-                poly[2] += st * (v * v + 2.0 * u * w);
-                poly[3] += st * 2.0 * v * w;
-                poly[4] += st * w * w;
-                deg = deg.max(4);
-                continue;
-            }
-            // Σ c_k q^k, q = a s² + b s + c, times the strength.
-            let q = [c, b, a];
-            let mut pow = [0.0f64; MAX_DEGREE + 1];
-            pow[0] = 1.0;
-            let mut pd = 0;
-            for (k, &ck) in coeffs.iter().enumerate() {
-                if k > 0 {
-                    pow = mul_q(&pow, pd, &q);
-                    pd += 2;
-                }
-                let w = ck * p.strength;
-                for j in 0..=pd {
-                    poly[j] += w * pow[j];
-                }
-            }
-            deg = deg.max(pd);
+            add_term(&mut poly, &mut deg, p, self.term_q(id, pieces, o, d));
         }
         let poly = &poly[..=deg];
         let inside_at = |s: f64| roots::eval(poly, s) > 0.0;
@@ -511,7 +534,7 @@ impl ExactBlend {
         iso: f64,
         active: &[(u32, f64, f64)],
         pieces: &[(QuadraticPiece, u32)],
-        terms: &mut Vec<Term>,
+        (terms, groups): &mut (Vec<Term>, Vec<u32>),
         open: &mut Option<End>,
         out: &mut Spans,
         first: bool,
@@ -520,6 +543,14 @@ impl ExactBlend {
         let o = ray.at(ta);
         let d = ray.dir * len;
         terms.clear();
+        groups.clear();
+        if self.combine != Combine::Sum {
+            groups.extend(
+                active
+                    .iter()
+                    .map(|&(id, _, _)| self.prims[self.prim_of(id, pieces)].group),
+            );
+        }
         terms.extend(active.iter().map(|&(id, _, _)| {
             let k = self.prim_of(id, pieces);
             let p = &self.prims[k];
@@ -538,7 +569,14 @@ impl ExactBlend {
             })
         }));
         let prim = |k: u32| &self.prims[k as usize].prim;
-        bounded::solve(terms, iso, &prim, &mut |inside, s| {
+        let span = bounded::Span {
+            terms,
+            groups,
+            combine: self.combine,
+            iso,
+            prim: &prim,
+        };
+        bounded::solve(&span, &mut |inside, s| {
             self.set_state(inside, ta + s * len, ray, active, pieces, open, out, first)
         })
     }
@@ -559,8 +597,8 @@ pub(crate) struct Scratch {
     pieces: Vec<(QuadraticPiece, u32)>,
     /// One primitive's pieces, before the support test.
     cut: Vec<QuadraticPiece>,
-    /// The terms of a span solved by bounds.
-    terms: Vec<Term>,
+    /// The terms of a span solved by bounds, and their groups.
+    terms: (Vec<Term>, Vec<u32>),
 }
 
 /// Where `a t² + b t + c` is below 0 (with `c` already less the support's
@@ -592,6 +630,47 @@ fn piece_support(a: f64, b: f64, c: f64, lo: f64, hi: f64) -> Option<(f64, f64)>
     };
     let (t_in, t_out) = (t_in.max(lo), t_out.min(hi));
     (t_in < t_out).then_some((t_in, t_out))
+}
+
+/// Adds `strength · p(q(s))` to `poly` (degree `deg`, raised as needed),
+/// with `q = a s² + b s + c`, for a polynomial potential.
+#[inline]
+fn add_term(
+    poly: &mut [f64; MAX_DEGREE + 1],
+    deg: &mut usize,
+    p: &PolyPrim,
+    (a, b, c): (f64, f64, f64),
+) {
+    let coeffs = p.coeffs.expect("a polynomial potential");
+    if coeffs.len() == 3 {
+        // (1 − q)², the common blob potential, written out:
+        // 1 − q = u + v s + w s².
+        let (u, v, w) = (1.0 - c, -b, -a);
+        let st = p.strength;
+        poly[0] += st * u * u;
+        poly[1] += st * 2.0 * u * v;
+        poly[2] += st * (v * v + 2.0 * u * w);
+        poly[3] += st * 2.0 * v * w;
+        poly[4] += st * w * w;
+        *deg = (*deg).max(4);
+        return;
+    }
+    // Σ c_k q^k, q = a s² + b s + c, times the strength.
+    let q = [c, b, a];
+    let mut pow = [0.0f64; MAX_DEGREE + 1];
+    pow[0] = 1.0;
+    let mut pd = 0;
+    for (k, &ck) in coeffs.iter().enumerate() {
+        if k > 0 {
+            pow = mul_q(&pow, pd, &q);
+            pd += 2;
+        }
+        let w = ck * p.strength;
+        for j in 0..=pd {
+            poly[j] += w * pow[j];
+        }
+    }
+    *deg = (*deg).max(pd);
 }
 
 /// `p(s) · q(s)` with q of degree 2 and p of degree `pd`.

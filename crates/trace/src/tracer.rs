@@ -2,6 +2,7 @@
 //! robust field pieces elsewhere, CSG nodes combining interval lists, and
 //! transforms that move the ray (shared subtrees stay shared: instancing).
 
+use crate::bounded::MAX_GROUPS;
 use crate::camera::Ray;
 use crate::exact::{ExactBlend, PolyPrim, Scratch};
 use crate::intervals::{self, Span, Spans};
@@ -226,7 +227,11 @@ fn build(
         Node::Intersection { children } => TNode::Intersection(kids(children, memo)?),
         Node::Difference { children } => TNode::Difference(kids(children, memo)?),
         Node::Complement { child } => TNode::Complement(Box::new(build(child, iso, memo)?)),
-        Node::SmoothUnion { .. } | Node::Warp { .. } => robust_node(n, iso)?,
+        Node::SmoothUnion { n: e, children } => match smooth_sweep(children) {
+            Some(prims) => TNode::Exact(ExactBlend::smooth(prims, *e)),
+            None => robust_node(n, iso)?,
+        },
+        Node::Warp { .. } => robust_node(n, iso)?,
         Node::Transform { transform, child } => {
             let key = Arc::as_ptr(child);
             let c = match memo.get(&key) {
@@ -248,6 +253,28 @@ fn build(
             }
         }
     })
+}
+
+/// The primitives of a smooth union of plain blends (or single primitives)
+/// that sweeps take, each in its child's group.
+fn smooth_sweep(children: &[Node]) -> Option<Vec<PolyPrim>> {
+    if children.len() > MAX_GROUPS {
+        return None;
+    }
+    let mut out = Vec::new();
+    for (g, c) in children.iter().enumerate() {
+        let one = std::slice::from_ref(c);
+        let prims = match c {
+            Node::Primitive(_) => one,
+            Node::Blend { children } => children,
+            _ => return None,
+        };
+        for p in prims {
+            let Node::Primitive(p) = p else { return None };
+            out.push(PolyPrim::new(p)?.in_group(g as u32));
+        }
+    }
+    Some(out)
 }
 
 fn robust_node(n: &Node, iso: f64) -> Result<TNode, CompileError> {

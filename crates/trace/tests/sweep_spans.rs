@@ -1,6 +1,7 @@
 //! The swept blends (exact polynomial spans, and the bounded spans of the
 //! other potentials) against the robust interval walk and a dense march,
-//! for every skeleton × potential pair, on whole interval lists: the same
+//! for every skeleton × potential pair, alone and as two blends in a smooth
+//! union, on whole interval lists: the same
 //! number of inside intervals, and every well-conditioned crossing within
 //! 1e-9 of the scene size. The robust path is reached by wrapping the same
 //! blend in a twist of rate 0 (the identity, which only the robust walk
@@ -65,10 +66,22 @@ fn steepness(f: &Field, ray: &Ray, t: f64) -> f64 {
 fn swept_spans_match_robust_and_dense() {
     let mut r = Rng(0x5eed11);
     let (mut compared, mut worst, mut grazing) = (0usize, 0.0f64, 0usize);
+    let mut smooth = 0;
     for kind in SKELETON_KINDS {
-        for pot in ALL_POTENTIALS {
-            let label = format!("{kind} × {}", pot.kind());
-            let tree = pair_model(kind, pot, &mut r);
+        for (pot, union) in ALL_POTENTIALS.iter().flat_map(|&p| [(p, false), (p, true)]) {
+            let mut tree = pair_model(kind, pot, &mut r);
+            let mut label = format!("{kind} × {}", pot.kind());
+            if union {
+                // Two blends (the second a mixed one) in a smooth union.
+                let n = [1.0, 2.0, 3.0, 4.5][smooth % 4];
+                smooth += 1;
+                let other = pair_model(SKELETON_KINDS[smooth % SKELETON_KINDS.len()], pot, &mut r);
+                label = format!("smooth union n = {n} of {label} and {}", other.root.kind());
+                tree.root = Node::SmoothUnion {
+                    n,
+                    children: vec![tree.root, other.root],
+                };
+            }
             let swept = Tracer::new(&tree).unwrap();
             let robust = Tracer::new(&BlobTree {
                 root: Node::Warp {

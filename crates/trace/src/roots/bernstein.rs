@@ -128,7 +128,7 @@ fn variations(b: &[f64]) -> usize {
 }
 
 /// de Casteljau at 1/2: the Bernstein coefficients of both halves.
-fn split(b: &[f64]) -> ([f64; MAX_DEGREE + 1], [f64; MAX_DEGREE + 1]) {
+pub(crate) fn split(b: &[f64]) -> ([f64; MAX_DEGREE + 1], [f64; MAX_DEGREE + 1]) {
     let n = b.len();
     let mut w = [0.0; MAX_DEGREE + 1];
     w[..n].copy_from_slice(b);
