@@ -46,7 +46,7 @@ fn trace_160x120(bencher: divan::Bencher, name: &str) {
         max_depth: 4,
         threads: None,
     };
-    bencher.bench_local(|| render(&tracer, &shading, &settings, &|_| {}).expect("renders"));
+    bencher.bench_local(|| render(&tracer, &shading, &settings).expect("renders"));
 }
 
 #[divan::bench(args = TREES, sample_count = 3, sample_size = 1)]

@@ -2,38 +2,126 @@
 //!
 //! A BlobTree implicit-modelling kernel: skeletal primitives with
 //! potential functions, blended, combined by CSG, transformed and warped;
-//! compiled into a fast field evaluator with interval bounds and pruning.
+//! compiled into a fast field evaluator with interval bounds and pruning;
+//! traced to images, meshed to watertight triangle meshes, and the meshes
+//! checked against the traced surface.
 //!
-//! This facade re-exports the workspace's crates so that a user needs one
-//! dependency:
+//! The everyday types are at the root, each with one home; the four
+//! workspace crates behind them are the modules:
 //!
-//! - [`field`]: the model ([`BlobTree`], [`Node`], [`Primitive`], ...) and
-//!   its compiled evaluator ([`Field`]);
-//! - [`scene`]: scene files (RON / JSON) with located errors.
+//! - [`field`]: the model ([`BlobTree`], [`Node`], [`Primitive`], [`Shape`],
+//!   ...), its compiled evaluator ([`Field`]), and the shared geometry
+//!   ([`Aabb`], [`Ray`], [`Hit`], [`Grid`]);
+//! - [`trace`]: ray queries ([`Tracer`]) and images ([`render`], [`Shading`],
+//!   [`Camera`], [`Light`], [`Material`]);
+//! - [`mesh`]: the polygonizer ([`polygonize_with`], [`MeshSettings`]), the
+//!   [`Mesh`] type, its files and its check against the surface;
+//! - [`scene`]: scene files (RON / JSON, POV-Ray) with located errors.
+//!
+//! Every fallible call returns its crate's error, and each converts into
+//! [`Error`], so `?` works in a function returning `Result<_, blobtree::Error>`.
 //!
 //! ```
-//! use blobtree::{BlobTree, Field, Node, Potential, Primitive, Skeleton};
 //! use blobtree::glam::DVec3;
+//! use blobtree::{BlobTree, MeshSettings, Node, Primitive, Tracer};
 //!
-//! let ball = |x: f64| Node::Primitive(Primitive {
-//!     skeleton: Skeleton::Point { center: DVec3::new(x, 0.0, 0.0) },
-//!     potential: Potential::Wyvill,
-//!     radius: 2.0,
-//!     strength: 1.0,
-//!     material: None,
-//! });
+//! let ball = |x: f64| Node::Primitive(Primitive::point(DVec3::new(x, 0.0, 0.0), 2.0));
 //! let tree = BlobTree { root: Node::Blend { children: vec![ball(-0.6), ball(0.6)] }, iso: 0.5 };
-//! let field = Field::compile(&tree)?;
+//! let tracer = Tracer::new(&tree)?;
 //! // Between two blended balls the field exceeds iso: they have merged.
-//! assert!(field.value(DVec3::ZERO) > field.iso());
-//! # Ok::<(), blobtree::CompileError>(())
+//! assert!(tracer.field().value(DVec3::ZERO) > 0.5);
+//! let mesh = blobtree::polygonize_with(tracer.field(), &MeshSettings::default())?;
+//! assert!(mesh.topology().is_closed_manifold());
+//! # Ok::<(), blobtree::Error>(())
 //! ```
 
+#[doc(inline)]
 pub use blobtree_field as field;
-pub use blobtree_field::{
-    glam, Aabb, BlobTree, CompileError, Field, Interval, ModelError, Node, Potential, Primitive,
-    Reference, Skeleton, Transform, Warp,
-};
+#[doc(inline)]
 pub use blobtree_mesh as mesh;
+#[doc(inline)]
 pub use blobtree_scene as scene;
+#[doc(inline)]
 pub use blobtree_trace as trace;
+
+pub use blobtree_field::{
+    glam, Aabb, BlobTree, CompileError, Field, Grid, Hit, Interval, ModelError, Node, Potential,
+    Primitive, Ray, RaySurface, Reference, Shape, ShapeLeaf, Skeleton, Transform, Warp,
+};
+pub use blobtree_mesh::{polygonize, polygonize_with, CheckReport, Mesh, MeshError, MeshSettings};
+pub use blobtree_scene::{Scene, SceneError};
+pub use blobtree_trace::{
+    render, Camera, Encoding, Image, Light, Material, RenderError, RenderSettings, Shading, Tracer,
+};
+
+/// The README's code, compiled as a doc test.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
+/// Any error of the library: one per crate, plus file access.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A tree that does not compile.
+    #[error(transparent)]
+    Compile(#[from] CompileError),
+    /// A model with an impossible value.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// A scene file that does not load, located.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// Impossible render settings, or an image that cannot be written.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    /// Impossible mesh settings, or a mesh too large to make.
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    /// A mesh file that cannot be read or written.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every crate's error converts, and keeps its message.
+    #[test]
+    fn errors_convert_with_their_messages() {
+        let bad = BlobTree {
+            root: Node::Primitive(Primitive::point(glam::DVec3::ZERO, -1.0)),
+            iso: 0.5,
+        };
+        let e: Error = Tracer::new(&bad).err().expect("a negative radius").into();
+        assert!(matches!(e, Error::Compile(_)), "{e:?}");
+        assert!(e.to_string().contains("radius"), "{e}");
+        let e: Error = RenderSettings {
+            width: 0,
+            ..Default::default()
+        }
+        .validate()
+        .unwrap_err()
+        .into();
+        assert!(matches!(e, Error::Render(_)) && e.to_string().contains("image size"));
+        let f = Field::compile(&BlobTree {
+            root: Node::Primitive(Primitive::point(glam::DVec3::ZERO, 1.0)),
+            iso: 0.5,
+        })
+        .unwrap();
+        let huge = MeshSettings {
+            resolution: 1 << 30,
+            ..Default::default()
+        };
+        let e: Error = polygonize_with(&f, &huge).unwrap_err().into();
+        assert!(matches!(e, Error::Mesh(_)) && e.to_string().contains("resolution"));
+        let e: Error = scene::parse("(", scene::Format::Ron, "bad.ron")
+            .unwrap_err()
+            .into();
+        assert!(matches!(e, Error::Scene(_)) && e.to_string().contains("bad.ron"));
+        let e: Error = Mesh::read(std::path::Path::new("/nonexistent/mesh.ply"))
+            .unwrap_err()
+            .into();
+        assert!(matches!(e, Error::Io(_)));
+    }
+}

@@ -119,7 +119,7 @@ fn gallery(name: &str, min_hits: usize, min_triangles: usize) {
         max_depth: 2,
         threads: None,
     };
-    let img = render(&tracer, &scene.shading(), &settings, &|_| {}).unwrap();
+    let img = render(&tracer, &scene.shading(), &settings).unwrap();
     let hits = img.depth.iter().filter(|d| d.is_finite()).count();
     assert!(hits > min_hits, "{name}: {hits} hits");
     let field = tracer.field();

@@ -5,7 +5,7 @@
 //! level finds the same hits as plain unions, and it meshes closed.
 
 use blobtree::scene::forest;
-use blobtree::trace::{render, RenderSettings, Tracer};
+use blobtree::trace::{render, Encoding, RenderSettings, Tracer};
 use blobtree::{BlobTree, Node};
 
 fn settings() -> RenderSettings {
@@ -25,19 +25,17 @@ fn instanced_and_flattened_forests_render_the_same_bytes() {
         &Tracer::new(&inst.blob_tree()).unwrap(),
         &inst.shading(),
         &settings(),
-        &|_| {},
     )
     .unwrap();
     let b = render(
         &Tracer::new(&flat.blob_tree()).unwrap(),
         &flat.shading(),
         &settings(),
-        &|_| {},
     )
     .unwrap();
     let hits = a.depth.iter().filter(|d| d.is_finite()).count();
     assert!(hits > 160 * 90 / 2, "{hits}");
-    assert_eq!(a.rgb8(true), b.rgb8(true));
+    assert_eq!(a.rgb8(Encoding::Linear), b.rgb8(Encoding::Linear));
     // Shared plants: 300 instances of at most 60 distinct subtrees.
     let stats = inst.blob_tree().stats();
     assert!(stats.shared_subtrees <= blobtree::scene::PLANTS && stats.shared_subtrees > 40);

@@ -2,8 +2,8 @@
 //! cell, max ≤ 0.25 cell (over rays not grazing the surface), silhouette
 //! disagreements ≤ 0.1 % of rays.
 
-use blobtree::mesh::{check, polygonize, random_rays};
-use blobtree::trace::Tracer;
+use blobtree::mesh::{polygonize, random_rays};
+use blobtree::Tracer;
 use std::path::Path;
 
 #[test]
@@ -14,26 +14,13 @@ fn blobs_n100_mesh_matches_the_traced_surface() {
     let tracer = Tracer::new(&tree).unwrap();
     let bounds = scene.mesh.bounds.unwrap();
     let mesh = polygonize(tracer.field(), &bounds, 128, None, &|_, _| {}).unwrap();
-    let cell = bounds.size().max_element() / 127.0;
     // The camera's rays, then random rays through the domain.
     let cam = scene.camera.basis();
     let mut rays: Vec<_> = (0..120 * 160)
-        .map(|i| {
-            let r = cam.ray((i % 160) as f64 + 0.5, (i / 160) as f64 + 0.5, 160, 120);
-            (r.origin, r.dir)
-        })
+        .map(|i| cam.ray((i % 160) as f64 + 0.5, (i / 160) as f64 + 0.5, 160, 120))
         .collect();
     rays.extend(random_rays(&bounds, 20_000, 7));
-    let oracle = |o, d| {
-        tracer
-            .first_hit(
-                &blobtree::trace::Ray { origin: o, dir: d },
-                0.0,
-                f64::INFINITY,
-            )
-            .map(|h| (h.t, h.normal))
-    };
-    let r = check(&mesh, &rays, &oracle, cell);
+    let r = mesh.check_against(&tracer, &rays).unwrap();
     println!("{r:?}, silhouette {:.4} %", r.silhouette_fraction() * 100.0);
     assert!(r.topology.is_closed_manifold());
     assert!(r.compared > 10_000, "{r:?}");
@@ -63,7 +50,7 @@ fn traced_volume(name: &str, n: usize) -> f64 {
         .map(|j| {
             (0..n)
                 .map(|i| {
-                    let ray = blobtree::trace::Ray {
+                    let ray = blobtree::Ray {
                         origin: blobtree::glam::DVec3::new(
                             b.min.x + (i as f64 + 0.5) * hx,
                             b.min.y + (j as f64 + 0.5) * hy,

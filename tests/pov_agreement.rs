@@ -4,7 +4,7 @@
 //! our RON versions (data/scenes) and the very .pov files POV-Ray rendered
 //! (data/pov, through the importer) are checked.
 
-use blobtree::trace::{render, RenderSettings, Tracer};
+use blobtree::trace::{render, Encoding, RenderSettings, Tracer};
 use std::path::Path;
 
 /// Hit/miss fraction, mean absolute difference (fraction of 255) and the
@@ -24,8 +24,8 @@ fn compare(file: &str, name: &str) -> (f64, f64, f64) {
         max_depth: 4,
         threads: None,
     };
-    let img = render(&tracer, &scene.shading(), &settings, &|_| {}).unwrap();
-    let ours = img.rgb8(true);
+    let img = render(&tracer, &scene.shading(), &settings).unwrap();
+    let ours = img.rgb8(Encoding::Linear);
     let bg: Vec<u8> = scene
         .background
         .to_array()

@@ -6,8 +6,8 @@
 //! 0.0138-0.0209 (inverse square the highest: its cap and cut-off are
 //! kinks), max 0.126-0.357 (segments the highest), silhouette ≤ 0.1 %.
 
-use blobtree::mesh::{check, polygonize, random_rays};
-use blobtree::trace::Tracer;
+use blobtree::mesh::{polygonize, random_rays};
+use blobtree::Tracer;
 use rayon::prelude::*;
 use std::path::Path;
 
@@ -28,18 +28,8 @@ fn variants_mesh_closed_and_match_the_traced_surface() {
         let tracer = Tracer::new(&scene.blob_tree()).unwrap();
         let bounds = scene.mesh.bounds.unwrap();
         let mesh = polygonize(tracer.field(), &bounds, RESOLUTION, None, &|_, _| {}).unwrap();
-        let cell = bounds.size().max_element() / f64::from(RESOLUTION - 1);
         let rays = random_rays(&bounds, 4000, 11);
-        let oracle = |o, d| {
-            tracer
-                .first_hit(
-                    &blobtree::trace::Ray { origin: o, dir: d },
-                    0.0,
-                    f64::INFINITY,
-                )
-                .map(|h| (h.t, h.normal))
-        };
-        let r = check(&mesh, &rays, &oracle, cell);
+        let r = mesh.check_against(&tracer, &rays).unwrap();
         let name = path.file_name().unwrap().to_string_lossy();
         println!(
             "{name}: rms {:.4}, max {:.4}, silhouette {:.3} %, {} compared, {} grazing",

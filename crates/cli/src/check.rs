@@ -2,7 +2,7 @@
 
 use anyhow::Context;
 use blobtree_mesh::{check, random_rays, Mesh};
-use blobtree_trace::{Ray, Tracer};
+use blobtree_trace::Tracer;
 use std::path::PathBuf;
 
 /// Options of `blobtree check`.
@@ -50,34 +50,13 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
     // The mesh is the surface inside its grid, closed where the grid cuts
     // it: the reference is the traced surface clipped the same way.
     let grid = blobtree_field::Grid::covering(&bounds, resolution);
-    let domain = blobtree_field::Aabb::new(
-        grid.origin,
-        grid.point(grid.dims.x - 1, grid.dims.y - 1, grid.dims.z - 1),
-    );
-    let cell = bounds.size().max_element() / f64::from(resolution - 1);
+    let cell = grid.step.max_element();
     let cam = scene.camera.basis();
     let mut rays: Vec<_> = (0..160 * 120)
-        .map(|i| {
-            let r = cam.ray((i % 160) as f64 + 0.5, (i / 160) as f64 + 0.5, 160, 120);
-            (r.origin, r.dir)
-        })
+        .map(|i| cam.ray((i % 160) as f64 + 0.5, (i / 160) as f64 + 0.5, 160, 120))
         .collect();
     rays.extend(random_rays(&bounds, a.rays, 7));
-    let oracle = |o: glam::DVec3, d: glam::DVec3| {
-        let ray = Ray { origin: o, dir: d };
-        let (t0, t1) = domain.clip_ray(o, d, 0.0, f64::INFINITY)?;
-        let s = *tracer.spans(&ray, t0, t1).first()?;
-        let n = if s.enter.t <= t0 {
-            // Inside where the ray enters the domain: the cap there.
-            -d
-        } else if s.enter.normal.length_squared() > 0.0 {
-            s.enter.normal
-        } else {
-            -tracer.field().gradient(ray.at(s.enter.t))
-        };
-        Some((s.enter.t, n.normalize_or_zero()))
-    };
-    let r = check(&mesh, &rays, &oracle, cell);
+    let r = check(&mesh, &rays, &tracer, &grid);
     let t = &r.topology;
     println!(
         "mesh {} against {name} (cell {cell:.5})",

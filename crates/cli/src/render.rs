@@ -1,7 +1,7 @@
 //! `blobtree render`: trace a scene to a PNG.
 
 use anyhow::{bail, Context};
-use blobtree_trace::{render, RenderSettings, Tracer};
+use blobtree_trace::{render_with_progress, Encoding, RenderSettings, Tracer};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -58,7 +58,7 @@ fn check_writable(path: &Path) -> anyhow::Result<()> {
             path.display()
         );
     }
-    let tmp = blobtree_trace::temp_path(path);
+    let tmp = blobtree_field::temp_path(path);
     std::fs::write(&tmp, b"").with_context(|| format!("{}: cannot write", path.display()))?;
     std::fs::remove_file(&tmp).ok();
     Ok(())
@@ -85,11 +85,16 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         ProgressStyle::with_template("{spinner} rendering {bar:40} {percent}% ({eta})")
             .expect("a valid template"),
     );
-    let image = render(&tracer, &scene.shading(), &settings, &|n| {
+    let image = render_with_progress(&tracer, &scene.shading(), &settings, &|n| {
         bar.set_position(n as u64)
     })?;
     bar.finish_and_clear();
-    image.write_png(&a.output, a.linear)?;
+    let encoding = if a.linear {
+        Encoding::Linear
+    } else {
+        Encoding::Srgb
+    };
+    image.write_png(&a.output, encoding)?;
     if let Some(p) = &a.depth {
         image.write_depth_png(p)?;
     }

@@ -156,9 +156,10 @@ impl Aabb {
         Aabb { min, max }
     }
 
-    /// The part of `[t0, t1]` where the ray `origin + t · dir` is inside the
-    /// box (slab test), if any.
-    pub fn clip_ray(&self, origin: DVec3, dir: DVec3, t0: f64, t1: f64) -> Option<(f64, f64)> {
+    /// The part of `[t0, t1]` where the ray is inside the box (slab test),
+    /// if any.
+    pub fn clip_ray(&self, ray: &crate::Ray, t0: f64, t1: f64) -> Option<(f64, f64)> {
+        let (origin, dir) = (ray.origin, ray.dir);
         if self.is_empty() {
             return None;
         }

@@ -20,6 +20,7 @@ extern crate self as blobtree_field;
 
 mod aabb;
 mod algebraic;
+mod atomic;
 mod bvh;
 mod compile;
 mod eval;
@@ -32,6 +33,7 @@ pub mod ops;
 mod potential;
 mod primitive;
 mod prune;
+mod ray;
 mod reference;
 mod shape;
 mod skeleton;
@@ -49,6 +51,7 @@ pub use aabb::Aabb;
 pub use algebraic::{
     poly_along, poly_bound, poly_gradient, poly_value, Quadric, Term, MAX_POLY_DEGREE,
 };
+pub use atomic::{temp_path, write_atomic};
 pub use compile::{CompileError, Field};
 pub use fractal::MAX_FRACTAL_ITERATIONS;
 pub use grid::Grid;
@@ -56,6 +59,7 @@ pub use interval::Interval;
 pub use line::QuadraticPiece;
 pub use local::BlockField;
 pub use potential::{Potential, ALL_POTENTIALS, GAUSSIAN_CUT, INVERSE_SQUARE_Q_MIN};
+pub use ray::{Hit, Ray, RaySurface};
 pub use reference::Reference;
 pub use shape::{Shape, ShapeLeaf, SHAPE_KINDS};
 pub use skeleton::Skeleton;

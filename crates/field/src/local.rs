@@ -366,12 +366,24 @@ impl BlockField {
                     }
                     for k in lo.z..hi.z {
                         for j in lo.y..hi.y {
-                            for i in row(j, k)..row(j, k) + nx {
-                                let v = match slot {
-                                    Slot::Const(v) => *v,
-                                    Slot::Sum(_) => buf[i],
-                                };
-                                out[i] = fold_child(*kind, c == 0, out[i], v, t.iso);
+                            let r = row(j, k)..row(j, k) + nx;
+                            let (o, b) = (&mut out[r.clone()], &buf[r]);
+                            match (slot, kind) {
+                                (Slot::Sum(_), Nary::SmoothUnion(n)) if c > 0 => {
+                                    for (o, v) in o.iter_mut().zip(b) {
+                                        *o += ops::pow_n(v.max(0.0), *n);
+                                    }
+                                }
+                                (Slot::Sum(_), _) => {
+                                    for (o, v) in o.iter_mut().zip(b) {
+                                        *o = fold_child(*kind, c == 0, *o, *v, t.iso);
+                                    }
+                                }
+                                (Slot::Const(v), _) => {
+                                    for o in o.iter_mut() {
+                                        *o = fold_child(*kind, c == 0, *o, *v, t.iso);
+                                    }
+                                }
                             }
                         }
                     }
@@ -456,14 +468,21 @@ impl BlockField {
         let (mut v, mut g) = match &self.core {
             Core::Sum(sum) => sum.value_and_gradient(t, local, cell),
             Core::Nary { kind, slots } => {
-                let vg: Vec<(f64, DVec3)> = slots
-                    .iter()
-                    .map(|s| match s {
-                        Slot::Const(c) => (*c, DVec3::ZERO),
-                        Slot::Sum(sum) => sum.value_and_gradient(t, local, cell),
-                    })
-                    .collect();
-                combine_gradient(*kind, &vg, t.iso)
+                let part = |s: &Slot| match s {
+                    Slot::Const(c) => (*c, DVec3::ZERO),
+                    Slot::Sum(sum) => sum.value_and_gradient(t, local, cell),
+                };
+                // Few children: on the stack.
+                let mut few = [(0.0, DVec3::ZERO); 4];
+                if slots.len() <= few.len() {
+                    for (f, s) in few.iter_mut().zip(slots) {
+                        *f = part(s);
+                    }
+                    combine_gradient(*kind, &few[..slots.len()], t.iso)
+                } else {
+                    let vg: Vec<(f64, DVec3)> = slots.iter().map(part).collect();
+                    combine_gradient(*kind, &vg, t.iso)
+                }
             }
             Core::Node(id) => t.value_gradient(*id, local),
         };

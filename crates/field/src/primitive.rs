@@ -2,10 +2,51 @@
 //! and the compiled evaluator call these, so they agree to the last bit.
 
 use crate::interval::{widen_down, widen_up};
-use crate::{Aabb, Interval, Primitive};
+use crate::{Aabb, Interval, Potential, Primitive, Skeleton};
 use glam::DVec3;
 
 impl Primitive {
+    /// A primitive on `skeleton` with radius of influence `radius`: the
+    /// quartic potential (1 − r²)², strength 1, no material. The `with_`
+    /// methods change the rest.
+    pub fn new(skeleton: Skeleton, radius: f64) -> Primitive {
+        Primitive {
+            skeleton,
+            potential: Potential::Quartic,
+            radius,
+            strength: 1.0,
+            material: None,
+        }
+    }
+
+    /// A point primitive (a metaball) at `center`.
+    pub fn point(center: DVec3, radius: f64) -> Primitive {
+        Primitive::new(Skeleton::Point { center }, radius)
+    }
+
+    /// A segment primitive (a capsule) from `a` to `b`.
+    pub fn segment(a: DVec3, b: DVec3, radius: f64) -> Primitive {
+        Primitive::new(Skeleton::Segment { a, b }, radius)
+    }
+
+    /// The same primitive with another potential.
+    pub fn with_potential(self, potential: Potential) -> Primitive {
+        Primitive { potential, ..self }
+    }
+
+    /// The same primitive with another strength (negative carves).
+    pub fn with_strength(self, strength: f64) -> Primitive {
+        Primitive { strength, ..self }
+    }
+
+    /// The same primitive with a material, by the name a scene gives it.
+    pub fn with_material(self, name: impl Into<String>) -> Primitive {
+        Primitive {
+            material: Some(name.into()),
+            ..self
+        }
+    }
+
     /// 1/R², the factor that turns d² into q = r².
     #[inline]
     pub fn inv_radius_squared(&self) -> f64 {
@@ -59,5 +100,36 @@ impl Primitive {
                 b.expand(pad)
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constructors_and_builders() {
+        let p = Primitive::point(DVec3::new(1.0, 2.0, 3.0), 2.0);
+        assert_eq!(
+            p.skeleton,
+            Skeleton::Point {
+                center: DVec3::new(1.0, 2.0, 3.0)
+            }
+        );
+        assert_eq!(
+            (p.potential, p.radius, p.strength),
+            (Potential::Quartic, 2.0, 1.0)
+        );
+        assert_eq!(p.value(DVec3::new(1.0, 2.0, 3.0)), 1.0);
+        // Half way out, r² = 1/4: (1 − 1/4)².
+        assert_eq!(p.value(DVec3::new(2.0, 2.0, 3.0)), 0.5625);
+        let s = Primitive::segment(DVec3::ZERO, DVec3::X, 1.0)
+            .with_potential(Potential::Wyvill)
+            .with_strength(-0.5)
+            .with_material("red");
+        assert_eq!(s.potential, Potential::Wyvill);
+        assert_eq!(s.strength, -0.5);
+        assert_eq!(s.material.as_deref(), Some("red"));
+        assert_eq!(s.value(DVec3::new(0.5, 0.0, 0.0)), -0.5);
     }
 }

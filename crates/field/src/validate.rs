@@ -38,14 +38,21 @@ fn finite(path: &str, field: &str, v: f64) -> Result<(), ModelError> {
 }
 
 fn finite3(path: &str, field: &str, v: DVec3) -> Result<(), ModelError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(err(
-            path,
-            field,
-            format!("expected finite coordinates, got {v}"),
-        ))
+    ModelError::finite3(&err(path, field, "").path, v)
+}
+
+impl ModelError {
+    /// Refuses a vector with a NaN or infinite coordinate, at `path`.
+    pub fn finite3(path: &str, v: DVec3) -> Result<(), ModelError> {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(err(
+                path,
+                "",
+                format!("expected finite coordinates, got {v}"),
+            ))
+        }
     }
 }
 

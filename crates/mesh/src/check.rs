@@ -1,17 +1,14 @@
 //! The mesh against the traced surface: an obvhs BVH over the triangles,
 //! the same rays cast at both, and the deviation measured along the
-//! surface normal in units of the cell size. The reference surface is a
-//! ray oracle passed in by the caller (the CLI and the tests pass the
-//! tracer), so this crate does not depend on the tracer.
+//! surface normal in units of the cell size. The reference surface is any
+//! [`RaySurface`] (the tracer implements it), so this crate does not depend
+//! on the tracer.
 
-use crate::{Mesh, Topology};
-use blobtree_field::Aabb;
+use crate::{Mesh, MeshError, Topology};
+use blobtree_field::{Aabb, Grid, Ray, RaySurface};
 use glam::DVec3;
 use obvhs::bvh2::{builder::build_bvh2, Bvh2};
 use rayon::prelude::*;
-
-/// The reference: first hit `(t, unit normal)` of a ray `(origin, dir)`.
-pub type Oracle<'a> = &'a (dyn Fn(DVec3, DVec3) -> Option<(f64, DVec3)> + Sync);
 
 /// What the comparison found.
 #[derive(Clone, Debug, PartialEq)]
@@ -83,7 +80,8 @@ impl<'a> MeshBvh<'a> {
     }
 
     /// The nearest hit `t > 0` of the ray (f64 Möller–Trumbore per triangle).
-    pub fn first_hit(&self, origin: DVec3, dir: DVec3) -> Option<f64> {
+    pub fn first_hit(&self, ray: &Ray) -> Option<f64> {
+        let (origin, dir) = (ray.origin, ray.dir);
         if self.mesh.triangles.is_empty() {
             return None;
         }
@@ -129,15 +127,54 @@ fn intersect(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<f64> {
     (t > 0.0).then_some(t)
 }
 
-/// Casts `rays` at the mesh and the oracle; deviations are in units of
-/// `cell`.
-pub fn check(mesh: &Mesh, rays: &[(DVec3, DVec3)], oracle: Oracle<'_>, cell: f64) -> CheckReport {
+impl Mesh {
+    /// Checks the mesh against `surface` along `rays` on the grid it was
+    /// made on (recorded by the polygonizer; see [`check`]).
+    pub fn check_against(
+        &self,
+        surface: &(dyn RaySurface + Sync),
+        rays: &[Ray],
+    ) -> Result<CheckReport, MeshError> {
+        let grid = self.grid.ok_or_else(|| {
+            MeshError::Settings(
+                "the mesh records no grid (it was read from a file): use `check` with the grid it was made on".into(),
+            )
+        })?;
+        Ok(check(self, rays, surface, &grid))
+    }
+}
+
+/// Casts `rays` at the mesh and at `surface`; deviations are in units of
+/// the grid's cell. The mesh is the surface inside its grid, closed where
+/// the grid cuts it, so the reference is the surface clipped the same way:
+/// a ray that enters the grid's box inside the solid meets its cap there.
+pub fn check(
+    mesh: &Mesh,
+    rays: &[Ray],
+    surface: &(dyn RaySurface + Sync),
+    grid: &Grid,
+) -> CheckReport {
+    let cell = grid.step.max_element();
+    let domain = Aabb::new(
+        grid.origin,
+        grid.point(grid.dims.x - 1, grid.dims.y - 1, grid.dims.z - 1),
+    );
+    let reference = |ray: &Ray| -> Option<(f64, DVec3)> {
+        let (t0, t1) = domain.clip_ray(ray, 0.0, f64::INFINITY)?;
+        let h = surface.first_inside(ray, t0, t1)?;
+        let n = if h.t <= t0 || h.normal == DVec3::ZERO {
+            -ray.dir.normalize()
+        } else {
+            h.normal
+        };
+        Some((h.t, n))
+    };
     let bvh = MeshBvh::new(mesh);
     // (mesh hit, surface hit, direction) per ray.
     type Pair = (Option<f64>, Option<(f64, DVec3)>, DVec3);
     let results: Vec<Pair> = rays
         .par_iter()
-        .map(|&(o, d)| (bvh.first_hit(o, d), oracle(o, d), d))
+        .map(|r| (bvh.first_hit(r), reference(r), r.dir))
         .collect();
     let (mut missed, mut extra, mut other_sheet, mut grazing) = (0, 0, 0, 0);
     let mut grazing_max: f64 = 0.0;
@@ -179,7 +216,7 @@ pub fn check(mesh: &Mesh, rays: &[(DVec3, DVec3)], oracle: Oracle<'_>, cell: f64
 
 /// Deterministic rays through a box: from points on a sphere around it to
 /// points inside it (SplitMix64 from a fixed seed).
-pub fn random_rays(b: &Aabb, n: usize, seed: u64) -> Vec<(DVec3, DVec3)> {
+pub fn random_rays(b: &Aabb, n: usize, seed: u64) -> Vec<Ray> {
     let mut s = seed;
     let mut next = move || {
         s = s.wrapping_add(0x9E3779B97F4A7C15);
@@ -200,7 +237,7 @@ pub fn random_rays(b: &Aabb, n: usize, seed: u64) -> Vec<(DVec3, DVec3)> {
             };
             let o = c + dir * r;
             let target = b.min + DVec3::new(next(), next(), next()) * b.size();
-            (o, (target - o).normalize())
+            Ray::new(o, (target - o).normalize())
         })
         .collect()
 }

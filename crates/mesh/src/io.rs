@@ -70,7 +70,7 @@ impl Mesh {
                 ),
             )
         })?;
-        write_atomic(path, |w| self.write_to(format, w))
+        blobtree_field::write_atomic(path, |w| self.write_to(format, w))
     }
 
     /// Byte lengths of the buffer's sections: positions, normals,
@@ -275,7 +275,10 @@ impl Mesh {
         let mut bin = Vec::with_capacity(self.section_sizes().iter().sum());
         self.write_bin(&mut bin)
             .expect("writing to a Vec cannot fail");
-        let uri = format!("data:application/octet-stream;base64,{}", base64(&bin));
+        let uri = format!(
+            "data:application/octet-stream;base64,{}",
+            base64::encode(&bin)
+        );
         let root = self.gltf_root(Some(uri));
         json::serialize::to_string_pretty(&root).expect("glTF JSON serialises")
     }
@@ -414,57 +417,5 @@ impl<'a> Chunked<'a> {
         self.w.write_all(&self.buf)?;
         self.buf.clear();
         Ok(())
-    }
-}
-
-fn base64(data: &[u8]) -> String {
-    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut s = String::with_capacity(data.len().div_ceil(3) * 4);
-    for c in data.chunks(3) {
-        let n = (u32::from(c[0]) << 16)
-            | (u32::from(*c.get(1).unwrap_or(&0)) << 8)
-            | u32::from(*c.get(2).unwrap_or(&0));
-        for k in 0..4 {
-            if k <= c.len() {
-                s.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
-            } else {
-                s.push('=');
-            }
-        }
-    }
-    s
-}
-
-/// Writes through a temporary file beside `path`, then renames it over
-/// `path`: an interrupted run never leaves a partial file there.
-pub fn write_atomic(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> std::io::Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let r = std::fs::File::create(&tmp)
-        .and_then(|f| {
-            let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
-            write(&mut w)?;
-            w.into_inner().map_err(|e| e.into_error())
-        })
-        .and_then(|_| std::fs::rename(&tmp, path));
-    if r.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    r
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn base64_known() {
-        assert_eq!(super::base64(b"Man"), "TWFu");
-        assert_eq!(super::base64(b"Ma"), "TWE=");
-        assert_eq!(super::base64(b"M"), "TQ==");
     }
 }

@@ -12,10 +12,10 @@ mod polygonize;
 mod read;
 mod refine;
 
-pub use check::{check, random_rays, CheckReport, MeshBvh, Oracle, GRAZING_COS, SHEET_CELLS};
-pub use io::{write_atomic, Format};
+pub use check::{check, random_rays, CheckReport, MeshBvh, GRAZING_COS, SHEET_CELLS};
+pub use io::Format;
 pub use mesh::{Mesh, Topology};
 pub use polygonize::{
-    check_memory, estimate, march_samples, polygonize, Colorer, Estimate, MeshError, MeshSettings,
-    MAX_RESOLUTION,
+    check_memory, estimate, march_samples, polygonize, polygonize_with, Colorer, Estimate,
+    MeshError, MeshSettings, MAX_RESOLUTION,
 };

@@ -15,6 +15,16 @@ pub struct Mesh {
     pub colors: Vec<[f32; 3]>,
     /// Triangles as vertex indices.
     pub triangles: Vec<[u32; 3]>,
+    /// The grid the polygonizer sampled (none for a mesh read from a file):
+    /// the cell size and domain that [`Mesh::check_against`] measures on.
+    pub grid: Option<blobtree_field::Grid>,
+}
+
+impl Mesh {
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
 }
 
 /// Counts and measures of a mesh.

@@ -139,7 +139,8 @@ pub fn check_memory(
 pub type Colorer<'a> = &'a (dyn Fn(DVec3) -> [f32; 3] + Sync);
 
 /// Meshes `F = iso` inside `bounds` with `resolution` samples along the
-/// longest side. `progress(done, total)` counts blocks.
+/// longest side, coloured by `color` when given. `progress(done, total)`
+/// counts blocks. [`polygonize_with`] is the short form.
 pub fn polygonize(
     field: &Field,
     bounds: &Aabb,
@@ -170,7 +171,17 @@ pub fn polygonize(
             out
         })
         .collect();
-    Ok(merge(blocks, color))
+    Ok(Mesh {
+        grid: Some(grid),
+        ..merge(blocks, color)
+    })
+}
+
+/// Meshes `F = iso` with `settings`: inside their bounds (the field's
+/// support when they give none), uncoloured, without progress reports.
+pub fn polygonize_with(field: &Field, settings: &MeshSettings) -> Result<Mesh, MeshError> {
+    let bounds = settings.bounds.unwrap_or_else(|| field.support());
+    polygonize(field, &bounds, settings.resolution, None, &|_, _| {})
 }
 
 /// Joins the blocks in block order, so the mesh is the same for any
@@ -222,6 +233,7 @@ fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
         normals: vec![glam::Vec3::ZERO; vertices],
         colors: Vec::new(),
         triangles: vec![[0; 3]; triangles],
+        grid: None,
     };
     {
         let mut pos_rest = &mut mesh.positions[..];
@@ -696,6 +708,7 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
         positions: out.pos,
         colors: Vec::new(),
         triangles: out.triangles,
+        grid: None,
     };
     Ok(mesh)
 }

@@ -19,4 +19,4 @@ pub use builtin::{builtin, default_scene, forest, BUILTIN_NAMES, INSTANCES, PLAN
 pub use error::SceneError;
 pub use file::{load, parse, Format};
 pub use pov::parse_pov;
-pub use scene::{Camera, Light, Material, MeshSettings, Scene, DEFAULT_MATERIAL, MAX_RESOLUTION};
+pub use scene::{Scene, DEFAULT_MATERIAL};

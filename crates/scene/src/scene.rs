@@ -1,18 +1,15 @@
-//! The scene types. Camera, lights and materials live here until the
-//! tracer crate takes them over.
+//! The scene file's top level: it composes the kernels' own types
+//! (camera, lights and materials from trace, mesh settings from mesh).
 
 use blobtree_field::{BlobTree, Node};
-pub use blobtree_mesh::MeshSettings;
-pub use blobtree_trace::{Camera, Light, Material};
+use blobtree_mesh::MeshSettings;
+use blobtree_trace::{Camera, Light, Material};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Material used by primitives that name none.
 pub const DEFAULT_MATERIAL: &str = "default";
-
-/// Largest mesh resolution (samples per axis) a scene may ask for.
-pub const MAX_RESOLUTION: u32 = 4096;
 
 /// A whole scene file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

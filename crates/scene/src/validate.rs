@@ -1,8 +1,10 @@
 //! Scene-level checks on top of the tree's own: camera, lights,
 //! materials, mesh settings, and that every named material exists.
 
-use crate::{Light, Scene, MAX_RESOLUTION};
+use crate::Scene;
 use blobtree_field::{BlobTree, ModelError};
+use blobtree_mesh::MAX_RESOLUTION;
+use blobtree_trace::Light;
 use glam::DVec3;
 
 fn bad(path: impl Into<String>, message: impl Into<String>) -> ModelError {
@@ -13,11 +15,7 @@ fn bad(path: impl Into<String>, message: impl Into<String>) -> ModelError {
 }
 
 fn finite3(path: &str, v: DVec3) -> Result<(), ModelError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(bad(path, format!("expected finite coordinates, got {v}")))
-    }
+    ModelError::finite3(path, v)
 }
 
 fn in_range(path: &str, v: f64, lo: f64, hi: f64) -> Result<(), ModelError> {

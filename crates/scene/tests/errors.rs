@@ -260,7 +260,9 @@ fn bad_camera_and_mesh_settings_are_refused() {
     let t = edit("iso: 0.5,", "iso: 0.5, mesh: (resolution: 100000),", 0);
     let (_, _, path, msg) = invalid(&t);
     assert_eq!(path, "mesh.resolution");
-    assert!(msg.contains("4096"), "{msg}");
+    // The mesher's own limit, the one limit of the workspace.
+    let max = blobtree_mesh::MAX_RESOLUTION;
+    assert!(msg.contains(&format!("2 to {max} samples")), "{msg}");
 }
 
 #[test]

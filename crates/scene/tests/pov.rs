@@ -87,7 +87,7 @@ fn left_handed_cameras_mirror_the_world() {
     )
     .unwrap();
     assert_eq!(s.camera.position, glam::DVec3::new(0.0, 1.0, 5.0));
-    let blobtree_scene::Light::Point { position, .. } = &s.lights[0] else {
+    let blobtree_trace::Light::Point { position, .. } = &s.lights[0] else {
         panic!()
     };
     assert_eq!(*position, glam::DVec3::new(3.0, 4.0, 5.0));

@@ -1,23 +1,7 @@
-//! Rays and the pinhole camera (right-handed, horizontal field of view).
+//! The pinhole camera (right-handed, horizontal field of view).
 
+use blobtree_field::Ray;
 use glam::DVec3;
-
-/// A ray `P(t) = origin + t · dir`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ray {
-    /// Start point.
-    pub origin: DVec3,
-    /// Direction (not necessarily unit length in transformed spaces).
-    pub dir: DVec3,
-}
-
-impl Ray {
-    /// The point at parameter `t`.
-    #[inline]
-    pub fn at(&self, t: f64) -> DVec3 {
-        self.origin + self.dir * t
-    }
-}
 
 /// A pinhole camera.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,6 +17,19 @@ pub struct Camera {
     pub up: DVec3,
     /// Horizontal field of view in degrees.
     pub fov: f64,
+}
+
+impl Default for Camera {
+    /// Ten units back along −z, looking at the origin, 50° wide: a
+    /// model of a few units across fills the picture.
+    fn default() -> Self {
+        Camera {
+            position: DVec3::new(0.0, 0.0, -10.0),
+            look_at: DVec3::ZERO,
+            up: DVec3::Y,
+            fov: 50.0,
+        }
+    }
 }
 
 #[cfg(feature = "serde")]

@@ -11,11 +11,10 @@
 //! otherwise.
 
 use crate::bounded::{self, Combine, Quadratic, Term, MAX_GROUPS};
-use crate::camera::Ray;
 use crate::intervals::{End, Span, Spans};
 use crate::roots;
 use crate::roots::bernstein::{bernstein_sign, bernstein_variations};
-use blobtree_field::{Aabb, Primitive, QuadraticPiece};
+use blobtree_field::{Aabb, Primitive, QuadraticPiece, Ray};
 use glam::DVec3;
 use obvhs::cwbvh::{builder::build_cwbvh, CwBvh};
 
@@ -190,10 +189,7 @@ impl ExactBlend {
         let mut a = t0;
         let mut w = self.window / ray.dir.length().max(1e-300);
         // Past the bounded supports only unbounded ones are left: one sweep.
-        let last = self
-            .bounded
-            .clip_ray(ray.origin, ray.dir, t0, t1)
-            .map_or(t0, |r| r.1);
+        let last = self.bounded.clip_ray(ray, t0, t1).map_or(t0, |r| r.1);
         loop {
             let b = if a + w >= last { t1 } else { a + w };
             let v = self.sweep(ray, a, b, iso, true, scratch);
@@ -242,7 +238,7 @@ impl ExactBlend {
             }
             if p.opaque {
                 let s = p.prim.support();
-                if let Some((t_in, t_out)) = s.clip_ray(ray.origin, ray.dir, t0, t1) {
+                if let Some((t_in, t_out)) = s.clip_ray(ray, t0, t1) {
                     let seg = Aabb::new(ray.at(t_in), ray.at(t_out));
                     let peak = p.prim.bound(&seg).hi.max(0.0);
                     entries.push((t_in, i as u32, t_out, peak));

@@ -4,9 +4,9 @@
 //! bisection on the inside test then pins down. Exits are found the same
 //! way with fixed steps through the inside, where no distance is known.
 
-use crate::camera::Ray;
 use crate::intervals::{End, Span, Spans};
 use crate::robust::clip_to_box;
+use blobtree_field::Ray;
 use blobtree_field::ShapeLeaf;
 use glam::DVec3;
 

@@ -24,10 +24,10 @@ pub mod roots;
 mod shapes;
 mod tracer;
 
-pub use camera::{Camera, CameraBasis, Ray};
+pub use camera::{Camera, CameraBasis};
 pub use material::{Light, Material};
 pub use render::{
-    render, temp_path, write_atomic, Image, RenderError, RenderSettings, Shading, MAX_SAMPLES,
-    MAX_SIDE,
+    render, render_with_progress, Encoding, Image, RenderError, RenderSettings, Shading,
+    MAX_SAMPLES, MAX_SIDE,
 };
-pub use tracer::{Hit, Tracer};
+pub use tracer::Tracer;

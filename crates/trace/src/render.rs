@@ -3,9 +3,10 @@
 //! contribution, supersampling, rayon over tiles. Every pixel depends only
 //! on its own rays, so the image is the same for any thread count.
 
-use crate::camera::{Camera, Ray};
+use crate::camera::Camera;
 use crate::material::{Light, Material};
 use crate::tracer::Tracer;
+use blobtree_field::{Hit, Ray};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -77,6 +78,33 @@ pub struct Shading {
     pub background: DVec3,
 }
 
+/// How 8-bit colour values encode the linear ones.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Encoding {
+    /// The sRGB transfer curve: what viewers expect.
+    #[default]
+    Srgb,
+    /// Linear values, as POV-Ray writes with `File_Gamma=1.0`.
+    Linear,
+}
+
+impl Default for Shading {
+    /// The default camera, one white light above and behind it on the
+    /// left, the default material, a dark blue background.
+    fn default() -> Self {
+        Shading {
+            camera: Camera::default(),
+            lights: vec![Light::Point {
+                position: DVec3::new(-10.0, 15.0, -15.0),
+                color: DVec3::ONE,
+            }],
+            materials: BTreeMap::new(),
+            default_material: Material::default(),
+            background: DVec3::new(0.1, 0.12, 0.18),
+        }
+    }
+}
+
 /// A rendered image: linear RGB, plus depth (ray t, `inf` on a miss) and
 /// unit normals (zero on a miss) per pixel.
 #[derive(Clone, Debug, PartialEq)]
@@ -118,9 +146,18 @@ impl RenderSettings {
 /// Rows per parallel band.
 const TILE: u32 = 8;
 
-/// Renders the model. `progress` is called with the number of pixels
-/// finished so far, from worker threads.
+/// Renders the model.
 pub fn render(
+    tracer: &Tracer,
+    shading: &Shading,
+    settings: &RenderSettings,
+) -> Result<Image, RenderError> {
+    render_with_progress(tracer, shading, settings, &|_| {})
+}
+
+/// Renders the model, calling `progress` with the number of pixels
+/// finished so far, from worker threads.
+pub fn render_with_progress(
     tracer: &Tracer,
     shading: &Shading,
     settings: &RenderSettings,
@@ -252,7 +289,7 @@ impl<'a> Shader<'a> {
         self.shading.material_at(self.tracer.field(), p)
     }
 
-    fn trace(&self, ray: &Ray, depth: u32) -> (DVec3, Option<crate::Hit>) {
+    fn trace(&self, ray: &Ray, depth: u32) -> (DVec3, Option<Hit>) {
         let Some(hit) = self.tracer.first_hit(ray, 0.0, f64::INFINITY) else {
             return (self.shading.background, None);
         };
@@ -348,8 +385,9 @@ fn to_byte(c: f32) -> u8 {
 }
 
 impl Image {
-    /// 8-bit RGB bytes, sRGB-encoded unless `linear`.
-    pub fn rgb8(&self, linear: bool) -> Vec<u8> {
+    /// 8-bit RGB bytes in `encoding`.
+    pub fn rgb8(&self, encoding: Encoding) -> Vec<u8> {
+        let linear = encoding == Encoding::Linear;
         self.color
             .iter()
             .flat_map(|c| c.map(|v| to_byte(if linear { v } else { srgb(v.clamp(0.0, 1.0)) })))
@@ -363,21 +401,26 @@ impl Image {
         bytes: &[u8],
         color: image::ColorType,
     ) -> Result<(), RenderError> {
-        write_atomic(path, |tmp| {
-            image::save_buffer_with_format(
-                tmp,
-                bytes,
-                self.width,
-                self.height,
-                color,
-                image::ImageFormat::Png,
-            )
-        })
+        let err = |e: std::io::Error| RenderError::Write {
+            path: path.display().to_string(),
+            source: e,
+        };
+        let mut png = std::io::Cursor::new(Vec::new());
+        image::write_buffer_with_format(
+            &mut png,
+            bytes,
+            self.width,
+            self.height,
+            color,
+            image::ImageFormat::Png,
+        )
+        .map_err(|e| err(std::io::Error::other(e)))?;
+        blobtree_field::write_atomic(path, |w| w.write_all(png.get_ref())).map_err(err)
     }
 
-    /// Writes the colour image as PNG, atomically.
-    pub fn write_png(&self, path: &Path, linear: bool) -> Result<(), RenderError> {
-        let bytes = self.rgb8(linear);
+    /// Writes the colour image as an 8-bit PNG, atomically.
+    pub fn write_png(&self, path: &Path, encoding: Encoding) -> Result<(), RenderError> {
+        let bytes = self.rgb8(encoding);
         self.save_png(path, &bytes, image::ColorType::Rgb8)
     }
 
@@ -415,34 +458,4 @@ impl Image {
             .collect();
         self.save_png(path, &bytes, image::ColorType::Rgb8)
     }
-}
-
-/// Writes through a temporary file in the same directory, then renames it
-/// over `path`: an interrupted run never leaves a partial file there.
-pub fn write_atomic(
-    path: &Path,
-    write: impl FnOnce(&Path) -> image::ImageResult<()>,
-) -> Result<(), RenderError> {
-    let err = |e: std::io::Error| RenderError::Write {
-        path: path.display().to_string(),
-        source: e,
-    };
-    let tmp = temp_path(path);
-    if let Err(e) = write(&tmp) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(err(std::io::Error::other(e.to_string())));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        err(e)
-    })
-}
-
-/// The temporary name `write_atomic` uses for `path`.
-pub fn temp_path(path: &Path) -> std::path::PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }

@@ -9,9 +9,9 @@
 //! bound is needed, and a feature thinner than a piece is still caught
 //! because its bounds straddle iso and zero.
 
-use crate::camera::Ray;
 use crate::intervals::{End, Span, Spans};
 use crate::roots::regula_falsi;
+use blobtree_field::Ray;
 use blobtree_field::{Aabb, Field, Interval};
 use glam::DVec3;
 
@@ -201,5 +201,5 @@ impl Walk<'_> {
 
 /// The part of `[t0, t1]` where the ray is inside the box (slab test).
 pub(crate) fn clip_to_box(ray: &Ray, b: &Aabb, t0: f64, t1: f64) -> Option<(f64, f64)> {
-    b.clip_ray(ray.origin, ray.dir, t0, t1)
+    b.clip_ray(ray, t0, t1)
 }

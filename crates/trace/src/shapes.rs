@@ -4,10 +4,10 @@
 //! either inside or outside, which the exact signed distance at the
 //! midpoint decides. Candidates that are not crossings then merge away.
 
-use crate::camera::Ray;
 use crate::intervals::{clean, End, Span, Spans};
 use crate::robust::clip_to_box;
 use crate::roots::{self, quadratic};
+use blobtree_field::Ray;
 use blobtree_field::{poly_along, Shape, ShapeLeaf};
 use glam::DVec3;
 

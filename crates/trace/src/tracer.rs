@@ -3,11 +3,12 @@
 //! transforms that move the ray (shared subtrees stay shared: instancing).
 
 use crate::bounded::MAX_GROUPS;
-use crate::camera::Ray;
 use crate::exact::{ExactBlend, PolyPrim, Scratch};
 use crate::intervals::{self, Span, Spans};
 use crate::robust;
-use blobtree_field::{Aabb, BlobTree, CompileError, Field, Node, Shape, ShapeLeaf};
+use blobtree_field::{
+    Aabb, BlobTree, CompileError, Field, Hit, Node, Ray, RaySurface, Shape, ShapeLeaf,
+};
 use glam::{DAffine3, DMat3};
 use obvhs::cwbvh::{builder::build_cwbvh, CwBvh};
 use std::collections::HashMap;
@@ -108,15 +109,6 @@ pub struct Tracer {
     size: f64,
 }
 
-/// A surface hit.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Hit {
-    /// Ray parameter.
-    pub t: f64,
-    /// Unit outward normal.
-    pub normal: glam::DVec3,
-}
-
 impl Tracer {
     /// Compiles a tree for tracing.
     pub fn new(tree: &BlobTree) -> Result<Tracer, CompileError> {
@@ -181,6 +173,26 @@ impl Tracer {
         }
         let n = n.normalize_or_zero();
         Some(Hit { t, normal: n })
+    }
+}
+
+impl RaySurface for Tracer {
+    fn first_inside(&self, ray: &Ray, t0: f64, t1: f64) -> Option<Hit> {
+        let s = *self.spans(ray, t0, t1).first()?;
+        if s.enter.t <= t0 {
+            return Some(Hit {
+                t: t0,
+                normal: glam::DVec3::ZERO,
+            });
+        }
+        let mut n = s.enter.normal;
+        if n.length_squared() == 0.0 || !n.is_finite() {
+            n = -self.field.gradient(ray.at(s.enter.t));
+        }
+        Some(Hit {
+            t: s.enter.t,
+            normal: n.normalize_or_zero(),
+        })
     }
 }
 

@@ -1,7 +1,8 @@
 //! Ray hits against analytic answers.
 
+use blobtree_field::Ray;
 use blobtree_field::{BlobTree, Node, Potential, Primitive, Skeleton};
-use blobtree_trace::{Ray, Tracer};
+use blobtree_trace::Tracer;
 use glam::DVec3;
 
 fn ball(c: DVec3, pot: Potential, r: f64) -> Node {

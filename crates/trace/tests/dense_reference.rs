@@ -3,8 +3,9 @@
 //! pair and every node type: no missed hits, |Δt| ≤ 1e-6 × scene size.
 
 use blobtree_field::testing::{node_model, pair_model, Rng, NODE_KINDS, SKELETON_KINDS};
+use blobtree_field::Ray;
 use blobtree_field::{BlobTree, Field, ALL_POTENTIALS};
-use blobtree_trace::{Ray, Tracer};
+use blobtree_trace::Tracer;
 use glam::DVec3;
 
 const SAMPLES: usize = 100_000;

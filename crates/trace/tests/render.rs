@@ -1,8 +1,9 @@
 //! Rendering: determinism across thread counts, no shadow acne, normals
 //! from the gradient, colours that follow the primitives, bad settings.
 
+use blobtree_field::Ray;
 use blobtree_field::{BlobTree, Node, Potential, Primitive, Skeleton};
-use blobtree_trace::{render, Camera, Light, Material, Ray, RenderSettings, Shading, Tracer};
+use blobtree_trace::{render, Camera, Encoding, Light, Material, RenderSettings, Shading, Tracer};
 use glam::DVec3;
 use std::collections::BTreeMap;
 
@@ -102,7 +103,7 @@ fn same_bytes_for_any_thread_count() {
             max_depth: 3,
             threads: Some(threads),
         };
-        images.push(render(&tracer, &shading, &s, &|_| {}).unwrap().rgb8(false));
+        images.push(render(&tracer, &shading, &s).unwrap().rgb8(Encoding::Srgb));
     }
     assert_eq!(images[0], images[1]);
     assert_eq!(images[0], images[2]);
@@ -119,7 +120,7 @@ fn atoms_keep_their_colours() {
         max_depth: 0,
         threads: Some(1),
     };
-    let img = render(&tracer, &shading, &s, &|_| {}).unwrap();
+    let img = render(&tracer, &shading, &s).unwrap();
     // Pixels over the left atom are red-dominant, over the right blue.
     let px = |x: u32, y: u32| img.color[(y * 120 + x) as usize];
     let cam = shading.camera.basis();
@@ -229,7 +230,7 @@ fn impossible_settings_are_refused() {
             ..Default::default()
         },
     ] {
-        let e = render(&tracer, &shading, &s, &|_| {}).unwrap_err();
+        let e = render(&tracer, &shading, &s).unwrap_err();
         assert!(e.to_string().starts_with("invalid render settings"), "{e}");
     }
 }

@@ -8,8 +8,9 @@
 //! traces), so both see the very same field.
 
 use blobtree_field::testing::{pair_model, Rng, SKELETON_KINDS};
+use blobtree_field::Ray;
 use blobtree_field::{BlobTree, Field, Node, Warp, ALL_POTENTIALS};
-use blobtree_trace::{Ray, Tracer};
+use blobtree_trace::Tracer;
 use std::sync::Arc;
 
 const SAMPLES: usize = 20_000;

@@ -4,8 +4,10 @@
 //! The flat variant bakes every instance's transform into its primitives:
 //! the same surface with nothing shared, to measure what instancing saves.
 
-use crate::{Camera, Light, Material, MeshSettings, Scene};
+use crate::Scene;
 use blobtree_field::{Aabb, Node, Potential, Primitive, Shape, ShapeLeaf, Skeleton, Transform};
+use blobtree_mesh::MeshSettings;
+use blobtree_trace::{Camera, Light, Material};
 use glam::{DAffine3, DQuat, DVec3};
 use std::collections::BTreeMap;
 use std::sync::Arc;

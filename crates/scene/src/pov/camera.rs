@@ -3,7 +3,7 @@
 use super::expr::{Cursor, Result};
 use super::parser::transform;
 use super::texture::colour;
-use crate::{Camera, Light};
+use blobtree_trace::{Camera, Light};
 use glam::DVec3;
 
 #[derive(Default)]

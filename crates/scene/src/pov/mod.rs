@@ -79,14 +79,14 @@ impl TexSpec {
     /// Blinn highlight of exponent 1/roughness (default 0.05), `phong` a
     /// Phong one of `phong_size` (default 40), about a Blinn exponent 4×
     /// as large. POV-Ray's defaults: black pigment, ambient 0.1, diffuse 0.6.
-    fn material(&self) -> crate::Material {
+    fn material(&self) -> blobtree_trace::Material {
         let f = &self.finish;
         let (specular, shininess) = match (f.specular, f.phong) {
             (Some(s), _) if s > 0.0 => (s, 1.0 / f.roughness.unwrap_or(0.05)),
             (_, Some(p)) if p > 0.0 => (p, 4.0 * f.phong_size.unwrap_or(40.0)),
             _ => (0.0, 20.0),
         };
-        crate::Material {
+        blobtree_trace::Material {
             color: self.pigment.unwrap_or(DVec3::ZERO),
             ambient: f.ambient.unwrap_or(0.1),
             diffuse: f.diffuse.unwrap_or(0.6),
