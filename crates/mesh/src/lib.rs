@@ -10,7 +10,6 @@ mod io;
 mod mesh;
 mod polygonize;
 mod read;
-mod refine;
 
 pub use check::{check, random_rays, CheckReport, MeshBvh, GRAZING_COS, SHEET_CELLS};
 pub use io::Format;

@@ -1,0 +1,195 @@
+//! Sparse marching cubes: the grid is cut into blocks, a block whose field
+//! bound cannot straddle iso is skipped, and the others are sampled through
+//! the field crate's block evaluator ([`Field::block`]). Vertices sit on the true surface (refined
+//! along each crossed edge), one per grid edge, shared by its triangles.
+//! Grid points on the domain's faces count as outside, so shapes cut by
+//! the domain are closed there. Blocks run in parallel and merge in order:
+//! the mesh is the same for any thread count.
+//!
+//! `settings` holds what may be asked and the estimate, `block` one block's
+//! sampling, crossings, vertices and cells, `refine` vertex placement, and
+//! `merge` the join.
+
+mod block;
+mod merge;
+mod refine;
+mod settings;
+
+pub use settings::{check_memory, estimate, Estimate, MeshError, MeshSettings, MAX_RESOLUTION};
+
+use crate::cases::{case, joined_faces, Case, CORNERS, EDGES};
+use crate::Mesh;
+use blobtree_field::{Aabb, Field, Grid};
+use block::{block, Scratch};
+use glam::{DVec3, UVec3};
+use merge::{merge, BlockOut};
+use rayon::prelude::*;
+use settings::check_settings;
+use std::collections::HashMap;
+
+/// Cells per block side.
+const BLOCK: u32 = 16;
+
+/// Per-vertex colour, from the caller (materials live above this crate).
+pub type Colorer<'a> = &'a (dyn Fn(DVec3) -> [f32; 3] + Sync);
+
+/// Meshes `F = iso` inside `bounds` with `resolution` samples along the
+/// longest side, coloured by `color` when given. `progress(done, total)`
+/// counts blocks. [`polygonize_with`] is the short form.
+pub fn polygonize(
+    field: &Field,
+    bounds: &Aabb,
+    resolution: u32,
+    color: Option<Colorer<'_>>,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Mesh, MeshError> {
+    check_settings(bounds, resolution)?;
+    let grid = Grid::covering(bounds, resolution);
+    let cells = grid.dims - UVec3::ONE;
+    let nb = UVec3::new(
+        cells.x.div_ceil(BLOCK),
+        cells.y.div_ceil(BLOCK),
+        cells.z.div_ceil(BLOCK),
+    );
+    let total = (nb.x * nb.y * nb.z) as usize;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let blocks: Vec<BlockOut> = (0..total)
+        .into_par_iter()
+        .map_init(Scratch::default, |scratch, b| {
+            let b = b as u32;
+            let bi = UVec3::new(b % nb.x, (b / nb.x) % nb.y, b / (nb.x * nb.y));
+            let lo = bi * BLOCK;
+            let hi = (lo + UVec3::splat(BLOCK)).min(cells);
+            let out = block(field, &grid, lo, hi, scratch);
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(n, total);
+            out
+        })
+        .collect();
+    Ok(Mesh {
+        grid: Some(grid),
+        ..merge(blocks, color)
+    })
+}
+
+/// Meshes `F = iso` with `settings`: inside their bounds (the field's
+/// support when they give none), uncoloured, without progress reports.
+pub fn polygonize_with(field: &Field, settings: &MeshSettings) -> Result<Mesh, MeshError> {
+    let bounds = settings.bounds.unwrap_or_else(|| field.support());
+    polygonize(field, &bounds, settings.resolution, None, &|_, _| {})
+}
+
+/// Emits a case's triangles: `edge` gives the vertex on a cell edge,
+/// `centre` makes the centre vertex of a loop (given its loop vertices).
+#[inline]
+fn emit(
+    cs: &Case,
+    out: &mut BlockOut,
+    mut edge: impl FnMut(u8, &mut BlockOut) -> u32,
+    mut centre: impl FnMut(&mut BlockOut, &[u32]) -> u32,
+) {
+    let centres: Vec<u32> = cs
+        .centres
+        .iter()
+        .map(|lp| {
+            let vs: Vec<u32> = lp.iter().map(|&e| edge(e, out)).collect();
+            centre(out, &vs)
+        })
+        .collect();
+    for tri in &cs.triangles {
+        let mut v = |e: u8| {
+            if e < 12 {
+                edge(e, out)
+            } else {
+                centres[(e - 12) as usize]
+            }
+        };
+        let t = [v(tri[0]), v(tri[1]), v(tri[2])];
+        out.triangles.push(t);
+    }
+}
+
+/// Marching cubes over sampled values (x fastest, `dims` per axis) at unit
+/// spacing, with vertices linearly interpolated along the edges. Points on
+/// the grid's faces count as outside, as in [`polygonize`]. For sampled
+/// volumes and for testing the case table on chosen values.
+pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, MeshError> {
+    if dims.min_element() < 2 || values.len() != (dims.x * dims.y * dims.z) as usize {
+        return Err(MeshError::Settings(format!(
+            "{} values do not fill a {dims} grid",
+            values.len()
+        )));
+    }
+    let idx = |p: UVec3| (p.x + dims.x * (p.y + dims.y * p.z)) as usize;
+    let last = dims - UVec3::ONE;
+    let on_face = |p: UVec3| p.cmpeq(UVec3::ZERO).any() || p.cmpeq(last).any();
+    let val = |p: UVec3| {
+        if on_face(p) {
+            values[idx(p)].min(iso) - 1.0
+        } else {
+            values[idx(p)]
+        }
+    };
+    let mut out = BlockOut::default();
+    let mut seen: HashMap<u64, u32> = HashMap::new();
+    for k in 0..last.z {
+        for j in 0..last.y {
+            for i in 0..last.x {
+                let mut mask = 0u8;
+                let mut cv = [0.0; 8];
+                for (c, o) in CORNERS.iter().enumerate() {
+                    let p = UVec3::new(
+                        i + u32::from(o[0]),
+                        j + u32::from(o[1]),
+                        k + u32::from(o[2]),
+                    );
+                    cv[c] = val(p);
+                    if cv[c] > iso {
+                        mask |= 1 << c;
+                    }
+                }
+                if mask == 0 || mask == 255 {
+                    continue;
+                }
+                let cs = case(mask, joined_faces(&cv, iso));
+                let mut edge = |e: u8, out: &mut BlockOut| -> u32 {
+                    let [ca, cb] = EDGES[e as usize];
+                    let (va, vb) = (cv[ca as usize], cv[cb as usize]);
+                    let oa = CORNERS[ca as usize];
+                    let pa = UVec3::new(
+                        i + u32::from(oa[0]),
+                        j + u32::from(oa[1]),
+                        k + u32::from(oa[2]),
+                    );
+                    let key = idx(pa) as u64 * 3 + u64::from(e / 4);
+                    *seen.entry(key).or_insert_with(|| {
+                        let ob = CORNERS[cb as usize];
+                        let pb = UVec3::new(
+                            i + u32::from(ob[0]),
+                            j + u32::from(ob[1]),
+                            k + u32::from(ob[2]),
+                        );
+                        let t = ((va - iso) / (va - vb)).clamp(1e-7, 1.0 - 1e-7);
+                        let (xa, xb) = (pa.as_dvec3(), pb.as_dvec3());
+                        out.pos.push(xa + (xb - xa) * t);
+                        out.pos.len() as u32 - 1
+                    })
+                };
+                emit(cs, &mut out, &mut edge, |out, lp| {
+                    let c =
+                        lp.iter().map(|&v| out.pos[v as usize]).sum::<DVec3>() / lp.len() as f64;
+                    out.pos.push(c);
+                    out.pos.len() as u32 - 1
+                });
+            }
+        }
+    }
+    let mesh = Mesh {
+        normals: vec![glam::Vec3::ZERO; out.pos.len()],
+        positions: out.pos,
+        colors: Vec::new(),
+        triangles: out.triangles,
+        grid: None,
+    };
+    Ok(mesh)
+}

@@ -1,0 +1,124 @@
+//! What a polygonization may be asked, refused before any work: the
+//! settings, their limits, and the size estimate behind the memory check.
+
+use blobtree_field::{Aabb, Field};
+use rayon::prelude::*;
+
+/// Polygonizer settings, as scene files give them.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct MeshSettings {
+    /// Box to mesh; the field's support when absent.
+    pub bounds: Option<Aabb>,
+    /// Samples per axis along the longest side.
+    pub resolution: u32,
+}
+
+impl Default for MeshSettings {
+    fn default() -> Self {
+        MeshSettings {
+            bounds: None,
+            resolution: 128,
+        }
+    }
+}
+
+/// Largest resolution accepted (samples along the longest side).
+pub const MAX_RESOLUTION: u32 = 16384;
+
+/// Why a mesh could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    /// Impossible settings, refused before any work.
+    #[error("invalid mesh settings: {0}")]
+    Settings(String),
+    /// The mesh would not fit in memory.
+    #[error("resolution {resolution} needs about {needed_mib} MiB but {available_mib} MiB are available; the largest resolution that fits is about {max_resolution}")]
+    TooLarge {
+        /// The resolution asked for.
+        resolution: u32,
+        /// Estimated memory need.
+        needed_mib: u64,
+        /// Memory available.
+        available_mib: u64,
+        /// The largest resolution estimated to fit.
+        max_resolution: u32,
+    },
+}
+
+/// An estimate of a polygonization's size, made before any work.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Estimate {
+    /// Expected triangles.
+    pub triangles: u64,
+    /// Expected peak memory in bytes.
+    pub bytes: u64,
+}
+
+/// Bytes per output triangle: indices, half a vertex (position, normal,
+/// colour), the edge map entry, and the per-block buffers.
+const BYTES_PER_TRIANGLE: u64 = 160;
+/// Coarse cells per axis for the estimate.
+const COARSE: u32 = 16;
+
+pub(super) fn check_settings(bounds: &Aabb, resolution: u32) -> Result<(), MeshError> {
+    if !bounds.is_finite() || bounds.min.cmpge(bounds.max).any() {
+        return Err(MeshError::Settings(format!(
+            "bounds must be finite with min < max, got {bounds:?}"
+        )));
+    }
+    if !(2..=MAX_RESOLUTION).contains(&resolution) {
+        return Err(MeshError::Settings(format!(
+            "resolution {resolution} must be between 2 and {MAX_RESOLUTION} samples per axis"
+        )));
+    }
+    Ok(())
+}
+
+/// Estimates triangles and memory from the cells of a coarse grid that can
+/// hold surface (their field bound straddles iso): the surface's cell count
+/// grows with the square of the resolution.
+pub fn estimate(field: &Field, bounds: &Aabb, resolution: u32) -> Result<Estimate, MeshError> {
+    check_settings(bounds, resolution)?;
+    // The octree's first two levels split the work: 64 boxes in parallel,
+    // the same cells as one descent.
+    let quarter: Vec<Aabb> = bounds.octants().iter().flat_map(|o| o.octants()).collect();
+    let cells: u64 = quarter
+        .par_iter()
+        .map(|b| {
+            let mut n = 0u64;
+            field.surface_cells(b, COARSE.trailing_zeros() - 2, &mut |_| n += 1);
+            n
+        })
+        .sum();
+    let scale = f64::from(resolution) / f64::from(COARSE);
+    let triangles = (cells as f64 * 3.5 * scale * scale) as u64;
+    Ok(Estimate {
+        triangles,
+        bytes: triangles * BYTES_PER_TRIANGLE + (64 << 20),
+    })
+}
+
+/// Refuses a resolution whose estimate exceeds `available` bytes, naming
+/// the largest that would fit.
+pub fn check_memory(
+    field: &Field,
+    bounds: &Aabb,
+    resolution: u32,
+    available: u64,
+) -> Result<Estimate, MeshError> {
+    let e = estimate(field, bounds, resolution)?;
+    if e.bytes > available {
+        let fixed = 64u64 << 20;
+        let ratio =
+            (available.saturating_sub(fixed) as f64 / (e.bytes - fixed).max(1) as f64).sqrt();
+        return Err(MeshError::TooLarge {
+            resolution,
+            needed_mib: e.bytes >> 20,
+            available_mib: available >> 20,
+            max_resolution: ((f64::from(resolution) * ratio) as u32).max(2),
+        });
+    }
+    Ok(e)
+}
