@@ -8,6 +8,7 @@
 //! a fixed side, chained into loops around the cube, and each loop is
 //! fanned into triangles wound counter-clockwise seen from outside.
 
+use glam::DVec3;
 use std::sync::OnceLock;
 
 /// Corner `i` of the unit cell sits at `(i & 1, (i >> 1) & 1, (i >> 2) & 1)`.
@@ -179,40 +180,19 @@ fn edge_faces(e: u8) -> u8 {
     bits
 }
 
-fn pos(c: u8) -> [f64; 3] {
-    CORNERS[c as usize].map(f64::from)
+fn pos(c: u8) -> DVec3 {
+    DVec3::from(CORNERS[c as usize].map(f64::from))
 }
 
-fn mid(e: u8) -> [f64; 3] {
+fn mid(e: u8) -> DVec3 {
     let [a, b] = EDGES[e as usize];
-    let (p, q) = (pos(a), pos(b));
-    [
-        0.5 * (p[0] + q[0]),
-        0.5 * (p[1] + q[1]),
-        0.5 * (p[2] + q[2]),
-    ]
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    0.5 * (pos(a) + pos(b))
 }
 
 /// The six faces with their outward normals.
-fn faces() -> [([u8; 4], [f64; 3]); 6] {
+fn faces() -> [([u8; 4], DVec3); 6] {
     std::array::from_fn(|f| {
-        let mut n = [0.0; 3];
+        let mut n = DVec3::ZERO;
         n[f / 2] = if f % 2 == 1 { 1.0 } else { -1.0 };
         (FACES[f], n)
     })
@@ -246,17 +226,14 @@ fn triangles(mask: u8, joined: u8) -> Case {
                 }
             }
         }
-        let centre = {
-            let ps = corners.map(pos);
-            [0, 1, 2].map(|k| ps.iter().map(|p| p[k]).sum::<f64>() / 4.0)
-        };
+        let centre = corners.map(pos).iter().sum::<DVec3>() / 4.0;
         for (a, b, c) in segs {
             let (p, q) = (mid(a), mid(b));
-            let m = cross(n, sub(q, p));
+            let m = n.cross(q - p);
             // A point on the inside of the segment: its corner when that is
             // inside, else (an outside corner cut off) the face centre.
             let r = if inside(c) { pos(c) } else { centre };
-            let (from, to) = if dot(sub(r, p), m) > 0.0 {
+            let (from, to) = if (r - p).dot(m) > 0.0 {
                 (a, b)
             } else {
                 (b, a)
@@ -356,8 +333,8 @@ mod tests {
         let t = &table()[1].triangles;
         assert_eq!(t.len(), 1);
         let [a, b, c] = t[0].map(mid);
-        let n = cross(sub(b, a), sub(c, a));
-        assert!(dot(n, [1.0, 1.0, 1.0]) > 0.0, "{n:?}");
+        let n = (b - a).cross(c - a);
+        assert!(n.dot(DVec3::ONE) > 0.0, "{n:?}");
     }
 
     /// Over the cell's own faces: every directed cell-surface edge of the
