@@ -233,11 +233,7 @@ fn triangles(mask: u8, joined: u8) -> Case {
             // A point on the inside of the segment: its corner when that is
             // inside, else (an outside corner cut off) the face centre.
             let r = if inside(c) { pos(c) } else { centre };
-            let (from, to) = if (r - p).dot(m) > 0.0 {
-                (a, b)
-            } else {
-                (b, a)
-            };
+            let (from, to) = if (r - p).dot(m) > 0.0 { (a, b) } else { (b, a) };
             next[from as usize] = to;
         }
     }

@@ -1,8 +1,8 @@
 //! `blob { ... }`: threshold, sphere / cylinder / legacy components.
 
-use super::expr::{Cursor, Result};
+use super::cursor::{Cursor, Result};
 use super::lexer::Pos;
-use super::parser::{material_name, modifier, transformed, Mods, State};
+use super::state::{material_name, modifier, transformed, Mods, State};
 use blobtree_field::{BlobTree, Node, Potential, Primitive, Skeleton};
 use glam::{DMat3, DVec3};
 use std::sync::Arc;

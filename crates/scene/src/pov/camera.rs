@@ -1,8 +1,8 @@
 //! `camera`, `light_source` and `global_settings`.
 
-use super::expr::{Cursor, Result};
-use super::parser::transform;
+use super::cursor::{Cursor, Result};
 use super::texture::colour;
+use super::transform::transform;
 use blobtree_trace::{Camera, Light};
 use glam::DVec3;
 

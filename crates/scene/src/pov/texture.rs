@@ -1,7 +1,7 @@
 //! Colours, pigments, finishes and textures.
 
-use super::expr::{Cursor, Result};
-use super::{Declared, FinishSpec, TexSpec};
+use super::cursor::{Cursor, Result};
+use super::values::{Declared, FinishSpec, TexSpec};
 use glam::DVec3;
 
 /// `color rgb <r, g, b>`, `rgb v`, `color v`, or a declared colour.
