@@ -14,12 +14,12 @@ impl Field {
 
     /// Analytic gradient at `x`.
     pub fn gradient(&self, x: DVec3) -> DVec3 {
-        self.tape.value_gradient(self.tape.root, x).1
+        self.tape.value_and_gradient(self.tape.root, x).1
     }
 
     /// Value and analytic gradient at `x`.
     pub fn value_and_gradient(&self, x: DVec3) -> (f64, DVec3) {
-        self.tape.value_gradient(self.tape.root, x)
+        self.tape.value_and_gradient(self.tape.root, x)
     }
 
     /// Values at many points: `out[i] = value(points[i])`, bit for bit.
@@ -66,20 +66,20 @@ impl Tape {
         }
     }
 
-    fn item_value_gradient(&self, it: Item, x: DVec3) -> (f64, DVec3) {
+    fn item_value_and_gradient(&self, it: Item, x: DVec3) -> (f64, DVec3) {
         match it {
             Item::Prim(i) => {
                 let p = &self.prims[i as usize];
                 (p.value(x), p.gradient(x))
             }
-            Item::Node(i) => self.value_gradient(i, x),
+            Item::Node(i) => self.value_and_gradient(i, x),
         }
     }
 
-    pub(crate) fn value_gradient(&self, id: u32, x: DVec3) -> (f64, DVec3) {
+    pub(crate) fn value_and_gradient(&self, id: u32, x: DVec3) -> (f64, DVec3) {
         match &self.nodes[id as usize].op {
             Op::Const(c) => (*c, DVec3::ZERO),
-            Op::Shape(s) => self.shapes[*s as usize].value_gradient(x, self.iso),
+            Op::Shape(s) => self.shapes[*s as usize].value_and_gradient(x, self.iso),
             Op::Nary {
                 kind: Nary::Blend,
                 start,
@@ -90,7 +90,7 @@ impl Tape {
                 self.items[*start as usize..*end as usize].iter().fold(
                     (0.0, DVec3::ZERO),
                     |(v, g), &it| {
-                        let (a, b) = self.item_value_gradient(it, x);
+                        let (a, b) = self.item_value_and_gradient(it, x);
                         (v + a, g + b)
                     },
                 )
@@ -101,18 +101,18 @@ impl Tape {
                 let items = &self.items[*start as usize..*end as usize];
                 let vg: Vec<(f64, DVec3)> = items
                     .iter()
-                    .map(|&it| self.item_value_gradient(it, x))
+                    .map(|&it| self.item_value_and_gradient(it, x))
                     .collect();
                 combine_gradient(*kind, &vg, self.iso)
             }
             Op::Transform {
                 inv, grad, child, ..
             } => {
-                let (v, g) = self.value_gradient(*child, inv.transform_point3(x));
+                let (v, g) = self.value_and_gradient(*child, inv.transform_point3(x));
                 (v, *grad * g)
             }
             Op::Warp { warp, child } => {
-                let (v, g) = self.value_gradient(*child, warp.inverse(x));
+                let (v, g) = self.value_and_gradient(*child, warp.inverse(x));
                 (v, warp.inverse_jacobian(x).transpose() * g)
             }
         }

@@ -15,9 +15,6 @@
 //!
 //! The surface is `F(x) = iso`, inside where `F > iso`.
 
-// Lets `testing.rs` name this crate the same way from inside and from tests.
-extern crate self as blobtree_field;
-
 mod aabb;
 mod algebraic;
 mod atomic;
@@ -40,9 +37,6 @@ mod skeleton;
 mod slope;
 mod superquadric;
 mod surface;
-#[cfg(feature = "testing")]
-#[doc(hidden)]
-pub mod testing;
 mod tree;
 mod validate;
 mod warp;

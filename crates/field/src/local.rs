@@ -484,7 +484,7 @@ impl BlockField {
                     combine_gradient(*kind, &vg, t.iso)
                 }
             }
-            Core::Node(id) => t.value_gradient(*id, local),
+            Core::Node(id) => t.value_and_gradient(*id, local),
         };
         for w in self.wraps.iter().rev() {
             match w {

@@ -401,7 +401,7 @@ impl ShapeLeaf {
     }
 
     /// Value and gradient of the field.
-    pub fn value_gradient(&self, x: DVec3, iso: f64) -> (f64, DVec3) {
+    pub fn value_and_gradient(&self, x: DVec3, iso: f64) -> (f64, DVec3) {
         let w = self.clamp_width();
         let d = self.shape.distance(x);
         let g = if d.abs() < w {

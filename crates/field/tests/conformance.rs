@@ -2,11 +2,8 @@
 //! batch form and its pruned views must agree on values, gradients and
 //! bounds, for every skeleton × potential pair and every node type.
 
-#[path = "../src/testing.rs"]
-mod common;
-
 use blobtree_field::{Aabb, BlobTree, Field, Interval, Reference, ALL_POTENTIALS};
-use common::{node_model, pair_model, Rng, NODE_KINDS, SKELETON_KINDS};
+use blobtree_testing::{node_model, pair_model, Rng, NODE_KINDS, SKELETON_KINDS};
 use glam::DVec3;
 
 /// What every evaluator offers.

@@ -53,11 +53,11 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spa
     match *s {
         Shape::Sphere { center, radius } => {
             let w = o - center;
-            cand.extend(quadratic(
-                d.dot(d),
-                2.0 * w.dot(d),
+            cand.extend(quadratic(&[
                 w.dot(w) - radius * radius,
-            ));
+                2.0 * w.dot(d),
+                d.dot(d),
+            ]));
         }
         Shape::Box { min, max } => {
             for axis in [DVec3::X, DVec3::Y, DVec3::Z] {
@@ -73,7 +73,7 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spa
             let v = d - u * d.dot(u);
             let qa = v.dot(v);
             if qa > 1e-24 * d.dot(d) {
-                cand.extend(quadratic(qa, 2.0 * w.dot(v), w.dot(w) - radius * radius));
+                cand.extend(quadratic(&[w.dot(w) - radius * radius, 2.0 * w.dot(v), qa]));
             }
         }
         Shape::Cone {
@@ -98,7 +98,7 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spa
             let qb = 2.0 * (w.dot(v) - k * hd * r0);
             let qc = w.dot(w) - r0 * r0;
             if qa.abs() > 1e-24 * d.dot(d) || qb != 0.0 {
-                cand.extend(quadratic(qa, qb, qc));
+                cand.extend(quadratic(&[qc, qb, qa]));
             }
         }
         Shape::Torus { major, minor } => {

@@ -2,9 +2,9 @@
 //! ray, then bisection) for random models of every skeleton × potential
 //! pair and every node type: no missed hits, |Δt| ≤ 1e-6 × scene size.
 
-use blobtree_field::testing::{node_model, pair_model, Rng, NODE_KINDS, SKELETON_KINDS};
 use blobtree_field::Ray;
 use blobtree_field::{BlobTree, Field, ALL_POTENTIALS};
+use blobtree_testing::{node_model, pair_model, Rng, NODE_KINDS, SKELETON_KINDS};
 use blobtree_trace::Tracer;
 use glam::DVec3;
 

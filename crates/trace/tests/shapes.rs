@@ -2,9 +2,9 @@
 //! against point membership along 10⁴ random rays, normals against
 //! central differences, and no self-hits (acne) from spawned rays.
 
-use blobtree_field::testing::{exact_shape_kinds, random_shape_node, shape, shape_csg_model, Rng};
 use blobtree_field::Ray;
 use blobtree_field::{Aabb, BlobTree, Node, Quadric, Shape, ShapeLeaf, Term};
+use blobtree_testing::{exact_shape_kinds, random_shape_node, shape, shape_csg_model, Rng};
 use blobtree_trace::Tracer;
 use glam::DVec3;
 

@@ -7,9 +7,9 @@
 //! blend in a twist of rate 0 (the identity, which only the robust walk
 //! traces), so both see the very same field.
 
-use blobtree_field::testing::{pair_model, Rng, SKELETON_KINDS};
 use blobtree_field::Ray;
 use blobtree_field::{BlobTree, Field, Node, Warp, ALL_POTENTIALS};
+use blobtree_testing::{pair_model, Rng, SKELETON_KINDS};
 use blobtree_trace::Tracer;
 use std::sync::Arc;
 

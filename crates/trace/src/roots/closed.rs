@@ -5,8 +5,14 @@
 
 use std::f64::consts::PI;
 
+/// Real roots of `c[0] + c[1] x + c[2] x²`, ascending (coefficients lowest
+/// first, as for [`cubic`] and [`quartic`]).
+pub fn quadratic(c: &[f64]) -> Vec<f64> {
+    abc(c[2], c[1], c[0])
+}
+
 /// Real roots of `a x² + b x + c`.
-pub fn quadratic(a: f64, b: f64, c: f64) -> Vec<f64> {
+fn abc(a: f64, b: f64, c: f64) -> Vec<f64> {
     if a == 0.0 {
         return if b == 0.0 { vec![] } else { vec![-c / b] };
     }
@@ -33,7 +39,7 @@ pub fn quadratic(a: f64, b: f64, c: f64) -> Vec<f64> {
 /// Real roots of `c[0] + c[1] x + c[2] x² + c[3] x³`.
 pub fn cubic(c: &[f64]) -> Vec<f64> {
     if c[3] == 0.0 {
-        return quadratic(c[2], c[1], c[0]);
+        return abc(c[2], c[1], c[0]);
     }
     let (a, b, cc) = (c[2] / c[3], c[1] / c[3], c[0] / c[3]);
     let q = (a * a - 3.0 * b) / 9.0;
@@ -80,7 +86,7 @@ pub fn quartic(c: &[f64]) -> Vec<f64> {
     let mut ys = Vec::with_capacity(4);
     if q.abs() <= 1e-14 * scale * scale.sqrt() {
         // Biquadratic: z = y².
-        for z in quadratic(1.0, p, r) {
+        for z in abc(1.0, p, r) {
             if z >= 0.0 {
                 let s = z.sqrt();
                 ys.push(s);
@@ -96,8 +102,8 @@ pub fn quartic(c: &[f64]) -> Vec<f64> {
         if m > 0.0 {
             let s = (2.0 * m).sqrt();
             let t = q / (2.0 * s);
-            ys.extend(quadratic(1.0, s, p / 2.0 + m - t));
-            ys.extend(quadratic(1.0, -s, p / 2.0 + m + t));
+            ys.extend(abc(1.0, s, p / 2.0 + m - t));
+            ys.extend(abc(1.0, -s, p / 2.0 + m + t));
         }
     }
     let mut v: Vec<f64> = ys.into_iter().map(|y| y - shift).collect();

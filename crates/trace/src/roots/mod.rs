@@ -105,7 +105,7 @@ pub fn polished_roots(c: &[f64], a: f64, b: f64) -> Vec<f64> {
     }
     let mut roots: Vec<f64> = match n {
         1 => vec![-c[0] / c[1]],
-        2 => quadratic(c[2], c[1], c[0]),
+        2 => quadratic(c),
         3 => cubic(c),
         4 => quartic(c),
         _ => laguerre_all(c)

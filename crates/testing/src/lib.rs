@@ -1,7 +1,7 @@
-//! Random models for tests: every skeleton × potential pair and every node
-//! type, from a fixed seed. Behind the `testing` feature; the field crate's
-//! own tests include this file directly.
-#![allow(dead_code, missing_docs)]
+//! Random models for the workspace's tests: every skeleton × potential
+//! pair and every node type, from a fixed seed. A dev-dependency only
+//! (`publish = false`).
+#![allow(missing_docs)]
 
 use blobtree_field::{
     Aabb, BlobTree, Node, Potential, Primitive, Quadric, Shape, ShapeLeaf, Skeleton, Term,
