@@ -101,13 +101,15 @@ fn data_scenes_load_compile_and_cover_every_kind() {
 /// The gallery scenes render (mostly covered) and mesh closed.
 #[test]
 fn shape_galleries_render_and_mesh() {
-    gallery("shapes", 96 * 54 / 2, 5_000);
-    gallery("superquadrics", 96 * 54 / 5, 5_000);
-    gallery("fractals", 96 * 54 / 3, 500);
-    gallery("villarceau", 96 * 54 / 4, 2_000);
+    // Pixels on the model at 96x54; triangles, components and Euler
+    // characteristic at 64: deterministic, so pinned.
+    gallery("shapes", 5184, (19126, 8, -4));
+    gallery("superquadrics", 1398, (9604, 15, 26));
+    gallery("fractals", 3137, (716, 4, 8));
+    gallery("villarceau", 2182, (2472, 135, 268));
 }
 
-fn gallery(name: &str, min_hits: usize, min_triangles: usize) {
+fn gallery(name: &str, want_hits: usize, want_mesh: (usize, usize, i64)) {
     use blobtree::trace::{render, RenderSettings, Tracer};
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("data/scenes/{name}.ron"));
     let scene = blobtree::scene::load(&path).unwrap();
@@ -121,13 +123,13 @@ fn gallery(name: &str, min_hits: usize, min_triangles: usize) {
     };
     let img = render(&tracer, &scene.shading(), &settings).unwrap();
     let hits = img.depth.iter().filter(|d| d.is_finite()).count();
-    assert!(hits > min_hits, "{name}: {hits} hits");
+    assert_eq!(hits, want_hits, "{name}");
     let field = tracer.field();
     let bounds = scene.mesh.bounds.unwrap_or(field.support());
     let mesh = blobtree::mesh::polygonize(field, &bounds, 64, None, &|_, _| {}).unwrap();
     let t = mesh.topology();
     assert!(t.is_closed_manifold(), "{name}: {t:?}");
-    assert!(t.triangles > min_triangles, "{name}: {t:?}");
+    assert_eq!((t.triangles, t.components, t.euler), want_mesh, "{name}");
 }
 
 fn collect_warps(n: &blobtree::Node, out: &mut BTreeSet<&'static str>) {

@@ -34,11 +34,12 @@ fn instanced_and_flattened_forests_render_the_same_bytes() {
     )
     .unwrap();
     let hits = a.depth.iter().filter(|d| d.is_finite()).count();
-    assert!(hits > 160 * 90 / 2, "{hits}");
+    assert_eq!(hits, 13920);
     assert_eq!(a.rgb8(Encoding::Linear), b.rgb8(Encoding::Linear));
     // Shared plants: 300 instances of at most 60 distinct subtrees.
     let stats = inst.blob_tree().stats();
-    assert!(stats.shared_subtrees <= blobtree::scene::PLANTS && stats.shared_subtrees > 40);
+    const { assert!(blobtree::scene::PLANTS >= 57) };
+    assert_eq!(stats.shared_subtrees, 57);
 }
 
 #[test]
@@ -85,7 +86,7 @@ fn the_top_level_bvh_finds_what_plain_unions_find() {
             );
         }
     }
-    assert!(hits > 500, "{hits}");
+    assert_eq!(hits, 1566);
 }
 
 #[test]
@@ -96,5 +97,10 @@ fn the_instanced_forest_meshes_closed() {
     let mesh = blobtree::mesh::polygonize(&field, &bounds, 128, None, &|_, _| {}).unwrap();
     let t = mesh.topology();
     assert!(t.is_closed_manifold(), "{t:?}");
-    assert!(t.components > 60, "{t:?}");
+    // The mesh is deterministic: its counts are pinned.
+    assert_eq!(
+        (t.components, t.euler, t.triangles, t.vertices),
+        (159, 90, 90312, 45246),
+        "{t:?}"
+    );
 }

@@ -23,7 +23,10 @@ fn blobs_n100_mesh_matches_the_traced_surface() {
     let r = mesh.check_against(&tracer, &rays).unwrap();
     println!("{r:?}, silhouette {:.4} %", r.silhouette_fraction() * 100.0);
     assert!(r.topology.is_closed_manifold());
-    assert!(r.compared > 10_000, "{r:?}");
+    assert_eq!(
+        (r.compared, r.grazing, r.topology.triangles),
+        (16624, 106, 170048)
+    );
     assert!(r.rms <= 0.02, "rms {} cells", r.rms);
     assert!(r.max <= 0.25, "max {} cells", r.max);
     // Grazing rays are few, and reported rather than hidden.
@@ -35,39 +38,13 @@ fn blobs_n100_mesh_matches_the_traced_surface() {
     );
 }
 
-/// The solid's volume by ray quadrature: `n × n` rays along z through the
-/// box, each adding its exact inside length (the tracer's interval list)
-/// times its cell's area. Independent of any mesh.
+/// The solid's volume inside the scene's mesh box by a `n × n` ray
+/// quadrature ([`Tracer::volume`]).
 fn traced_volume(name: &str, n: usize) -> f64 {
-    use rayon::prelude::*;
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("data/scenes/{name}.ron"));
     let scene = blobtree::scene::load(&path).unwrap();
     let tracer = Tracer::new(&scene.blob_tree()).unwrap();
-    let b = scene.mesh.bounds.unwrap();
-    let (hx, hy) = (b.size().x / n as f64, b.size().y / n as f64);
-    let rows: Vec<f64> = (0..n)
-        .into_par_iter()
-        .map(|j| {
-            (0..n)
-                .map(|i| {
-                    let ray = blobtree::Ray {
-                        origin: blobtree::glam::DVec3::new(
-                            b.min.x + (i as f64 + 0.5) * hx,
-                            b.min.y + (j as f64 + 0.5) * hy,
-                            b.min.z - 1.0,
-                        ),
-                        dir: blobtree::glam::DVec3::Z,
-                    };
-                    tracer
-                        .spans(&ray, 0.0, b.size().z + 2.0)
-                        .iter()
-                        .map(|s| s.exit.t - s.enter.t)
-                        .sum::<f64>()
-                })
-                .sum::<f64>()
-        })
-        .collect();
-    rows.iter().sum::<f64>() * hx * hy
+    tracer.volume(&scene.mesh.bounds.unwrap(), n)
 }
 
 /// The mesh's volume converges to the traced solid's from below (its
@@ -87,19 +64,4 @@ fn blobs_n100_mesh_volume_matches_the_traced_volume() {
         v < traced && (traced - v) / traced < 5e-4,
         "mesh {v} vs traced {traced}"
     );
-}
-
-/// The measurement behind the note on the blobs_N1000 volume band: the
-/// traced volume at growing quadrature sizes (about a minute in release).
-/// Measured: 1272.1383 (512²), 1272.1351 (1024²), 1272.1389 (2048²), below
-/// the band of 1272.2–1273.2 that linearly interpolating peers land in.
-#[test]
-#[ignore = "a measurement, not a check"]
-fn blobs_n1000_traced_volume() {
-    for n in [512, 1024, 2048] {
-        println!(
-            "blobs_N1000: traced volume at {n}²: {:.4}",
-            traced_volume("blobs_N1000", n)
-        );
-    }
 }

@@ -221,33 +221,87 @@ fn check_pruned(tree: &BlobTree, label: &str, boxes: usize, r: &mut Rng) {
     }
 }
 
-#[test]
-fn every_skeleton_potential_pair() {
-    let mut r = Rng(0x5eed);
-    for kind in SKELETON_KINDS {
-        for pot in ALL_POTENTIALS {
-            let tree = pair_model(kind, pot, &mut r);
-            let label = format!("{kind} × {}", pot.kind());
-            check_values(&tree, &label, 10_000, &mut r);
-            check_gradients(&tree, &label, 300, &mut r);
-            check_bounds(&tree, &label, 60, &mut r);
-            check_pruned(&tree, &label, 40, &mut r);
-        }
+/// A seed per case from its name (FNV-1a), so that a case's models do not
+/// depend on which other cases run.
+fn seed(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
+    })
+}
+
+/// One skeleton with every potential.
+fn skeleton_case(kind: &str) {
+    let mut r = Rng(seed(kind));
+    for pot in ALL_POTENTIALS {
+        let tree = pair_model(kind, pot, &mut r);
+        let label = format!("{kind} × {}", pot.kind());
+        check_values(&tree, &label, 10_000, &mut r);
+        check_gradients(&tree, &label, 300, &mut r);
+        check_bounds(&tree, &label, 60, &mut r);
+        check_pruned(&tree, &label, 40, &mut r);
     }
 }
 
-#[test]
-fn every_node_type() {
-    let mut r = Rng(0xb10b);
-    for kind in NODE_KINDS {
-        for _ in 0..3 {
-            let tree = node_model(kind, &mut r);
-            check_values(&tree, kind, 10_000, &mut r);
-            check_gradients(&tree, kind, 300, &mut r);
-            check_bounds(&tree, kind, 60, &mut r);
-            check_pruned(&tree, kind, 60, &mut r);
-        }
+/// Three random models of one node type.
+fn node_case(kind: &str) {
+    let mut r = Rng(seed(kind));
+    for _ in 0..3 {
+        let tree = node_model(kind, &mut r);
+        check_values(&tree, kind, 10_000, &mut r);
+        check_gradients(&tree, kind, 300, &mut r);
+        check_bounds(&tree, kind, 60, &mut r);
+        check_pruned(&tree, kind, 60, &mut r);
     }
+}
+
+/// One `#[test]` per case, so that a failure names its case.
+macro_rules! cases {
+    ($run:ident, $list:expr; $($name:ident => $kind:literal),* $(,)?) => {
+        $(
+            #[test]
+            fn $name() {
+                $run($kind);
+            }
+        )*
+
+        #[test]
+        fn every_kind_has_a_case() {
+            assert_eq!([$($kind),*], $list, "one test per case");
+        }
+    };
+}
+
+mod skeletons {
+    use super::*;
+    cases!(skeleton_case, SKELETON_KINDS;
+        point => "point",
+        segment => "segment",
+        triangle => "triangle",
+        polygon => "polygon",
+        disc => "disc",
+        circle => "circle",
+        ellipsoid => "ellipsoid",
+        plane => "plane",
+        box_ => "box",
+    );
+}
+
+mod nodes {
+    use super::*;
+    cases!(node_case, NODE_KINDS;
+        blend => "blend",
+        blend_many => "blend-many",
+        union => "union",
+        union_many => "union-many",
+        intersection => "intersection",
+        difference => "difference",
+        smooth_union => "smooth-union",
+        transform_instanced => "transform-instanced",
+        warp_twist => "warp-twist",
+        warp_taper_bend => "warp-taper-bend",
+        shapes => "shapes",
+        complement => "complement",
+    );
 }
 
 #[test]

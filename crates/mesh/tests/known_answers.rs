@@ -161,8 +161,8 @@ fn blobs_n100_euler_and_volume() {
 /// lands). Our vertices lie on the true surface, so the mesh is inscribed
 /// and its volume converges from below: 1270.663 (128), 1271.759 (256),
 /// 1271.969 (384), 1272.043 (512), i.e. about 1272.13 extrapolated, and
-/// the traced solid's volume by ray quadrature (tests/mesh_check.rs) is
-/// 1272.135–1272.139 at 512² to 2048² rays. scikit-image's linear
+/// the traced solid's volume by ray quadrature is 1272.135–1272.139 at 512²
+/// to 2048² rays (both studies: `cargo bench --bench volume_study`). scikit-image's linear
 /// interpolation on the same grids (the peers' mc_peers.py) gives 1272.44
 /// (128³), 1272.21 (256³) and 1272.16 (512³): it converges to the same
 /// volume from above, and leaves the band itself at 512³. The surface's own
@@ -176,21 +176,6 @@ fn blobs_n1000_volume_at_256() {
     let t = m.topology();
     assert!(t.is_closed_manifold(), "{t:?}");
     assert!((1272.2..=1273.2).contains(&t.volume), "volume {}", t.volume);
-}
-
-/// The convergence study behind the note on `blobs_n1000_volume_at_256`
-/// (about two minutes in release).
-#[test]
-#[ignore = "a two-minute measurement, not a check"]
-fn volume_convergence() {
-    let (f, b) = scene("blobs_N1000");
-    for n in [128, 256, 384, 512] {
-        let t = polygonize(&f, &b, n, None, &|_, _| {}).unwrap().topology();
-        println!(
-            "n {n}: volume {:.4} area {:.2} tris {} euler {}",
-            t.volume, t.area, t.triangles, t.euler
-        );
-    }
 }
 
 /// Γ(x) for x > 0 (Lanczos, g = 7): about 15 digits.
@@ -372,7 +357,12 @@ fn blob_vertices_sit_on_the_surface() {
         let h = bounds.size().max_element() / 63.0;
         let t = m.topology();
         assert!(t.is_closed_manifold(), "{t:?}");
-        assert!(m.positions.len() > 5000, "{}", m.positions.len());
+        let want = if segments {
+            (17382, 34788, -12)
+        } else {
+            (15608, 31232, -8)
+        };
+        assert_eq!((m.positions.len(), t.triangles, t.euler), want);
         let worst = m
             .positions
             .iter()

@@ -149,6 +149,37 @@ impl Tracer {
         self.size
     }
 
+    /// The solid's volume inside `b` by ray quadrature: `n × n` rays along z
+    /// through the box, each adding its exact inside length (the interval
+    /// list) times its cell's area. Independent of any mesh: the reference
+    /// for meshed volumes. Rows run in parallel and add in order.
+    pub fn volume(&self, b: &Aabb, n: usize) -> f64 {
+        use rayon::prelude::*;
+        let (hx, hy) = (b.size().x / n as f64, b.size().y / n as f64);
+        let rows: Vec<f64> = (0..n)
+            .into_par_iter()
+            .map(|j| {
+                (0..n)
+                    .map(|i| {
+                        let ray = Ray {
+                            origin: glam::DVec3::new(
+                                b.min.x + (i as f64 + 0.5) * hx,
+                                b.min.y + (j as f64 + 0.5) * hy,
+                                b.min.z - 1.0,
+                            ),
+                            dir: glam::DVec3::Z,
+                        };
+                        self.spans(&ray, 1.0, b.size().z + 1.0)
+                            .iter()
+                            .map(|s| s.exit.t - s.enter.t)
+                            .sum::<f64>()
+                    })
+                    .sum::<f64>()
+            })
+            .collect();
+        rows.iter().sum::<f64>() * hx * hy
+    }
+
     /// All inside intervals along the ray within `[t0, t1]`.
     pub fn spans(&self, ray: &Ray, t0: f64, t1: f64) -> Spans {
         let mut s = Scratch::default();

@@ -63,3 +63,33 @@ fn lone_spheres_every_potential() {
         );
     }
 }
+
+/// The ray-quadrature volume of a lone ball and of a capsule against
+/// their closed forms.
+#[test]
+fn volumes_by_ray_quadrature() {
+    let r = surface_radius(Potential::Quartic, 2.0, 0.5);
+    let ball = Tracer::new(&BlobTree {
+        root: Node::Primitive(Primitive::point(DVec3::ZERO, 2.0)),
+        iso: 0.5,
+    })
+    .unwrap();
+    let b = blobtree_field::Aabb::cube(DVec3::ZERO, 2.0);
+    let want = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let got = ball.volume(&b, 600);
+    assert!(((got - want) / want).abs() < 2e-4, "{got} vs {want}");
+    // A capsule of length 3: the ball plus a cylinder.
+    let capsule = Tracer::new(&BlobTree {
+        root: Node::Primitive(Primitive::segment(
+            DVec3::ZERO,
+            DVec3::new(3.0, 0.0, 0.0),
+            2.0,
+        )),
+        iso: 0.5,
+    })
+    .unwrap();
+    let b = blobtree_field::Aabb::new(DVec3::splat(-2.0), DVec3::new(5.0, 2.0, 2.0));
+    let want = want + std::f64::consts::PI * r * r * 3.0;
+    let got = capsule.volume(&b, 600);
+    assert!(((got - want) / want).abs() < 2e-4, "{got} vs {want}");
+}

@@ -103,7 +103,7 @@ fn every_skeleton_potential_pair() {
         }
     }
     println!("pairs: {hits} hits compared, worst |Δt| {worst:e}");
-    assert!(hits > 200, "{hits}");
+    assert_eq!(hits, 426);
 }
 
 #[test]
@@ -118,5 +118,5 @@ fn every_node_type() {
         }
     }
     println!("node types: {hits} hits compared, worst |Δt| {worst:e}");
-    assert!(hits > 100, "{hits}");
+    assert_eq!(hits, 266);
 }

@@ -173,7 +173,7 @@ fn spawned_rays_do_not_rehit_their_origin() {
             tested += 1;
         }
     }
-    assert!(tested > 100, "{tested}");
+    assert_eq!(tested, 276);
 }
 
 #[test]
@@ -205,7 +205,7 @@ fn normals_are_the_normalised_gradient() {
             tested += 1;
         }
     }
-    assert!(tested > 50);
+    assert_eq!(tested, 154);
 }
 
 #[test]

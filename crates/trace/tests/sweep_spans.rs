@@ -137,5 +137,5 @@ fn swept_spans_match_robust_and_dense() {
         }
     }
     println!("{compared} crossings within {worst:e} of the robust walk; {grazing} grazing");
-    assert!(compared > 300, "{compared}");
+    assert_eq!((compared, grazing), (1816, 0));
 }
