@@ -86,6 +86,25 @@ pub enum Error {
 mod tests {
     use super::*;
 
+    /// A program using only `blobtree::` paths: build, trace, mesh.
+    #[test]
+    fn root_paths_suffice() -> Result<(), Error> {
+        use glam::DVec3;
+        let tree = BlobTree {
+            root: Node::Primitive(Primitive::point(DVec3::ZERO, 1.0)),
+            iso: 0.5,
+        };
+        let tracer = crate::Tracer::new(&tree)?;
+        let mesh = crate::polygonize_with(tracer.field(), &crate::MeshSettings::default())?;
+        // A sphere at 128 samples across its support: one closed sheet of
+        // Euler characteristic 2, its triangle count pinned.
+        let t = mesh.topology();
+        assert!(t.is_closed_manifold());
+        assert_eq!((t.components, t.euler), (1, 2));
+        assert_eq!(mesh.triangle_count(), 44540);
+        Ok(())
+    }
+
     /// Every crate's error converts, and keeps its message.
     #[test]
     fn errors_convert_with_their_messages() {
