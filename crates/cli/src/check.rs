@@ -16,14 +16,16 @@ pub(crate) struct Args {
     #[arg(long)]
     max_rms: Option<f64>,
     /// Samples along the longest side the mesh was made with (sets the
-    /// cell size; default: the scene's mesh resolution).
+    /// cell size; default: the grid the mesh file records, else the
+    /// scene's mesh resolution).
     #[arg(long)]
     resolution: Option<u32>,
     /// Random rays through the domain, besides the camera's.
     #[arg(long, default_value_t = 20_000)]
     rays: usize,
     /// The mesh box the mesh was made with, as MINX,MINY,MINZ,MAXX,MAXY,MAXZ
-    /// (default: the scene's, else the field's support).
+    /// (default: the grid the mesh file records, else the scene's, else the
+    /// field's support).
     #[arg(long, value_parser = crate::parse_bounds, allow_hyphen_values = true)]
     bounds: Option<blobtree_field::Aabb>,
 }
@@ -39,17 +41,36 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
     let mesh = Mesh::read(&mesh_path)
         .with_context(|| format!("{}: cannot read the mesh", mesh_path.display()))?;
     let tracer = Tracer::new(&scene.blob_tree())?;
+    // The grid the mesh file records, unless flags say otherwise.
+    let recorded = mesh.grid.map(|g| {
+        let far = g.point(g.dims.x - 1, g.dims.y - 1, g.dims.z - 1);
+        (
+            blobtree_field::Aabb::new(g.origin, far),
+            g.dims.max_element(),
+        )
+    });
     let bounds = a
         .bounds
+        .or(recorded.map(|r| r.0))
         .or(scene.mesh.bounds)
         .unwrap_or(tracer.field().support());
     if !bounds.is_finite() {
         anyhow::bail!("{name}: the field is unbounded; give --bounds or mesh.bounds in the scene");
     }
-    let resolution = a.resolution.unwrap_or(scene.mesh.resolution).max(2);
+    let resolution = a
+        .resolution
+        .or(recorded.map(|r| r.1))
+        .unwrap_or(scene.mesh.resolution)
+        .max(2);
     // The mesh is the surface inside its grid, closed where the grid cuts
     // it: the reference is the traced surface clipped the same way.
-    let grid = blobtree_field::Grid::covering(&bounds, resolution);
+    let (grid, from) = match (mesh.grid, a.bounds, a.resolution) {
+        (Some(g), None, None) => (g, "the mesh file's grid"),
+        _ => (
+            blobtree_field::Grid::covering(&bounds, resolution),
+            "the grid of the flags and the scene",
+        ),
+    };
     let cell = grid.step.max_element();
     let cam = scene.camera.basis();
     let mut rays: Vec<_> = (0..160 * 120)
@@ -59,8 +80,9 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
     let r = check(&mesh, &rays, &tracer, &grid);
     let t = &r.topology;
     println!(
-        "mesh {} against {name} (cell {cell:.5})",
-        mesh_path.display()
+        "mesh {} against {name} (cell {cell:.5}, on {from}: {} samples)",
+        mesh_path.display(),
+        grid.dims.max_element()
     );
     println!(
         "deviation along the normal: mean {:.5}, RMS {:.5}, max {:.5} cells over {} rays",

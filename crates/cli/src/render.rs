@@ -58,6 +58,17 @@ fn check_writable(path: &Path) -> anyhow::Result<()> {
             path.display()
         );
     }
+    // The format follows the file name: only PNG is written.
+    let png = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !png {
+        bail!(
+            "{}: images are written as PNG: expected a file name ending in .png",
+            path.display()
+        );
+    }
     let tmp = blobtree_field::temp_path(path);
     std::fs::write(&tmp, b"").with_context(|| format!("{}: cannot write", path.display()))?;
     std::fs::remove_file(&tmp).ok();

@@ -149,6 +149,25 @@ fn render_refuses_bad_input_before_any_work() {
     let (code, _, err) = blobtree(&["render", "--size", "big", "-o", out.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(!out.exists());
+    // The format follows the file name: PNG bytes never go into a .txt.
+    for name in ["picture.txt", "picture", "depth.PNG.gz"] {
+        let p = dir.join(name);
+        let (code, _, err) = blobtree(&["render", "--size", "8x8", "-o", p.to_str().unwrap()]);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains("expected a file name ending in .png"), "{err}");
+        assert!(!p.exists(), "{name}");
+    }
+    let (code, _, err) = blobtree(&[
+        "render",
+        "--size",
+        "8x8",
+        "-o",
+        out.to_str().unwrap(),
+        "--depth",
+        dir.join("d.jpg").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!out.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -295,5 +314,18 @@ fn check_passes_a_good_mesh_and_fails_a_strict_bound() {
     ]);
     assert_eq!(code, 1, "{stdout}");
     assert!(stdout.contains("FAIL: RMS"), "{stdout}");
+    // Without flags, the check measures on the grid the file records (the
+    // default scene's own resolution would give another cell).
+    let (code, stdout, err) = blobtree(&["check", out_s, "--rays", "2000"]);
+    assert_eq!(code, 0, "{stdout}{err}");
+    assert!(
+        stdout.contains("on the mesh file's grid: 48 samples"),
+        "{stdout}"
+    );
+    let flagged = |s: &str| s.lines().next().map(str::to_string);
+    let (_, with_flag, _) = blobtree(&["check", out_s, "--resolution", "48", "--rays", "2000"]);
+    let cell =
+        |s: &str| flagged(s).and_then(|l| l.split("cell ").nth(1).map(|c| c[..7].to_string()));
+    assert_eq!(cell(&stdout), cell(&with_flag), "{stdout}\n{with_flag}");
     std::fs::remove_dir_all(&dir).ok();
 }

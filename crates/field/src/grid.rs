@@ -17,6 +17,34 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// The grid as one line of text, `origin X Y Z step X Y Z dims I J K`,
+    /// exact (shortest round-trip decimals): what mesh files record so that
+    /// a later check measures on the grid the mesh was made on.
+    pub fn to_record(&self) -> String {
+        let (o, s, d) = (self.origin, self.step, self.dims);
+        format!(
+            "origin {:?} {:?} {:?} step {:?} {:?} {:?} dims {} {} {}",
+            o.x, o.y, o.z, s.x, s.y, s.z, d.x, d.y, d.z
+        )
+    }
+
+    /// Reads [`Grid::to_record`]'s line back; `None` unless it is one, with
+    /// finite values, positive steps and at least 2 samples per axis.
+    pub fn from_record(line: &str) -> Option<Grid> {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        if w.len() != 12 || w[0] != "origin" || w[4] != "step" || w[8] != "dims" {
+            return None;
+        }
+        let f = |i: usize| w[i].parse::<f64>().ok().filter(|v| v.is_finite());
+        let u = |i: usize| w[i].parse::<u32>().ok().filter(|&v| v >= 2);
+        let g = Grid {
+            origin: DVec3::new(f(1)?, f(2)?, f(3)?),
+            step: DVec3::new(f(5)?, f(6)?, f(7)?),
+            dims: UVec3::new(u(9)?, u(10)?, u(11)?),
+        };
+        (g.step.min_element() > 0.0).then_some(g)
+    }
+
     /// A grid of `n` samples along the longest side of `b` (at least 2),
     /// with equal spacing on every axis, covering `b`.
     pub fn covering(b: &Aabb, n: u32) -> Grid {
@@ -131,6 +159,25 @@ fn fill(f: &Field, g: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64]) {
 mod tests {
     use super::*;
     use crate::{BlobTree, Node, Potential, Primitive, Skeleton};
+
+    #[test]
+    fn records_round_trip() {
+        let g = Grid::covering(
+            &Aabb::new(DVec3::new(-1.1, 0.3, -7.0), DVec3::new(2.0, 1.0 / 3.0, 5.5)),
+            97,
+        );
+        assert_eq!(Grid::from_record(&g.to_record()), Some(g));
+        for bad in [
+            "",
+            "origin 0 0 0 step 1 1 1 dims 2 2",
+            "origin 0 0 NaN step 1 1 1 dims 2 2 2",
+            "origin 0 0 0 step 1 0 1 dims 2 2 2",
+            "origin 0 0 0 step 1 1 1 dims 2 1 2",
+            "origin 0 0 0 steps 1 1 1 dims 2 2 2",
+        ] {
+            assert_eq!(Grid::from_record(bad), None, "{bad}");
+        }
+    }
 
     #[test]
     fn grid_values_equal_point_values() {

@@ -1,12 +1,19 @@
 //! Mesh files: glTF 2.0 (.glb and .gltf, through the gltf crate's JSON
 //! types), Wavefront OBJ with normals, binary little-endian PLY, binary
 //! STL. Every file is written atomically (temporary file, then rename).
+//! Where the format has room (glTF `asset.extras`, a PLY or OBJ comment),
+//! the file records the grid the mesh was made on ([`GRID_KEY`]).
 
 use crate::Mesh;
 use gltf_json as json;
 use json::validation::{Checked::Valid, USize64};
 use std::io::Write;
 use std::path::Path;
+
+/// The key of the grid record in mesh files: `blobtree_grid` in glTF's
+/// `asset.extras`, `comment blobtree_grid …` in PLY, `# blobtree_grid …`
+/// in OBJ, followed by [`blobtree_field::Grid::to_record`]'s line.
+pub const GRID_KEY: &str = "blobtree_grid";
 
 /// A mesh file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -114,6 +121,10 @@ impl Mesh {
         let bin_len = offset;
         let mut root = json::Root::default();
         root.asset.generator = Some(format!("blobtree {}", env!("CARGO_PKG_VERSION")));
+        if let Some(g) = &self.grid {
+            let extras = serde_json::json!({ GRID_KEY: g.to_record() });
+            root.asset.extras = serde_json::value::to_raw_value(&extras).ok();
+        }
         let buffer = root.push(json::Buffer {
             byte_length: USize64(bin_len as u64),
             name: None,
@@ -287,6 +298,9 @@ impl Mesh {
     fn write_obj(&self, w: &mut dyn Write) -> std::io::Result<()> {
         let mut w = std::io::BufWriter::with_capacity(1 << 16, w);
         writeln!(w, "# blobtree mesh")?;
+        if let Some(g) = &self.grid {
+            writeln!(w, "# {GRID_KEY} {}", g.to_record())?;
+        }
         for p in &self.positions {
             writeln!(w, "v {} {} {}", p.x as f32, p.y as f32, p.z as f32)?;
         }
@@ -303,8 +317,12 @@ impl Mesh {
     /// Binary little-endian PLY with normals (and colours when present).
     fn write_ply(&self, w: &mut dyn Write) -> std::io::Result<()> {
         let colors = !self.colors.is_empty();
+        let grid = self
+            .grid
+            .map(|g| format!("comment {GRID_KEY} {}\n", g.to_record()))
+            .unwrap_or_default();
         let mut h = format!(
-            "ply\nformat binary_little_endian 1.0\ncomment blobtree mesh\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n",
+            "ply\nformat binary_little_endian 1.0\ncomment blobtree mesh\n{grid}element vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n",
             self.positions.len()
         );
         if colors {

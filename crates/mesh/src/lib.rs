@@ -12,7 +12,7 @@ mod polygonize;
 mod read;
 
 pub use check::{check, random_rays, CheckReport, MeshBvh, GRAZING_COS, SHEET_CELLS};
-pub use io::Format;
+pub use io::{Format, GRID_KEY};
 pub use mesh::{Mesh, Topology};
 pub use polygonize::{
     check_memory, estimate, march_samples, polygonize, polygonize_with, Colorer, Estimate,

@@ -1,7 +1,8 @@
 //! Reading meshes back: glTF through the gltf crate, OBJ through tobj,
 //! and the binary PLY and STL layouts that [`Mesh::encode`] writes.
 
-use crate::{Format, Mesh};
+use crate::{Format, Mesh, GRID_KEY};
+use blobtree_field::Grid;
 use glam::DVec3;
 use std::collections::HashMap;
 use std::path::Path;
@@ -14,10 +15,17 @@ fn bad(path: &Path, msg: impl std::fmt::Display) -> std::io::Error {
 }
 
 impl Mesh {
-    /// Reads a mesh file; the format comes from the extension.
+    /// Reads a mesh file; the format comes from the extension. The grid the
+    /// mesh was made on comes back where the file records it.
     pub fn read(path: &Path) -> std::io::Result<Mesh> {
         let format = Format::from_path(path)
             .ok_or_else(|| bad(path, "expected a .glb, .gltf, .obj, .ply or .stl file"))?;
+        let mut m = Mesh::read_geometry(path, format)?;
+        m.grid = read_grid(path, format)?;
+        Ok(m)
+    }
+
+    fn read_geometry(path: &Path, format: Format) -> std::io::Result<Mesh> {
         match format {
             Format::Glb | Format::Gltf => {
                 let (doc, buffers, _) = gltf::import(path).map_err(|e| bad(path, e))?;
@@ -79,6 +87,58 @@ impl Mesh {
             Format::Stl => read_stl(path, &std::fs::read(path)?),
         }
     }
+}
+
+/// The grid record of a mesh file, if it has one.
+fn read_grid(path: &Path, format: Format) -> std::io::Result<Option<Grid>> {
+    let line = |text: &str, prefix: &str| {
+        text.lines()
+            .find_map(|l| l.strip_prefix(prefix))
+            .and_then(Grid::from_record)
+    };
+    Ok(match format {
+        Format::Stl => None,
+        Format::Ply => {
+            let b = std::fs::read(path)?;
+            let end = b
+                .windows(11)
+                .position(|w| w == b"end_header\n")
+                .unwrap_or(0);
+            line(
+                &String::from_utf8_lossy(&b[..end]),
+                &format!("comment {GRID_KEY} "),
+            )
+        }
+        Format::Obj => {
+            let text = String::from_utf8_lossy(&std::fs::read(path)?).into_owned();
+            // The record sits in the leading comments.
+            let head: String = text
+                .lines()
+                .take_while(|l| l.starts_with('#'))
+                .collect::<Vec<_>>()
+                .join("\n");
+            line(&head, &format!("# {GRID_KEY} "))
+        }
+        Format::Glb | Format::Gltf => {
+            let b = std::fs::read(path)?;
+            let json = if format == Format::Glb {
+                // Header (12 bytes), then the JSON chunk: length, type, data.
+                let len = b
+                    .get(12..16)
+                    .map(|s| u32::from_le_bytes(s.try_into().expect("four bytes")) as usize);
+                len.and_then(|n| b.get(20..20 + n)).unwrap_or(&[])
+            } else {
+                &b[..]
+            };
+            serde_json::from_slice::<serde_json::Value>(json)
+                .ok()
+                .and_then(|v| {
+                    v["asset"]["extras"][GRID_KEY]
+                        .as_str()
+                        .and_then(Grid::from_record)
+                })
+        }
+    })
 }
 
 fn f32_at(b: &[u8], at: usize) -> Option<f32> {

@@ -153,3 +153,23 @@ fn same_bytes_for_any_thread_count() {
     assert_eq!(bytes[0], bytes[1]);
     assert_eq!(bytes[0], bytes[2]);
 }
+
+/// Every format with room for it records the grid the mesh was made on,
+/// and `Mesh::read` gets it back exactly; STL has no room and gives none.
+#[test]
+fn files_record_their_grid() {
+    let m = mesh();
+    let grid = m.grid.expect("the polygonizer records its grid");
+    assert_eq!(grid.dims, glam::UVec3::splat(40));
+    let dir = std::env::temp_dir().join(format!("blobtree-grid-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for ext in ["glb", "gltf", "obj", "ply", "stl"] {
+        let p = dir.join(format!("m.{ext}"));
+        m.write(&p).unwrap();
+        let back = Mesh::read(&p).unwrap();
+        let want = (ext != "stl").then_some(grid);
+        assert_eq!(back.grid, want, "{ext}");
+        assert_eq!(back.triangles.len(), m.triangles.len(), "{ext}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

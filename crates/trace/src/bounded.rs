@@ -184,6 +184,25 @@ impl Span<'_, '_> {
     }
 }
 
+/// A part that is monotone (or as small as it gets), `g` the field less
+/// iso: the ends decide, and a sign change is one crossing.
+fn settle(
+    g: impl Fn(f64) -> f64,
+    s0: f64,
+    s1: f64,
+    set: &mut dyn FnMut(bool, f64) -> bool,
+) -> bool {
+    let (g0, g1) = (g(s0), g(s1));
+    if set(g0 > 0.0, s0) {
+        return true;
+    }
+    if (g0 > 0.0) != (g1 > 0.0) {
+        let r = regula_falsi(g, s0, s1, ROOT_TOL);
+        return set(g1 > 0.0, r);
+    }
+    false
+}
+
 fn part(span: &Span<'_, '_>, s0: f64, s1: f64, set: &mut dyn FnMut(bool, f64) -> bool) -> bool {
     let iso = span.iso;
     let (v, monotone) = span.bounds(s0, s1);
@@ -194,17 +213,7 @@ fn part(span: &Span<'_, '_>, s0: f64, s1: f64, set: &mut dyn FnMut(bool, f64) ->
         return set(false, s0);
     }
     if monotone || s1 - s0 <= MIN_PART {
-        // Monotone (or as small as it gets): the ends decide.
-        let g = |s: f64| span.value(s);
-        let (g0, g1) = (g(s0), g(s1));
-        if set(g0 > 0.0, s0) {
-            return true;
-        }
-        if (g0 > 0.0) != (g1 > 0.0) {
-            let r = regula_falsi(g, s0, s1, ROOT_TOL);
-            return set(g1 > 0.0, r);
-        }
-        return false;
+        return settle(|s| span.value(s), s0, s1, set);
     }
     let m = 0.5 * (s0 + s1);
     part(span, s0, m, set) || part(span, m, s1, set)
@@ -278,16 +287,7 @@ impl Groups<'_> {
             return set(false, s0);
         }
         if up || down || s1 - s0 <= MIN_PART {
-            let g = |s: f64| self.value(s);
-            let (g0, g1) = (g(s0), g(s1));
-            if set(g0 > 0.0, s0) {
-                return true;
-            }
-            if (g0 > 0.0) != (g1 > 0.0) {
-                let r = regula_falsi(g, s0, s1, ROOT_TOL);
-                return set(g1 > 0.0, r);
-            }
-            return false;
+            return settle(|s| self.value(s), s0, s1, set);
         }
         let mut l = [[0.0; 7]; MAX_GROUPS];
         let mut r = [[0.0; 7]; MAX_GROUPS];
