@@ -79,16 +79,19 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
     rays.extend(random_rays(&bounds, a.rays, 7));
     let r = check(&mesh, &rays, &tracer, &grid);
     let t = &r.topology;
-    println!(
+    say!(
         "mesh {} against {name} (cell {cell:.5}, on {from}: {} samples)",
         mesh_path.display(),
         grid.dims.max_element()
     );
-    println!(
+    say!(
         "deviation along the normal: mean {:.5}, RMS {:.5}, max {:.5} cells over {} rays",
-        r.mean, r.rms, r.max, r.compared
+        r.mean,
+        r.rms,
+        r.max,
+        r.compared
     );
-    println!(
+    say!(
         "rays: {} cast, {} missed, {} extra, {} on another sheet ({:.4} % silhouette), {} grazing (worst {:.3} cells)",
         r.rays,
         r.missed,
@@ -98,17 +101,17 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
         r.grazing,
         r.grazing_max
     );
-    println!(
+    say!(
         "topology: {} vertices, {} triangles, {} boundary edges, {} non-manifold edges, {} components, Euler {}, volume {:.5}, area {:.5}",
         t.vertices, t.triangles, t.boundary_edges, t.non_manifold_edges, t.components, t.euler, t.volume, t.area
     );
     let mut ok = t.is_closed_manifold();
     if !ok {
-        println!("FAIL: the mesh is not closed and manifold");
+        say!("FAIL: the mesh is not closed and manifold");
     }
     if let Some(max) = a.max_rms {
         if r.rms > max {
-            println!("FAIL: RMS {:.5} exceeds --max-rms {max}", r.rms);
+            say!("FAIL: RMS {:.5} exceeds --max-rms {max}", r.rms);
             ok = false;
         }
     }

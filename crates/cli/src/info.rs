@@ -15,8 +15,8 @@ pub(crate) fn run(path: Option<&Path>) -> anyhow::Result<()> {
     let field = Field::compile(&tree)?;
     let stats = tree.stats();
     let total: usize = stats.skeletons.values().sum();
-    println!("scene: {name}");
-    println!(
+    say!("scene: {name}");
+    say!(
         "primitives: {total} ({} compiled{})",
         field.primitive_count(),
         if stats.shared_subtrees > 0 {
@@ -25,34 +25,34 @@ pub(crate) fn run(path: Option<&Path>) -> anyhow::Result<()> {
             String::new()
         }
     );
-    println!("  by skeleton: {}", list(&stats.skeletons));
-    println!("  by potential: {}", list(&stats.potentials));
+    say!("  by skeleton: {}", list(&stats.skeletons));
+    say!("  by potential: {}", list(&stats.potentials));
     if !stats.shapes.is_empty() {
-        println!("shapes: {}", list(&stats.shapes));
+        say!("shapes: {}", list(&stats.shapes));
     }
-    println!("nodes: {}", list(&stats.nodes));
-    println!("depth: {}", stats.depth);
-    println!("iso: {}", tree.iso);
+    say!("nodes: {}", list(&stats.nodes));
+    say!("depth: {}", stats.depth);
+    say!("iso: {}", tree.iso);
     let support = field.support();
     let domain = if support.is_finite() {
-        println!("support: {}", show_box(&support));
+        say!("support: {}", show_box(&support));
         support
     } else if let Some(b) = scene.mesh.bounds {
-        println!("support: unbounded; using mesh.bounds {}", show_box(&b));
+        say!("support: unbounded; using mesh.bounds {}", show_box(&b));
         b
     } else {
-        println!("support: unbounded and no mesh.bounds: surface bounds not computed");
+        say!("support: unbounded and no mesh.bounds: surface bounds not computed");
         return Ok(());
     };
     let Some(surface) = field.surface_bounds(&domain, SURFACE_DEPTH) else {
-        println!("surface: none inside {}", show_box(&domain));
+        say!("surface: none inside {}", show_box(&domain));
         return Ok(());
     };
     let cell = domain.size().max_element() / f64::from(1u32 << SURFACE_DEPTH);
-    println!("surface bounds: {} (within {cell:.3})", show_box(&surface));
+    say!("surface bounds: {} (within {cell:.3})", show_box(&surface));
     let (lo, hi) = sampled_range(&field, &surface);
     let iv = field.bound(&surface);
-    println!(
+    say!(
         "field over surface bounds: sampled [{lo:.6}, {hi:.6}] on {RANGE_SAMPLES}^3 points; bound [{:.6}, {:.6}]",
         iv.lo, iv.hi
     );

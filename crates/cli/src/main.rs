@@ -1,5 +1,13 @@
 //! `blobtree`: trace, mesh and inspect BlobTree scenes.
 
+/// `println!` that ends the command quietly when standard output is closed
+/// (`blobtree info | head`), as Unix tools do, instead of panicking.
+macro_rules! say {
+    ($($t:tt)*) => {
+        $crate::say(format_args!($($t)*))
+    };
+}
+
 mod check;
 mod info;
 mod mesh;
@@ -50,6 +58,20 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
+    }
+}
+
+/// Writes one line to standard output: a closed pipe ends the process with
+/// success and no message; any other failure is reported.
+pub(crate) fn say(line: std::fmt::Arguments) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_fmt(line).and_then(|_| out.write_all(b"\n")) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to standard output: {e}");
+        std::process::exit(2);
     }
 }
 

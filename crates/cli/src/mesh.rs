@@ -117,7 +117,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     // The report is worked out while the file is written.
     let (written, t) = rayon::join(|| mesh.write(&a.output), || mesh.topology());
     written.with_context(|| format!("{}: cannot write", a.output.display()))?;
-    println!(
+    say!(
         "meshed {name} at resolution {resolution} ({:?}) to {}: {} vertices, {} triangles (estimated {}), {} components, Euler {}, {}; volume {:.4}, area {:.4}; {:.3} s",
         format,
         a.output.display(),

@@ -112,7 +112,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     if let Some(p) = &a.normals {
         image.write_normal_png(p)?;
     }
-    println!(
+    say!(
         "rendered {name} at {}x{}, {} sample(s) per pixel, to {} in {:.3} s",
         settings.width,
         settings.height,

@@ -329,3 +329,21 @@ fn check_passes_a_good_mesh_and_fails_a_strict_bound() {
     assert_eq!(cell(&stdout), cell(&with_flag), "{stdout}\n{with_flag}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `blobtree info SCENE | head`: a closed pipe ends the command quietly.
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_blobtree"))
+        .args(["info", "data/scenes/blobs_N100.ron"])
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    // Close the reading end before the first line is written.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("it ends");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.is_empty(), "{err}");
+}
