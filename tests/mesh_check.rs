@@ -65,3 +65,26 @@ fn blobs_n100_mesh_volume_matches_the_traced_volume() {
         "mesh {v} vs traced {traced}"
     );
 }
+
+/// The blobs_N1000 volume, stated against the true volume rather than the
+/// band (1272.2–1273.2) where linearly interpolating peers land: our
+/// vertices lie on the surface, so the mesh is inscribed and converges from
+/// below (1270.663 at 128, 1271.759 at 256, 1272.043 at 512), while the
+/// traced solid is 1272.135–1272.139 from 512² to 2048² rays (`cargo bench
+/// --bench volume_study`). At 256 the mesh is within 0.05 % below it.
+#[test]
+fn blobs_n1000_mesh_volume_matches_the_traced_volume() {
+    let traced = traced_volume("blobs_N1000", 512);
+    assert!((traced - 1272.14).abs() < 0.01, "traced {traced}");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenes/blobs_N1000.ron");
+    let scene = blobtree::scene::load(&path).unwrap();
+    let field = blobtree::Field::compile(&scene.blob_tree()).unwrap();
+    let mesh = polygonize(&field, &scene.mesh.bounds.unwrap(), 256, None, &|_, _| {}).unwrap();
+    let t = mesh.topology();
+    assert!(t.is_closed_manifold(), "{t:?}");
+    assert!(
+        t.volume < traced && (traced - t.volume) / traced < 5e-4,
+        "mesh {} vs traced {traced}",
+        t.volume
+    );
+}

@@ -1,0 +1,80 @@
+//! Every scene in data/ renders and meshes to the same bytes on 1 and 2
+//! threads: pixels, depths and the mesh file. Small sizes keep it quick;
+//! the tiles and blocks are the same kind as at full size.
+
+use blobtree::mesh::{polygonize, Format};
+use blobtree::trace::{render, Encoding, RenderSettings, Tracer};
+use std::path::{Path, PathBuf};
+
+/// Files under data/ that are errors on purpose (outside the POV-Ray subset).
+const NOT_SCENES: [&str; 1] = ["iso.pov"];
+
+fn scenes() -> Vec<PathBuf> {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+    let mut out = Vec::new();
+    for dir in ["scenes", "scenes/variants", "pov"] {
+        for e in std::fs::read_dir(data.join(dir)).unwrap() {
+            let p = e.unwrap().path();
+            let ext = p.extension().and_then(|x| x.to_str());
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            if matches!(ext, Some("ron" | "pov")) && !NOT_SCENES.contains(&name.as_str()) {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The image's bytes and the mesh file's bytes on `threads` threads.
+fn run(path: &Path, threads: usize) -> (Vec<u8>, Vec<u32>, Vec<u8>) {
+    let scene = blobtree::scene::load(path).unwrap();
+    let tracer = Tracer::new(&scene.blob_tree()).unwrap();
+    let settings = RenderSettings {
+        width: 48,
+        height: 36,
+        samples: 1,
+        max_depth: 2,
+        threads: Some(threads),
+    };
+    let img = render(&tracer, &scene.shading(), &settings).unwrap();
+    let depth = img.depth.iter().map(|d| d.to_bits()).collect();
+    let field = tracer.field();
+    let mut bounds = scene.mesh.bounds.unwrap_or(field.support());
+    if !bounds.is_finite() {
+        // A plane: mesh the part around what the camera looks at.
+        bounds = blobtree::Aabb::cube(scene.camera.look_at, 10.0);
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let mesh = pool
+        .install(|| polygonize(field, &bounds, 24, None, &|_, _| {}))
+        .unwrap();
+    (img.rgb8(Encoding::Srgb), depth, mesh.encode(Format::Ply))
+}
+
+#[test]
+fn every_data_scene_is_the_same_on_one_and_two_threads() {
+    let all = scenes();
+    // data/scenes (9), its variants (10) and data/pov (7 scenes).
+    assert_eq!(all.len(), 26, "{all:?}");
+    for p in &all {
+        let name = p.file_name().unwrap().to_string_lossy();
+        let (a, b) = (run(p, 1), run(p, 2));
+        assert!(a.0 == b.0, "{name}: the image differs");
+        assert!(a.1 == b.1, "{name}: the depths differ");
+        assert!(a.2 == b.2, "{name}: the mesh bytes differ");
+    }
+}
+
+/// The files left out above are refused with a located error.
+#[test]
+fn the_files_that_are_not_scenes_are_located_errors() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/pov");
+    for name in NOT_SCENES {
+        let e = blobtree::scene::load(&data.join(name)).unwrap_err();
+        assert!(e.to_string().contains(&format!("{name}:")), "{e}");
+    }
+}
