@@ -383,3 +383,31 @@ fn shapes_parse_and_impossible_shapes_are_refused_where_they_are() {
         assert_eq!((line, col), (l, c + at.len()), "{shape}: {msg}");
     }
 }
+
+/// RON and JSON nested far past any tree: a located error that says what
+/// the limit is, not the parser's advice about its own API.
+#[test]
+fn deep_files_say_how_deep_a_tree_may_be() {
+    let n = 20_000;
+    let ron = format!(
+        "(camera: (position: (0.0, 0.0, 5.0), look_at: (0.0, 0.0, 0.0), fov: 40.0), iso: 0.5,\n tree: {}Primitive(skeleton: Point(center: (0.0, 0.0, 0.0)), potential: Quartic, radius: 1.0){})",
+        "Union(children: [".repeat(n),
+        "])".repeat(n)
+    );
+    let (line, _, msg) = parse_err(&ron);
+    assert_eq!(line, 2);
+    assert!(msg.contains("at most 64 levels deep"), "{msg}");
+    assert!(!msg.contains("ron::"), "{msg}");
+    let json = format!(
+        "{{\"camera\": {{\"position\": [0, 0, 5], \"look_at\": [0, 0, 0], \"fov\": 40}}, \"iso\": 0.5, \"tree\": {}{{\"Primitive\": {{\"skeleton\": {{\"Point\": {{\"center\": [0, 0, 0]}}}}, \"potential\": \"Quartic\", \"radius\": 1}}}}{}}}",
+        "{\"Union\": {\"children\": [".repeat(n),
+        "]}}".repeat(n)
+    );
+    let e = parse(&json, Format::Json, "bad.json")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("bad.json:1:") && e.contains("at most 64 levels deep"),
+        "{e}"
+    );
+}

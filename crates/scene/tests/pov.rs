@@ -345,3 +345,27 @@ fn impossible_values_are_refused_where_they_are() {
         "t.pov:1:16: the scene has no camera: expected `camera { ... }`"
     );
 }
+
+/// Nesting of any depth is a located error, not a stack overflow: 20000
+/// unions deep, and 20000 parentheses or signs deep.
+#[test]
+fn deep_nesting_is_a_located_error() {
+    let n = 20_000;
+    let body = format!(
+        "{}sphere {{ 0, 1 }}{}",
+        "union {\n".repeat(n),
+        " }".repeat(n)
+    );
+    let (line, column, message) = err(&body);
+    // The 65th union opens on line 3 + 64 of the file.
+    assert_eq!((line, column), (3 + 64, 1));
+    assert!(message.contains("deeper than the limit of 64"), "{message}");
+    for (open, close) in [("(", ")"), ("-", ""), ("<", ", 0, 0>")] {
+        let e = format!("{}1{}", open.repeat(n), close.repeat(n));
+        let (_, _, message) = err(&format!("#declare X = {e};\n"));
+        assert!(
+            message.contains("nested deeper than 256"),
+            "{open}: {message}"
+        );
+    }
+}

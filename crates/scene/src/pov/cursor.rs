@@ -20,6 +20,8 @@ pub(crate) struct Cursor {
     toks: Vec<(Tok, Pos)>,
     i: usize,
     pub names: HashMap<String, Declared>,
+    /// Expression factors open around the one being read.
+    pub depth: usize,
 }
 
 impl Cursor {
@@ -28,6 +30,7 @@ impl Cursor {
             toks,
             i: 0,
             names: HashMap::new(),
+            depth: 0,
         }
     }
 

@@ -60,8 +60,27 @@ impl Cursor {
             }
         })
     }
+}
 
+/// Nesting of parentheses, signs and vectors an expression may have:
+/// refused where it is passed, rather than overflowing the stack.
+const MAX_NESTING: usize = 256;
+
+impl Cursor {
     fn factor(&mut self) -> Result<Val> {
+        if self.depth >= MAX_NESTING {
+            return self.err(
+                self.pos(),
+                format!("an expression nested deeper than {MAX_NESTING} levels"),
+            );
+        }
+        self.depth += 1;
+        let v = self.factor_body();
+        self.depth -= 1;
+        v
+    }
+
+    fn factor_body(&mut self) -> Result<Val> {
         let (tok, pos) = self.next();
         match tok {
             Tok::Number(v) => Ok(Val::Float(v)),

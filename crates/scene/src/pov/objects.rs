@@ -6,7 +6,7 @@ use super::cursor::{Cursor, Result};
 use super::lexer::{Pos, Tok};
 use super::state::{finish_object, modifier, Mods, State};
 use super::values::Declared;
-use blobtree_field::{BlobTree, Node, Shape, ShapeLeaf, Transform};
+use blobtree_field::{BlobTree, Node, Shape, ShapeLeaf, Transform, MAX_DEPTH};
 pub(crate) fn is_object(w: &str) -> bool {
     matches!(
         w,
@@ -37,7 +37,23 @@ fn bad_item<T>(c: &Cursor, kind: &str) -> Result<T> {
     }
 }
 
+/// An object after its keyword at `pos`. Nesting is limited to the tree's
+/// own depth limit, refused where it is passed rather than overflowing the
+/// stack.
 pub(crate) fn object(c: &mut Cursor, s: &mut State, kind: &str, pos: Pos) -> Result<Node> {
+    if s.depth >= MAX_DEPTH {
+        return c.err(
+            pos,
+            format!("objects nested deeper than the limit of {MAX_DEPTH} levels"),
+        );
+    }
+    s.depth += 1;
+    let node = object_body(c, s, kind, pos);
+    s.depth -= 1;
+    node
+}
+
+fn object_body(c: &mut Cursor, s: &mut State, kind: &str, pos: Pos) -> Result<Node> {
     c.punct('{')?;
     let mut mods = Mods::default();
     let node = match kind {

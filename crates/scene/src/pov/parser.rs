@@ -26,6 +26,7 @@ pub(crate) fn parse(toks: Vec<(Tok, Pos)>) -> Result<(Scene, Pos)> {
         background: DVec3::ZERO,
         camera: None,
         objects: Vec::new(),
+        depth: 0,
     };
     loop {
         let (tok, pos) = (c.peek().clone(), c.pos());

@@ -20,6 +20,8 @@ pub(crate) struct State {
     pub background: DVec3,
     pub camera: Option<(CameraSpec, Pos)>,
     pub objects: Vec<Node>,
+    /// Objects open around the one being read.
+    pub depth: usize,
 }
 
 /// What follows an object's own arguments: transforms, texture, inverse.
