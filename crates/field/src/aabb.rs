@@ -156,6 +156,14 @@ impl Aabb {
         Aabb { min, max }
     }
 
+    /// Whether the box is finite and small enough (coordinates within
+    /// ±1e30) for the f32 boxes of the BVHs: larger ones would round to
+    /// infinity there, which the BVH builders cannot take. Callers test
+    /// such boxes on every query instead.
+    pub fn fits_f32(&self) -> bool {
+        self.is_finite() && self.min.abs().max(self.max.abs()).max_element() <= 1e30
+    }
+
     /// The part of `[t0, t1]` where the ray is inside the box (slab test),
     /// if any.
     pub fn clip_ray(&self, ray: &crate::Ray, t0: f64, t1: f64) -> Option<(f64, f64)> {

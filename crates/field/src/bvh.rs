@@ -21,9 +21,8 @@ pub(crate) struct ItemBvh {
 impl ItemBvh {
     /// Builds over `(offset, support, zero_outside)` triples.
     pub fn build(items: &[(u32, Aabb, bool)]) -> Option<ItemBvh> {
-        let (bounded, always): (Vec<_>, Vec<_>) = items
-            .iter()
-            .partition(|(_, b, zero)| *zero && b.is_finite());
+        let (bounded, always): (Vec<_>, Vec<_>) =
+            items.iter().partition(|(_, b, zero)| *zero && b.fits_f32());
         if bounded.len() < BVH_MIN_ITEMS {
             return None;
         }

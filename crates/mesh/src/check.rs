@@ -65,24 +65,29 @@ pub struct MeshBvh<'a> {
 impl<'a> MeshBvh<'a> {
     /// Builds the BVH.
     pub fn new(mesh: &'a Mesh) -> Self {
-        let boxes: Vec<_> = mesh
+        // Triangles too far out for f32 boxes (a damaged file) are left
+        // out: rays then miss them, and the check says so.
+        let (boxes, ids): (Vec<_>, Vec<u32>) = mesh
             .triangles
             .iter()
-            .map(|t| {
-                Aabb::from_points(t.map(|i| mesh.positions[i as usize]))
-                    .expand(1e-9)
-                    .to_f32_outward()
+            .enumerate()
+            .filter_map(|(k, t)| {
+                let b = Aabb::from_points(t.map(|i| mesh.positions[i as usize])).expand(1e-9);
+                b.fits_f32().then(|| (b.to_f32_outward(), k as u32))
             })
-            .collect();
+            .unzip();
         let mut d = std::time::Duration::ZERO;
-        let bvh = build_bvh2(&boxes, obvhs::BvhBuildParams::fast_build(), &mut d);
+        let mut bvh = build_bvh2(&boxes, obvhs::BvhBuildParams::fast_build(), &mut d);
+        for p in bvh.primitive_indices.iter_mut() {
+            *p = ids[*p as usize];
+        }
         MeshBvh { mesh, bvh }
     }
 
     /// The nearest hit `t > 0` of the ray (f64 Möller–Trumbore per triangle).
     pub fn first_hit(&self, ray: &Ray) -> Option<f64> {
         let (origin, dir) = (ray.origin, ray.dir);
-        if self.mesh.triangles.is_empty() {
+        if self.bvh.primitive_indices.is_empty() {
             return None;
         }
         let mut best = f64::INFINITY;

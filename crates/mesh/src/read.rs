@@ -21,6 +21,28 @@ impl Mesh {
         let format = Format::from_path(path)
             .ok_or_else(|| bad(path, "expected a .glb, .gltf, .obj, .ply or .stl file"))?;
         let mut m = Mesh::read_geometry(path, format)?;
+        // A file may claim anything: refuse what the mesh type cannot hold.
+        let n = m.positions.len();
+        if let Some((i, t)) = m
+            .triangles
+            .iter()
+            .enumerate()
+            .find(|(_, t)| t.iter().any(|&v| v as usize >= n))
+        {
+            return Err(bad(
+                path,
+                format!(
+                    "triangle {i} refers to vertex {} but there are {n} vertices",
+                    t.iter().max().copied().unwrap_or(0)
+                ),
+            ));
+        }
+        if !m.normals.is_empty() && m.normals.len() != n {
+            return Err(bad(
+                path,
+                format!("{} normals for {n} vertices", m.normals.len()),
+            ));
+        }
         m.grid = read_grid(path, format)?;
         Ok(m)
     }
@@ -28,7 +50,14 @@ impl Mesh {
     fn read_geometry(path: &Path, format: Format) -> std::io::Result<Mesh> {
         match format {
             Format::Glb | Format::Gltf => {
-                let (doc, buffers, _) = gltf::import(path).map_err(|e| bad(path, e))?;
+                check_gltf_references(path, format)?;
+                // The gltf crate's validation can panic on some damaged files
+                // (an accessor index past the end, found by fuzzing): the
+                // references are checked above, and any other panic there
+                // still becomes an error rather than ending the caller.
+                let imported = std::panic::catch_unwind(|| gltf::import(path))
+                    .map_err(|_| bad(path, "a damaged glTF file (the gltf crate failed on it)"))?;
+                let (doc, buffers, _) = imported.map_err(|e| bad(path, e))?;
                 let mut m = Mesh::default();
                 for mesh in doc.meshes() {
                     for prim in mesh.primitives() {
@@ -89,6 +118,53 @@ impl Mesh {
     }
 }
 
+/// The JSON of a .gltf file or a .glb's JSON chunk (empty if there is none).
+fn gltf_json(b: &[u8], format: Format) -> &[u8] {
+    if format == Format::Glb {
+        // Header (12 bytes), then the JSON chunk: length, type, data.
+        let len = b
+            .get(12..16)
+            .map(|s| u32::from_le_bytes(s.try_into().expect("four bytes")) as usize);
+        len.and_then(|n| b.get(20..20 + n)).unwrap_or(&[])
+    } else {
+        b
+    }
+}
+
+/// Every accessor a mesh primitive names exists (the gltf crate indexes
+/// them unchecked while validating).
+fn check_gltf_references(path: &Path, format: Format) -> std::io::Result<()> {
+    let b = std::fs::read(path)?;
+    let Ok(v) = serde_json::from_slice::<serde_json::Value>(gltf_json(&b, format)) else {
+        // Not JSON at all: the gltf crate says so itself.
+        return Ok(());
+    };
+    let accessors = v["accessors"].as_array().map_or(0, Vec::len);
+    let prims = v["meshes"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .flat_map(|m| m["primitives"].as_array().into_iter().flatten());
+    for p in prims {
+        let attrs = p["attributes"]
+            .as_object()
+            .into_iter()
+            .flatten()
+            .map(|(_, i)| i);
+        for i in attrs.chain(std::iter::once(&p["indices"])) {
+            if let Some(i) = i.as_u64() {
+                if i as usize >= accessors {
+                    return Err(bad(
+                        path,
+                        format!("a mesh names accessor {i} but there are {accessors}"),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The grid record of a mesh file, if it has one.
 fn read_grid(path: &Path, format: Format) -> std::io::Result<Option<Grid>> {
     let line = |text: &str, prefix: &str| {
@@ -121,16 +197,7 @@ fn read_grid(path: &Path, format: Format) -> std::io::Result<Option<Grid>> {
         }
         Format::Glb | Format::Gltf => {
             let b = std::fs::read(path)?;
-            let json = if format == Format::Glb {
-                // Header (12 bytes), then the JSON chunk: length, type, data.
-                let len = b
-                    .get(12..16)
-                    .map(|s| u32::from_le_bytes(s.try_into().expect("four bytes")) as usize);
-                len.and_then(|n| b.get(20..20 + n)).unwrap_or(&[])
-            } else {
-                &b[..]
-            };
-            serde_json::from_slice::<serde_json::Value>(json)
+            serde_json::from_slice::<serde_json::Value>(gltf_json(&b, format))
                 .ok()
                 .and_then(|v| {
                     v["asset"]["extras"][GRID_KEY]

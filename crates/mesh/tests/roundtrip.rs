@@ -173,3 +173,26 @@ fn files_record_their_grid() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A file whose triangles name vertices it does not have is an error, not
+/// a panic later (found by fuzzing: glb, gltf and ply inputs).
+#[test]
+fn out_of_range_indices_are_refused() {
+    let m = mesh();
+    let dir = std::env::temp_dir().join(format!("blobtree-badidx-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for format in [Format::Glb, Format::Ply] {
+        let mut bytes = m.encode(format);
+        // The last index of the last triangle: the file's final 4 bytes.
+        let n = bytes.len();
+        bytes[n - 4..].copy_from_slice(&999_999u32.to_le_bytes());
+        let p = dir.join(format!(
+            "bad.{}",
+            if format == Format::Glb { "glb" } else { "ply" }
+        ));
+        std::fs::write(&p, &bytes).unwrap();
+        let e = Mesh::read(&p).unwrap_err().to_string();
+        assert!(e.contains("refers to vertex 999999"), "{format:?}: {e}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

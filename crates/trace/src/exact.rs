@@ -110,7 +110,7 @@ impl ExactBlend {
         let support = boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(b));
         // Unbounded supports (planes) stay out of the BVH: every ray tests them.
         let (finite, always): (Vec<usize>, Vec<usize>) =
-            (0..boxes.len()).partition(|&i| boxes[i].is_finite());
+            (0..boxes.len()).partition(|&i| boxes[i].fits_f32());
         let bounded = finite.iter().fold(Aabb::EMPTY, |a, &i| a.union(&boxes[i]));
         let pad = 1e-5 * (1.0 + bounded.size().max_element());
         let bvh = (finite.len() >= BVH_MIN).then(|| {

@@ -59,7 +59,7 @@ impl Tlas {
         let mut always = Vec::new();
         for (i, c) in children.iter().enumerate() {
             let s = support(c);
-            if s.is_finite() {
+            if s.fits_f32() {
                 let pad = 1e-6 * (1.0 + s.size().max_element());
                 boxes.push(s.expand(pad).to_f32_outward());
                 ids.push(i as u32);
