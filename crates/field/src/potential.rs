@@ -180,12 +180,13 @@ impl Potential {
 
     /// A Lipschitz-free sanity check of the parameters; `None` when valid.
     pub fn parameter_error(&self) -> Option<String> {
+        let max = crate::validate::MAX_MAGNITUDE;
         match *self {
-            Potential::Gaussian { b } if !(b.is_finite() && b > 0.0) => Some(format!(
-                "gaussian sharpness b must be finite and > 0, got {b}"
+            Potential::Gaussian { b } if !(b.is_finite() && b > 0.0 && b <= max) => Some(format!(
+                "gaussian sharpness b must be > 0 and at most {max:e}, got {b}"
             )),
-            Potential::Rational { d } if !(d.is_finite() && d > -1.0) => Some(format!(
-                "rational parameter d must be finite and > -1, got {d}"
+            Potential::Rational { d } if !(d.is_finite() && d > -1.0 && d <= max) => Some(format!(
+                "rational parameter d must be > -1 and at most {max:e}, got {d}"
             )),
             _ => None,
         }

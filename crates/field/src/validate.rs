@@ -25,16 +25,31 @@ fn err(path: &str, field: &str, message: impl Into<String>) -> ModelError {
     }
 }
 
+/// The largest magnitude a model's number may have: squares and products
+/// of two such numbers stay finite, so distances, q = d²/R² and bounds
+/// never overflow into infinities and NaNs (a plane 1e300 away made the
+/// tracer bisect NaN bounds without end).
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// The smallest radius: 1/R² stays finite.
+pub const MIN_RADIUS: f64 = 1e-100;
+
 fn finite(path: &str, field: &str, v: f64) -> Result<(), ModelError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(err(
+    if !v.is_finite() {
+        return Err(err(
             path,
             field,
             format!("expected a finite number, got {v}"),
-        ))
+        ));
     }
+    if v.abs() > MAX_MAGNITUDE {
+        return Err(err(
+            path,
+            field,
+            format!("expected a number within ±{MAX_MAGNITUDE:e}, got {v}"),
+        ));
+    }
+    Ok(())
 }
 
 fn finite3(path: &str, field: &str, v: DVec3) -> Result<(), ModelError> {
@@ -44,15 +59,21 @@ fn finite3(path: &str, field: &str, v: DVec3) -> Result<(), ModelError> {
 impl ModelError {
     /// Refuses a vector with a NaN or infinite coordinate, at `path`.
     pub fn finite3(path: &str, v: DVec3) -> Result<(), ModelError> {
-        if v.is_finite() {
-            Ok(())
-        } else {
-            Err(err(
+        if !v.is_finite() {
+            return Err(err(
                 path,
                 "",
                 format!("expected finite coordinates, got {v}"),
-            ))
+            ));
         }
+        if v.abs().max_element() > MAX_MAGNITUDE {
+            return Err(err(
+                path,
+                "",
+                format!("expected coordinates within ±{MAX_MAGNITUDE:e}, got {v}"),
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -374,6 +395,16 @@ fn distinct(path: &str, base: DVec3, cap: DVec3) -> Result<(), ModelError> {
 
 fn validate_primitive(p: &Primitive, path: &str) -> Result<(), ModelError> {
     positive(path, "radius", p.radius)?;
+    if p.radius < MIN_RADIUS {
+        return Err(err(
+            path,
+            "radius",
+            format!(
+                "expected a radius of at least {MIN_RADIUS:e}, got {}",
+                p.radius
+            ),
+        ));
+    }
     finite(path, "strength", p.strength)?;
     if let Some(m) = p.potential.parameter_error() {
         return Err(err(path, "potential", m));

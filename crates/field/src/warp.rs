@@ -50,12 +50,16 @@ impl Warp {
 
     /// `None` when the parameters are usable, else what is wrong.
     pub fn parameter_error(&self) -> Option<String> {
+        let ok = |v: f64| v.is_finite() && v.abs() <= crate::validate::MAX_MAGNITUDE;
         let finite = match *self {
-            Warp::Twist { rate } | Warp::Bend { rate } => rate.is_finite(),
-            Warp::Taper { y0, y1, s0, s1 } => [y0, y1, s0, s1].iter().all(|v| v.is_finite()),
+            Warp::Twist { rate } | Warp::Bend { rate } => ok(rate),
+            Warp::Taper { y0, y1, s0, s1 } => [y0, y1, s0, s1].into_iter().all(ok),
         };
         if !finite {
-            return Some("warp parameters must be finite".into());
+            return Some(format!(
+                "warp parameters must be finite and within ±{:e}",
+                crate::validate::MAX_MAGNITUDE
+            ));
         }
         if let Warp::Taper { y0, y1, s0, s1 } = *self {
             if s0 <= 0.0 || s1 <= 0.0 {

@@ -212,7 +212,9 @@ fn part(span: &Span<'_, '_>, s0: f64, s1: f64, set: &mut dyn FnMut(bool, f64) ->
     if v.hi <= iso {
         return set(false, s0);
     }
-    if monotone || s1 - s0 <= MIN_PART {
+    // NaN bounds (no model reaches them: validation caps magnitudes) would
+    // never settle: the ends decide instead of halving without end.
+    if monotone || s1 - s0 <= MIN_PART || v.lo.is_nan() || v.hi.is_nan() {
         return settle(|s| span.value(s), s0, s1, set);
     }
     let m = 0.5 * (s0 + s1);
