@@ -347,3 +347,55 @@ fn a_closed_pipe_ends_quietly() {
     assert_eq!(out.status.code(), Some(0), "{err}");
     assert!(err.is_empty(), "{err}");
 }
+
+/// SIGKILL at several moments of `blobtree mesh -o out.ply` over an old
+/// file: afterwards the file is the old one or the complete new one, and
+/// the next run leaves no temporary file behind.
+#[test]
+fn a_killed_writer_leaves_the_old_file_or_the_new_one() {
+    let dir = std::env::temp_dir().join(format!("blobtree-kill-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out.ply");
+    let out_s = out.to_str().unwrap();
+    let args = [
+        "mesh",
+        "data/scenes/blobs_N1000.ron",
+        "--resolution",
+        "160",
+        "-o",
+        out_s,
+    ];
+    // The complete new file, from a run left alone.
+    let (code, _, err) = blobtree(&args);
+    assert_eq!(code, 0, "{err}");
+    let new = std::fs::read(&out).unwrap();
+    for ms in [0u64, 20, 80, 200, 400, 700, 1000, 1500] {
+        std::fs::write(&out, b"old").unwrap();
+        let mut child = Command::new(env!("CARGO_BIN_EXE_blobtree"))
+            .args(args)
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+        child.kill().unwrap(); // SIGKILL on Unix
+        child.wait().unwrap();
+        let now = std::fs::read(&out).unwrap();
+        assert!(
+            now == b"old" || now == new,
+            "killed after {ms} ms: {} bytes",
+            now.len()
+        );
+    }
+    // A later write cleans up whatever temporary files the kills left.
+    let (code, _, err) = blobtree(&args);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(std::fs::read(&out).unwrap(), new);
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(left, ["out.ply"], "{left:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
