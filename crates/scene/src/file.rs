@@ -30,11 +30,27 @@ impl Format {
 /// Reads, parses and validates a scene file.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+    let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
         file: file.clone(),
         source,
     })?;
-    parse(&text, Format::from_path(path), &file)
+    let text = std::str::from_utf8(&bytes).map_err(|e| {
+        // Binary or non-UTF-8 input: where the text stops being text.
+        let at = e.valid_up_to();
+        let before = String::from_utf8_lossy(&bytes[..at]);
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        SceneError::Parse {
+            file: file.clone(),
+            line,
+            column,
+            message: format!(
+                "not UTF-8 text at byte offset {at} (byte 0x{:02x}): expected a text scene file",
+                bytes[at]
+            ),
+        }
+    })?;
+    parse(text, Format::from_path(path), &file)
 }
 
 /// Parses and validates scene text; `file` names it in errors.

@@ -411,3 +411,19 @@ fn deep_files_say_how_deep_a_tree_may_be() {
         "{e}"
     );
 }
+
+/// Binary or non-UTF-8 input names where the text stops: line, column and
+/// byte offset.
+#[test]
+fn binary_input_names_the_byte_offset() {
+    let dir = std::env::temp_dir().join(format!("blobtree-binary-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("bin.ron");
+    std::fs::write(&p, b"(camera: (\n  posi\xff\xfetion").unwrap();
+    let e = load(&p).unwrap_err().to_string();
+    assert!(
+        e.contains("bin.ron:2:7: not UTF-8 text at byte offset 17 (byte 0xff)"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
