@@ -51,37 +51,17 @@ impl Mesh {
         match format {
             Format::Glb | Format::Gltf => {
                 check_gltf_references(path, format)?;
-                // The gltf crate's validation can panic on some damaged files
-                // (an accessor index past the end, found by fuzzing): the
-                // references are checked above, and any other panic there
-                // still becomes an error rather than ending the caller.
-                let imported = std::panic::catch_unwind(|| gltf::import(path))
-                    .map_err(|_| bad(path, "a damaged glTF file (the gltf crate failed on it)"))?;
-                let (doc, buffers, _) = imported.map_err(|e| bad(path, e))?;
-                let mut m = Mesh::default();
-                for mesh in doc.meshes() {
-                    for prim in mesh.primitives() {
-                        let r = prim.reader(|b| Some(&buffers[b.index()]));
-                        let base = m.positions.len() as u32;
-                        let pos = r
-                            .read_positions()
-                            .ok_or_else(|| bad(path, "a primitive without POSITION"))?;
-                        m.positions
-                            .extend(pos.map(|p| DVec3::from(p.map(f64::from))));
-                        if let Some(n) = r.read_normals() {
-                            m.normals.extend(n.map(glam::Vec3::from));
-                        }
-                        let idx: Vec<u32> = match r.read_indices() {
-                            Some(i) => i.into_u32().collect(),
-                            None => (0..(m.positions.len() as u32 - base)).collect(),
-                        };
-                        m.triangles.extend(
-                            idx.chunks_exact(3)
-                                .map(|c| [c[0] + base, c[1] + base, c[2] + base]),
-                        );
-                    }
-                }
-                Ok(m)
+                // The gltf crate can panic on damaged files, in its
+                // validation and in its readers (an accessor index past the
+                // end; an index accessor of floats: both found by fuzzing).
+                // The references are checked above; any other panic in
+                // there becomes an error rather than ending the caller.
+                std::panic::catch_unwind(|| read_gltf(path)).unwrap_or_else(|_| {
+                    Err(bad(
+                        path,
+                        "a damaged glTF file (the gltf crate failed on it)",
+                    ))
+                })
             }
             Format::Obj => {
                 let opts = tobj::LoadOptions {
@@ -116,6 +96,35 @@ impl Mesh {
             Format::Stl => read_stl(path, &std::fs::read(path)?),
         }
     }
+}
+
+/// The triangles of every primitive of a glTF file.
+fn read_gltf(path: &Path) -> std::io::Result<Mesh> {
+    let (doc, buffers, _) = gltf::import(path).map_err(|e| bad(path, e))?;
+    let mut m = Mesh::default();
+    for mesh in doc.meshes() {
+        for prim in mesh.primitives() {
+            let r = prim.reader(|b| Some(&buffers[b.index()]));
+            let base = m.positions.len() as u32;
+            let pos = r
+                .read_positions()
+                .ok_or_else(|| bad(path, "a primitive without POSITION"))?;
+            m.positions
+                .extend(pos.map(|p| DVec3::from(p.map(f64::from))));
+            if let Some(n) = r.read_normals() {
+                m.normals.extend(n.map(glam::Vec3::from));
+            }
+            let idx: Vec<u32> = match r.read_indices() {
+                Some(i) => i.into_u32().collect(),
+                None => (0..(m.positions.len() as u32 - base)).collect(),
+            };
+            m.triangles.extend(
+                idx.chunks_exact(3)
+                    .map(|c| [c[0] + base, c[1] + base, c[2] + base]),
+            );
+        }
+    }
+    Ok(m)
 }
 
 /// The JSON of a .gltf file or a .glb's JSON chunk (empty if there is none).
