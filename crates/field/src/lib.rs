@@ -18,6 +18,7 @@
 mod aabb;
 mod algebraic;
 mod atomic;
+mod bins;
 mod bvh;
 mod compile;
 mod eval;
