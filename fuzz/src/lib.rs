@@ -22,6 +22,18 @@ pub enum Target {
     Mesh(&'static str),
 }
 
+impl Target {
+    /// The file extension its inputs are kept under.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Target::Scene(SceneFormat::Ron) => "ron",
+            Target::Scene(SceneFormat::Json) => "json",
+            Target::Scene(SceneFormat::Pov) => "pov",
+            Target::Mesh(ext) => ext,
+        }
+    }
+}
+
 /// A seed input: its bytes and what reads it.
 #[derive(Clone, Debug)]
 pub struct Seed {
@@ -298,16 +310,19 @@ fn exercise(scene: &blobtree::Scene) {
 pub struct Report {
     /// Cases run.
     pub cases: u64,
-    /// Crashes: the seed's name, the panic message, and the input.
-    pub crashes: Vec<(String, String, Vec<u8>)>,
+    /// Crashes: the seed's name, the panic message, the input, and the
+    /// extension it is kept under.
+    pub crashes: Vec<(String, String, Vec<u8>, &'static str)>,
 }
 
-/// Runs cases from `seed` until `more(cases)` says stop.
+/// Runs cases from `seed` until `more(cases)` says stop. `starting` sees
+/// each input before it runs, so a watchdog can keep the one that hangs.
 pub fn fuzz(
     seeds: &[Seed],
     seed: u64,
     scratch: &Path,
     mut more: impl FnMut(u64) -> bool,
+    mut starting: impl FnMut(&Seed, &[u8]),
 ) -> Report {
     let mut r = Rng(seed);
     let mut report = Report::default();
@@ -317,8 +332,9 @@ pub fn fuzz(
     while more(report.cases) {
         let s = &seeds[r.below(seeds.len())];
         let input = mutate(&mut r, s, seeds);
+        starting(s, &input);
         if let Err(msg) = run_case(&input, s.target, scratch) {
-            report.crashes.push((s.name.clone(), msg, input));
+            report.crashes.push((s.name.clone(), msg, input, s.target.extension()));
         }
         report.cases += 1;
     }

@@ -11,13 +11,13 @@ fn a_few_thousand_cases_do_not_crash() {
     assert!(seeds.len() >= 15, "{}", seeds.len());
     let scratch = std::env::temp_dir().join(format!("blobtree-fuzz-test-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).unwrap();
-    let report = blobtree_fuzz::fuzz(&seeds, 7, &scratch, |n| n < 3000);
+    let report = blobtree_fuzz::fuzz(&seeds, 7, &scratch, |n| n < 3000, |_, _| {});
     std::fs::remove_dir_all(&scratch).ok();
     assert_eq!(report.cases, 3000);
     let crashes: Vec<_> = report
         .crashes
         .iter()
-        .map(|(s, m, _)| format!("{s}: {m}"))
+        .map(|(s, m, _, _)| format!("{s}: {m}"))
         .collect();
     assert!(crashes.is_empty(), "{crashes:#?}");
 }
