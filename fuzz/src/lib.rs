@@ -334,7 +334,9 @@ pub fn fuzz(
         let input = mutate(&mut r, s, seeds);
         starting(s, &input);
         if let Err(msg) = run_case(&input, s.target, scratch) {
-            report.crashes.push((s.name.clone(), msg, input, s.target.extension()));
+            report
+                .crashes
+                .push((s.name.clone(), msg, input, s.target.extension()));
         }
         report.cases += 1;
     }

@@ -46,7 +46,12 @@ fn main() {
         },
         |s, input| {
             let mut c = current.lock().expect("the watchdog never panics");
-            *c = Some((s.name.clone(), s.target.extension(), input.to_vec(), Instant::now()));
+            *c = Some((
+                s.name.clone(),
+                s.target.extension(),
+                input.to_vec(),
+                Instant::now(),
+            ));
         },
     );
     *current.lock().expect("the watchdog never panics") = None;

@@ -2,6 +2,7 @@
 
 use blobtree_field::{Aabb, Field};
 use glam::DVec3;
+use rayon::prelude::*;
 use std::path::Path;
 
 /// Octree depth of the surface-bounds search (cells of 1/256 of the domain).
@@ -44,7 +45,14 @@ pub(crate) fn run(path: Option<&Path>) -> anyhow::Result<()> {
         say!("support: unbounded and no mesh.bounds: surface bounds not computed");
         return Ok(());
     };
-    let Some(surface) = field.surface_bounds(&domain, SURFACE_DEPTH) else {
+    // The eight octants on the worker threads: the union of their boxes is
+    // the whole domain's, whatever the thread count.
+    let surface = domain
+        .octants()
+        .par_iter()
+        .filter_map(|o| field.surface_bounds(o, SURFACE_DEPTH - 1))
+        .reduce_with(|a, b| a.union(&b));
+    let Some(surface) = surface else {
         say!("surface: none inside {}", show_box(&domain));
         return Ok(());
     };
@@ -74,25 +82,44 @@ fn show_box(b: &Aabb) -> String {
     format!("{} .. {}", v(b.min), v(b.max))
 }
 
+/// The least and greatest value on an `n`^3 lattice over `b`, in tiles of
+/// `TILE`^3 points on the worker threads, each evaluated by the field
+/// pruned to its tile: a slab of a big scene would keep every primitive
+/// near a whole plane.
 fn sampled_range(f: &Field, b: &Aabb) -> (f64, f64) {
+    const TILE: usize = 8;
     let n = RANGE_SAMPLES;
     let step = b.size() / (n - 1) as f64;
-    let mut pts = Vec::with_capacity(n * n);
-    let mut vals = vec![0.0; n * n];
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for k in 0..n {
-        pts.clear();
-        for j in 0..n {
-            for i in 0..n {
-                pts.push(b.min + step * DVec3::new(i as f64, j as f64, k as f64));
+    let at = |i: usize, j: usize, k: usize| b.min + step * DVec3::new(i as f64, j as f64, k as f64);
+    let starts: Vec<[usize; 3]> = (0..n)
+        .step_by(TILE)
+        .flat_map(|k| {
+            (0..n)
+                .step_by(TILE)
+                .flat_map(move |j| (0..n).step_by(TILE).map(move |i| [i, j, k]))
+        })
+        .collect();
+    starts
+        .par_iter()
+        .map(|&[i0, j0, k0]| {
+            let mut pts = Vec::with_capacity(TILE * TILE * TILE);
+            for k in k0..(k0 + TILE).min(n) {
+                for j in j0..(j0 + TILE).min(n) {
+                    for i in i0..(i0 + TILE).min(n) {
+                        pts.push(at(i, j, k));
+                    }
+                }
             }
-        }
-        let slab = Aabb::from_points(pts.iter().copied());
-        f.prune(&slab).values(&pts, &mut vals);
-        for v in &vals {
-            lo = lo.min(*v);
-            hi = hi.max(*v);
-        }
-    }
-    (lo, hi)
+            let mut vals = vec![0.0; pts.len()];
+            let tile = Aabb::from_points(pts.iter().copied());
+            f.prune(&tile).values(&pts, &mut vals);
+            vals.iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                    (lo.min(v), hi.max(v))
+                })
+        })
+        .reduce(
+            || (f64::INFINITY, f64::NEG_INFINITY),
+            |a, b| (a.0.min(b.0), a.1.max(b.1)),
+        )
 }

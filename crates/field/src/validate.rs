@@ -53,6 +53,11 @@ fn finite(path: &str, field: &str, v: f64) -> Result<(), ModelError> {
 }
 
 fn finite3(path: &str, field: &str, v: DVec3) -> Result<(), ModelError> {
+    // The path is only built for an error: a million primitives pay no
+    // formatting.
+    if v.is_finite() && v.abs().max_element() <= MAX_MAGNITUDE {
+        return Ok(());
+    }
     ModelError::finite3(&err(path, field, "").path, v)
 }
 
@@ -169,8 +174,12 @@ fn validate_node(n: &Node, path: &str, depth: usize) -> Result<(), ModelError> {
                     format!("empty {}: expected at least one child", n.kind()),
                 ));
             }
+            let mut cp = String::with_capacity(path.len() + 16);
             for (i, c) in children.iter().enumerate() {
-                validate_node(c, &format!("{path}.children[{i}]"), depth + 1)?;
+                use std::fmt::Write;
+                cp.clear();
+                let _ = write!(cp, "{path}.children[{i}]");
+                validate_node(c, &cp, depth + 1)?;
             }
             Ok(())
         }
