@@ -12,6 +12,7 @@ mod check;
 mod info;
 mod mesh;
 mod render;
+mod report;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -55,7 +56,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", report::report(&e));
             ExitCode::from(2)
         }
     }

@@ -268,3 +268,68 @@ fn walk(
         walk(c, depth + 1, s, seen);
     }
 }
+
+/// Drops a tree of any depth without recursion: the default drop glue
+/// recurses once per level, and a tree built in code a million levels deep
+/// would overflow the stack. Children move onto a heap stack first; a
+/// shared (`Arc`) child is only taken apart by its last owner.
+impl Drop for Node {
+    fn drop(&mut self) {
+        if !has_grandchildren(self) {
+            return;
+        }
+        let mut stack = Vec::new();
+        take_children(self, &mut stack);
+        while let Some(mut n) = stack.pop() {
+            take_children(&mut n, &mut stack);
+        }
+    }
+}
+
+/// A node that owns nothing, left where a child was taken.
+const EMPTY: Node = Node::Blend {
+    children: Vec::new(),
+};
+
+fn has_children(n: &Node) -> bool {
+    match n {
+        Node::Primitive(_) | Node::Shape(_) => false,
+        Node::Blend { children }
+        | Node::Union { children }
+        | Node::Intersection { children }
+        | Node::Difference { children }
+        | Node::SmoothUnion { children, .. } => !children.is_empty(),
+        Node::Complement { .. } | Node::Transform { .. } | Node::Warp { .. } => true,
+    }
+}
+
+/// Whether dropping `n` the usual way could go more than two levels deep.
+fn has_grandchildren(n: &Node) -> bool {
+    match n {
+        Node::Primitive(_) | Node::Shape(_) => false,
+        Node::Blend { children }
+        | Node::Union { children }
+        | Node::Intersection { children }
+        | Node::Difference { children }
+        | Node::SmoothUnion { children, .. } => children.iter().any(has_children),
+        Node::Complement { child } => has_children(child),
+        Node::Transform { child, .. } | Node::Warp { child, .. } => has_children(child),
+    }
+}
+
+fn take_children(n: &mut Node, out: &mut Vec<Node>) {
+    match n {
+        Node::Primitive(_) | Node::Shape(_) => {}
+        Node::Blend { children }
+        | Node::Union { children }
+        | Node::Intersection { children }
+        | Node::Difference { children }
+        | Node::SmoothUnion { children, .. } => out.append(children),
+        Node::Complement { child } => out.push(std::mem::replace(&mut **child, EMPTY)),
+        Node::Transform { child, .. } | Node::Warp { child, .. } => {
+            if let Some(c) = Arc::get_mut(child) {
+                out.push(std::mem::replace(c, EMPTY));
+            }
+        }
+    }
+}

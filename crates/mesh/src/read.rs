@@ -69,7 +69,8 @@ impl Mesh {
                     triangulate: true,
                     ..Default::default()
                 };
-                let (models, _) = tobj::load_obj(path, &opts).map_err(|e| bad(path, e))?;
+                let (models, _) =
+                    tobj::load_obj(path, &opts).map_err(|e| bad(path, obj_message(&e)))?;
                 let mut m = Mesh::default();
                 for model in models {
                     let base = m.positions.len() as u32;
@@ -100,7 +101,7 @@ impl Mesh {
 
 /// The triangles of every primitive of a glTF file.
 fn read_gltf(path: &Path) -> std::io::Result<Mesh> {
-    let (doc, buffers, _) = gltf::import(path).map_err(|e| bad(path, e))?;
+    let (doc, buffers, _) = gltf::import(path).map_err(|e| bad(path, gltf_message(&e)))?;
     let mut m = Mesh::default();
     for mesh in doc.meshes() {
         for prim in mesh.primitives() {
@@ -144,10 +145,33 @@ fn gltf_json(b: &[u8], format: Format) -> &[u8] {
 /// them unchecked while validating).
 fn check_gltf_references(path: &Path, format: Format) -> std::io::Result<()> {
     let b = std::fs::read(path)?;
+    let text = b.trim_ascii_start().starts_with(b"{");
+    if format == Format::Glb && !b.starts_with(b"glTF") && !text {
+        return Err(bad(
+            path,
+            "not a binary glTF file: it lacks the `glTF` header that .glb files start with",
+        ));
+    }
     let Ok(v) = serde_json::from_slice::<serde_json::Value>(gltf_json(&b, format)) else {
         // Not JSON at all: the gltf crate says so itself.
         return Ok(());
     };
+    // External buffers: name the one that is missing (the gltf crate's
+    // error does not).
+    for (i, b) in v["buffers"].as_array().into_iter().flatten().enumerate() {
+        if let Some(uri) = b["uri"].as_str().filter(|u| !u.starts_with("data:")) {
+            let file = path.parent().unwrap_or(Path::new(".")).join(uri);
+            if !file.is_file() {
+                return Err(bad(
+                    path,
+                    format!(
+                        "buffer {i} refers to {}, which is missing: keep the .gltf's files beside it, or export a .glb",
+                        file.display()
+                    ),
+                ));
+            }
+        }
+    }
     let accessors = v["accessors"].as_array().map_or(0, Vec::len);
     let prims = v["meshes"]
         .as_array()
@@ -172,6 +196,65 @@ fn check_gltf_references(path: &Path, format: Format) -> std::io::Result<()> {
         }
     }
     Ok(())
+}
+
+/// What a gltf crate error means for the file, in a user's terms.
+fn gltf_message(e: &gltf::Error) -> String {
+    use gltf::binary::Error as B;
+    use gltf::Error as G;
+    let truncated = "the file ends early: it is truncated or damaged".to_string();
+    match e {
+        G::Io(io) if io.kind() == std::io::ErrorKind::UnexpectedEof => truncated,
+        G::Binary(B::Magic(_)) => {
+            "not a binary glTF file (it lacks the `glTF` header): a text glTF needs the .gltf extension".into()
+        }
+        G::Binary(B::Version(v)) => format!("binary glTF version {v}: only version 2 is read"),
+        G::Binary(B::Length { .. } | B::ChunkLength { .. } | B::Io(_)) => truncated,
+        G::Binary(B::ChunkType(_) | B::UnknownChunkType(_)) => {
+            "the binary glTF's chunks are out of order or unknown: the file is damaged".into()
+        }
+        G::Deserialize(j) => format!("its JSON is not glTF: {j}"),
+        G::BufferLength {
+            buffer,
+            expected,
+            actual,
+        } => format!(
+            "buffer {buffer} holds {actual} bytes but declares {expected}: the file or its .bin is truncated"
+        ),
+        G::MissingBlob => "it refers to a binary chunk it does not hold".into(),
+        G::UnsupportedScheme => "a buffer's URI is neither a file nor a data: URI".into(),
+        G::Validation(v) => match v.first() {
+            Some((path, err)) => format!(
+                "not valid glTF ({} problem{}), first at {}: {err}",
+                v.len(),
+                if v.len() == 1 { "" } else { "s" },
+                path.as_str()
+            ),
+            None => "not valid glTF".into(),
+        },
+        other => other.to_string(),
+    }
+}
+
+/// What a tobj error means for the file.
+fn obj_message(e: &tobj::LoadError) -> String {
+    use tobj::LoadError as L;
+    match e {
+        L::OpenFileFailed | L::ReadError => "the file cannot be read".into(),
+        L::PositionParseError => "a vertex line `v` does not hold three numbers".into(),
+        L::NormalParseError => "a normal line `vn` does not hold three numbers".into(),
+        L::TexcoordParseError => "a texture coordinate line `vt` does not hold numbers".into(),
+        L::ColorParseError => "a vertex colour does not hold three numbers".into(),
+        L::FaceParseError | L::InvalidPolygon => {
+            "a face line `f` is malformed: expected three or more vertex indices".into()
+        }
+        L::FaceVertexOutOfBounds | L::FaceNormalOutOfBounds | L::FaceTexCoordOutOfBounds => {
+            "a face refers to a vertex, normal or texture coordinate that the file does not hold"
+                .into()
+        }
+        L::MaterialParseError => "its material library (.mtl) cannot be parsed".into(),
+        other => other.to_string(),
+    }
 }
 
 /// The grid record of a mesh file, if it has one.
@@ -229,7 +312,10 @@ fn read_ply(path: &Path, b: &[u8]) -> std::io::Result<Mesh> {
         + 11;
     let head = std::str::from_utf8(&b[..end]).map_err(|e| bad(path, e))?;
     if !head.contains("format binary_little_endian 1.0") {
-        return Err(bad(path, "only binary little-endian PLY is read"));
+        return Err(bad(
+            path,
+            "only binary little-endian PLY is read: export it as binary PLY",
+        ));
     }
     let count = |what: &str| -> std::io::Result<usize> {
         head.lines()
@@ -281,9 +367,12 @@ fn read_stl(path: &Path, b: &[u8]) -> std::io::Result<Mesh> {
     let n = b
         .get(80..84)
         .map(|s| u32::from_le_bytes(s.try_into().expect("four bytes")) as usize);
-    let n = n.ok_or_else(|| bad(path, "not a binary STL"))?;
+    let n = n.ok_or_else(|| bad(path, "too short for a binary STL: only binary STL is read"))?;
     if b.len() < 84 + 50 * n {
-        return Err(bad(path, "truncated STL"));
+        return Err(bad(
+            path,
+            "the file ends early for its triangle count: it is truncated, or an ASCII STL (only binary STL is read)",
+        ));
     }
     // STL repeats vertices per facet: merge equal positions back.
     let mut m = Mesh::default();

@@ -196,3 +196,33 @@ fn out_of_range_indices_are_refused() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Damaged files say what is wrong in the user's terms, not the readers'.
+#[test]
+fn damaged_files_are_explained() {
+    let m = mesh();
+    let dir = std::env::temp_dir().join(format!("blobtree-damaged-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let read = |name: &str, bytes: &[u8]| {
+        let p = dir.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        Mesh::read(&p).unwrap_err().to_string()
+    };
+    let glb = m.encode(Format::Glb);
+    let e = read("short.glb", &glb[..glb.len() / 2]);
+    assert!(e.contains("short.glb") && e.contains("truncated"), "{e}");
+    let mut wrong = glb.clone();
+    wrong[..4].copy_from_slice(b"glTX");
+    let e = read("magic.glb", &wrong);
+    assert!(e.contains("not a binary glTF"), "{e}");
+    let e = read(
+        "external.gltf",
+        br#"{"asset":{"version":"2.0"},"buffers":[{"uri":"gone.bin","byteLength":12}]}"#,
+    );
+    assert!(e.contains("gone.bin, which is missing"), "{e}");
+    let e = read("bad.obj", b"v 1 2\nf 1 2 3\n");
+    assert!(e.contains("vertex line `v`"), "{e}");
+    let e = read("ascii.stl", b"solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 0\n  endloop\n endfacet\nendsolid x\n");
+    assert!(e.contains("only binary STL is read"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -63,11 +63,7 @@ pub fn parse(text: &str, format: Format, file: &str) -> Result<Scene, SceneError
             .from_str(text)
             .map_err(|e| {
                 let (line, column) = skip_blanks(text, e.span.start.line, e.span.start.col);
-                let message = match e.code {
-                    // ron's own advice names its API, which a user cannot act on.
-                    ron::Error::ExceededRecursionLimit => too_deep(),
-                    code => code.to_string(),
-                };
+                let message = crate::rephrase::ron(&e.code);
                 SceneError::Parse {
                     file: file.to_string(),
                     line,
@@ -75,18 +71,11 @@ pub fn parse(text: &str, format: Format, file: &str) -> Result<Scene, SceneError
                     message,
                 }
             })?,
-        Format::Json => serde_json::from_str(text).map_err(|e| {
-            let message = strip_json_position(&e.to_string());
-            SceneError::Parse {
-                file: file.to_string(),
-                line: e.line(),
-                column: e.column(),
-                message: if message.starts_with("recursion limit exceeded") {
-                    too_deep()
-                } else {
-                    message
-                },
-            }
+        Format::Json => serde_json::from_str(text).map_err(|e| SceneError::Parse {
+            file: file.to_string(),
+            line: e.line(),
+            column: e.column(),
+            message: crate::rephrase::json(&strip_json_position(&e.to_string())),
         })?,
     };
     validate::validate(&scene).map_err(|e| {
@@ -106,14 +95,6 @@ pub fn parse(text: &str, format: Format, file: &str) -> Result<Scene, SceneError
 /// [`blobtree_field::MAX_DEPTH`] levels needs, so that validation gives the
 /// clearer error, yet far from the stack's limit.
 const RECURSION_LIMIT: usize = 512;
-
-/// The message for nesting past the parsers' limits.
-fn too_deep() -> String {
-    format!(
-        "nested too deeply: a scene tree may be at most {} levels deep",
-        blobtree_field::MAX_DEPTH
-    )
-}
 
 /// ron may point at the blank before a value; move to the value itself.
 fn skip_blanks(text: &str, line: usize, col: usize) -> (usize, usize) {

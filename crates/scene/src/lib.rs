@@ -12,6 +12,7 @@ mod error;
 mod file;
 mod locate;
 mod pov;
+mod rephrase;
 mod scene;
 mod validate;
 

@@ -113,7 +113,34 @@ fn wrong_type_is_located() {
     let t = edit("radius: 1.0", "radius: \"big\"", 1);
     let (line, col, msg) = parse_err(&t);
     assert_eq!((line, col), pos(&t, "\"big\""));
-    assert!(msg.to_lowercase().contains("expected float"), "{msg}");
+    assert!(msg.contains("expected a number"), "{msg}");
+}
+
+/// ron's wording ("Unexpected missing field named ...") is rephrased into
+/// what to write.
+#[test]
+fn parser_messages_say_what_to_write() {
+    let t = edit("potential: Quartic, ", "", 0);
+    let (_, _, msg) = parse_err(&t);
+    assert!(
+        msg.starts_with("missing field `potential`") && msg.contains("add `potential: ...`"),
+        "{msg}"
+    );
+    let t = edit("radius: 1.0", "radius: 1.0, radius: 2.0", 1);
+    let (_, _, msg) = parse_err(&t);
+    assert!(
+        msg.contains("`radius` is given twice") && msg.contains("keep one"),
+        "{msg}"
+    );
+    let t = edit(", potential", " potential", 0);
+    let (_, _, msg) = parse_err(&t);
+    assert!(msg.contains("a comma is missing"), "{msg}");
+    let t = BASE.trim_end().trim_end_matches(')').to_string();
+    let (_, _, msg) = parse_err(&t);
+    assert!(msg.contains("ends too early"), "{msg}");
+    let e = parse("{\"tree\": [1,]}", Format::Json, "bad.json").unwrap_err();
+    assert!(e.to_string().contains("bad.json:1:"), "{e}");
+    assert!(!e.to_string().contains("trailing comma at"), "{e}");
 }
 
 #[test]

@@ -322,8 +322,8 @@ fn normals_match_central_differences_and_spawned_rays_do_not_rehit() {
             } else {
                 // A transformed copy of some shape of this kind.
                 match random_shape_node(&mut r) {
-                    Node::Transform { transform, .. } => Node::Transform {
-                        transform,
+                    Node::Transform { ref transform, .. } => Node::Transform {
+                        transform: transform.clone(),
                         child: std::sync::Arc::new(Node::Shape(ShapeLeaf {
                             shape: shape(kind, &mut r),
                             material: None,

@@ -86,10 +86,10 @@ pub(crate) fn finish_object(s: &mut State, mut node: Node, mods: Mods) -> Node {
 }
 
 /// `node` under the map `m` (folded into an existing transform node).
-pub(crate) fn transformed(node: Node, m: &DAffine3) -> Node {
-    let (inner, child) = match node {
-        Node::Transform { transform, child } => (transform.to_affine(), child),
-        n => (DAffine3::IDENTITY, Arc::new(n)),
+pub(crate) fn transformed(mut node: Node, m: &DAffine3) -> Node {
+    let (inner, child) = match &mut node {
+        Node::Transform { transform, child } => (transform.to_affine(), child.clone()),
+        _ => (DAffine3::IDENTITY, Arc::new(node)),
     };
     Node::Transform {
         transform: Transform::from_affine(&(*m * inner)),
