@@ -31,7 +31,9 @@ fn a_million_levels_are_refused_and_dropped() {
         root: deep(1_000_000),
         iso: 0.5,
     };
-    let e = Field::compile(&tree).err().expect("too deep to compile");
+    let Err(e) = Field::compile(&tree) else {
+        panic!("too deep to compile")
+    };
     assert!(e.to_string().contains("nesting deeper"), "{e}");
     assert!(tree.validate_at("tree").is_err());
     assert!(tree.stats().depth > blobtree_field::MAX_DEPTH);
