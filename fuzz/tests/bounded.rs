@@ -22,8 +22,8 @@ fn a_few_thousand_cases_do_not_crash() {
     assert!(crashes.is_empty(), "{crashes:#?}");
 }
 
-/// Every crash the fuzzer found, kept in fuzz/regressions/: none crashes
-/// now.
+/// Every crash and hang the fuzzer found, kept in fuzz/regressions/: none
+/// crashes or hangs now.
 #[test]
 fn the_crashes_found_stay_fixed() {
     use blobtree::scene::Format;
@@ -46,10 +46,16 @@ fn the_crashes_found_stay_fixed() {
             x => panic!("{}: unknown extension {x}", p.display()),
         };
         let input = std::fs::read(&p).unwrap();
-        let r = blobtree_fuzz::run_case(&input, target, &scratch);
+        // A hang found by the watchdog fails here instead of stalling CI.
+        let (tx, rx) = std::sync::mpsc::channel();
+        let dir = scratch.clone();
+        std::thread::spawn(move || tx.send(blobtree_fuzz::run_case(&input, target, &dir)));
+        let r = rx
+            .recv_timeout(std::time::Duration::from_secs(120))
+            .unwrap_or_else(|_| panic!("{}: still running after 120 s", p.display()));
         assert!(r.is_ok(), "{}: {r:?}", p.display());
         n += 1;
     }
     std::fs::remove_dir_all(&scratch).ok();
-    assert_eq!(n, 4);
+    assert_eq!(n, 5);
 }

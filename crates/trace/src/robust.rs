@@ -21,6 +21,8 @@ const RESOLUTION: f64 = 1e-5;
 const ANY: Interval = Interval::new(f64::NEG_INFINITY, f64::INFINITY);
 /// Fields with fewer primitives than this are walked unpruned.
 const PRUNE_MIN: usize = 16;
+/// The most pieces a ray is first cut into.
+const MAX_PIECES: f64 = 4096.0;
 /// Roots are refined to this fraction of the support.
 const ROOT_TOL: f64 = 1e-12;
 
@@ -73,7 +75,10 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
     // candidate lists) small from the start. Along an unbounded support
     // (a plane) they double, so that a ray a million sizes long takes a
     // few dozen.
-    let mut step = 2.0 * field.feature_size() / dlen;
+    // At most MAX_PIECES first pieces: a support far larger than its
+    // features (one primitive 1e51 away) would otherwise take ~1e51 of
+    // them; bigger pieces are split where their bounds need it.
+    let mut step = (2.0 * field.feature_size() / dlen).max((t1 - t0) / MAX_PIECES);
     let grow = if support.is_finite() { 1.0 } else { 2.0 };
     let mut a = t0;
     while a < t1 && !w.done {
