@@ -7,6 +7,7 @@
 //! runs before any work. POV-Ray scenes (`.pov`) in the common blob and
 //! CSG subset are imported too ([`parse_pov`]).
 
+mod animation;
 mod builtin;
 mod error;
 mod file;
@@ -16,6 +17,7 @@ mod rephrase;
 mod scene;
 mod validate;
 
+pub use animation::{Animation, Interpolation, Key, KeyValue, Track, MAX_FRAMES};
 pub use builtin::{builtin, default_scene, forest, BUILTIN_NAMES, INSTANCES, PLANTS};
 pub use error::SceneError;
 pub use file::{load, parse, Format};

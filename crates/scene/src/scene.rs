@@ -33,6 +33,9 @@ pub struct Scene {
     /// Polygonizer settings.
     #[serde(default)]
     pub mesh: MeshSettings,
+    /// How the scene moves; `None` for a still scene.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub animation: Option<crate::Animation>,
 }
 
 fn default_background() -> DVec3 {

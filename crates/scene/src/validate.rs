@@ -137,7 +137,8 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
             }
         }
     });
-    missing.map_or(Ok(()), Err)
+    missing.map_or(Ok(()), Err)?;
+    crate::animation::validate(s)
 }
 
 fn colour(path: &str, c: DVec3) -> Result<(), ModelError> {

@@ -198,5 +198,6 @@ pub fn forest(count: usize, flat: bool) -> Scene {
             )),
             resolution: 512,
         },
+        animation: None,
     }
 }

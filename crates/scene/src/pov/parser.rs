@@ -131,6 +131,7 @@ pub(crate) fn parse(toks: Vec<(Tok, Pos)>) -> Result<(Scene, Pos)> {
         iso: s.iso.unwrap_or(0.5),
         tree: root,
         mesh: Default::default(),
+        animation: None,
     };
     Ok((scene, cam_pos))
 }
