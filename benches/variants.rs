@@ -45,6 +45,7 @@ fn trace_160x120(bencher: divan::Bencher, name: &str) {
         samples: 1,
         max_depth: 4,
         threads: None,
+        region: None,
     };
     bencher.bench_local(|| render(&tracer, &shading, &settings).expect("renders"));
 }

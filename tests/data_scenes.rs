@@ -120,6 +120,7 @@ fn gallery(name: &str, want_hits: usize, want_mesh: (usize, usize, i64)) {
         samples: 1,
         max_depth: 2,
         threads: None,
+        region: None,
     };
     let img = render(&tracer, &scene.shading(), &settings).unwrap();
     let hits = img.depth.iter().filter(|d| d.is_finite()).count();

@@ -36,6 +36,7 @@ fn run(path: &Path, threads: usize) -> (Vec<u8>, Vec<u32>, Vec<u8>) {
         samples: 1,
         max_depth: 2,
         threads: Some(threads),
+        region: None,
     };
     let img = render(&tracer, &scene.shading(), &settings).unwrap();
     let depth = img.depth.iter().map(|d| d.to_bits()).collect();

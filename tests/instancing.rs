@@ -15,6 +15,7 @@ fn settings() -> RenderSettings {
         samples: 1,
         max_depth: 2,
         threads: None,
+        region: None,
     }
 }
 

@@ -23,6 +23,7 @@ fn compare(file: &str, name: &str) -> (f64, f64, f64) {
         samples: 1,
         max_depth: 4,
         threads: None,
+        region: None,
     };
     let img = render(&tracer, &scene.shading(), &settings).unwrap();
     let ours = img.rgb8(Encoding::Linear);

@@ -9,6 +9,7 @@ macro_rules! say {
 }
 
 mod check;
+mod frames;
 mod info;
 mod mesh;
 mod render;
@@ -34,6 +35,27 @@ enum Command {
     Mesh(mesh::Args),
     /// Compare a mesh with the traced surface; exit 1 when it fails.
     Check(check::Args),
+    /// Join region images (`render --region`) into the whole frame.
+    Stitch {
+        /// The parts, in any order; together they cover the frame once.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// The whole frame's PNG.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Join frames (PNG files of one size, in order) into an animated PNG.
+    Assemble {
+        /// The frames, in order.
+        #[arg(required = true)]
+        frames: Vec<PathBuf>,
+        /// The animated PNG.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Frames per second.
+        #[arg(long, default_value_t = 24.0)]
+        fps: f64,
+    },
     /// Print primitive counts, tree depth, surface bounds and field range.
     Info {
         /// Scene file (.ron, .json, or a POV-Ray .pov), or builtin:NAME (default, forest, forest-flat); the built-in default scene when absent.
@@ -45,6 +67,12 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info { scene } => info::run(scene.as_deref()),
+        Command::Stitch { parts, output } => stitch(&parts, &output),
+        Command::Assemble {
+            frames,
+            output,
+            fps,
+        } => assemble(&frames, &output, fps),
         Command::Render(a) => render::run(a),
         Command::Mesh(a) => mesh::run(a),
         Command::Check(a) => match check::run(a) {
@@ -60,6 +88,32 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+fn stitch(parts: &[PathBuf], output: &std::path::Path) -> anyhow::Result<()> {
+    png_name(output)?;
+    blobtree_trace::stitch(parts, output)?;
+    say!("stitched {} parts into {}", parts.len(), output.display());
+    Ok(())
+}
+
+fn assemble(frames: &[PathBuf], output: &std::path::Path, fps: f64) -> anyhow::Result<()> {
+    png_name(output)?;
+    blobtree_trace::write_apng(frames, fps, output)?;
+    say!(
+        "assembled {} frames at {fps} fps into {} (animated PNG)",
+        frames.len(),
+        output.display()
+    );
+    Ok(())
+}
+
+fn png_name(p: &std::path::Path) -> anyhow::Result<()> {
+    let png = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !png {
+        anyhow::bail!("{}: expected a file name ending in .png", p.display());
+    }
+    Ok(())
 }
 
 /// Writes one line to standard output: a closed pipe ends the process with

@@ -1,8 +1,11 @@
 //! `blobtree mesh`: polygonize a scene and export it.
 
+use crate::frames::{FrameSpec, Pattern, Source};
 use anyhow::{bail, Context};
-use blobtree_mesh::{check_memory, polygonize, Format};
+use blobtree_mesh::{check_memory, polygonize, Format, Mesh};
+use blobtree_scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -24,6 +27,24 @@ pub(crate) struct Args {
     /// the field's support); needed for unbounded shapes such as planes.
     #[arg(long, value_parser = crate::parse_bounds, allow_hyphen_values = true)]
     bounds: Option<blobtree_field::Aabb>,
+    /// Mesh frames FIRST..=LAST (or FIRST..END, or one frame); alone, the
+    /// scene's whole range. `-o out/frame_####.glb` writes a file per frame
+    /// (any format); `-o anim.glb` one glTF that shows a frame at a time.
+    #[arg(long, value_parser = crate::frames::parse_frames, num_args = 0..=1, default_missing_value = "all")]
+    frames: Option<FrameSpec>,
+    /// Only these frames of the range; the clock still runs over the whole
+    /// range.
+    #[arg(long, value_parser = crate::frames::parse_frames, requires = "frames")]
+    subset: Option<FrameSpec>,
+    /// Leave frames whose output file exists alone (a file per frame).
+    #[arg(long, requires = "frames")]
+    skip_existing: bool,
+    /// POV-Ray's clock over the range, as INITIAL,FINAL (+KI, +KF).
+    #[arg(long, value_parser = crate::frames::parse_clock, default_value = "0,1", allow_hyphen_values = true)]
+    clock: (f64, f64),
+    /// Frames per second of a one-file sequence (default: the scene's, else 24).
+    #[arg(long)]
+    fps: Option<f64>,
 }
 
 /// Memory the kernel says is available, in bytes.
@@ -40,13 +61,126 @@ fn available_memory() -> u64 {
 }
 
 pub(crate) fn run(a: Args) -> anyhow::Result<()> {
-    let (name, scene) = crate::load_scene(a.scene.as_deref())?;
+    let Some(frames) = a.frames else {
+        return still(&a);
+    };
+    let (name, source) = Source::load(a.scene.as_deref())?;
+    let range = frames.or(source.own_range());
+    let chosen = crate::frames::chosen(range, a.subset)?;
+    let pattern = Pattern::new(&a.output);
     let Some(format) = Format::from_path(&a.output) else {
         bail!(
             "{}: expected a .glb, .gltf, .obj, .ply or .stl file name",
             a.output.display()
         );
     };
+    let one_file = !pattern.has_number();
+    if one_file && !matches!(format, Format::Glb | Format::Gltf) && chosen.len() > 1 {
+        bail!(
+            "{}: several frames in one file is glTF only: use .glb or .gltf, or put #### in the name for a file per frame",
+            a.output.display()
+        );
+    }
+    let todo: Vec<u64> = chosen
+        .iter()
+        .filter(|&f| one_file || !(a.skip_existing && pattern.path(f).is_file()))
+        .collect();
+    // Every frame's scene is read and checked before any is meshed.
+    let scenes: Vec<(u64, Scene)> = todo
+        .iter()
+        .map(|&f| Ok((f, source.at(f, range, a.clock)?)))
+        .collect::<anyhow::Result<_>>()?;
+    let fps = a
+        .fps
+        .or_else(|| match &source {
+            Source::Scene(s) => s.animation.as_ref().map(|an| an.fps),
+            Source::Pov { .. } => None,
+        })
+        .unwrap_or(24.0);
+    if !(fps.is_finite() && fps > 0.0) {
+        bail!("--fps must be a positive number, got {fps}");
+    }
+    if let Some(&f) = todo.first() {
+        let p = pattern.path(f);
+        if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
+        }
+        probe(&p)?;
+    }
+    let start = Instant::now();
+    let bar = ProgressBar::new(scenes.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} meshing frames {bar:40} {pos}/{len} ({eta})")
+            .expect("a valid template"),
+    );
+    // Frames on the worker threads, each meshed (and, one file per frame,
+    // written) on its own: the bytes do not depend on the order.
+    let meshes: Vec<Mesh> = scenes
+        .par_iter()
+        .map(|(f, scene)| {
+            let (mesh, _, _) = make(scene, &format!("{name} frame {f}"), &a, None)?;
+            let mesh = if one_file {
+                mesh
+            } else {
+                mesh.write(&pattern.path(*f))
+                    .with_context(|| format!("{}: cannot write", pattern.path(*f).display()))?;
+                Mesh::default()
+            };
+            bar.inc(1);
+            Ok(mesh)
+        })
+        .collect::<anyhow::Result<_>>()?;
+    bar.finish_and_clear();
+    if one_file {
+        blobtree_mesh::write_sequence(&meshes, fps, &a.output)
+            .with_context(|| format!("{}: cannot write", a.output.display()))?;
+    }
+    let secs = start.elapsed().as_secs_f64();
+    say!(
+        "meshed {name} frames {}..={} ({} meshed{}) to {}{} in {secs:.3} s ({:.1} frames/s)",
+        chosen.first,
+        chosen.last,
+        scenes.len(),
+        if one_file {
+            String::new()
+        } else {
+            format!(", {} existing left alone", chosen.len() - todo.len() as u64)
+        },
+        a.output.display(),
+        if one_file {
+            format!(" (one glTF, a node per frame, {fps} fps)")
+        } else {
+            String::new()
+        },
+        scenes.len() as f64 / secs.max(1e-9)
+    );
+    Ok(())
+}
+
+/// Fails on an unwritable output before the work.
+fn probe(output: &std::path::Path) -> anyhow::Result<()> {
+    let tmp = output.with_file_name(format!(
+        ".{}.probe-{}",
+        output
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, b"").with_context(|| format!("{}: cannot write", output.display()))?;
+    std::fs::remove_file(&tmp).ok();
+    Ok(())
+}
+
+/// One still scene's mesh, with the resolution used and the estimated
+/// triangle count.
+fn make(
+    scene: &Scene,
+    name: &str,
+    a: &Args,
+    bar: Option<&ProgressBar>,
+) -> anyhow::Result<(Mesh, u32, u64)> {
     let tree = scene.blob_tree();
     let field = blobtree_field::Field::compile(&tree)?;
     let bounds = match a.bounds.or(scene.mesh.bounds) {
@@ -72,18 +206,6 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         (None, None) => scene.mesh.resolution,
     };
     let estimate = check_memory(&field, &bounds, resolution, available_memory())?;
-    // Fail on an unwritable output before the work.
-    let tmp = a.output.with_file_name(format!(
-        ".{}.probe-{}",
-        a.output
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, b"").with_context(|| format!("{}: cannot write", a.output.display()))?;
-    std::fs::remove_file(&tmp).ok();
-    let start = Instant::now();
     let shading = scene.shading();
     // One material for every primitive: a constant colour, no blending.
     let mut names = std::collections::BTreeSet::new();
@@ -98,21 +220,38 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         Some(c) => c,
         None => shading.material_at(&field, p).color.as_vec3().to_array(),
     };
-    let bar = ProgressBar::new(0);
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} meshing {bar:40} {percent}% ({eta})")
-            .expect("a valid template"),
-    );
     let mesh = polygonize(
         &field,
         &bounds,
         resolution,
         Some(&colour),
         &|done, total| {
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
+            if let Some(bar) = bar {
+                bar.set_length(total as u64);
+                bar.set_position(done as u64);
+            }
         },
     )?;
+    Ok((mesh, resolution, estimate.triangles as u64))
+}
+
+/// A still scene to one file, with the full report.
+fn still(a: &Args) -> anyhow::Result<()> {
+    let (name, scene) = crate::load_scene(a.scene.as_deref())?;
+    let Some(format) = Format::from_path(&a.output) else {
+        bail!(
+            "{}: expected a .glb, .gltf, .obj, .ply or .stl file name",
+            a.output.display()
+        );
+    };
+    probe(&a.output)?;
+    let start = Instant::now();
+    let bar = ProgressBar::new(0);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} meshing {bar:40} {percent}% ({eta})")
+            .expect("a valid template"),
+    );
+    let (mesh, resolution, estimate) = make(&scene, &name, a, Some(&bar))?;
     bar.finish_and_clear();
     // The report is worked out while the file is written.
     let (written, t) = rayon::join(|| mesh.write(&a.output), || mesh.topology());
@@ -123,7 +262,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         a.output.display(),
         t.vertices,
         t.triangles,
-        estimate.triangles,
+        estimate,
         t.components,
         t.euler,
         if t.is_closed_manifold() { "closed and manifold" } else { "NOT closed" },

@@ -1,8 +1,10 @@
 //! `blobtree render`: trace a scene to a PNG.
 
+use crate::frames::{FrameSpec, Pattern, Source};
 use anyhow::{bail, Context};
-use blobtree_trace::{render_with_progress, Encoding, RenderSettings, Tracer};
-use indicatif::{ProgressBar, ProgressStyle};
+use blobtree_scene::Scene;
+use blobtree_trace::{render_with_progress, Encoding, Region, RenderSettings, Tracer};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -35,6 +37,37 @@ pub(crate) struct Args {
     /// Reflection depth limit.
     #[arg(long, default_value_t = 4)]
     max_depth: u32,
+    /// Render frames FIRST..=LAST (or FIRST..END, or one frame); alone, the
+    /// scene's whole range. The output name takes the frame number where
+    /// its `#`s are: `-o out/frame_####.png`.
+    #[arg(long, value_parser = crate::frames::parse_frames, num_args = 0..=1, default_missing_value = "all")]
+    frames: Option<FrameSpec>,
+    /// Only these frames of the range; the clock still runs over the whole
+    /// range, as POV-Ray's +SF/+EF.
+    #[arg(long, value_parser = crate::frames::parse_frames, requires = "frames")]
+    subset: Option<FrameSpec>,
+    /// Leave frames whose output file exists alone.
+    #[arg(long, requires = "frames")]
+    skip_existing: bool,
+    /// POV-Ray's clock over the range, as INITIAL,FINAL (+KI, +KF).
+    #[arg(long, value_parser = crate::frames::parse_clock, default_value = "0,1", allow_hyphen_values = true)]
+    clock: (f64, f64),
+    /// Only pixels X0..X1 × Y0..Y1 of the frame, as X0,Y0,X1,Y1 (ends
+    /// excluded); `blobtree stitch` joins such parts into the whole frame.
+    #[arg(long, value_parser = parse_region)]
+    region: Option<Region>,
+}
+
+fn parse_region(s: &str) -> Result<Region, String> {
+    let v: Vec<u32> = s
+        .split(',')
+        .map(|p| p.trim().parse().ok())
+        .collect::<Option<_>>()
+        .ok_or_else(|| format!("expected X0,Y0,X1,Y1 in pixels, got `{s}`"))?;
+    let [x0, y0, x1, y1] = v[..] else {
+        return Err(format!("expected four numbers X0,Y0,X1,Y1, got `{s}`"));
+    };
+    Ok(Region { x0, y0, x1, y1 })
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -76,49 +109,125 @@ fn check_writable(path: &Path) -> anyhow::Result<()> {
 }
 
 pub(crate) fn run(a: Args) -> anyhow::Result<()> {
-    let (name, scene) = crate::load_scene(a.scene.as_deref())?;
     let settings = RenderSettings {
         width: a.size.0,
         height: a.size.1,
         samples: a.samples,
         max_depth: a.max_depth,
         threads: a.threads,
+        region: a.region,
     };
     settings.validate()?;
-    for p in std::iter::once(&a.output).chain(&a.depth).chain(&a.normals) {
-        check_writable(p)?;
-    }
-    let start = Instant::now();
-    let tracer = Tracer::new(&scene.blob_tree())?;
-    let total = u64::from(settings.width) * u64::from(settings.height);
-    let bar = ProgressBar::new(total);
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} rendering {bar:40} {percent}% ({eta})")
-            .expect("a valid template"),
-    );
-    let image = render_with_progress(&tracer, &scene.shading(), &settings, &|n| {
-        bar.set_position(n as u64)
-    })?;
-    bar.finish_and_clear();
     let encoding = if a.linear {
         Encoding::Linear
     } else {
         Encoding::Srgb
     };
-    image.write_png(&a.output, encoding)?;
+    let Some(frames) = a.frames else {
+        let (name, scene) = crate::load_scene(a.scene.as_deref())?;
+        for p in std::iter::once(&a.output).chain(&a.depth).chain(&a.normals) {
+            check_writable(p)?;
+        }
+        let start = Instant::now();
+        let bar = ProgressBar::new(0);
+        one(&scene, &settings, encoding, &a, &a.output, &bar)?;
+        say!(
+            "rendered {name} at {}x{}, {} sample(s) per pixel, to {} in {:.3} s",
+            settings.width,
+            settings.height,
+            settings.samples,
+            a.output.display(),
+            start.elapsed().as_secs_f64()
+        );
+        return Ok(());
+    };
+    let (name, source) = Source::load(a.scene.as_deref())?;
+    let range = frames.or(source.own_range());
+    let chosen = crate::frames::chosen(range, a.subset)?;
+    let pattern = Pattern::new(&a.output);
+    if chosen.len() > 1 && !pattern.has_number() {
+        bail!(
+            "{}: several frames need `#`s in the output name where the frame number goes, e.g. frame_####.png",
+            a.output.display()
+        );
+    }
+    if a.depth.is_some() || a.normals.is_some() {
+        bail!("--depth and --normals write one image: leave them out with --frames");
+    }
+    let todo: Vec<u64> = chosen
+        .iter()
+        .filter(|&f| !(a.skip_existing && pattern.path(f).is_file()))
+        .collect();
+    // Every frame's scene is checked before the first is rendered.
+    for &f in &todo {
+        source.at(f, range, a.clock)?;
+    }
+    if let Some(&f) = todo.first() {
+        let p = pattern.path(f);
+        if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
+        }
+        check_writable(&p)?;
+    }
+    let start = Instant::now();
+    let multi = MultiProgress::new();
+    let all = multi.add(ProgressBar::new(todo.len() as u64));
+    all.set_style(
+        ProgressStyle::with_template("frames {bar:40} {pos}/{len} ({eta})")
+            .expect("a valid template"),
+    );
+    let bar = multi.add(ProgressBar::new(0));
+    for &f in &todo {
+        let scene = source.at(f, range, a.clock)?;
+        one(&scene, &settings, encoding, &a, &pattern.path(f), &bar)?;
+        all.inc(1);
+    }
+    all.finish_and_clear();
+    say!(
+        "rendered {name} frames {}..={} ({} rendered, {} existing left alone) at {}x{} to {} in {:.3} s",
+        chosen.first,
+        chosen.last,
+        todo.len(),
+        chosen.len() - todo.len() as u64,
+        settings.width,
+        settings.height,
+        a.output.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// Renders one still scene to `output` (and the depth and normal images).
+fn one(
+    scene: &Scene,
+    settings: &RenderSettings,
+    encoding: Encoding,
+    a: &Args,
+    output: &Path,
+    bar: &ProgressBar,
+) -> anyhow::Result<()> {
+    let tracer = Tracer::new(&scene.blob_tree())?;
+    let total = match settings.region {
+        Some(r) => u64::from(r.x1 - r.x0) * u64::from(r.y1 - r.y0),
+        None => u64::from(settings.width) * u64::from(settings.height),
+    };
+    bar.set_length(total);
+    bar.set_position(0);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} rendering {bar:40} {percent}% ({eta})")
+            .expect("a valid template"),
+    );
+    let image = render_with_progress(&tracer, &scene.shading(), settings, &|n| {
+        bar.set_position(n as u64)
+    })?;
+    bar.finish_and_clear();
+    image.write_png(output, encoding)?;
     if let Some(p) = &a.depth {
         image.write_depth_png(p)?;
     }
     if let Some(p) = &a.normals {
         image.write_normal_png(p)?;
     }
-    say!(
-        "rendered {name} at {}x{}, {} sample(s) per pixel, to {} in {:.3} s",
-        settings.width,
-        settings.height,
-        settings.samples,
-        a.output.display(),
-        start.elapsed().as_secs_f64()
-    );
     Ok(())
 }

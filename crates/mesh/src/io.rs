@@ -83,7 +83,7 @@ impl Mesh {
     /// Byte lengths of the buffer's sections: positions, normals,
     /// colours, indices (each padded to 4 bytes in the buffer; all are
     /// multiples of 4 already).
-    fn section_sizes(&self) -> [usize; 4] {
+    pub(crate) fn section_sizes(&self) -> [usize; 4] {
         [
             12 * self.positions.len(),
             12 * self.normals.len(),
@@ -94,7 +94,7 @@ impl Mesh {
 
     /// Writes the binary buffer: f32 positions, normals and colours, then
     /// u32 indices, little endian.
-    fn write_bin(&self, w: &mut dyn Write) -> std::io::Result<()> {
+    pub(crate) fn write_bin(&self, w: &mut dyn Write) -> std::io::Result<()> {
         put_triples(w, &self.positions, |p| {
             p.as_vec3().to_array().map(f32::to_le_bytes)
         })?;
@@ -105,6 +105,38 @@ impl Mesh {
 
     /// The glTF JSON for the buffer [`Mesh::write_bin`] writes.
     fn gltf_root(&self, uri: Option<String>) -> json::Root {
+        let bin_len: usize = self.section_sizes().iter().sum();
+        let mut root = json::Root::default();
+        root.asset.generator = Some(format!("blobtree {}", env!("CARGO_PKG_VERSION")));
+        if let Some(g) = &self.grid {
+            let extras = serde_json::json!({ GRID_KEY: g.to_record() });
+            root.asset.extras = serde_json::value::to_raw_value(&extras).ok();
+        }
+        let buffer = push_buffer(&mut root, bin_len, uri);
+        let mesh = self.push_gltf_mesh(&mut root, buffer, 0, "blobtree");
+        let node = root.push(json::Node {
+            mesh: Some(mesh),
+            ..Default::default()
+        });
+        let scene = root.push(json::Scene {
+            extensions: None,
+            extras: Default::default(),
+            name: None,
+            nodes: vec![node],
+        });
+        root.scene = Some(scene);
+        root
+    }
+
+    /// Adds this mesh's views, accessors and mesh to `root`, for the
+    /// sections [`Mesh::write_bin`] writes at `base` in `buffer`.
+    pub(crate) fn push_gltf_mesh(
+        &self,
+        root: &mut json::Root,
+        buffer: json::Index<json::Buffer>,
+        base: usize,
+        name: &str,
+    ) -> json::Index<json::Mesh> {
         let sizes = self.section_sizes();
         let targets = [
             json::buffer::Target::ArrayBuffer,
@@ -113,25 +145,11 @@ impl Mesh {
             json::buffer::Target::ElementArrayBuffer,
         ];
         let mut views = Vec::new();
-        let mut offset = 0;
+        let mut offset = base;
         for (len, target) in sizes.into_iter().zip(targets) {
             views.push((offset, len, target));
             offset += len;
         }
-        let bin_len = offset;
-        let mut root = json::Root::default();
-        root.asset.generator = Some(format!("blobtree {}", env!("CARGO_PKG_VERSION")));
-        if let Some(g) = &self.grid {
-            let extras = serde_json::json!({ GRID_KEY: g.to_record() });
-            root.asset.extras = serde_json::value::to_raw_value(&extras).ok();
-        }
-        let buffer = root.push(json::Buffer {
-            byte_length: USize64(bin_len as u64),
-            name: None,
-            uri,
-            extensions: None,
-            extras: Default::default(),
-        });
         let mut view_ix = Vec::new();
         for (offset, len, target) in &views {
             view_ix.push(root.push(json::buffer::View {
@@ -185,7 +203,7 @@ impl Mesh {
         use json::accessor::{ComponentType, Type};
         let n = self.positions.len();
         let a_pos = accessor(
-            &mut root,
+            root,
             view_ix[0],
             n,
             Type::Vec3,
@@ -194,7 +212,7 @@ impl Mesh {
             Some(hi),
         );
         let a_nrm = accessor(
-            &mut root,
+            root,
             view_ix[1],
             n,
             Type::Vec3,
@@ -204,7 +222,7 @@ impl Mesh {
         );
         let a_col = (!self.colors.is_empty()).then(|| {
             accessor(
-                &mut root,
+                root,
                 view_ix[2],
                 n,
                 Type::Vec3,
@@ -214,7 +232,7 @@ impl Mesh {
             )
         });
         let a_idx = accessor(
-            &mut root,
+            root,
             view_ix[3],
             self.triangles.len() * 3,
             Type::Scalar,
@@ -228,10 +246,10 @@ impl Mesh {
         if let Some(c) = a_col {
             attributes.insert(Valid(json::mesh::Semantic::Colors(0)), c);
         }
-        let mesh = root.push(json::Mesh {
+        root.push(json::Mesh {
             extensions: None,
             extras: Default::default(),
-            name: Some("blobtree".into()),
+            name: Some(name.into()),
             primitives: vec![json::mesh::Primitive {
                 attributes,
                 extensions: None,
@@ -242,19 +260,7 @@ impl Mesh {
                 targets: None,
             }],
             weights: None,
-        });
-        let node = root.push(json::Node {
-            mesh: Some(mesh),
-            ..Default::default()
-        });
-        let scene = root.push(json::Scene {
-            extensions: None,
-            extras: Default::default(),
-            name: None,
-            nodes: vec![node],
-        });
-        root.scene = Some(scene);
-        root
+        })
     }
 
     /// Binary glTF: header, JSON chunk, BIN chunk.
@@ -436,4 +442,19 @@ impl<'a> Chunked<'a> {
         self.buf.clear();
         Ok(())
     }
+}
+
+/// The one buffer of a glTF file.
+pub(crate) fn push_buffer(
+    root: &mut json::Root,
+    len: usize,
+    uri: Option<String>,
+) -> json::Index<json::Buffer> {
+    root.push(json::Buffer {
+        byte_length: USize64(len as u64),
+        name: None,
+        uri,
+        extensions: None,
+        extras: Default::default(),
+    })
 }

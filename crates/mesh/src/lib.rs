@@ -10,6 +10,7 @@ mod io;
 mod mesh;
 mod polygonize;
 mod read;
+mod sequence;
 
 pub use check::{check, random_rays, CheckReport, MeshBvh, GRAZING_COS, SHEET_CELLS};
 pub use io::{Format, GRID_KEY};
@@ -18,3 +19,4 @@ pub use polygonize::{
     check_memory, estimate, march_samples, polygonize, polygonize_with, Colorer, Estimate,
     MeshError, MeshSettings, MAX_RESOLUTION,
 };
+pub use sequence::{encode_sequence, write_sequence};

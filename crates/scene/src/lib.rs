@@ -21,5 +21,5 @@ pub use animation::{Animation, Interpolation, Key, KeyValue, Track, MAX_FRAMES};
 pub use builtin::{builtin, default_scene, forest, BUILTIN_NAMES, INSTANCES, PLANTS};
 pub use error::SceneError;
 pub use file::{load, parse, Format};
-pub use pov::parse_pov;
+pub use pov::{parse_pov, parse_pov_at, PovClock};
 pub use scene::{Scene, DEFAULT_MATERIAL};

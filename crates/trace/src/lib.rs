@@ -18,6 +18,7 @@ mod exact;
 mod fractal;
 pub mod intervals;
 mod material;
+mod png;
 mod render;
 mod robust;
 pub mod roots;
@@ -26,8 +27,9 @@ mod tracer;
 
 pub use camera::{Camera, CameraBasis};
 pub use material::{Light, Material};
+pub use png::{stitch, write_apng, PART_KEY};
 pub use render::{
-    render, render_with_progress, Encoding, Image, RenderError, RenderSettings, Shading,
-    MAX_SAMPLES, MAX_SIDE,
+    render, render_with_progress, Encoding, Image, Part, Region, RenderError, RenderSettings,
+    Shading, MAX_SAMPLES, MAX_SIDE,
 };
 pub use tracer::Tracer;

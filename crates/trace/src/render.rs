@@ -25,6 +25,23 @@ pub struct RenderSettings {
     pub max_depth: u32,
     /// Worker threads (`None`: rayon's default).
     pub threads: Option<usize>,
+    /// Only this part of the frame (`None`: all of it). Its pixels are the
+    /// whole frame's to the bit, so parts rendered apart stitch into the
+    /// whole ([`crate::stitch`]).
+    pub region: Option<Region>,
+}
+
+/// Pixels `x0..x1` × `y0..y1` of a frame (ends excluded).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Region {
+    /// First column.
+    pub x0: u32,
+    /// First row.
+    pub y0: u32,
+    /// One past the last column.
+    pub x1: u32,
+    /// One past the last row.
+    pub y1: u32,
 }
 
 impl Default for RenderSettings {
@@ -35,6 +52,7 @@ impl Default for RenderSettings {
             samples: 1,
             max_depth: 4,
             threads: None,
+            region: None,
         }
     }
 }
@@ -53,6 +71,17 @@ pub enum RenderError {
     /// The thread pool could not start.
     #[error("cannot start {0} worker threads")]
     Threads(usize),
+    /// Images that cannot be stitched or assembled as given.
+    #[error("{0}")]
+    Images(String),
+    /// An input image could not be read.
+    #[error("{path}: cannot read: {message}")]
+    Read {
+        /// The image's path.
+        path: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// The output could not be written.
     #[error("{path}: cannot write: {source}")]
     Write {
@@ -119,6 +148,20 @@ pub struct Image {
     pub depth: Vec<f32>,
     /// Unit outward normal at the pixel centre's hit.
     pub normal: Vec<[f32; 3]>,
+    /// Where this image sits in its frame when it is a region of one.
+    pub part: Option<Part>,
+}
+
+/// A region image's place in its frame, recorded in the PNG it writes so
+/// that [`crate::stitch`] needs nothing else.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Part {
+    /// The pixels it holds.
+    pub region: Region,
+    /// The whole frame's width.
+    pub frame_width: u32,
+    /// The whole frame's height.
+    pub frame_height: u32,
 }
 
 impl RenderSettings {
@@ -138,6 +181,14 @@ impl RenderSettings {
         }
         if self.threads == Some(0) {
             return Err(RenderError::Settings("threads must be at least 1".into()));
+        }
+        if let Some(r) = self.region {
+            if !(r.x0 < r.x1 && r.y0 < r.y1 && r.x1 <= self.width && r.y1 <= self.height) {
+                return Err(RenderError::Settings(format!(
+                    "region {},{},{},{} must be a non-empty part of the {}x{} frame",
+                    r.x0, r.y0, r.x1, r.y1, self.width, self.height
+                )));
+            }
         }
         Ok(())
     }
@@ -181,7 +232,14 @@ fn render_tiles(
     s: &RenderSettings,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Image {
-    let (w, h) = (s.width, s.height);
+    let (fw, fh) = (s.width, s.height);
+    let r = s.region.unwrap_or(Region {
+        x0: 0,
+        y0: 0,
+        x1: fw,
+        y1: fh,
+    });
+    let (w, h) = (r.x1 - r.x0, r.y1 - r.y0);
     let n = (w * h) as usize;
     let mut img = Image {
         width: w,
@@ -189,6 +247,11 @@ fn render_tiles(
         color: vec![[0.0; 3]; n],
         depth: vec![f32::INFINITY; n],
         normal: vec![[0.0; 3]; n],
+        part: s.region.map(|region| Part {
+            region,
+            frame_width: fw,
+            frame_height: fh,
+        }),
     };
     let done = std::sync::atomic::AtomicUsize::new(0);
     let sh = Shader::new(tracer, shading, s.max_depth);
@@ -207,8 +270,8 @@ fn render_tiles(
                 .zip(normal.iter_mut())
                 .enumerate()
             {
-                let (x, y) = (k as u32 % w, y0 + k as u32 / w);
-                let p = sh.pixel(x, y, w, h, s.samples);
+                let (x, y) = (r.x0 + k as u32 % w, r.y0 + y0 + k as u32 / w);
+                let p = sh.pixel(x, y, fw, fh, s.samples);
                 *c = p.color.as_vec3().to_array();
                 *d = p.depth as f32;
                 *nm = p.normal.as_vec3().to_array();
@@ -394,34 +457,28 @@ impl Image {
             .collect()
     }
 
-    /// Encodes `bytes` as a PNG of this image's size, atomically.
+    /// Encodes `bytes` as a PNG of this image's size, atomically; a region
+    /// records its place in the frame.
     fn save_png(
         &self,
         path: &Path,
         bytes: &[u8],
-        color: image::ColorType,
+        color: crate::png::Pixels,
     ) -> Result<(), RenderError> {
         let err = |e: std::io::Error| RenderError::Write {
             path: path.display().to_string(),
             source: e,
         };
-        let mut png = std::io::Cursor::new(Vec::new());
-        image::write_buffer_with_format(
-            &mut png,
-            bytes,
-            self.width,
-            self.height,
-            color,
-            image::ImageFormat::Png,
-        )
-        .map_err(|e| err(std::io::Error::other(e)))?;
-        blobtree_field::write_atomic(path, |w| w.write_all(png.get_ref())).map_err(err)
+        let text = self.part.map(|p| p.to_record());
+        let png = crate::png::encode(self.width, self.height, color, bytes, text.as_deref())
+            .map_err(err)?;
+        blobtree_field::write_atomic(path, |w| w.write_all(&png)).map_err(err)
     }
 
     /// Writes the colour image as an 8-bit PNG, atomically.
     pub fn write_png(&self, path: &Path, encoding: Encoding) -> Result<(), RenderError> {
         let bytes = self.rgb8(encoding);
-        self.save_png(path, &bytes, image::ColorType::Rgb8)
+        self.save_png(path, &bytes, crate::png::Pixels::Rgb8)
     }
 
     /// Writes depth as a 16-bit grey PNG (near is dark, misses white), atomically.
@@ -442,8 +499,9 @@ impl Image {
                 }
             })
             .collect();
-        let bytes: Vec<u8> = px.iter().flat_map(|v| v.to_ne_bytes()).collect();
-        self.save_png(path, &bytes, image::ColorType::L16)
+        // PNG stores 16-bit samples big-endian.
+        let bytes: Vec<u8> = px.iter().flat_map(|v| v.to_be_bytes()).collect();
+        self.save_png(path, &bytes, crate::png::Pixels::Grey16)
     }
 
     /// Writes normals as RGB = (n + 1) / 2 (misses black), atomically.
@@ -456,6 +514,6 @@ impl Image {
                 n.map(|v| if miss { 0 } else { to_byte(0.5 * (v + 1.0)) })
             })
             .collect();
-        self.save_png(path, &bytes, image::ColorType::Rgb8)
+        self.save_png(path, &bytes, crate::png::Pixels::Rgb8)
     }
 }

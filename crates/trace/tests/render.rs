@@ -102,6 +102,7 @@ fn same_bytes_for_any_thread_count() {
             samples: 2,
             max_depth: 3,
             threads: Some(threads),
+            region: None,
         };
         images.push(render(&tracer, &shading, &s).unwrap().rgb8(Encoding::Srgb));
     }
@@ -119,6 +120,7 @@ fn atoms_keep_their_colours() {
         samples: 1,
         max_depth: 0,
         threads: Some(1),
+        region: None,
     };
     let img = render(&tracer, &shading, &s).unwrap();
     // Pixels over the left atom are red-dominant, over the right blue.

@@ -1,5 +1,7 @@
 //! SDL expressions: numbers, vectors `<a, b, c>`, `x`/`y`/`z`, `pi`,
-//! declared names, `+ - * /` and parentheses.
+//! declared names (and the animation values `clock`, `frame_number`, ...),
+//! `+ - * /`, parentheses, and the float and vector functions of the SDL
+//! reference (`sin`, `pow`, `min`, `mod`, `select`, `vlength`, `vcross`, ...).
 
 use super::cursor::{Cursor, Result};
 use super::lexer::{Pos, Tok};
@@ -133,10 +135,7 @@ impl Cursor {
                             other.kind()
                         ),
                     ),
-                    None if self.is_punct('(') => self.err(
-                        pos,
-                        format!("the function `{name}` is not in the supported POV-Ray subset"),
-                    ),
+                    None if self.is_punct('(') => self.call(&name, pos),
                     None => self.err(
                         pos,
                         format!("`{name}` is not declared: expected a number or vector"),
@@ -146,6 +145,135 @@ impl Cursor {
             t => self.err(
                 pos,
                 format!("expected a number or vector, found {}", t.describe()),
+            ),
+        }
+    }
+}
+
+impl Cursor {
+    /// `name(args)`: a built-in float or vector function.
+    fn call(&mut self, name: &str, pos: Pos) -> Result<Val> {
+        self.punct('(')?;
+        let mut args = Vec::new();
+        if !self.eat_punct(')') {
+            loop {
+                args.push(self.expr()?);
+                if self.eat_punct(')') {
+                    break;
+                }
+                if !self.eat_punct(',') {
+                    return self.expected("`,` or `)` after a function argument");
+                }
+            }
+        }
+        let n = args.len();
+        let arity = |want: usize| -> Result<()> {
+            if n == want {
+                Ok(())
+            } else {
+                self.err(pos, format!("`{name}` takes {want} argument(s), got {n}"))
+            }
+        };
+        let float = |v: &Val| -> Result<f64> {
+            match v {
+                Val::Float(x) => Ok(*x),
+                Val::Vector(_) => self.err(pos, format!("`{name}` expects numbers, got a vector")),
+            }
+        };
+        let vec3 = |v: &Val| -> Result<glam::DVec3> {
+            match v {
+                Val::Vector(c) if c.len() >= 3 => Ok(glam::DVec3::new(c[0], c[1], c[2])),
+                Val::Float(x) => Ok(glam::DVec3::splat(*x)),
+                Val::Vector(_) => self.err(pos, format!("`{name}` expects 3-component vectors")),
+            }
+        };
+        let v3 = |v: glam::DVec3| Val::Vector(vec![v.x, v.y, v.z]);
+        let f1 = |f: fn(f64) -> f64| -> Result<Val> {
+            arity(1)?;
+            Ok(Val::Float(f(float(&args[0])?)))
+        };
+        let f2 = |f: fn(f64, f64) -> f64| -> Result<Val> {
+            arity(2)?;
+            Ok(Val::Float(f(float(&args[0])?, float(&args[1])?)))
+        };
+        match name {
+            "sin" => f1(f64::sin),
+            "cos" => f1(f64::cos),
+            "tan" => f1(f64::tan),
+            "asin" => f1(f64::asin),
+            "acos" => f1(f64::acos),
+            "atan" => f1(f64::atan),
+            "sinh" => f1(f64::sinh),
+            "cosh" => f1(f64::cosh),
+            "tanh" => f1(f64::tanh),
+            "sqrt" => f1(f64::sqrt),
+            "abs" => f1(f64::abs),
+            "exp" => f1(f64::exp),
+            "log" => f1(f64::log10),
+            "ln" => f1(f64::ln),
+            "floor" => f1(f64::floor),
+            "ceil" => f1(f64::ceil),
+            "int" => f1(f64::trunc),
+            "radians" => f1(f64::to_radians),
+            "degrees" => f1(f64::to_degrees),
+            "atan2" => f2(f64::atan2),
+            "pow" => f2(f64::powf),
+            // POV-Ray's mod keeps the sign of the dividend, like Rust's %.
+            "mod" => f2(|a, b| a % b),
+            "div" => f2(|a, b| (a / b).trunc()),
+            "min" | "max" if n >= 1 => {
+                let xs = args.iter().map(float).collect::<Result<Vec<f64>>>()?;
+                let pick = if name == "min" { f64::min } else { f64::max };
+                Ok(Val::Float(
+                    xs.into_iter().reduce(pick).expect("one or more"),
+                ))
+            }
+            "select" if n == 3 || n == 4 => {
+                let a = float(&args[0])?;
+                // select(A, neg, non-neg) or select(A, neg, zero, pos).
+                let i = if a < 0.0 {
+                    1
+                } else if n == 3 || a == 0.0 {
+                    2
+                } else {
+                    3
+                };
+                Ok(args[i].clone())
+            }
+            "vlength" => {
+                arity(1)?;
+                Ok(Val::Float(vec3(&args[0])?.length()))
+            }
+            "vnormalize" => {
+                arity(1)?;
+                Ok(v3(vec3(&args[0])?.normalize_or_zero()))
+            }
+            "vdot" => {
+                arity(2)?;
+                Ok(Val::Float(vec3(&args[0])?.dot(vec3(&args[1])?)))
+            }
+            "vcross" => {
+                arity(2)?;
+                Ok(v3(vec3(&args[0])?.cross(vec3(&args[1])?)))
+            }
+            "vrotate" => {
+                // Rotations about x, then y, then z, in degrees, as `rotate`.
+                arity(2)?;
+                let (v, r) = (vec3(&args[0])?, vec3(&args[1])?);
+                let q = glam::DQuat::from_rotation_z(r.z.to_radians())
+                    * glam::DQuat::from_rotation_y(r.y.to_radians())
+                    * glam::DQuat::from_rotation_x(r.x.to_radians());
+                Ok(v3(q * v))
+            }
+            "vaxis_rotate" => {
+                arity(3)?;
+                let (v, axis, deg) = (vec3(&args[0])?, vec3(&args[1])?, float(&args[2])?);
+                let q = glam::DQuat::from_axis_angle(axis.normalize_or_zero(), deg.to_radians());
+                Ok(v3(q * v))
+            }
+            _ => self.err(
+                pos,
+                format!("the function `{name}` is not in the supported POV-Ray subset"),
             ),
         }
     }

@@ -17,8 +17,13 @@ use std::sync::Arc;
 
 const STATEMENTS: &str = "camera, light_source, background, global_settings, #declare, #version or an object (blob, sphere, box, cylinder, cone, torus, plane, superellipsoid, union, merge, intersection, difference, object)";
 
-pub(crate) fn parse(toks: Vec<(Tok, Pos)>) -> Result<(Scene, Pos)> {
+/// `builtins`: the values of POV-Ray's built-in names (`clock`, ...).
+pub(crate) fn parse(toks: Vec<(Tok, Pos)>, builtins: &[(&str, f64)]) -> Result<(Scene, Pos)> {
     let mut c = Cursor::new(toks);
+    for (name, v) in builtins {
+        c.names
+            .insert((*name).to_string(), Declared::Value(Val::Float(*v)));
+    }
     let mut s = State {
         iso: None,
         materials: Vec::new(),
