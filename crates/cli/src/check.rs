@@ -15,6 +15,10 @@ pub(crate) struct Args {
     /// Fail (exit 1) when the RMS deviation exceeds this many cells.
     #[arg(long)]
     max_rms: Option<f64>,
+    /// Fail (exit 1) when more than this percentage of the rays see the
+    /// mesh and the surface differently (missed, extra or another sheet).
+    #[arg(long)]
+    max_silhouette: Option<f64>,
     /// Samples along the longest side the mesh was made with (sets the
     /// cell size; default: the grid the mesh file records, else the
     /// scene's mesh resolution).
@@ -28,6 +32,17 @@ pub(crate) struct Args {
     /// field's support).
     #[arg(long, value_parser = crate::parse_bounds, allow_hyphen_values = true)]
     bounds: Option<blobtree_field::Aabb>,
+    /// Check against this frame of an animated scene (a frame of a
+    /// `mesh --frames` run); the still scene when absent.
+    #[arg(long)]
+    frame: Option<u64>,
+    /// The range that frame came from (sets POV-Ray's clock; default: the
+    /// scene's own).
+    #[arg(long, value_parser = crate::frames::parse_frames, requires = "frame")]
+    frames: Option<crate::frames::FrameSpec>,
+    /// POV-Ray's clock over the range, as INITIAL,FINAL (+KI, +KF).
+    #[arg(long, value_parser = crate::frames::parse_clock, default_value = "0,1", allow_hyphen_values = true)]
+    clock: (f64, f64),
 }
 
 /// Runs the check; `Ok(false)` means the mesh failed it.
@@ -37,7 +52,17 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
         [s, m] => (Some(s.clone()), m.clone()),
         _ => unreachable!("clap takes one or two paths"),
     };
-    let (name, scene) = crate::load_scene(scene_path.as_deref())?;
+    let (name, scene) = match a.frame {
+        None => crate::load_scene(scene_path.as_deref())?,
+        Some(f) => {
+            let (name, source) = crate::frames::Source::load(scene_path.as_deref())?;
+            let range = a
+                .frames
+                .unwrap_or(crate::frames::FrameSpec::All)
+                .or(source.own_range());
+            (format!("{name} frame {f}"), source.at(f, range, a.clock)?)
+        }
+    };
     let mesh = Mesh::read(&mesh_path)
         .with_context(|| format!("{}: cannot read the mesh", mesh_path.display()))?;
     let tracer = Tracer::new(&scene.blob_tree())?;
@@ -86,9 +111,9 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
     );
     say!(
         "deviation along the normal: mean {:.5}, RMS {:.5}, max {:.5} cells over {} rays",
-        r.mean,
-        r.rms,
-        r.max,
+        r.mean + 0.0,
+        r.rms + 0.0,
+        r.max + 0.0,
         r.compared
     );
     say!(
@@ -109,9 +134,20 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
     if !ok {
         say!("FAIL: the mesh is not closed and manifold");
     }
+    if r.compared == 0 && r.missed + r.extra + r.other_sheet > 0 {
+        say!("FAIL: no ray meets the mesh and the surface at the same place: nothing could be measured");
+        ok = false;
+    }
     if let Some(max) = a.max_rms {
         if r.rms > max {
             say!("FAIL: RMS {:.5} exceeds --max-rms {max}", r.rms);
+            ok = false;
+        }
+    }
+    if let Some(max) = a.max_silhouette {
+        let pct = r.silhouette_fraction() * 100.0;
+        if pct > max {
+            say!("FAIL: silhouette mismatch {pct:.4} % exceeds --max-silhouette {max}");
             ok = false;
         }
     }

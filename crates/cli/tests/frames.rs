@@ -424,3 +424,40 @@ fn gnu_parallel_fans_frames_out_to_the_same_bytes() {
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// `check --frame` measures a frame's mesh against that frame's surface.
+#[test]
+fn check_knows_the_frame() {
+    let d = scratch("check");
+    let scene = "data/scenes/animated/iso_sweep.ron";
+    ok(&[
+        "mesh",
+        scene,
+        "--frames",
+        "45",
+        "--resolution",
+        "64",
+        "-o",
+        s(&d.join("i_##.glb")),
+    ]);
+    let m = d.join("i_45.glb");
+    let (code, out, err) = blobtree(&["check", scene, s(&m), "--frame", "45", "--max-rms", "0.05"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("frame 45"), "{out}");
+    // Against the still scene (iso 0.3, not 0.55) it fails.
+    let (code, out, _) = blobtree(&["check", scene, s(&m), "--max-rms", "0.05"]);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("nothing could be measured"), "{out}");
+    let (code, out, _) = blobtree(&[
+        "check",
+        scene,
+        s(&m),
+        "--frame",
+        "44",
+        "--max-silhouette",
+        "0.01",
+    ]);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("exceeds --max-silhouette"), "{out}");
+    std::fs::remove_dir_all(&d).ok();
+}
