@@ -11,7 +11,11 @@ use std::path::Path;
 /// fraction of pixels off by more than 8/255 in some channel.
 fn compare(file: &str, name: &str) -> (f64, f64, f64) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let scene = blobtree::scene::load(&root.join(file)).unwrap();
+    compare_scene(&blobtree::scene::load(&root.join(file)).unwrap(), name)
+}
+
+fn compare_scene(scene: &blobtree::Scene, name: &str) -> (f64, f64, f64) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let reference = image::open(root.join(format!("data/reference/{name}.png")))
         .unwrap()
         .to_rgb8();
@@ -65,7 +69,10 @@ fn check_pov(name: &str) {
 }
 
 fn check_file(file: &str, name: &str) {
-    let (hitmiss, mad, _) = compare(file, name);
+    judge(file, name, compare(file, name));
+}
+
+fn judge(file: &str, name: &str, (hitmiss, mad, _): (f64, f64, f64)) {
     println!(
         "{file}: hit/miss differs on {:.4} % of pixels, mean |diff| {:.4}/255",
         hitmiss * 100.0,
@@ -155,4 +162,28 @@ fn pov_features_match_povray() {
         mad * 255.0
     );
     assert!(off <= 0.015, "{:.3} % of pixels differ", off * 100.0);
+}
+
+/// A clock-driven file renders the frames POV-Ray renders with
+/// `+KFI0 +KFF47 +SF12 +EF12` (and frame 30): the references are POV-Ray
+/// 3.7's, 320x240, -A, linear.
+#[test]
+fn pov_clock_frames_match_povray() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let file = "data/pov/animated/clock_blob.pov";
+    let text = std::fs::read_to_string(root.join(file)).unwrap();
+    for frame in [12, 30] {
+        let clock = blobtree::scene::PovClock::frame(frame, (0, 47), (0.0, 1.0));
+        let scene = blobtree::scene::parse_pov_at(&text, file, &clock).unwrap();
+        let name = format!("clock_blob_f{frame}");
+        judge(file, &name, compare_scene(&scene, &name));
+    }
+    // The wrong frame does not match: the clock moved the blob.
+    let clock = blobtree::scene::PovClock::frame(12, (0, 47), (0.0, 1.0));
+    let scene = blobtree::scene::parse_pov_at(&text, file, &clock).unwrap();
+    let (hitmiss, _, _) = compare_scene(&scene, "clock_blob_f30");
+    assert!(hitmiss > 0.005, "frame 12 against frame 30: {hitmiss}");
+    let a = image::open(root.join("data/reference/clock_blob_f12.png")).unwrap();
+    let b = image::open(root.join("data/reference/clock_blob_f30.png")).unwrap();
+    assert_ne!(a.to_rgb8().into_raw(), b.to_rgb8().into_raw());
 }

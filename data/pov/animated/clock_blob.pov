@@ -20,5 +20,5 @@ blob {
   threshold 0.5
   sphere { <0, 0, 0>, 1.8, 1.0 }
   sphere { <Orbit * cos(Angle), 0.3 * sin(Angle), Orbit * sin(Angle)>, 1.2, 1.0 }
-  texture { pigment { color rgb <0.3, 0.6, 0.95> } finish { ambient 0.1 diffuse 0.8 specular 0.3 } }
+  texture { pigment { color rgb <0.3, 0.6, 0.95> } finish { ambient 0.1 diffuse 0.8 specular 0 phong 0 } }
 }
