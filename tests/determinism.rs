@@ -12,7 +12,13 @@ const NOT_SCENES: [&str; 1] = ["iso.pov"];
 fn scenes() -> Vec<PathBuf> {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
     let mut out = Vec::new();
-    for dir in ["scenes", "scenes/variants", "pov"] {
+    for dir in [
+        "scenes",
+        "scenes/variants",
+        "scenes/animated",
+        "pov",
+        "pov/animated",
+    ] {
         for e in std::fs::read_dir(data.join(dir)).unwrap() {
             let p = e.unwrap().path();
             let ext = p.extension().and_then(|x| x.to_str());
@@ -29,6 +35,8 @@ fn scenes() -> Vec<PathBuf> {
 /// The image's bytes and the mesh file's bytes on `threads` threads.
 fn run(path: &Path, threads: usize) -> (Vec<u8>, Vec<u32>, Vec<u8>) {
     let scene = blobtree::scene::load(path).unwrap();
+    // An animated scene at a frame in the middle, where the keys move it.
+    let scene = scene.at(scene.time_of(scene.frame_count() / 2)).unwrap();
     let tracer = Tracer::new(&scene.blob_tree()).unwrap();
     let settings = RenderSettings {
         width: 48,
@@ -59,8 +67,9 @@ fn run(path: &Path, threads: usize) -> (Vec<u8>, Vec<u32>, Vec<u8>) {
 #[test]
 fn every_data_scene_is_the_same_on_one_and_two_threads() {
     let all = scenes();
-    // data/scenes (9), its variants (10) and data/pov (7 scenes).
-    assert_eq!(all.len(), 26, "{all:?}");
+    // data/scenes (9), its variants (10), animated (3), data/pov (7 scenes)
+    // and its animated one.
+    assert_eq!(all.len(), 30, "{all:?}");
     for p in &all {
         let name = p.file_name().unwrap().to_string_lossy();
         let (a, b) = (run(p, 1), run(p, 2));

@@ -183,3 +183,52 @@ fn an_overshoot_into_a_bad_value_names_the_time() {
         "{e}"
     );
 }
+
+/// Any number or vector can be keyed: the camera, a light, a colour, a
+/// transform part, a radius.
+#[test]
+fn camera_lights_colours_and_transforms_are_targets() {
+    let text = r#"(
+    camera: (position: (0.0, 0.0, 6.0), look_at: (0.0, 0.0, 0.0), fov: 40.0),
+    lights: [Point(position: (5.0, 5.0, 5.0))],
+    materials: { "red": (color: (0.9, 0.2, 0.1)) },
+    iso: 0.5,
+    tree: Blend(children: [
+        Transform(transform: (translate: (1.0, 0.0, 0.0)), child: Primitive(skeleton: Point(center: (0.0, 0.0, 0.0)), potential: Wyvill, radius: 2.0, material: "red")),
+    ]),
+    animation: (fps: 10.0, tracks: [
+        (target: "camera.position", keys: [(time: 0.0, value: (0.0, 0.0, 6.0)), (time: 1.0, value: (0.0, 0.0, 8.0))]),
+        (target: "lights[0].position", keys: [(time: 0.0, value: (5.0, 5.0, 5.0)), (time: 1.0, value: (-5.0, 5.0, 5.0))]),
+        (target: "materials.red.color", interpolation: Step, keys: [(time: 0.0, value: (0.9, 0.2, 0.1)), (time: 0.5, value: (0.1, 0.2, 0.9))]),
+        (target: "tree.children[0].transform.translate", keys: [(time: 0.0, value: (1.0, 0.0, 0.0)), (time: 1.0, value: (3.0, 0.0, 0.0))]),
+        (target: "tree.children[0].child.radius", keys: [(time: 0.0, value: 2.0), (time: 1.0, value: 1.0)]),
+    ]),
+)"#;
+    let s = parse(text, Format::Ron, "a.ron").unwrap();
+    // No duration or frame count: enough frames to reach the last key.
+    assert_eq!(s.frame_count(), 11);
+    let h = s.at(0.5).unwrap();
+    assert_eq!(h.camera.position, DVec3::new(0.0, 0.0, 7.0));
+    match &h.lights[0] {
+        blobtree_trace::Light::Point { position, .. } => {
+            assert_eq!(*position, DVec3::new(0.0, 5.0, 5.0))
+        }
+        l => panic!("{l:?}"),
+    }
+    assert_eq!(h.materials["red"].color, DVec3::new(0.1, 0.2, 0.9));
+    assert_eq!(
+        s.at(0.49).unwrap().materials["red"].color,
+        DVec3::new(0.9, 0.2, 0.1)
+    );
+    let blobtree_field::Node::Blend { children } = &h.tree else {
+        panic!()
+    };
+    let blobtree_field::Node::Transform { transform, child } = &children[0] else {
+        panic!()
+    };
+    assert_eq!(transform.translate, DVec3::new(2.0, 0.0, 0.0));
+    let blobtree_field::Node::Primitive(p) = child.as_ref() else {
+        panic!()
+    };
+    assert_eq!(p.radius, 1.5);
+}
