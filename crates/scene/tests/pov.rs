@@ -60,6 +60,28 @@ fn blob_components_and_threshold() {
     assert_eq!(q.strength, -1.0);
 }
 
+/// The SDL's float and vector functions, and the animation values of a
+/// still render.
+#[test]
+fn functions_and_builtin_values() {
+    let s = ok("#declare V = vcross(x, y) + vrotate(x, <0, 0, 90>);\nblob { threshold 0.5 sphere { <sin(pi/2) + mod(7, 3), pow(2, 3) + max(1, 5, 3) + min(4, -2), int(-2.7) + abs(-1) + vdot(V, z) - 1> , vlength(<3, 4, 0>) + clock + frame_number, select(-1, 2, 3) + select(0, 10, 20, 30) } }");
+    let Node::Blend { children } = &s.tree else {
+        panic!("{:?}", s.tree)
+    };
+    let Node::Primitive(p) = &children[0] else {
+        panic!()
+    };
+    let Skeleton::Point { center } = p.skeleton else {
+        panic!()
+    };
+    // sin(π/2) + 1, 8 + 5 − 2, −2 + 1 + (z + y)·z − 1 (right-handed: no mirror).
+    assert!(
+        (center - glam::DVec3::new(2.0, 11.0, -1.0)).length() < 1e-12,
+        "{center}"
+    );
+    assert_eq!((p.radius, p.strength), (5.0, 22.0));
+}
+
 #[test]
 fn second_blob_is_rescaled_to_the_first_threshold() {
     let s = ok(
@@ -231,12 +253,16 @@ fn unsupported_constructs_are_named() {
         (3, 30, "the light item `spotlight` is not in the supported POV-Ray subset (a point light with a colour and transforms)".into())
     );
     assert_eq!(
-        err("sphere { <sin(1), 0, 0>, 1 }"),
+        err("sphere { <vturbulence(2, 0.5, 6, x), 0, 0>, 1 }"),
         (
             3,
             11,
-            "the function `sin` is not in the supported POV-Ray subset".into()
+            "the function `vturbulence` is not in the supported POV-Ray subset".into()
         )
+    );
+    assert_eq!(
+        err("sphere { <pow(2), 0, 0>, 1 }"),
+        (3, 11, "`pow` takes 2 argument(s), got 1".into())
     );
     assert_eq!(
         err("sphere { 0, 1 pigment { color rgbf <1, 0, 0, 0.5> } }"),
