@@ -2,7 +2,7 @@
 
 use crate::frames::{FrameSpec, Pattern, Source};
 use anyhow::{bail, Context};
-use blobtree_mesh::{check_memory, polygonize, Format, Mesh};
+use blobtree_mesh::{check_memory, polygonize, Format, Mesh, MeshMaterial};
 use blobtree_scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -220,7 +220,7 @@ fn make(
         Some(c) => c,
         None => shading.material_at(&field, p).color.as_vec3().to_array(),
     };
-    let mesh = polygonize(
+    let mut mesh = polygonize(
         &field,
         &bounds,
         resolution,
@@ -232,6 +232,42 @@ fn make(
             }
         },
     )?;
+    // The scene's materials, each triangle with the one that weighs most
+    // at its centre: a glTF primitive (an OBJ group) per material.
+    let used: Vec<Option<String>> = names.into_iter().collect();
+    let materials = used
+        .iter()
+        .map(|n| {
+            let m = shading.material(n.as_deref());
+            let (metallic, roughness) = m.metallic_roughness();
+            MeshMaterial {
+                name: n
+                    .clone()
+                    .unwrap_or_else(|| blobtree_scene::DEFAULT_MATERIAL.into()),
+                color: m.color.as_vec3().to_array(),
+                metallic,
+                roughness,
+            }
+        })
+        .collect();
+    if used.len() == 1 {
+        mesh.assign_materials(materials, |_| 0);
+    } else {
+        // A triangle's centre is within a cell of the surface.
+        let tol = bounds.size().max_element() / f64::from(resolution.max(2) - 1);
+        let default = used.iter().position(Option::is_none).unwrap_or(0) as u32;
+        // Where the mesh box cuts the model, the nearest surface is further:
+        // look wider until a leaf is found.
+        mesh.assign_materials(materials, |[a, b, c]| {
+            let p = (a + b + c) / 3.0;
+            let name = [1.0, 8.0, 64.0]
+                .iter()
+                .find_map(|k| field.material_near(p, k * tol));
+            used.iter()
+                .position(|n| n.as_deref() == name)
+                .map_or(default, |i| i as u32)
+        });
+    }
     Ok((mesh, resolution, estimate.triangles as u64))
 }
 

@@ -284,6 +284,14 @@ fn add_prim_values(p: &Primitive, pts: &[DVec3], out: &mut [f64]) {
     }
 }
 
+/// A leaf near a point, as [`Tape::leaves`] reports it.
+enum Near<'a> {
+    /// A primitive's material and its contribution there.
+    Prim(Option<&'a str>, f64),
+    /// A shape's material and its distance to the point.
+    Shape(Option<&'a str>, f64),
+}
+
 impl Field {
     /// Calls `f` with the material of each primitive whose support holds
     /// `x` and its contribution there (in the primitive's own, possibly
@@ -292,22 +300,50 @@ impl Field {
     /// materials by contribution. Inner nodes other than blends report all
     /// of their children.
     pub fn contributions(&self, x: DVec3, f: &mut dyn FnMut(Option<&str>, f64)) {
-        self.tape.contributions(self.tape.root, x, f);
+        let tol = 1e-6 * (1.0 + x.abs().max_element());
+        self.tape.leaves(self.tape.root, x, tol, &mut |n| match n {
+            Near::Prim(m, v) => f(m, v),
+            Near::Shape(m, _) => f(m, 1.0),
+        });
+    }
+
+    /// The material of the leaf that makes the surface at `x`, a point
+    /// within `tol` of it (a mesh vertex or a triangle's centre): the shape
+    /// whose surface is nearest, when one is within `tol`, else the
+    /// primitive that contributes most. `None`: no leaf names one there.
+    pub fn material_near(&self, x: DVec3, tol: f64) -> Option<&str> {
+        let mut shape: Option<(f64, Option<&str>)> = None;
+        let mut prim: Option<(f64, Option<&str>)> = None;
+        self.tape.leaves(self.tape.root, x, tol, &mut |n| match n {
+            Near::Shape(m, d) if shape.is_none_or(|(best, _)| d < best) => shape = Some((d, m)),
+            Near::Prim(m, v) if v > 0.0 && prim.is_none_or(|(best, _)| v > best) => {
+                prim = Some((v, m))
+            }
+            _ => {}
+        });
+        shape.or(prim).and_then(|(_, m)| m)
     }
 }
 
 impl Tape {
-    fn contributions(&self, id: u32, x: DVec3, f: &mut dyn FnMut(Option<&str>, f64)) {
+    /// The primitives whose support holds `x` and the shapes whose surface
+    /// is within `tol` of it.
+    fn leaves<'a>(&'a self, id: u32, x: DVec3, tol: f64, f: &mut dyn FnMut(Near<'a>)) {
         let node = &self.nodes[id as usize];
-        if !node.support.contains(x) {
+        let reach = Aabb::new(
+            node.support.min - DVec3::splat(tol),
+            node.support.max + DVec3::splat(tol),
+        );
+        if !reach.contains(x) {
             return;
         }
         match &node.op {
             Op::Const(_) => {}
             Op::Shape(s) => {
                 let s = &self.shapes[*s as usize];
-                if s.shape.distance(x).abs() <= 1e-6 * (1.0 + x.abs().max_element()) {
-                    f(s.material.as_deref(), 1.0);
+                let d = s.shape.distance(x).abs();
+                if d <= tol {
+                    f(Near::Shape(s.material.as_deref(), d));
                 }
             }
             Op::Nary {
@@ -318,10 +354,10 @@ impl Tape {
                     Item::Prim(i) => {
                         if self.prim_support[i as usize].contains(x) {
                             let p = &self.prims[i as usize];
-                            f(p.material.as_deref(), p.value(x));
+                            f(Near::Prim(p.material.as_deref(), p.value(x)));
                         }
                     }
-                    Item::Node(i) => self.contributions(i, x, f),
+                    Item::Node(i) => self.leaves(i, x, tol, f),
                 };
                 match bvh {
                     Some(h) => {
@@ -338,9 +374,9 @@ impl Tape {
                 }
             }
             Op::Transform { inv, child, .. } => {
-                self.contributions(*child, inv.transform_point3(x), f)
+                self.leaves(*child, inv.transform_point3(x), tol, f)
             }
-            Op::Warp { warp, child } => self.contributions(*child, warp.inverse(x), f),
+            Op::Warp { warp, child } => self.leaves(*child, warp.inverse(x), tol, f),
         }
     }
 }

@@ -60,7 +60,7 @@ impl Mesh {
         match format {
             Format::Glb => self.write_glb(w),
             Format::Gltf => w.write_all(self.to_gltf().as_bytes()),
-            Format::Obj => self.write_obj(w),
+            Format::Obj => self.write_obj(w, None),
             Format::Ply => self.write_ply(w),
             Format::Stl => self.write_stl(w),
         }
@@ -77,17 +77,38 @@ impl Mesh {
                 ),
             )
         })?;
+        if format == Format::Obj && !self.materials.is_empty() {
+            // The .mtl beside it, named after it, written first so that the
+            // OBJ never names a missing file.
+            let lib = path.with_extension("mtl");
+            let name = lib
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            blobtree_field::write_atomic(&lib, |w| w.write_all(self.mtl().as_bytes()))?;
+            return blobtree_field::write_atomic(path, |w| self.write_obj(w, Some(&name)));
+        }
         blobtree_field::write_atomic(path, |w| self.write_to(format, w))
     }
 
     /// Byte lengths of the buffer's sections: positions, normals,
     /// colours, indices (each padded to 4 bytes in the buffer; all are
     /// multiples of 4 already).
+    /// glTF multiplies COLOR_0 into a material's base colour: with
+    /// materials the colours stay out of the file.
+    fn gltf_colors(&self) -> bool {
+        !self.colors.is_empty() && self.materials.is_empty()
+    }
+
     pub(crate) fn section_sizes(&self) -> [usize; 4] {
         [
             12 * self.positions.len(),
             12 * self.normals.len(),
-            12 * self.colors.len(),
+            if self.gltf_colors() {
+                12 * self.colors.len()
+            } else {
+                0
+            },
             12 * self.triangles.len(),
         ]
     }
@@ -99,7 +120,9 @@ impl Mesh {
             p.as_vec3().to_array().map(f32::to_le_bytes)
         })?;
         put_triples(w, &self.normals, |n| n.to_array().map(f32::to_le_bytes))?;
-        put_triples(w, &self.colors, |c| c.map(f32::to_le_bytes))?;
+        if self.gltf_colors() {
+            put_triples(w, &self.colors, |c| c.map(f32::to_le_bytes))?;
+        }
         put_triples(w, &self.triangles, |t| t.map(u32::to_le_bytes))
     }
 
@@ -151,7 +174,12 @@ impl Mesh {
             offset += len;
         }
         let mut view_ix = Vec::new();
-        for (offset, len, target) in &views {
+        for (k, (offset, len, target)) in views.iter().enumerate() {
+            if k == 2 && !self.gltf_colors() {
+                // No colour section: a stand-in index, never referenced.
+                view_ix.push(json::Index::new(u32::MAX));
+                continue;
+            }
             view_ix.push(root.push(json::buffer::View {
                 buffer,
                 byte_length: USize64(*len as u64),
@@ -220,7 +248,7 @@ impl Mesh {
             None,
             None,
         );
-        let a_col = (!self.colors.is_empty()).then(|| {
+        let a_col = self.gltf_colors().then(|| {
             accessor(
                 root,
                 view_ix[2],
@@ -231,34 +259,46 @@ impl Mesh {
                 None,
             )
         });
-        let a_idx = accessor(
-            root,
-            view_ix[3],
-            self.triangles.len() * 3,
-            Type::Scalar,
-            ComponentType::U32,
-            None,
-            None,
-        );
         let mut attributes = std::collections::BTreeMap::new();
         attributes.insert(Valid(json::mesh::Semantic::Positions), a_pos);
         attributes.insert(Valid(json::mesh::Semantic::Normals), a_nrm);
         if let Some(c) = a_col {
             attributes.insert(Valid(json::mesh::Semantic::Colors(0)), c);
         }
+        // A primitive per material run, each reading its part of the
+        // index view.
+        let mut primitives = Vec::new();
+        for (m, first, end) in self.material_runs() {
+            let idx = root.push(json::Accessor {
+                buffer_view: Some(view_ix[3]),
+                byte_offset: (first > 0).then_some(USize64(12 * first as u64)),
+                count: USize64(3 * (end - first) as u64),
+                component_type: Valid(json::accessor::GenericComponentType(ComponentType::U32)),
+                extensions: None,
+                extras: Default::default(),
+                type_: Valid(Type::Scalar),
+                min: None,
+                max: None,
+                name: None,
+                normalized: false,
+                sparse: None,
+            });
+            let material = m.map(|k| push_material(root, &self.materials[k as usize]));
+            primitives.push(json::mesh::Primitive {
+                attributes: attributes.clone(),
+                extensions: None,
+                extras: Default::default(),
+                indices: Some(idx),
+                material,
+                mode: Valid(json::mesh::Mode::Triangles),
+                targets: None,
+            });
+        }
         root.push(json::Mesh {
             extensions: None,
             extras: Default::default(),
             name: Some(name.into()),
-            primitives: vec![json::mesh::Primitive {
-                attributes,
-                extensions: None,
-                extras: Default::default(),
-                indices: Some(a_idx),
-                material: None,
-                mode: Valid(json::mesh::Mode::Triangles),
-                targets: None,
-            }],
+            primitives,
             weights: None,
         })
     }
@@ -300,12 +340,16 @@ impl Mesh {
         json::serialize::to_string_pretty(&root).expect("glTF JSON serialises")
     }
 
-    /// Wavefront OBJ with `vn` normals (1-based `f v//vn`).
-    fn write_obj(&self, w: &mut dyn Write) -> std::io::Result<()> {
+    /// Wavefront OBJ with `vn` normals (1-based `f v//vn`), and a
+    /// `usemtl` group per material; `mtllib` names the .mtl file beside it.
+    fn write_obj(&self, w: &mut dyn Write, mtllib: Option<&str>) -> std::io::Result<()> {
         let mut w = std::io::BufWriter::with_capacity(1 << 16, w);
         writeln!(w, "# blobtree mesh")?;
         if let Some(g) = &self.grid {
             writeln!(w, "# {GRID_KEY} {}", g.to_record())?;
+        }
+        if let (Some(lib), false) = (mtllib, self.materials.is_empty()) {
+            writeln!(w, "mtllib {lib}")?;
         }
         for p in &self.positions {
             writeln!(w, "v {} {} {}", p.x as f32, p.y as f32, p.z as f32)?;
@@ -313,11 +357,35 @@ impl Mesh {
         for n in &self.normals {
             writeln!(w, "vn {} {} {}", n.x, n.y, n.z)?;
         }
-        for t in &self.triangles {
-            let [a, b, c] = t.map(|i| i + 1);
-            writeln!(w, "f {a}//{a} {b}//{b} {c}//{c}")?;
+        for (m, first, end) in self.material_runs() {
+            if let Some(m) = m {
+                writeln!(w, "usemtl {}", mtl_name(&self.materials[m as usize].name))?;
+            }
+            for t in &self.triangles[first..end] {
+                let [a, b, c] = t.map(|i| i + 1);
+                writeln!(w, "f {a}//{a} {b}//{b} {c}//{c}")?;
+            }
         }
         w.flush()
+    }
+
+    /// The .mtl file for [`Mesh::write_obj`]'s groups: Kd from the base
+    /// colour, a Phong exponent and specular from the roughness, Pm and Pr
+    /// (the PBR extension Blender reads) as they are.
+    pub fn mtl(&self) -> String {
+        let mut out = String::from("# blobtree materials\n");
+        for m in &self.materials {
+            let [r, g, b] = m.color;
+            let ns = (2.0 / (m.roughness.max(0.01).powi(4)) - 2.0).clamp(1.0, 1000.0);
+            let ks = 0.5 * (1.0 - m.roughness);
+            out.push_str(&format!(
+                "\nnewmtl {}\nKd {r} {g} {b}\nKa 0 0 0\nKs {ks} {ks} {ks}\nNs {ns}\nPm {}\nPr {}\nd 1\nillum 2\n",
+                mtl_name(&m.name),
+                m.metallic,
+                m.roughness
+            ));
+        }
+        out
     }
 
     /// Binary little-endian PLY with normals (and colours when present).
@@ -344,7 +412,8 @@ impl Mesh {
             b.put_f32s(p.as_vec3().to_array())?;
             b.put_f32s(n.to_array())?;
             if colors {
-                b.put(&self.colors[i].map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8))?;
+                // Vertex colour bytes are sRGB to the viewers (MeshLab).
+                b.put(&self.colors[i].map(srgb_byte))?;
             }
         }
         for t in &self.triangles {
@@ -457,4 +526,48 @@ pub(crate) fn push_buffer(
         extensions: None,
         extras: Default::default(),
     })
+}
+
+/// `m` as a glTF material, or the equal one already in `root` (a sequence's
+/// frames share their materials).
+fn push_material(root: &mut json::Root, m: &crate::MeshMaterial) -> json::Index<json::Material> {
+    let [r, g, b] = m.color;
+    let want = json::Material {
+        name: Some(m.name.clone()),
+        pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+            base_color_factor: json::material::PbrBaseColorFactor([r, g, b, 1.0]),
+            metallic_factor: json::material::StrengthFactor(m.metallic),
+            roughness_factor: json::material::StrengthFactor(m.roughness),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    if let Some(i) = root.materials.iter().position(|x| {
+        x.name == want.name
+            && x.pbr_metallic_roughness.base_color_factor.0
+                == want.pbr_metallic_roughness.base_color_factor.0
+            && x.pbr_metallic_roughness.metallic_factor.0 == m.metallic
+            && x.pbr_metallic_roughness.roughness_factor.0 == m.roughness
+    }) {
+        return json::Index::new(i as u32);
+    }
+    root.push(want)
+}
+
+/// A linear value as an sRGB byte.
+fn srgb_byte(c: f32) -> u8 {
+    let c = c.clamp(0.0, 1.0);
+    let s = if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    };
+    (255.0 * s).round() as u8
+}
+
+/// A material name as OBJ and MTL take it: one word.
+fn mtl_name(name: &str) -> String {
+    name.chars()
+        .map(|c| if c.is_whitespace() { '_' } else { c })
+        .collect()
 }

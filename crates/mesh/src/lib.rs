@@ -14,7 +14,7 @@ mod sequence;
 
 pub use check::{check, random_rays, CheckReport, MeshBvh, GRAZING_COS, SHEET_CELLS};
 pub use io::{Format, GRID_KEY};
-pub use mesh::{Mesh, Topology};
+pub use mesh::{Mesh, MeshMaterial, Topology};
 pub use polygonize::{
     check_memory, estimate, march_samples, polygonize, polygonize_with, Colorer, Estimate,
     MeshError, MeshSettings, MAX_RESOLUTION,

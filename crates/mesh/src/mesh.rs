@@ -18,6 +18,65 @@ pub struct Mesh {
     /// The grid the polygonizer sampled (none for a mesh read from a file):
     /// the cell size and domain that [`Mesh::check_against`] measures on.
     pub grid: Option<blobtree_field::Grid>,
+    /// The materials its triangles use (none: the vertex colours alone).
+    pub materials: Vec<MeshMaterial>,
+    /// Each triangle's index into `materials`, in runs: triangles of one
+    /// material are contiguous, in material order ([`Mesh::assign_materials`]
+    /// keeps it so). Empty when there are no materials.
+    pub triangle_materials: Vec<u32>,
+}
+
+/// A surface material as mesh files carry it: glTF's metallic-roughness
+/// model, an OBJ .mtl entry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshMaterial {
+    /// The scene's name for it.
+    pub name: String,
+    /// Linear RGB base colour.
+    pub color: [f32; 3],
+    /// 0 (dielectric) to 1 (metal).
+    pub metallic: f32,
+    /// 0 (mirror) to 1 (matte).
+    pub roughness: f32,
+}
+
+impl Mesh {
+    /// Gives each triangle the material `of(corners)` picks (an index into
+    /// `materials`), and reorders the triangles so that each material's are
+    /// contiguous (stable: the order within a material is kept). Mesh files
+    /// then hold one primitive or group per material.
+    pub fn assign_materials(
+        &mut self,
+        materials: Vec<MeshMaterial>,
+        of: impl Fn([DVec3; 3]) -> u32,
+    ) {
+        let n = materials.len().max(1) as u32;
+        let mut tagged: Vec<(u32, [u32; 3])> = self
+            .triangles
+            .iter()
+            .map(|t| (of(t.map(|i| self.positions[i as usize])).min(n - 1), *t))
+            .collect();
+        tagged.sort_by_key(|(m, _)| *m);
+        self.triangles = tagged.iter().map(|(_, t)| *t).collect();
+        self.triangle_materials = tagged.iter().map(|(m, _)| *m).collect();
+        self.materials = materials;
+    }
+
+    /// The runs of [`Mesh::triangle_materials`]: (material, first triangle,
+    /// one past the last); one run of no material when there are none.
+    pub fn material_runs(&self) -> Vec<(Option<u32>, usize, usize)> {
+        if self.materials.is_empty() || self.triangle_materials.len() != self.triangles.len() {
+            return vec![(None, 0, self.triangles.len())];
+        }
+        let mut runs: Vec<(Option<u32>, usize, usize)> = Vec::new();
+        for (i, &m) in self.triangle_materials.iter().enumerate() {
+            match runs.last_mut() {
+                Some((Some(k), _, end)) if *k == m => *end = i + 1,
+                _ => runs.push((Some(m), i, i + 1)),
+            }
+        }
+        runs
+    }
 }
 
 impl Mesh {

@@ -226,3 +226,93 @@ fn damaged_files_are_explained() {
     assert!(e.contains("only binary STL is read"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+fn two_materials() -> Mesh {
+    let mut m = mesh();
+    let mats = vec![
+        blobtree_mesh::MeshMaterial {
+            name: "left red".into(),
+            color: [0.8, 0.1, 0.1],
+            metallic: 0.0,
+            roughness: 0.9,
+        },
+        blobtree_mesh::MeshMaterial {
+            name: "right".into(),
+            color: [0.1, 0.2, 0.8],
+            metallic: 0.5,
+            roughness: 0.3,
+        },
+    ];
+    m.assign_materials(mats, |[a, b, c]| u32::from((a + b + c).x > 0.0));
+    m
+}
+
+/// Triangles are grouped by material (stable), and every format carries
+/// the groups: a glTF primitive per material with its factors and name,
+/// OBJ `usemtl` groups with a .mtl beside, and PLY sRGB colour bytes.
+#[test]
+fn materials_reach_every_format() {
+    let plain = mesh();
+    let m = two_materials();
+    assert_eq!(m.triangles.len(), plain.triangles.len());
+    assert!(m.triangle_materials.windows(2).all(|w| w[0] <= w[1]));
+    let runs = m.material_runs();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0].0, Some(0));
+    // Every triangle of the left run has its centre at x < 0.
+    for t in &m.triangles[runs[0].1..runs[0].2] {
+        let c: DVec3 = t.iter().map(|&i| m.positions[i as usize]).sum();
+        assert!(c.x <= 0.0);
+    }
+    let dir = std::env::temp_dir().join(format!("blobtree-materials-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let glb = dir.join("m.glb");
+    m.write(&glb).unwrap();
+    let (doc, _, _) = gltf::import(&glb).unwrap();
+    let mats: Vec<_> = doc.materials().collect();
+    assert_eq!(mats.len(), 2);
+    assert_eq!(mats[0].name(), Some("left red"));
+    let pbr = mats[1].pbr_metallic_roughness();
+    assert_eq!(pbr.base_color_factor(), [0.1, 0.2, 0.8, 1.0]);
+    assert_eq!((pbr.metallic_factor(), pbr.roughness_factor()), (0.5, 0.3));
+    let prims: Vec<_> = doc.meshes().next().unwrap().primitives().collect();
+    assert_eq!(prims.len(), 2);
+    assert_eq!(prims[1].material().index(), Some(1));
+    // glTF would multiply COLOR_0 into the base colour: it stays out.
+    assert!(prims[0].get(&gltf::Semantic::Colors(0)).is_none());
+    assert_eq!(
+        Mesh::read(&glb).unwrap().triangles.len(),
+        plain.triangles.len()
+    );
+    let obj = dir.join("m.obj");
+    m.write(&obj).unwrap();
+    let text = std::fs::read_to_string(&obj).unwrap();
+    assert!(text.contains("mtllib m.mtl"));
+    assert_eq!(text.matches("usemtl ").count(), 2);
+    assert!(text.contains("usemtl left_red"));
+    let (models, mtls) = tobj::load_obj(
+        &obj,
+        &tobj::LoadOptions {
+            single_index: true,
+            triangulate: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let mtls = mtls.unwrap();
+    assert_eq!(mtls.len(), 2);
+    assert_eq!(mtls[1].diffuse, Some([0.1, 0.2, 0.8]));
+    assert_eq!(models.len(), 2);
+    // PLY colours are sRGB bytes: linear 0.5 is 188, 0.25 is 137.
+    let ply = plain.encode(Format::Ply);
+    let head =
+        std::str::from_utf8(&ply[..ply.windows(10).position(|w| w == b"end_header").unwrap()])
+            .unwrap();
+    assert!(head.contains("property uchar red"));
+    let body = &ply[head.len() + 11..];
+    assert_eq!(
+        &body[24..27],
+        &[if plain.positions[0].x < 0.0 { 255 } else { 0 }, 188, 137]
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

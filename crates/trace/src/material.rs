@@ -63,6 +63,22 @@ impl Default for Material {
 }
 
 impl Material {
+    /// glTF's metallic and roughness for this finish: the mirror
+    /// reflectance stands for metalness, and the Phong exponent maps to
+    /// roughness by the usual Blinn-Phong to GGX match (α² = 2/(n + 2),
+    /// roughness = √α); no specular at all is fully rough.
+    pub fn metallic_roughness(&self) -> (f32, f32) {
+        let roughness = if self.specular <= 0.0 {
+            1.0
+        } else {
+            (2.0 / (self.shininess + 2.0)).sqrt().sqrt()
+        };
+        (
+            self.reflection.clamp(0.0, 1.0) as f32,
+            roughness.clamp(0.0, 1.0) as f32,
+        )
+    }
+
     /// The weighted mix of materials (weights need not sum to one).
     pub fn mix(parts: &[(f64, &Material)]) -> Material {
         let total: f64 = parts.iter().map(|p| p.0).sum();

@@ -87,6 +87,8 @@ pub(super) fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
         colors: Vec::new(),
         triangles: vec![[0; 3]; triangles],
         grid: None,
+        materials: Vec::new(),
+        triangle_materials: Vec::new(),
     };
     {
         let mut pos_rest = &mut mesh.positions[..];

@@ -190,6 +190,8 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
         colors: Vec::new(),
         triangles: out.triangles,
         grid: None,
+        materials: Vec::new(),
+        triangle_materials: Vec::new(),
     };
     Ok(mesh)
 }
