@@ -3,7 +3,8 @@
 //! stl) get mutations of every file in data/ (bit flips, interesting bytes
 //! and tokens, deletions, duplications, splices, truncations) and generated
 //! token streams. A scene that parses is also compiled, traced along a few
-//! rays, evaluated and meshed coarsely. Any panic is a crash; its input is
+//! rays, evaluated and meshed coarsely (a keyed scene at a few times too,
+//! a .pov file also as a frame). Any panic is a crash; its input is
 //! kept. `cargo run -p blobtree-fuzz --release -- --seconds 3600` runs for
 //! an hour; the tests run a fixed few thousand cases.
 
@@ -260,6 +261,20 @@ pub fn run_case(input: &[u8], target: Target, scratch: &Path) -> Result<(), Stri
             let text = String::from_utf8_lossy(input);
             if let Ok(scene) = blobtree::scene::parse(&text, format, "fuzz") {
                 exercise(&scene);
+                // A keyed scene at a few times, inside and past its range.
+                if scene.animation.is_some() {
+                    let n = scene.frame_count();
+                    for t in [scene.time_of(n / 2), -1.0, scene.time_of(n) + 1.0] {
+                        if let Ok(still) = scene.at(t) {
+                            exercise(&still);
+                        }
+                    }
+                }
+            }
+            if format == SceneFormat::Pov {
+                // And as a frame of an animation: clock, frame_number, ...
+                let clock = blobtree::scene::PovClock::frame(7, (0, 23), (0.0, 1.0));
+                let _ = blobtree::scene::parse_pov_at(&text, "fuzz", &clock);
             }
         }
         Target::Mesh(ext) => {

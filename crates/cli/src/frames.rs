@@ -7,6 +7,9 @@ use anyhow::{bail, Context};
 use blobtree_scene::{PovClock, Scene};
 use std::path::{Path, PathBuf};
 
+/// The largest frame number (POV-Ray's clock takes them as signed).
+const MAX_FRAME_NUMBER: u64 = 1 << 40;
+
 /// An inclusive range of frame numbers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Frames {
@@ -70,6 +73,9 @@ pub(crate) fn parse_frames(s: &str) -> Result<FrameSpec, String> {
         return Err(format!(
             "`{s}` holds no frames: the last comes before the first"
         ));
+    }
+    if last > MAX_FRAME_NUMBER {
+        return Err(format!("`{s}`: frame numbers go up to {MAX_FRAME_NUMBER}"));
     }
     if last - first >= blobtree_scene::MAX_FRAMES {
         return Err(format!(
@@ -243,6 +249,7 @@ mod tests {
         assert!(parse_frames("5..=2").is_err());
         assert!(parse_frames("a..b").is_err());
         assert!(parse_frames("3..0").is_err());
+        assert!(parse_frames("18446744073709551615").is_err());
         let p = Pattern::new(Path::new("out/frame_####.png"));
         assert_eq!(p.path(7), Path::new("out/frame_0007.png"));
         assert_eq!(p.path(123456), Path::new("out/frame_123456.png"));

@@ -107,10 +107,19 @@ pub enum Interpolation {
 
 impl Track {
     /// The track's value at `t`; before the first key and after the last it
-    /// holds the end keys' values.
-    pub fn sample(&self, t: f64) -> KeyValue {
+    /// holds the end keys' values. `None` without keys or for a time that
+    /// is not finite.
+    pub fn sample(&self, t: f64) -> Option<KeyValue> {
         let k = &self.keys;
-        let first = k[0];
+        let first = *k.first()?;
+        if !t.is_finite() {
+            return None;
+        }
+        Some(self.sample_within(t, first))
+    }
+
+    fn sample_within(&self, t: f64, first: Key) -> KeyValue {
+        let k = &self.keys;
         if k.len() == 1 || t <= first.time {
             return first.value;
         }
@@ -118,8 +127,13 @@ impl Track {
         if t >= last.time {
             return last.value;
         }
-        // The segment [k[i], k[i + 1]] that holds t.
-        let i = k.partition_point(|key| key.time <= t) - 1;
+        // The segment [k[i], k[i + 1]] that holds t (keys out of order, in a
+        // scene built in code, give some segment, and validation refuses
+        // the result).
+        let i = k
+            .partition_point(|key| key.time <= t)
+            .saturating_sub(1)
+            .min(k.len() - 2);
         let (a, b) = (k[i], k[i + 1]);
         let h = b.time - a.time;
         let s = (t - a.time) / h;
@@ -191,23 +205,26 @@ impl Scene {
             s.animation = None;
             return Ok(s);
         }
+        if !t.is_finite() {
+            return Err(bad("animation", format!("expected a finite time, got {t}")));
+        }
         let mut base = self.clone();
         base.animation = None;
         let mut v = serde_json::to_value(&base).map_err(|e| bad("", e.to_string()))?;
         for (i, track) in anim.tracks.iter().enumerate() {
-            if track.keys.is_empty() {
+            let Some(value) = track.sample(t) else {
                 return Err(bad(
                     format!("animation.tracks[{i}].keys"),
                     "expected at least one key",
                 ));
-            }
+            };
             let slot = find(&mut v, &track.target).ok_or_else(|| {
                 bad(
                     format!("animation.tracks[{i}].target"),
                     format!("the scene has no number or vector at `{}`", track.target),
                 )
             })?;
-            *slot = match track.sample(t) {
+            *slot = match value {
                 KeyValue::Number(x) => Value::from(x),
                 KeyValue::Vector(p) => Value::from(vec![p.x, p.y, p.z]),
             };

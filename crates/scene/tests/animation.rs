@@ -18,8 +18,8 @@ fn track(interpolation: Interpolation, keys: &[(f64, f64)]) -> Track {
     }
 }
 
-fn num(v: KeyValue) -> f64 {
-    match v {
+fn num(v: Option<KeyValue>) -> f64 {
+    match v.expect("a value") {
         KeyValue::Number(x) => x,
         KeyValue::Vector(_) => panic!("a vector"),
     }
@@ -173,6 +173,20 @@ fn an_overshoot_into_a_bad_value_names_the_time() {
             },
         ],
     }];
+    // Times that are not times are refused, not a panic.
+    assert!(s.at(f64::NAN).is_err());
+    assert!(track(Interpolation::Linear, &[]).sample(1.0).is_none());
+    assert!(track(Interpolation::Linear, &[(0.0, 1.0)])
+        .sample(f64::NAN)
+        .is_none());
+    // Keys out of order, built in code: an error, not a panic.
+    let mut unsorted = s.clone();
+    unsorted.animation.as_mut().unwrap().tracks[0]
+        .keys
+        .reverse();
+    for t in [0.05, 1.0, 3.0] {
+        let _ = unsorted.at(t);
+    }
     let dips = (0..400)
         .map(|i| f64::from(i) * 0.01)
         .find(|&t| s.at(t).is_err());
