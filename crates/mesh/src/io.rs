@@ -369,9 +369,9 @@ impl Mesh {
         w.flush()
     }
 
-    /// The .mtl file for [`Mesh::write_obj`]'s groups: Kd from the base
-    /// colour, a Phong exponent and specular from the roughness, Pm and Pr
-    /// (the PBR extension Blender reads) as they are.
+    /// The .mtl file [`Mesh::write`] puts beside an OBJ with materials: Kd
+    /// from the base colour, a Phong exponent and specular from the
+    /// roughness, Pm and Pr (the PBR extension Blender reads) as they are.
     pub fn mtl(&self) -> String {
         let mut out = String::from("# blobtree materials\n");
         for m in &self.materials {
