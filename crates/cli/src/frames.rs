@@ -7,6 +7,26 @@ use anyhow::{bail, Context};
 use blobtree_scene::{PovClock, Scene};
 use std::path::{Path, PathBuf};
 
+/// The frame options `render` and `mesh` share.
+#[derive(clap::Args, Debug)]
+pub(crate) struct FrameArgs {
+    /// Frames FIRST..=LAST (or FIRST..END, or one frame); alone, the
+    /// scene's whole range. The output name takes the frame number where
+    /// its `#`s are: `-o out/frame_####.png`.
+    #[arg(long, value_parser = parse_frames, num_args = 0..=1, default_missing_value = "all")]
+    pub frames: Option<FrameSpec>,
+    /// Only these frames of the range; the clock still runs over the whole
+    /// range, as POV-Ray's +SF/+EF.
+    #[arg(long, value_parser = parse_frames, requires = "frames")]
+    pub subset: Option<FrameSpec>,
+    /// Leave frames whose output file exists alone.
+    #[arg(long, requires = "frames")]
+    pub skip_existing: bool,
+    /// POV-Ray's clock over the range, as INITIAL,FINAL (+KI, +KF).
+    #[arg(long, value_parser = parse_clock, default_value = "0,1", allow_hyphen_values = true)]
+    pub clock: (f64, f64),
+}
+
 /// The largest frame number (POV-Ray's clock takes them as signed).
 const MAX_FRAME_NUMBER: u64 = 1 << 40;
 

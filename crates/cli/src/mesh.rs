@@ -1,6 +1,6 @@
 //! `blobtree mesh`: polygonize a scene and export it.
 
-use crate::frames::{FrameSpec, Pattern, Source};
+use crate::frames::{Pattern, Source};
 use anyhow::{bail, Context};
 use blobtree_mesh::{check_memory, polygonize, Format, Mesh, MeshMaterial};
 use blobtree_scene::Scene;
@@ -27,21 +27,8 @@ pub(crate) struct Args {
     /// the field's support); needed for unbounded shapes such as planes.
     #[arg(long, value_parser = crate::parse_bounds, allow_hyphen_values = true)]
     bounds: Option<blobtree_field::Aabb>,
-    /// Mesh frames FIRST..=LAST (or FIRST..END, or one frame); alone, the
-    /// scene's whole range. `-o out/frame_####.glb` writes a file per frame
-    /// (any format); `-o anim.glb` one glTF that shows a frame at a time.
-    #[arg(long, value_parser = crate::frames::parse_frames, num_args = 0..=1, default_missing_value = "all")]
-    frames: Option<FrameSpec>,
-    /// Only these frames of the range; the clock still runs over the whole
-    /// range.
-    #[arg(long, value_parser = crate::frames::parse_frames, requires = "frames")]
-    subset: Option<FrameSpec>,
-    /// Leave frames whose output file exists alone (a file per frame).
-    #[arg(long, requires = "frames")]
-    skip_existing: bool,
-    /// POV-Ray's clock over the range, as INITIAL,FINAL (+KI, +KF).
-    #[arg(long, value_parser = crate::frames::parse_clock, default_value = "0,1", allow_hyphen_values = true)]
-    clock: (f64, f64),
+    #[command(flatten)]
+    frame: crate::frames::FrameArgs,
     /// Frames per second of a one-file sequence (default: the scene's, else 24).
     #[arg(long)]
     fps: Option<f64>,
@@ -61,12 +48,12 @@ fn available_memory() -> u64 {
 }
 
 pub(crate) fn run(a: Args) -> anyhow::Result<()> {
-    let Some(frames) = a.frames else {
+    let Some(frames) = a.frame.frames else {
         return still(&a);
     };
     let (name, source) = Source::load(a.scene.as_deref())?;
     let range = frames.or(source.own_range());
-    let chosen = crate::frames::chosen(range, a.subset)?;
+    let chosen = crate::frames::chosen(range, a.frame.subset)?;
     let pattern = Pattern::new(&a.output);
     let Some(format) = Format::from_path(&a.output) else {
         bail!(
@@ -83,12 +70,12 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     }
     let todo: Vec<u64> = chosen
         .iter()
-        .filter(|&f| one_file || !(a.skip_existing && pattern.path(f).is_file()))
+        .filter(|&f| one_file || !(a.frame.skip_existing && pattern.path(f).is_file()))
         .collect();
     // Every frame's scene is read and checked before any is meshed.
     let scenes: Vec<(u64, Scene)> = todo
         .iter()
-        .map(|&f| Ok((f, source.at(f, range, a.clock)?)))
+        .map(|&f| Ok((f, source.at(f, range, a.frame.clock)?)))
         .collect::<anyhow::Result<_>>()?;
     let fps = a
         .fps

@@ -1,6 +1,6 @@
 //! `blobtree render`: trace a scene to a PNG.
 
-use crate::frames::{FrameSpec, Pattern, Source};
+use crate::frames::{Pattern, Source};
 use anyhow::{bail, Context};
 use blobtree_scene::Scene;
 use blobtree_trace::{render_with_progress, Encoding, Region, RenderSettings, Tracer};
@@ -37,21 +37,8 @@ pub(crate) struct Args {
     /// Reflection depth limit.
     #[arg(long, default_value_t = 4)]
     max_depth: u32,
-    /// Render frames FIRST..=LAST (or FIRST..END, or one frame); alone, the
-    /// scene's whole range. The output name takes the frame number where
-    /// its `#`s are: `-o out/frame_####.png`.
-    #[arg(long, value_parser = crate::frames::parse_frames, num_args = 0..=1, default_missing_value = "all")]
-    frames: Option<FrameSpec>,
-    /// Only these frames of the range; the clock still runs over the whole
-    /// range, as POV-Ray's +SF/+EF.
-    #[arg(long, value_parser = crate::frames::parse_frames, requires = "frames")]
-    subset: Option<FrameSpec>,
-    /// Leave frames whose output file exists alone.
-    #[arg(long, requires = "frames")]
-    skip_existing: bool,
-    /// POV-Ray's clock over the range, as INITIAL,FINAL (+KI, +KF).
-    #[arg(long, value_parser = crate::frames::parse_clock, default_value = "0,1", allow_hyphen_values = true)]
-    clock: (f64, f64),
+    #[command(flatten)]
+    frame: crate::frames::FrameArgs,
     /// Only pixels X0..X1 × Y0..Y1 of the frame, as X0,Y0,X1,Y1 (ends
     /// excluded); `blobtree stitch` joins such parts into the whole frame.
     #[arg(long, value_parser = parse_region)]
@@ -123,7 +110,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     } else {
         Encoding::Srgb
     };
-    let Some(frames) = a.frames else {
+    let Some(frames) = a.frame.frames else {
         let (name, scene) = crate::load_scene(a.scene.as_deref())?;
         for p in std::iter::once(&a.output).chain(&a.depth).chain(&a.normals) {
             check_writable(p)?;
@@ -143,7 +130,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     };
     let (name, source) = Source::load(a.scene.as_deref())?;
     let range = frames.or(source.own_range());
-    let chosen = crate::frames::chosen(range, a.subset)?;
+    let chosen = crate::frames::chosen(range, a.frame.subset)?;
     let pattern = Pattern::new(&a.output);
     if chosen.len() > 1 && !pattern.has_number() {
         bail!(
@@ -156,11 +143,11 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     }
     let todo: Vec<u64> = chosen
         .iter()
-        .filter(|&f| !(a.skip_existing && pattern.path(f).is_file()))
+        .filter(|&f| !(a.frame.skip_existing && pattern.path(f).is_file()))
         .collect();
     // Every frame's scene is checked before the first is rendered.
     for &f in &todo {
-        source.at(f, range, a.clock)?;
+        source.at(f, range, a.frame.clock)?;
     }
     if let Some(&f) = todo.first() {
         let p = pattern.path(f);
@@ -179,7 +166,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     );
     let bar = multi.add(ProgressBar::new(0));
     for &f in &todo {
-        let scene = source.at(f, range, a.clock)?;
+        let scene = source.at(f, range, a.frame.clock)?;
         one(&scene, &settings, encoding, &a, &pattern.path(f), &bar)?;
         all.inc(1);
     }

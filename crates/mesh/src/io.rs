@@ -306,24 +306,8 @@ impl Mesh {
     /// Binary glTF: header, JSON chunk, BIN chunk.
     fn write_glb(&self, w: &mut dyn Write) -> std::io::Result<()> {
         let root = self.gltf_root(None);
-        let mut js = json::serialize::to_vec(&root).map_err(std::io::Error::other)?;
-        while js.len() % 4 != 0 {
-            js.push(b' ');
-        }
         let bin_len: usize = self.section_sizes().iter().sum();
-        let total = 12 + 8 + js.len() + 8 + bin_len;
-        let too_big = || std::io::Error::other("the mesh is too large for a .glb (4 GiB)");
-        let total32 = u32::try_from(total).map_err(|_| too_big())?;
-        let mut head = Vec::with_capacity(28 + js.len());
-        head.extend_from_slice(b"glTF");
-        head.extend_from_slice(&2u32.to_le_bytes());
-        head.extend_from_slice(&total32.to_le_bytes());
-        head.extend_from_slice(&(js.len() as u32).to_le_bytes());
-        head.extend_from_slice(b"JSON");
-        head.extend_from_slice(&js);
-        head.extend_from_slice(&(bin_len as u32).to_le_bytes());
-        head.extend_from_slice(b"BIN\0");
-        w.write_all(&head)?;
+        w.write_all(&glb_head(&root, bin_len)?)?;
         self.write_bin(w)
     }
 
@@ -570,4 +554,26 @@ fn mtl_name(name: &str) -> String {
     name.chars()
         .map(|c| if c.is_whitespace() { '_' } else { c })
         .collect()
+}
+
+/// A .glb file up to its BIN chunk's data: the header, the JSON chunk
+/// (padded with spaces) and the BIN chunk's header for `bin_len` bytes.
+pub(crate) fn glb_head(root: &json::Root, bin_len: usize) -> std::io::Result<Vec<u8>> {
+    let mut js = json::serialize::to_vec(root).map_err(std::io::Error::other)?;
+    while js.len() % 4 != 0 {
+        js.push(b' ');
+    }
+    let total = 12 + 8 + js.len() + 8 + bin_len;
+    let total = u32::try_from(total)
+        .map_err(|_| std::io::Error::other("the mesh is too large for a .glb (4 GiB)"))?;
+    let mut head = Vec::with_capacity(28 + js.len());
+    head.extend_from_slice(b"glTF");
+    head.extend_from_slice(&2u32.to_le_bytes());
+    head.extend_from_slice(&total.to_le_bytes());
+    head.extend_from_slice(&(js.len() as u32).to_le_bytes());
+    head.extend_from_slice(b"JSON");
+    head.extend_from_slice(&js);
+    head.extend_from_slice(&(bin_len as u32).to_le_bytes());
+    head.extend_from_slice(b"BIN\0");
+    Ok(head)
 }

@@ -167,23 +167,7 @@ pub fn encode_sequence(frames: &[Mesh], fps: f64, format: Format) -> std::io::Re
                 .into_bytes())
         }
         _ => {
-            let mut js = json::serialize::to_vec(&root).map_err(std::io::Error::other)?;
-            while js.len() % 4 != 0 {
-                js.push(b' ');
-            }
-            let total = 12 + 8 + js.len() + 8 + bin.len();
-            let total = u32::try_from(total).map_err(|_| {
-                std::io::Error::other("the sequence is too large for a .glb (4 GiB)")
-            })?;
-            let mut out = Vec::with_capacity(total as usize);
-            out.extend_from_slice(b"glTF");
-            out.extend_from_slice(&2u32.to_le_bytes());
-            out.extend_from_slice(&total.to_le_bytes());
-            out.extend_from_slice(&(js.len() as u32).to_le_bytes());
-            out.extend_from_slice(b"JSON");
-            out.extend_from_slice(&js);
-            out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-            out.extend_from_slice(b"BIN\0");
+            let mut out = crate::io::glb_head(&root, bin.len())?;
             out.extend_from_slice(&bin);
             Ok(out)
         }
