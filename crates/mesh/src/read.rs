@@ -103,21 +103,36 @@ impl Mesh {
 fn read_gltf(path: &Path) -> std::io::Result<Mesh> {
     let (doc, buffers, _) = gltf::import(path).map_err(|e| bad(path, gltf_message(&e)))?;
     let mut m = Mesh::default();
+    // Primitives that share one POSITION accessor (a primitive per
+    // material) share their vertices: read them once.
+    let mut bases: HashMap<usize, (u32, u32)> = HashMap::new();
     for mesh in doc.meshes() {
         for prim in mesh.primitives() {
             let r = prim.reader(|b| Some(&buffers[b.index()]));
-            let base = m.positions.len() as u32;
-            let pos = r
-                .read_positions()
-                .ok_or_else(|| bad(path, "a primitive without POSITION"))?;
-            m.positions
-                .extend(pos.map(|p| DVec3::from(p.map(f64::from))));
-            if let Some(n) = r.read_normals() {
-                m.normals.extend(n.map(glam::Vec3::from));
-            }
+            let accessor = prim
+                .get(&gltf::Semantic::Positions)
+                .ok_or_else(|| bad(path, "a primitive without POSITION"))?
+                .index();
+            let (base, count) = match bases.get(&accessor) {
+                Some(&b) => b,
+                None => {
+                    let base = m.positions.len() as u32;
+                    let pos = r
+                        .read_positions()
+                        .ok_or_else(|| bad(path, "a primitive without POSITION"))?;
+                    m.positions
+                        .extend(pos.map(|p| DVec3::from(p.map(f64::from))));
+                    if let Some(n) = r.read_normals() {
+                        m.normals.extend(n.map(glam::Vec3::from));
+                    }
+                    let b = (base, m.positions.len() as u32 - base);
+                    bases.insert(accessor, b);
+                    b
+                }
+            };
             let idx: Vec<u32> = match r.read_indices() {
                 Some(i) => i.into_u32().collect(),
-                None => (0..(m.positions.len() as u32 - base)).collect(),
+                None => (0..count).collect(),
             };
             m.triangles.extend(
                 idx.chunks_exact(3)

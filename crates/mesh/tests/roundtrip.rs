@@ -280,10 +280,11 @@ fn materials_reach_every_format() {
     assert_eq!(prims[1].material().index(), Some(1));
     // glTF would multiply COLOR_0 into the base colour: it stays out.
     assert!(prims[0].get(&gltf::Semantic::Colors(0)).is_none());
-    assert_eq!(
-        Mesh::read(&glb).unwrap().triangles.len(),
-        plain.triangles.len()
-    );
+    // Read back, the primitives share their vertices: still closed.
+    let back = Mesh::read(&glb).unwrap();
+    assert_eq!(back.triangles.len(), plain.triangles.len());
+    assert_eq!(back.positions.len(), plain.positions.len());
+    assert!(back.topology().is_closed_manifold());
     let obj = dir.join("m.obj");
     m.write(&obj).unwrap();
     let text = std::fs::read_to_string(&obj).unwrap();
