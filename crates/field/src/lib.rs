@@ -20,6 +20,7 @@ mod algebraic;
 mod atomic;
 mod bins;
 mod bvh;
+pub use bvh::{outlier_limit, BVH_MIN_ITEMS};
 mod compile;
 mod eval;
 mod fractal;

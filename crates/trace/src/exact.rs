@@ -109,8 +109,15 @@ impl ExactBlend {
         let boxes: Vec<Aabb> = prims.iter().map(|p| p.prim.support()).collect();
         let support = boxes.iter().fold(Aabb::EMPTY, |a, b| a.union(b));
         // Unbounded supports (planes) stay out of the BVH: every ray tests them.
-        let (finite, always): (Vec<usize>, Vec<usize>) =
-            (0..boxes.len()).partition(|&i| boxes[i].fits_f32());
+        // So do huge outliers, which would degrade the build.
+        let limit = blobtree_field::outlier_limit(
+            boxes
+                .iter()
+                .filter(|b| b.fits_f32())
+                .map(|b| b.size().max_element()),
+        );
+        let (finite, always): (Vec<usize>, Vec<usize>) = (0..boxes.len())
+            .partition(|&i| boxes[i].fits_f32() && boxes[i].size().max_element() <= limit);
         let bounded = finite.iter().fold(Aabb::EMPTY, |a, &i| a.union(&boxes[i]));
         let pad = 1e-5 * (1.0 + bounded.size().max_element());
         let bvh = (finite.len() >= BVH_MIN).then(|| {

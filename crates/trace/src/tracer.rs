@@ -57,9 +57,16 @@ impl Tlas {
         let mut boxes = Vec::new();
         let mut ids = Vec::new();
         let mut always = Vec::new();
-        for (i, c) in children.iter().enumerate() {
-            let s = support(c);
-            if s.fits_f32() {
+        let supports: Vec<Aabb> = children.iter().map(support).collect();
+        // Huge outliers are tested by every ray rather than built in.
+        let limit = blobtree_field::outlier_limit(
+            supports
+                .iter()
+                .filter(|s| s.fits_f32())
+                .map(|s| s.size().max_element()),
+        );
+        for (i, s) in supports.into_iter().enumerate() {
+            if s.fits_f32() && s.size().max_element() <= limit {
                 let pad = 1e-6 * (1.0 + s.size().max_element());
                 boxes.push(s.expand(pad).to_f32_outward());
                 ids.push(i as u32);
