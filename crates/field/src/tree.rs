@@ -189,6 +189,21 @@ impl Node {
         }
     }
 
+    /// Nesting depth (a leaf is 1), counted without recursion up to
+    /// [`MAX_DEPTH`] + 1 and no further: enough to refuse a tree built in
+    /// code too deep for the recursive passes (serde, `Clone`).
+    pub fn depth(&self) -> usize {
+        let mut stack = vec![(self, 1usize)];
+        let mut max = 0;
+        while let Some((n, d)) = stack.pop() {
+            max = max.max(d);
+            if d <= MAX_DEPTH {
+                stack.extend(n.children().into_iter().map(|c| (c, d + 1)));
+            }
+        }
+        max
+    }
+
     /// The children of an inner node (empty for a primitive).
     pub fn children(&self) -> Vec<&Node> {
         match self {

@@ -37,6 +37,7 @@ fn a_million_levels_are_refused_and_dropped() {
     assert!(e.to_string().contains("nesting deeper"), "{e}");
     assert!(tree.validate_at("tree").is_err());
     assert!(tree.stats().depth > blobtree_field::MAX_DEPTH);
+    assert_eq!(tree.root.depth(), blobtree_field::MAX_DEPTH + 1);
     drop(tree);
 }
 
@@ -47,6 +48,7 @@ fn the_depth_limit_itself_compiles_and_a_shared_deep_child_drops_once() {
         iso: 0.5,
     };
     let f = Field::compile(&ok).expect("within the limit");
+    assert_eq!(ok.root.depth(), blobtree_field::MAX_DEPTH);
     assert!(f.value(DVec3::ZERO).is_finite());
     // Two owners of one deep subtree: the first drop leaves it whole for
     // the second.

@@ -208,6 +208,18 @@ impl Scene {
         if !t.is_finite() {
             return Err(bad("animation", format!("expected a finite time, got {t}")));
         }
+        // The snapshot goes through serde, which recurses: a tree built in
+        // code deeper than any file allows is refused first.
+        let depth = self.tree.depth();
+        if depth > blobtree_field::MAX_DEPTH {
+            return Err(bad(
+                "tree",
+                format!(
+                    "nesting deeper than the limit of {} levels",
+                    blobtree_field::MAX_DEPTH
+                ),
+            ));
+        }
         let mut base = self.clone();
         base.animation = None;
         let mut v = serde_json::to_value(&base).map_err(|e| bad("", e.to_string()))?;

@@ -246,3 +246,20 @@ fn camera_lights_colours_and_transforms_are_targets() {
     };
     assert_eq!(p.radius, 1.5);
 }
+
+/// A keyed scene whose tree was built in code a million levels deep is
+/// refused by `Scene::at`, not a stack overflow in its serde pass.
+#[test]
+fn a_deep_tree_built_in_code_is_refused() {
+    let mut s = parse(MERGE, Format::Ron, "merge.ron").unwrap();
+    let mut node =
+        blobtree_field::Node::Primitive(blobtree_field::Primitive::point(DVec3::ZERO, 1.0));
+    for _ in 0..1_000_000 {
+        node = blobtree_field::Node::Complement {
+            child: Box::new(node),
+        };
+    }
+    s.tree = node;
+    let e = s.at(1.0).unwrap_err();
+    assert!(e.message.contains("nesting deeper"), "{e}");
+}
