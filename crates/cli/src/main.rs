@@ -53,7 +53,7 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
         /// Frames per second.
-        #[arg(long, default_value_t = 24.0)]
+        #[arg(long, default_value_t = 24.0, allow_negative_numbers = true)]
         fps: f64,
     },
     /// Print primitive counts, tree depth, surface bounds and field range.

@@ -30,7 +30,7 @@ pub(crate) struct Args {
     #[command(flatten)]
     frame: crate::frames::FrameArgs,
     /// Frames per second of a one-file sequence (default: the scene's, else 24).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     fps: Option<f64>,
 }
 

@@ -40,6 +40,7 @@ fn explain_io(e: &std::io::Error) -> String {
             "permission denied: check the permissions of the file and its folder".into()
         }
         ErrorKind::IsADirectory => "that is a folder: give a file name".into(),
+        ErrorKind::AlreadyExists => "a file of that name is in the way".into(),
         ErrorKind::NotADirectory => "a part of the path is a file, not a folder".into(),
         ErrorKind::StorageFull => "no space left on the device: free some space".into(),
         ErrorKind::ReadOnlyFilesystem => "the file system is read-only: write elsewhere".into(),

@@ -201,8 +201,8 @@ pub fn write_apng(frames: &[PathBuf], fps: f64, out: &Path) -> Result<(), Render
         return Err(RenderError::Images("no frames to assemble".into()));
     }
     if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
-        return Err(RenderError::Settings(format!(
-            "expected fps in (0, 1000], got {fps}"
+        return Err(RenderError::Images(format!(
+            "expected frames per second in (0, 1000], got {fps}"
         )));
     }
     let werr = |e: std::io::Error| RenderError::Write {
