@@ -652,6 +652,29 @@ fn boxed_prim(
         )
     };
     let ((x0, x1), (y0, y1), (z0, z1)) = (span(0), span(1), span(2));
+    if let crate::Skeleton::Segment { a, b } = p.skeleton {
+        // A capsule: the segment's own terms hoisted out of the loop, the
+        // same operations per sample as `Skeleton::closest_point` and
+        // `Primitive::value`, so the same bits.
+        let ab = b - a;
+        let l2 = ab.length_squared();
+        let (k, st) = (p.inv_radius_squared(), p.strength);
+        for kk in z0..z1 {
+            for j in y0..y1 {
+                let row = j * rows.0 + kk * rows.1;
+                for i in x0..x1 {
+                    let x = DVec3::new(xs[0][i], xs[1][j], xs[2][kk]);
+                    let c = if l2 == 0.0 {
+                        a
+                    } else {
+                        a + ab * ((x - a).dot(ab) / l2).clamp(0.0, 1.0)
+                    };
+                    out[row + i] += st * p.potential.value_q((x - c).length_squared() * k);
+                }
+            }
+        }
+        return;
+    }
     for k in z0..z1 {
         for j in y0..y1 {
             let row = j * rows.0 + k * rows.1;
