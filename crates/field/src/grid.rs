@@ -236,7 +236,16 @@ mod tests {
                 children: vec![half(0..25), half(25..40)],
             },
             Node::Union {
-                children: vec![half(0..20), half(20..40)],
+                // A capsule whose ends meet (a point, by the segment path).
+                children: vec![
+                    half(0..20),
+                    half(20..40),
+                    Node::Primitive(Primitive::segment(
+                        DVec3::splat(0.7),
+                        DVec3::splat(0.7),
+                        1.1,
+                    )),
+                ],
             },
             Node::Difference {
                 children: vec![half(0..30), segment],
