@@ -263,3 +263,38 @@ fn a_deep_tree_built_in_code_is_refused() {
     let e = s.at(1.0).unwrap_err();
     assert!(e.message.contains("nesting deeper"), "{e}");
 }
+
+/// The snapshot's serde pass loses nothing: every data scene, given a track
+/// that keys `iso` to its own value, comes back equal (every node, shape,
+/// potential, warp and material type goes through it).
+#[test]
+fn every_data_scene_survives_the_snapshot() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenes");
+    let mut n = 0;
+    for dir in [root.clone(), root.join("variants")] {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_none_or(|x| x != "ron") {
+                continue;
+            }
+            let still = blobtree_scene::load(&p).unwrap();
+            let mut keyed = still.clone();
+            keyed.animation = Some(blobtree_scene::Animation {
+                fps: 24.0,
+                duration: Some(1.0),
+                frames: None,
+                tracks: vec![Track {
+                    target: "iso".into(),
+                    interpolation: Interpolation::Smooth,
+                    keys: vec![Key {
+                        time: 0.0,
+                        value: KeyValue::Number(still.iso),
+                    }],
+                }],
+            });
+            assert_eq!(keyed.at(0.5).unwrap(), still, "{}", p.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 19, "{n}");
+}
