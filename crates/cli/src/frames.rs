@@ -133,6 +133,20 @@ impl Pattern {
         self.run.is_some()
     }
 
+    /// The file for the first of `frames`, its folder created (farms write
+    /// into folders that do not exist yet); `None` for no frames.
+    pub fn first_in_place(&self, frames: &[u64]) -> anyhow::Result<Option<PathBuf>> {
+        let Some(&f) = frames.first() else {
+            return Ok(None);
+        };
+        let p = self.path(f);
+        if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
+        }
+        Ok(Some(p))
+    }
+
     /// The file for `frame`.
     pub fn path(&self, frame: u64) -> PathBuf {
         let Some((a, b)) = self.run else {

@@ -87,12 +87,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     if !(fps.is_finite() && fps > 0.0) {
         bail!("--fps must be a positive number, got {fps}");
     }
-    if let Some(&f) = todo.first() {
-        let p = pattern.path(f);
-        if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
-        }
+    if let Some(p) = pattern.first_in_place(&todo)? {
         probe(&p)?;
     }
     let start = Instant::now();

@@ -149,12 +149,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     for &f in &todo {
         source.at(f, range, a.frame.clock)?;
     }
-    if let Some(&f) = todo.first() {
-        let p = pattern.path(f);
-        if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
-        }
+    if let Some(p) = pattern.first_in_place(&todo)? {
         check_writable(&p)?;
     }
     let start = Instant::now();
