@@ -120,7 +120,7 @@ impl ExactBlend {
             .partition(|&i| boxes[i].fits_f32() && boxes[i].size().max_element() <= limit);
         let bounded = finite.iter().fold(Aabb::EMPTY, |a, &i| a.union(&boxes[i]));
         let pad = 1e-5 * (1.0 + bounded.size().max_element());
-        let bvh = (finite.len() >= BVH_MIN).then(|| {
+        let bvh = (finite.len() >= BVH_MIN).then_some(()).and_then(|()| {
             let f32_boxes: Vec<_> = finite
                 .iter()
                 .map(|&i| boxes[i].expand(pad).to_f32_outward())
@@ -133,12 +133,16 @@ impl ExactBlend {
                 max_prims_per_leaf: 2,
                 ..obvhs::BvhBuildParams::medium_build()
             };
-            let mut bvh = build_cwbvh(&f32_boxes, params, &mut t);
+            // See tracer.rs: a failed build leaves the blend without a tree.
+            let mut bvh = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                build_cwbvh(&f32_boxes, params, &mut t)
+            }))
+            .ok()?;
             // The BVH's primitive ids become primitive indices.
             for p in bvh.primitive_indices.iter_mut() {
                 *p = finite[*p as usize] as u32;
             }
-            bvh
+            Some(bvh)
         });
         let diameter = finite
             .iter()

@@ -78,7 +78,13 @@ impl Tlas {
             return None;
         }
         let mut t = std::time::Duration::ZERO;
-        let mut bvh = build_cwbvh(&boxes, obvhs::BvhBuildParams::medium_build(), &mut t);
+        // obvhs 0.4's wide-BVH conversion indexed out of bounds on boxes
+        // the fuzzer made (one cone end at -5e20 among unit shapes); without
+        // a tree every child is tested, which is slower but right.
+        let mut bvh = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            build_cwbvh(&boxes, obvhs::BvhBuildParams::medium_build(), &mut t)
+        }))
+        .ok()?;
         // Map the BVH's primitive ids straight to child indices.
         for p in bvh.primitive_indices.iter_mut() {
             *p = ids[*p as usize];
