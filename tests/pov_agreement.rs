@@ -136,7 +136,9 @@ fn pov_isosurface_is_refused_with_its_location() {
     let e = blobtree::scene::load(&root.join("data/pov/iso.pov")).unwrap_err();
     let msg = e.to_string();
     assert!(
-        msg.ends_with("data/pov/iso.pov:17:1: `isosurface` is not in the supported POV-Ray subset: expected camera, light_source, background, global_settings, #declare, #version or an object (blob, sphere, box, cylinder, cone, torus, plane, superellipsoid, union, merge, intersection, difference, object)"),
+        msg.ends_with(
+            "data/pov/iso.pov:17:1: the object `isosurface` is not in the supported POV-Ray subset"
+        ),
         "{msg}"
     );
 }

@@ -172,15 +172,12 @@ pub(crate) enum Source {
 
 impl Source {
     pub fn load(path: Option<&Path>) -> anyhow::Result<(String, Source)> {
-        if let Some(p) =
-            path.filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("pov")))
-        {
+        if let Some(p) = path.filter(|p| crate::pov::is_pov(p)) {
             let file = p.display().to_string();
-            let bytes = std::fs::read(p).with_context(|| format!("{file}: cannot read"))?;
-            // Reading it once here gives the usual errors (and the byte
-            // offset of non-text) before any frame.
-            blobtree_scene::load(p)?;
-            let text = String::from_utf8(bytes).expect("checked by load");
+            let text = crate::pov::read(p)?;
+            // Reading it once here gives its errors and messages before
+            // any frame.
+            crate::pov::parse(&text, &file, &PovClock::default(), true)?;
             return Ok((file.clone(), Source::Pov { text, file }));
         }
         let (name, scene) = crate::load_scene(path)?;
@@ -210,7 +207,7 @@ impl Source {
             Source::Pov { text, file } => {
                 let c =
                     PovClock::frame(frame as i64, (range.first as i64, range.last as i64), clock);
-                blobtree_scene::parse_pov_at(text, file, &c)
+                crate::pov::parse(text, file, &c, false)
                     .with_context(|| format!("frame {frame} (clock {})", c.clock))
             }
         }

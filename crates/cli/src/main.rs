@@ -12,6 +12,7 @@ mod check;
 mod frames;
 mod info;
 mod mesh;
+mod pov;
 mod render;
 mod report;
 
@@ -25,6 +26,11 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// A folder searched for a .pov scene's `#include` files, after the
+    /// scene's own folder and before POV-Ray's installed include files
+    /// (like POV-Ray's +L); repeatable.
+    #[arg(long = "include-path", short = 'L', global = true, value_name = "DIR")]
+    include_path: Vec<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -65,6 +71,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    pov::set_include_paths(cli.include_path);
     let result = match cli.command {
         Command::Info { scene } => info::run(scene.as_deref()),
         Command::Stitch { parts, output } => stitch(&parts, &output),
@@ -145,6 +152,7 @@ pub(crate) fn load_scene(
                 ),
             }
         }
+        Some(p) if pov::is_pov(p) => Ok((p.display().to_string(), pov::load(p)?)),
         Some(p) => Ok((p.display().to_string(), blobtree_scene::load(p)?)),
         None => Ok(("<builtin:default>".into(), blobtree_scene::default_scene())),
     }

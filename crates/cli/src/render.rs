@@ -128,6 +128,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         );
         return Ok(());
     };
+    crate::pov::set_image_size(a.size);
     let (name, source) = Source::load(a.scene.as_deref())?;
     let range = frames.or(source.own_range());
     let chosen = crate::frames::chosen(range, a.frame.subset)?;

@@ -21,5 +21,8 @@ pub use animation::{Animation, Interpolation, Key, KeyValue, Track, MAX_FRAMES};
 pub use builtin::{builtin, default_scene, forest, BUILTIN_NAMES, INSTANCES, PLANTS};
 pub use error::SceneError;
 pub use file::{load, parse, Format};
-pub use pov::{parse_pov, parse_pov_at, PovClock};
+pub use pov::{
+    parse_pov, parse_pov_at, parse_pov_with, PovClock, PovImport, PovMessage, PovOptions,
+    SYSTEM_INCLUDE_DIRS,
+};
 pub use scene::{Scene, DEFAULT_MATERIAL};

@@ -205,52 +205,42 @@ fn syntax_errors_are_located() {
 
 #[test]
 fn unsupported_constructs_are_named() {
-    let (l, c, m) = err("isosurface { function { x } }");
-    assert_eq!((l, c), (3, 1));
-    assert!(
-        m.starts_with("`isosurface` is not in the supported POV-Ray subset"),
-        "{m}"
-    );
     assert_eq!(
-        err("#include \"colors.inc\""),
-        (3, 1, "the directive `#include` is not in the supported POV-Ray subset (only #version, #declare and #local are)".into())
-    );
-    assert_eq!(
-        err("#macro M() #end"),
-        (3, 1, "the directive `#macro` is not in the supported POV-Ray subset (only #version, #declare and #local are)".into())
-    );
-    assert_eq!(
-        err("sphere { 0, 1 no_shadow }"),
-        (3, 15, "`no_shadow` is not in the supported POV-Ray subset inside `sphere`: expected a transform, texture, pigment, finish, inverse or `}`".into())
+        err("isosurface { function { x } }"),
+        (
+            3,
+            1,
+            "the object `isosurface` is not in the supported POV-Ray subset".into()
+        )
     );
     assert_eq!(
         err("sphere { 0, 1 pigment { checker rgb 1 rgb 0 } }"),
         (
             3,
             25,
-            "the pigment `checker` is not in the supported POV-Ray subset (a plain rgb colour)"
-                .into()
+            "the pigment `checker` is not in the supported POV-Ray subset (a plain colour)".into()
         )
     );
     assert_eq!(
-        err("cylinder { 0, y, 1 open }"),
+        err("sphere { 0, 1 finish { irradiance 2 } }"),
+        (3, 24, "the finish item `irradiance` is not in the supported POV-Ray subset (ambient, diffuse, brilliance, specular, roughness, phong, phong_size, reflection, metallic)".into())
+    );
+    assert_eq!(
+        err("global_settings { max_shadow_rays 5 } sphere { 0, 1 }"),
         (
             3,
-            20,
-            "an open `cylinder` is not in the supported POV-Ray subset (closed solids only)".into()
+            19,
+            "the global setting `max_shadow_rays` is not in the supported POV-Ray subset".into()
         )
-    );
-    assert_eq!(
-        err("sphere { 0, 1 finish { brilliance 2 } }"),
-        (3, 24, "the finish item `brilliance` is not in the supported POV-Ray subset (ambient, diffuse, specular, roughness, phong, phong_size, reflection)".into())
-    );
-    assert_eq!(
-        err("global_settings { max_trace_level 5 } sphere { 0, 1 }"),
-        (3, 19, "the global setting `max_trace_level` is not in the supported POV-Ray subset (only assumed_gamma is)".into())
     );
     assert_eq!(
         err("light_source { 0 color rgb 1 spotlight } sphere { 0, 1 }"),
-        (3, 30, "the light item `spotlight` is not in the supported POV-Ray subset (a point light with a colour and transforms)".into())
+        (
+            3,
+            30,
+            "the light item `spotlight` is not in the supported POV-Ray subset (point lights only)"
+                .into()
+        )
     );
     assert_eq!(
         err("sphere { <vturbulence(2, 0.5, 6, x), 0, 0>, 1 }"),
@@ -265,12 +255,17 @@ fn unsupported_constructs_are_named() {
         (3, 11, "`pow` takes 2 argument(s), got 1".into())
     );
     assert_eq!(
-        err("sphere { 0, 1 pigment { color rgbf <1, 0, 0, 0.5> } }"),
+        err("#fopen F \"out.txt\" write"),
         (
             3,
-            31,
-            "the colour form `rgbf` is not in the supported POV-Ray subset (rgb only)".into()
+            1,
+            "the file directive `#fopen` is not supported: scenes cannot read or write files"
+                .into()
         )
+    );
+    assert_eq!(
+        err("#frobnicate"),
+        (3, 1, "unknown directive `#frobnicate`".into())
     );
 }
 
@@ -281,7 +276,7 @@ fn undeclared_names_are_located() {
         (
             3,
             10,
-            "`Centre` is not declared: expected a number or vector".into()
+            "`Centre` is not declared: expected a number, vector or string".into()
         )
     );
     assert_eq!(
@@ -294,7 +289,7 @@ fn undeclared_names_are_located() {
     );
     assert_eq!(
         err("#declare R = 2;\nobject { R }"),
-        (4, 10, "`R` is a declared value, expected an object".into())
+        (4, 10, "`R` is a declared number, expected an object".into())
     );
     assert_eq!(
         err("#declare O = sphere { 0, 1 }\nsphere { O, 1 }"),

@@ -2,13 +2,13 @@
 
 use super::cursor::{Cursor, Result};
 use super::lexer::Pos;
-use super::state::{material_name, modifier, transformed, Mods, State};
+use super::state::{material_name, modifier, transformed, Mods};
 use blobtree_field::{BlobTree, Node, Potential, Primitive, Skeleton};
 use glam::{DMat3, DVec3};
 use std::sync::Arc;
 
 /// A blob's body after `{`, up to (not including) its `}`.
-pub(crate) fn blob(c: &mut Cursor, s: &mut State, mods: &mut Mods) -> Result<Node> {
+pub(crate) fn blob(c: &mut Cursor, mods: &mut Mods) -> Result<Node> {
     let mut threshold = 1.0;
     let mut comps: Vec<(Node, Pos)> = Vec::new();
     while !c.is_punct('}') {
@@ -30,7 +30,7 @@ pub(crate) fn blob(c: &mut Cursor, s: &mut State, mods: &mut Mods) -> Result<Nod
                 c.punct('{')?;
                 let center = c.vector()?;
                 c.comma();
-                comps.push((component(c, s, Skeleton::Point { center })?, pos));
+                comps.push((component(c, Skeleton::Point { center })?, pos));
             }
             Some("cylinder") => {
                 c.next();
@@ -39,7 +39,7 @@ pub(crate) fn blob(c: &mut Cursor, s: &mut State, mods: &mut Mods) -> Result<Nod
                 c.comma();
                 let b = c.vector()?;
                 c.comma();
-                comps.push((component(c, s, Skeleton::Segment { a, b })?, pos));
+                comps.push((component(c, Skeleton::Segment { a, b })?, pos));
             }
             Some("component") => {
                 c.next();
@@ -59,7 +59,7 @@ pub(crate) fn blob(c: &mut Cursor, s: &mut State, mods: &mut Mods) -> Result<Nod
             }
             _ => {
                 if !modifier(c, mods)? {
-                    return match c.ident() {
+                    return match c.word() {
                         Some(w) => c.err(
                             pos,
                             format!("`{w}` is not in the supported POV-Ray subset inside `blob`: expected threshold, sphere, cylinder, component, sturm, hierarchy, a transform, texture, pigment, finish or `}}`"),
@@ -74,7 +74,7 @@ pub(crate) fn blob(c: &mut Cursor, s: &mut State, mods: &mut Mods) -> Result<Nod
         return c.expected("a blob component (sphere or cylinder)");
     }
     // The scene has one iso: rescale strengths to the first blob's threshold.
-    let iso = *s.iso.get_or_insert(threshold);
+    let iso = *c.s.iso.get_or_insert(threshold);
     let k = iso / threshold;
     let mut children = Vec::with_capacity(comps.len());
     for (mut n, pos) in comps {
@@ -101,7 +101,7 @@ fn scale_strength(n: &mut Node, k: f64) {
 
 /// A blob component after its skeleton: `radius, [strength] S` and
 /// modifiers, through the closing `}`.
-fn component(c: &mut Cursor, s: &mut State, skeleton: Skeleton) -> Result<Node> {
+fn component(c: &mut Cursor, skeleton: Skeleton) -> Result<Node> {
     let radius = c.float()?;
     c.comma();
     c.eat_ident("strength");
@@ -125,7 +125,7 @@ fn component(c: &mut Cursor, s: &mut State, skeleton: Skeleton) -> Result<Node> 
     };
     if !mods.texture.is_empty() {
         p.material = Some(material_name(
-            s,
+            &mut c.s,
             &mods.texture,
             mods.texture_name.as_deref(),
         ));

@@ -1,6 +1,7 @@
 //! `camera`, `light_source` and `global_settings`.
 
 use super::cursor::{Cursor, Result};
+use super::lexer::Tok;
 use super::texture::colour;
 use super::transform::transform;
 use blobtree_trace::{Camera, Light};
@@ -17,28 +18,78 @@ pub(crate) struct CameraSpec {
     angle: Option<f64>,
 }
 
+/// `global_settings`: gamma and trace depth change nothing here; the
+/// lighting models (radiosity, photons, ...) are left out with a warning.
 pub(crate) fn global_settings(c: &mut Cursor) -> Result<()> {
     c.punct('{')?;
     while !c.eat_punct('}') {
         let pos = c.pos();
-        match c.ident() {
-            Some("assumed_gamma") => {
-                c.next();
-                c.float()?;
+        let Some(w) = c.word() else {
+            return c.expected("a global setting or `}`");
+        };
+        c.next();
+        match w.as_str() {
+            "assumed_gamma" | "max_trace_level" | "adc_bailout" | "number_of_waves"
+            | "noise_generator" | "max_intersections" | "charset" | "hf_gray_16" => {
+                if !matches!(c.peek(), Tok::Punct('}')) && !matches!(c.peek(), Tok::Ident(_)) {
+                    c.float()?;
+                } else if w == "charset" {
+                    c.next();
+                }
             }
-            Some(w) => {
+            "ambient_light" | "irid_wavelength" => {
+                colour(c)?;
+            }
+            "radiosity" | "photons" | "subsurface" | "mm_per_unit" => {
+                c.warn(pos, format!("the global setting `{w}` is left out"));
+                if c.is_punct('{') {
+                    c.skip_block()?;
+                } else {
+                    c.float()?;
+                }
+            }
+            _ => {
                 return c.err(
                     pos,
-                    format!("the global setting `{w}` is not in the supported POV-Ray subset (only assumed_gamma is)"),
+                    format!("the global setting `{w}` is not in the supported POV-Ray subset"),
                 )
             }
-            None => return c.expected("`assumed_gamma` or `}`"),
         }
     }
     Ok(())
 }
 
+/// The transform whose keyword `w` was just read.
+fn transform_after(c: &mut Cursor, w: &str) -> Result<glam::DAffine3> {
+    c.unread(Tok::Ident(w.to_string()));
+    transform(c)
+}
+
 impl CameraSpec {
+    /// Moves the camera by `m`, as POV-Ray's camera transforms do.
+    fn apply(&mut self, m: &glam::DAffine3) {
+        let loc = self.location.unwrap_or(DVec3::ZERO);
+        let look = self
+            .look_at
+            .unwrap_or(loc + self.direction.unwrap_or(DVec3::Z));
+        self.location = Some(m.transform_point3(loc));
+        self.look_at = Some(m.transform_point3(look));
+        for d in [
+            &mut self.right,
+            &mut self.up,
+            &mut self.direction,
+            &mut self.sky,
+        ]
+        .into_iter()
+        .flatten()
+        {
+            *d = m.transform_vector3(*d);
+        }
+        if self.sky.is_none() {
+            self.sky = Some(m.transform_vector3(DVec3::Y));
+        }
+    }
+
     /// Our camera and whether POV-Ray would make it left-handed.
     pub(crate) fn resolve(&self) -> (Camera, bool) {
         let location = self.location.unwrap_or(DVec3::ZERO);
@@ -92,10 +143,31 @@ pub(crate) fn camera(c: &mut Cursor) -> Result<CameraSpec> {
                 }
                 s.angle = Some(a);
             }
+            _ if super::transform::is_transform(&w) => {
+                // `transform` words were read by `next`: put the map back
+                // together from the word.
+                let m = transform_after(c, &w)?;
+                s.apply(&m);
+            }
+            "aperture" | "blur_samples" | "focal_point" | "confidence" | "variance" => {
+                c.warn(pos, format!("the camera item `{w}` (focal blur) is left out"));
+                if w == "focal_point" {
+                    c.vector()?;
+                } else {
+                    c.float()?;
+                    if w == "blur_samples" && c.eat_punct(',') {
+                        c.float()?;
+                    }
+                }
+            }
+            "normal" => {
+                c.warn(pos, "the camera's `normal` is left out");
+                c.skip_block()?;
+            }
             _ => {
                 return c.err(
                     pos,
-                    format!("the camera item `{w}` is not in the supported POV-Ray subset (perspective, location, look_at, right, up, sky, direction, angle)"),
+                    format!("the camera item `{w}` is not in the supported POV-Ray subset (perspective, location, look_at, right, up, sky, direction, angle, transforms)"),
                 )
             }
         }
@@ -110,19 +182,59 @@ pub(crate) fn light(c: &mut Cursor) -> Result<Light> {
     let mut color = DVec3::ONE;
     while !c.eat_punct('}') {
         let pos = c.pos();
-        match c.ident() {
-            Some("color" | "colour" | "rgb") => color = colour(c)?,
-            Some("translate" | "rotate" | "scale" | "matrix") => {
+        let Some(w) = c.word() else {
+            // A bare colour expression (`White * 0.8`).
+            color = colour(c)?;
+            continue;
+        };
+        match w.as_str() {
+            _ if super::expr::is_colour_word(&w)
+                || matches!(c.lookup(&w), Some(super::values::Declared::Value(_))) =>
+            {
+                color = colour(c)?
+            }
+            _ if super::transform::is_transform(&w) => {
                 let m = transform(c)?;
                 position = m.transform_point3(position);
             }
-            Some(w) => {
+            // Softer shadows and fading change how the light looks, not
+            // where it is.
+            "area_light" | "jitter" | "adaptive" | "circular" | "orient" | "fade_distance"
+            | "fade_power" | "media_interaction" | "media_attenuation" | "shadowless"
+            | "looks_like" | "photons" | "parallel" | "area_illumination" | "point_at" => {
+                c.next();
+                if w == "area_light" {
+                    c.vector()?;
+                    c.comma();
+                    c.vector()?;
+                    c.comma();
+                    c.float()?;
+                    c.comma();
+                    c.float()?;
+                } else if w == "looks_like" || w == "photons" {
+                    c.eat_ident("object");
+                    c.skip_block()?;
+                } else if w == "point_at" {
+                    c.vector()?;
+                } else if matches!(w.as_str(), "fade_distance" | "fade_power" | "adaptive") {
+                    c.float()?;
+                } else if !matches!(c.peek(), Tok::Ident(_) | Tok::Punct('}')) {
+                    c.optional_bool()?;
+                }
+                c.warn(pos, format!("the light item `{w}` is left out: the light is a point light"));
+            }
+            "spotlight" | "cylinder" | "radius" | "falloff" | "tightness" => {
+                return c.err(
+                    pos,
+                    format!("the light item `{w}` is not in the supported POV-Ray subset (point lights only)"),
+                )
+            }
+            _ => {
                 return c.err(
                     pos,
                     format!("the light item `{w}` is not in the supported POV-Ray subset (a point light with a colour and transforms)"),
                 )
             }
-            None => return c.expected("a colour or `}`"),
         }
     }
     Ok(Light::Point { position, color })

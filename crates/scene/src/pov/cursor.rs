@@ -1,7 +1,11 @@
-//! The token cursor: peeking, expecting, located errors, and the declared
-//! names; numbers and vectors read through [`Cursor::expr`].
+//! The token cursor: one token of lookahead over the frames of
+//! [`super::source`], with directives and macro calls handled as the
+//! tokens are read (so every parser sees the expanded stream), the scopes
+//! of declared names, and located errors.
 
 use super::lexer::{Pos, Tok};
+use super::source::{Files, Frame, FrameKind, Tokens};
+use super::state::State;
 use super::values::{Declared, Val};
 use glam::DVec3;
 use std::collections::HashMap;
@@ -15,57 +19,458 @@ pub(crate) struct PovError {
 
 pub(crate) type Result<T> = std::result::Result<T, PovError>;
 
-/// The tokens, a cursor, and the declared names.
-pub(crate) struct Cursor {
-    toks: Vec<(Tok, Pos)>,
-    i: usize,
-    pub names: HashMap<String, Declared>,
-    /// Expression factors open around the one being read.
-    pub depth: usize,
+/// An open `#if`, `#while`, `#for` or `#switch`, from its directive to its
+/// `#end`.
+#[derive(Clone, Debug)]
+pub(crate) enum Control {
+    /// The taken branch of an `#if`; `#else` or `#elseif` ends it.
+    If(Pos),
+    /// A loop: the frame it is in and the index of its condition.
+    While { pos: Pos, frame: usize, at: usize },
+    /// A counted loop over `var`; `at` is where its body starts.
+    For {
+        pos: Pos,
+        frame: usize,
+        at: usize,
+        var: String,
+        end: f64,
+        step: f64,
+    },
+    /// A `#switch` inside the case it took.
+    Switch(Pos),
 }
 
-impl Cursor {
-    pub fn new(toks: Vec<(Tok, Pos)>) -> Self {
-        Cursor {
-            toks,
-            i: 0,
-            names: HashMap::new(),
-            depth: 0,
+impl Control {
+    pub fn pos(&self) -> Pos {
+        match self {
+            Control::If(p) | Control::Switch(p) => *p,
+            Control::While { pos, .. } | Control::For { pos, .. } => *pos,
         }
     }
 
-    pub fn peek(&self) -> &Tok {
-        &self.toks[self.i].0
+    pub fn name(&self) -> &'static str {
+        match self {
+            Control::If(_) => "#if",
+            Control::While { .. } => "#while",
+            Control::For { .. } => "#for",
+            Control::Switch(_) => "#switch",
+        }
+    }
+}
+
+/// A message the scene asked for (`#debug`, `#warning`) or a construct
+/// left out of the picture.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Note {
+    pub pos: Pos,
+    pub message: String,
+    /// A warning (else `#debug` output).
+    pub warning: bool,
+}
+
+/// Nested directives and macro frames before the input is refused as
+/// runaway recursion rather than overflowing the stack.
+const MAX_DIRECTIVE_NESTING: usize = 64;
+const MAX_FRAMES: usize = 1000;
+
+/// Loop iterations (`#while`, `#for`) of one parse before it is refused.
+pub(crate) const MAX_ITERATIONS: u64 = 10_000_000;
+
+/// Where the cursor is, to come back to when a declaration turns out to
+/// be outside the subset.
+pub(crate) struct Mark {
+    frames: usize,
+    i: usize,
+    controls: usize,
+    scopes: usize,
+    cur: Option<(Tok, Pos)>,
+}
+
+/// The token stream, the declared names, and the scene so far.
+pub(crate) struct Cursor {
+    pub files: Files,
+    frames: Vec<Frame>,
+    /// The next token, read on demand.
+    cur: Option<(Tok, Pos)>,
+    /// Where the last token read was (for errors at the end of input).
+    last: Pos,
+    /// Declared names: the global scope first, then one per include file
+    /// and macro call.
+    scopes: Vec<HashMap<String, Declared>>,
+    pub controls: Vec<Control>,
+    /// The first error a directive met; later errors are its echoes.
+    pub failed: Option<PovError>,
+    /// Directives being handled inside one another.
+    nesting: usize,
+    /// Frames at or below this depth keep their directives waiting.
+    hold: Option<usize>,
+    pub iterations: u64,
+    pub notes: Vec<Note>,
+    /// The scene so far.
+    pub s: State,
+    /// Expression factors open around the one being read.
+    pub depth: usize,
+    /// Vector literals open around the expression being read: there `>`
+    /// closes the vector instead of comparing.
+    pub in_vector: usize,
+    /// An operand already read, which the expression being read starts
+    /// with (an array element read before it was known to be a number).
+    pub pending: Option<Val>,
+}
+
+impl Cursor {
+    pub fn new(files: Files, toks: Tokens) -> Self {
+        let end = toks.len() - 1;
+        let last = toks[0].1;
+        Cursor {
+            files,
+            frames: vec![Frame {
+                toks,
+                i: 0,
+                end,
+                kind: FrameKind::File,
+                controls: 0,
+                scope: false,
+            }],
+            cur: None,
+            last,
+            scopes: vec![HashMap::new()],
+            controls: Vec::new(),
+            failed: None,
+            nesting: 0,
+            hold: None,
+            iterations: 0,
+            notes: Vec::new(),
+            s: State::default(),
+            depth: 0,
+            in_vector: 0,
+            pending: None,
+        }
     }
 
-    pub fn pos(&self) -> Pos {
-        self.toks[self.i].1
+    /// Reads tokens until one that is not a directive or a macro call.
+    /// A directive met while one is held (see [`Cursor::held`]) waits in
+    /// the lookahead until the hold ends.
+    fn fill(&mut self) {
+        loop {
+            if let Some((Tok::Directive(_), _)) = &self.cur {
+                if self.hold.is_some_and(|h| self.frames.len() <= h) {
+                    return;
+                }
+                let Some((Tok::Directive(d), pos)) = self.cur.take() else {
+                    unreachable!("matched above")
+                };
+                let r = self.nested(pos, |c| c.directive(&d, pos));
+                self.record(r);
+                continue;
+            }
+            if self.cur.is_some() {
+                return;
+            }
+            if self.failed.is_some() {
+                self.cur = Some((Tok::Eof, self.last));
+                return;
+            }
+            let (tok, pos) = match self.raw() {
+                Ok(t) => t,
+                Err(e) => {
+                    self.failed = Some(e);
+                    continue;
+                }
+            };
+            match &tok {
+                Tok::Ident(name) if matches!(self.lookup(name), Some(Declared::Macro(_))) => {
+                    let name = name.clone();
+                    let r = self.nested(pos, |c| c.invoke_macro(&name, pos));
+                    self.record(r);
+                }
+                _ => self.cur = Some((tok, pos)),
+            }
+        }
+    }
+
+    /// Keeps the first failure: what follows it sees the end.
+    fn record(&mut self, r: Result<()>) {
+        if let Err(e) = r {
+            if self.failed.is_none() {
+                self.failed = Some(e);
+            }
+        }
+    }
+
+    /// Runs `f` (a directive reading its argument) with the directives of
+    /// this frame held: an expression that looks past its end must not
+    /// run the next directive before this one is done.
+    pub fn held<T>(&mut self, f: impl FnOnce(&mut Self) -> T) -> T {
+        let outer = self.hold.replace(self.frames.len());
+        let r = f(self);
+        self.hold = outer;
+        r
+    }
+
+    fn nested(&mut self, pos: Pos, f: impl FnOnce(&mut Self) -> Result<()>) -> Result<()> {
+        if self.nesting >= MAX_DIRECTIVE_NESTING {
+            return self.err(
+                pos,
+                format!("directives and macro calls nested more than {MAX_DIRECTIVE_NESTING} deep inside one another (does a `#declare` of a number lack its `;`?)"),
+            );
+        }
+        self.nesting += 1;
+        let r = f(self);
+        self.nesting -= 1;
+        r
+    }
+
+    /// The next token of the frames as written: no directive is handled.
+    /// Leaving a file or macro closes its scope.
+    pub fn raw(&mut self) -> Result<(Tok, Pos)> {
+        loop {
+            let n = self.frames.len();
+            let f = self.frames.last_mut().expect("the scene's frame");
+            if f.i < f.end {
+                let t = f.toks[f.i].clone();
+                f.i += 1;
+                self.last = t.1;
+                return Ok(t);
+            }
+            if matches!(f.kind, FrameKind::Function) {
+                return Ok((Tok::End, self.last));
+            }
+            if n == 1 {
+                let eof = f.toks[f.end].clone();
+                if let Some(open) = self.controls.last() {
+                    return self.err(
+                        open.pos(),
+                        format!("`{}` has no `#end` before the end of the file", open.name()),
+                    );
+                }
+                return Ok(eof);
+            }
+            self.leave_frame()?;
+        }
+    }
+
+    /// Whether the next token as written is `c` (in the same frame),
+    /// consuming it if so. For the `;` ending a declaration, which must not
+    /// run the directive after it.
+    pub fn raw_eat(&mut self, c: char) -> bool {
+        if let Some((t, _)) = &self.cur {
+            // Already read ahead (an expression looked for an operator).
+            if *t == Tok::Punct(c) {
+                self.cur = None;
+                return true;
+            }
+            return false;
+        }
+        let f = self.frames.last_mut().expect("the scene's frame");
+        if f.i < f.end && f.toks[f.i].0 == Tok::Punct(c) {
+            f.i += 1;
+            true
+        } else {
+            false
+        }
+    }
+
+    /// Whether the next token as written is the word `w` (in the same
+    /// frame); nothing is read.
+    pub fn raw_is_word(&self, w: &str) -> bool {
+        self.raw_is(|t| matches!(t, Tok::Ident(s) if s == w))
+    }
+
+    /// Whether the next token as written passes `f`; nothing is read.
+    pub fn raw_is(&self, f: impl Fn(&Tok) -> bool) -> bool {
+        if let Some((t, _)) = &self.cur {
+            return f(t);
+        }
+        let fr = self.frames.last().expect("the scene's frame");
+        fr.i < fr.end && f(&fr.toks[fr.i].0)
+    }
+
+    /// The next token as written must be a name (a declaration's, a loop
+    /// variable's): macro names are not expanded here.
+    pub fn raw_name(&mut self, what: &str) -> Result<(String, Pos)> {
+        let (tok, pos) = match self.cur.take() {
+            Some(t) => t,
+            None => self.raw()?,
+        };
+        match tok {
+            Tok::Ident(name) => Ok((name, pos)),
+            t => self.err(pos, format!("expected {what}, found {}", t.describe())),
+        }
+    }
+
+    pub fn leave_frame(&mut self) -> Result<()> {
+        let f = self.frames.pop().expect("a frame to leave");
+        if self.controls.len() > f.controls {
+            let open = &self.controls[f.controls];
+            let place = match f.kind {
+                FrameKind::Macro(..) => "macro",
+                _ => "file",
+            };
+            return self.err(
+                open.pos(),
+                format!("`{}` has no `#end` in its {place}", open.name()),
+            );
+        }
+        if f.scope {
+            self.scopes.pop();
+        }
+        Ok(())
+    }
+
+    /// Starts reading `toks[start..end]`; `scope` opens a scope of
+    /// `#local` names holding `locals`.
+    pub fn enter(
+        &mut self,
+        toks: Tokens,
+        (start, end): (usize, usize),
+        kind: FrameKind,
+        locals: Option<HashMap<String, Declared>>,
+        pos: Pos,
+    ) -> Result<()> {
+        if self.frames.len() >= MAX_FRAMES {
+            return self.err(
+                pos,
+                format!("macros, functions and include files nested more than {MAX_FRAMES} deep (a macro calling itself without end?)"),
+            );
+        }
+        // A token read ahead belongs after the new frame: put it back.
+        if let Some((t, _)) = self.cur.take() {
+            if !matches!(t, Tok::Eof | Tok::End) {
+                self.frames.last_mut().expect("the scene's frame").i -= 1;
+            }
+        }
+        let scope = locals.is_some();
+        if let Some(l) = locals {
+            self.scopes.push(l);
+        }
+        self.frames.push(Frame {
+            toks,
+            i: start,
+            end,
+            kind,
+            controls: self.controls.len(),
+            scope,
+        });
+        Ok(())
+    }
+
+    /// The number of frames, and the top frame's next token index.
+    pub fn here(&self) -> (usize, usize) {
+        let f = self.frames.last().expect("the scene's frame");
+        (self.frames.len() - 1, f.i)
+    }
+
+    /// Moves the top frame (which must be `frame`) to token `at`.
+    pub fn jump(&mut self, frame: usize, at: usize, pos: Pos) -> Result<()> {
+        if self.frames.len() - 1 != frame {
+            return self.err(pos, "a loop must end in the file or macro where it starts");
+        }
+        self.frames[frame].i = at;
+        self.cur = None;
+        Ok(())
+    }
+
+    pub fn top_frame(&self) -> &Frame {
+        self.frames.last().expect("the scene's frame")
+    }
+
+    /// The file ids of the files being read, innermost last.
+    pub fn open_files(&self) -> Vec<usize> {
+        self.frames
+            .iter()
+            .filter(|f| matches!(f.kind, FrameKind::File))
+            .map(|f| f.toks.last().map_or(0, |t| t.1.file))
+            .collect()
+    }
+
+    pub fn mark(&self) -> Mark {
+        Mark {
+            frames: self.frames.len(),
+            i: self.top_frame().i,
+            controls: self.controls.len(),
+            scopes: self.scopes.len(),
+            cur: self.cur.clone(),
+        }
+    }
+
+    /// Goes back to `m`, when the frames it was in are still open.
+    pub fn reset(&mut self, m: Mark) -> bool {
+        if self.frames.len() < m.frames || self.failed.is_some() {
+            return false;
+        }
+        self.frames.truncate(m.frames);
+        self.scopes.truncate(m.scopes);
+        self.controls.truncate(m.controls);
+        self.frames.last_mut().expect("the scene's frame").i = m.i;
+        self.cur = m.cur;
+        true
+    }
+
+    pub fn peek(&mut self) -> &Tok {
+        self.fill();
+        &self.cur.as_ref().expect("filled").0
+    }
+
+    pub fn pos(&mut self) -> Pos {
+        self.fill();
+        self.cur.as_ref().expect("filled").1
     }
 
     pub fn next(&mut self) -> (Tok, Pos) {
-        let t = self.toks[self.i].clone();
-        if self.i + 1 < self.toks.len() {
-            self.i += 1;
+        self.fill();
+        let t = self.cur.take().expect("filled");
+        if t.0 == Tok::Eof {
+            // The end stays the end.
+            self.cur = Some(t.clone());
         }
         t
     }
 
+    /// Puts back a token just read (the lookahead must be empty).
+    pub fn unread(&mut self, t: Tok) {
+        debug_assert!(self.cur.is_none());
+        self.cur = Some((t, self.last));
+    }
+
+    /// An error at `pos`; inside a macro it says which call led there.
     pub fn err<T>(&self, pos: Pos, message: impl Into<String>) -> Result<T> {
-        Err(PovError {
-            pos,
-            message: message.into(),
-        })
+        let mut message = message.into();
+        for f in self.frames.iter().rev() {
+            if let FrameKind::Macro(name, at) = &f.kind {
+                if *at != pos {
+                    message.push_str(&format!(
+                        " (in the macro `{name}` called at {}:{}:{})",
+                        self.files.names[at.file], at.line, at.column
+                    ));
+                }
+                break;
+            }
+        }
+        Err(PovError { pos, message })
+    }
+
+    /// An error at the next token.
+    pub fn err_here<T>(&mut self, message: impl Into<String>) -> Result<T> {
+        let pos = self.pos();
+        self.err(pos, message)
     }
 
     /// An error at the next token: "expected X, found Y".
-    pub fn expected<T>(&self, what: &str) -> Result<T> {
-        self.err(
-            self.pos(),
-            format!("expected {what}, found {}", self.peek().describe()),
-        )
+    pub fn expected<T>(&mut self, what: &str) -> Result<T> {
+        let found = self.peek().describe();
+        self.err_here(format!("expected {what}, found {found}"))
     }
 
-    pub fn is_punct(&self, c: char) -> bool {
+    pub fn warn(&mut self, pos: Pos, message: impl Into<String>) {
+        self.notes.push(Note {
+            pos,
+            message: message.into(),
+            warning: true,
+        });
+    }
+
+    pub fn is_punct(&mut self, c: char) -> bool {
         *self.peek() == Tok::Punct(c)
     }
 
@@ -87,11 +492,16 @@ impl Cursor {
     }
 
     /// The next identifier, if it is one.
-    pub fn ident(&self) -> Option<&str> {
+    pub fn ident(&mut self) -> Option<&str> {
         match self.peek() {
             Tok::Ident(s) => Some(s),
             _ => None,
         }
+    }
+
+    /// The next identifier, owned.
+    pub fn word(&mut self) -> Option<String> {
+        self.ident().map(str::to_string)
     }
 
     pub fn eat_ident(&mut self, word: &str) -> bool {
@@ -108,34 +518,64 @@ impl Cursor {
         self.eat_punct(',');
     }
 
+    /// What `name` is bound to, innermost scope first.
+    pub fn lookup(&self, name: &str) -> Option<&Declared> {
+        self.scopes.iter().rev().find_map(|s| s.get(name))
+    }
+
+    pub fn lookup_mut(&mut self, name: &str) -> Option<&mut Declared> {
+        self.scopes.iter_mut().rev().find_map(|s| s.get_mut(name))
+    }
+
+    /// Binds `name`: `#local` in the innermost scope; `#declare` where the
+    /// name already is, else globally.
+    pub fn declare(&mut self, name: String, value: Declared, local: bool) {
+        let n = self.scopes.len();
+        let scope = if local {
+            n - 1
+        } else {
+            (0..n)
+                .rev()
+                .find(|&i| self.scopes[i].contains_key(&name))
+                .unwrap_or(0)
+        };
+        self.scopes[scope].insert(name, value);
+    }
+
+    /// Binds `name` in the global scope (macros).
+    pub fn declare_global(&mut self, name: String, value: Declared) {
+        self.scopes[0].insert(name, value);
+    }
+
+    /// Removes the innermost binding of `name`.
+    pub fn undef(&mut self, name: &str) {
+        if let Some(s) = self.scopes.iter_mut().rev().find(|s| s.contains_key(name)) {
+            s.remove(name);
+        }
+    }
+
     pub fn float(&mut self) -> Result<f64> {
         let pos = self.pos();
         match self.expr()? {
             Val::Float(v) if v.is_finite() => Ok(v),
             Val::Float(v) => self.err(pos, format!("expected a finite number, got {v}")),
-            Val::Vector(_) => self.err(pos, "expected a number, found a vector"),
+            other => self.err(pos, format!("expected a number, found a {}", other.kind())),
         }
     }
 
-    /// A 3-vector; a float `f` means `<f, f, f>`, as in POV-Ray.
+    /// A 3-vector; a float `f` means `<f, f, f>`, as in POV-Ray. Longer
+    /// vectors (colours) give their first three components; a 2-vector
+    /// gets z = 0.
     pub fn vector(&mut self) -> Result<DVec3> {
         let pos = self.pos();
         match self.expr()? {
             Val::Float(v) if v.is_finite() => Ok(DVec3::splat(v)),
-            Val::Vector(v) if v.len() == 3 && v.iter().all(|c| c.is_finite()) => {
-                Ok(DVec3::new(v[0], v[1], v[2]))
+            Val::Vector(v) if v.iter().all(|c| c.is_finite()) => {
+                Ok(DVec3::new(v[0], v[1], v.get(2).copied().unwrap_or(0.0)))
             }
-            Val::Vector(v) if v.len() == 3 => {
-                self.err(pos, format!("expected finite coordinates, got {v:?}"))
-            }
-            Val::Vector(v) => self.err(
-                pos,
-                format!(
-                    "expected a 3-component vector, found {} components",
-                    v.len()
-                ),
-            ),
+            Val::Vector(v) => self.err(pos, format!("expected finite coordinates, got {v:?}")),
             Val::Float(v) => self.err(pos, format!("expected a finite number, got {v}")),
+            Val::Str(_) => self.err(pos, "expected a vector, found a string"),
         }
     }
 
@@ -149,10 +589,40 @@ impl Cursor {
         }
     }
 
+    /// `<a, b, ...>` of any length (a polynomial's coefficients).
+    pub fn vector_any(&mut self) -> Result<Vec<f64>> {
+        self.punct('<')?;
+        self.in_vector += 1;
+        let mut v = Vec::new();
+        let r = loop {
+            match self.float() {
+                Ok(x) => v.push(x),
+                Err(e) => break Err(e),
+            }
+            if self.eat_punct('>') {
+                break Ok(());
+            }
+            if !self.eat_punct(',') {
+                break self.expected("`,` or `>`");
+            }
+        };
+        self.in_vector -= 1;
+        r.map(|_| v)
+    }
+
+    /// A string expression.
+    pub fn string(&mut self) -> Result<String> {
+        let pos = self.pos();
+        match self.expr()? {
+            Val::Str(s) => Ok(s),
+            other => self.err(pos, format!("expected a string, found a {}", other.kind())),
+        }
+    }
+
     /// An optional boolean after a flag keyword (`sturm on`).
     pub fn optional_bool(&mut self) -> Result<bool> {
         match self.peek() {
-            Tok::Number(_) => Ok(self.float()? != 0.0),
+            Tok::Number(_) | Tok::Punct('(') => Ok(self.float()? != 0.0),
             Tok::Ident(s) if matches!(s.as_str(), "on" | "true" | "yes") => {
                 self.next();
                 Ok(true)
@@ -162,6 +632,29 @@ impl Cursor {
                 Ok(false)
             }
             _ => Ok(true),
+        }
+    }
+
+    /// Skips a balanced `{ ... }` as written (the first token must be `{`).
+    pub fn skip_block(&mut self) -> Result<()> {
+        let open = self.pos();
+        self.punct('{')?;
+        let mut depth = 1usize;
+        loop {
+            let (t, _) = self.raw()?;
+            match t {
+                Tok::Punct('{') => depth += 1,
+                Tok::Punct('}') => {
+                    depth -= 1;
+                    if depth == 0 {
+                        return Ok(());
+                    }
+                }
+                Tok::Eof | Tok::End => {
+                    return self.err(open, "this `{` has no matching `}`");
+                }
+                _ => {}
+            }
         }
     }
 }

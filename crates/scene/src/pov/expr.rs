@@ -1,14 +1,123 @@
-//! SDL expressions: numbers, vectors `<a, b, c>`, `x`/`y`/`z`, `pi`,
-//! declared names (and the animation values `clock`, `frame_number`, ...),
-//! `+ - * /`, parentheses, and the float and vector functions of the SDL
-//! reference (`sin`, `pow`, `min`, `mod`, `select`, `vlength`, `vcross`, ...).
+//! SDL expressions: numbers, vectors `<a, b, c>`, colours, strings,
+//! `x`/`y`/`z`/`t`, `pi`, declared names, array elements, `.x`/`.red`
+//! components, the operators `?: | & < <= = != >= > + - * / !`, and the
+//! float, vector and string functions of the SDL reference, plus calls of
+//! declared functions.
 
 use super::cursor::{Cursor, Result};
 use super::lexer::{Pos, Tok};
+use super::source::FrameKind;
 use super::values::{Declared, Val};
+use std::collections::HashMap;
+
+/// Nesting of parentheses, signs and vectors an expression may have:
+/// refused where it is passed, rather than overflowing the stack.
+const MAX_NESTING: usize = 256;
+
+fn truth(b: bool) -> Val {
+    Val::Float(f64::from(u8::from(b)))
+}
 
 impl Cursor {
     pub fn expr(&mut self) -> Result<Val> {
+        if self.depth >= MAX_NESTING {
+            return self.err_here(format!(
+                "an expression nested deeper than {MAX_NESTING} levels"
+            ));
+        }
+        self.depth += 1;
+        let v = self.ternary();
+        self.depth -= 1;
+        v
+    }
+
+    fn ternary(&mut self) -> Result<Val> {
+        let pos = self.pos();
+        let c = self.or()?;
+        if !self.eat_punct('?') {
+            return Ok(c);
+        }
+        let c = self.truth_of(c, pos)?;
+        let a = self.expr()?;
+        self.punct(':')?;
+        let b = self.expr()?;
+        Ok(if c { a } else { b })
+    }
+
+    fn truth_of(&self, v: Val, pos: Pos) -> Result<bool> {
+        match v {
+            Val::Float(f) => Ok(f != 0.0),
+            other => self.err(
+                pos,
+                format!("expected a number as a condition, found a {}", other.kind()),
+            ),
+        }
+    }
+
+    fn or(&mut self) -> Result<Val> {
+        let mut a = self.and()?;
+        loop {
+            let pos = self.pos();
+            if !self.eat_punct('|') {
+                return Ok(a);
+            }
+            let b = self.and()?;
+            let (x, y) = (self.truth_of(a, pos)?, self.truth_of(b, pos)?);
+            a = truth(x || y);
+        }
+    }
+
+    fn and(&mut self) -> Result<Val> {
+        let mut a = self.comparison()?;
+        loop {
+            let pos = self.pos();
+            if !self.eat_punct('&') {
+                return Ok(a);
+            }
+            let b = self.comparison()?;
+            let (x, y) = (self.truth_of(a, pos)?, self.truth_of(b, pos)?);
+            a = truth(x && y);
+        }
+    }
+
+    fn comparison(&mut self) -> Result<Val> {
+        let mut a = self.sum()?;
+        loop {
+            let in_vector = self.in_vector;
+            let op = match self.peek() {
+                Tok::Punct(c @ ('<' | '≤' | '=' | '≠' | '≥')) => *c,
+                // Inside `< ... >` a `>` closes the vector.
+                Tok::Punct('>') if in_vector == 0 => '>',
+                _ => return Ok(a),
+            };
+            let pos = self.pos();
+            self.next();
+            let b = self.sum()?;
+            let (x, y) = match (&a, &b) {
+                (Val::Float(x), Val::Float(y)) => (*x, *y),
+                _ => {
+                    return self.err(
+                        pos,
+                        format!(
+                            "comparisons take numbers, got a {} and a {}",
+                            a.kind(),
+                            b.kind()
+                        ),
+                    )
+                }
+            };
+            a = truth(match op {
+                '<' => x < y,
+                '≤' => x <= y,
+                '=' => x == y,
+                '≠' => x != y,
+                '≥' => x >= y,
+                _ => x > y,
+            });
+        }
+    }
+
+    fn sum(&mut self) -> Result<Val> {
         let mut a = self.term()?;
         loop {
             let op = match self.peek() {
@@ -23,7 +132,7 @@ impl Cursor {
     }
 
     fn term(&mut self) -> Result<Val> {
-        let mut a = self.factor()?;
+        let mut a = self.unary()?;
         loop {
             let op = match self.peek() {
                 Tok::Punct(c @ ('*' | '/')) => *c,
@@ -31,11 +140,13 @@ impl Cursor {
             };
             let pos = self.pos();
             self.next();
-            let b = self.factor()?;
+            let b = self.unary()?;
             a = self.binary(op, a, b, pos)?;
         }
     }
 
+    /// `a op b` componentwise; a shorter vector is padded with zeros (a
+    /// vector meets a colour), a float applies to every component.
     fn binary(&self, op: char, a: Val, b: Val, pos: Pos) -> Result<Val> {
         let f = |x: f64, y: f64| match op {
             '+' => x + y,
@@ -47,66 +158,138 @@ impl Cursor {
             (Val::Float(x), Val::Float(y)) => Val::Float(f(x, y)),
             (Val::Float(x), Val::Vector(v)) => Val::Vector(v.iter().map(|&y| f(x, y)).collect()),
             (Val::Vector(v), Val::Float(y)) => Val::Vector(v.iter().map(|&x| f(x, y)).collect()),
-            (Val::Vector(u), Val::Vector(v)) => {
-                if u.len() != v.len() {
-                    return self.err(
-                        pos,
-                        format!(
-                            "cannot combine vectors of {} and {} components",
-                            u.len(),
-                            v.len()
-                        ),
-                    );
-                }
+            (Val::Vector(mut u), Val::Vector(mut v)) => {
+                let n = u.len().max(v.len());
+                u.resize(n, 0.0);
+                v.resize(n, 0.0);
                 Val::Vector(u.iter().zip(&v).map(|(&x, &y)| f(x, y)).collect())
+            }
+            (a, b) => {
+                return self.err(
+                    pos,
+                    format!("`{op}` cannot combine a {} and a {}", a.kind(), b.kind()),
+                )
             }
         })
     }
-}
 
-/// Nesting of parentheses, signs and vectors an expression may have:
-/// refused where it is passed, rather than overflowing the stack.
-const MAX_NESTING: usize = 256;
-
-impl Cursor {
-    fn factor(&mut self) -> Result<Val> {
+    fn unary(&mut self) -> Result<Val> {
         if self.depth >= MAX_NESTING {
-            return self.err(
-                self.pos(),
-                format!("an expression nested deeper than {MAX_NESTING} levels"),
-            );
+            return self.err_here(format!(
+                "an expression nested deeper than {MAX_NESTING} levels"
+            ));
         }
         self.depth += 1;
-        let v = self.factor_body();
+        let v = self.unary_body();
         self.depth -= 1;
         v
     }
 
-    fn factor_body(&mut self) -> Result<Val> {
+    fn unary_body(&mut self) -> Result<Val> {
+        if self.pending.is_some() {
+            let v = self.primary()?;
+            return self.components(v);
+        }
+        let pos = self.pos();
+        if self.eat_punct('-') {
+            return match self.unary()? {
+                Val::Float(v) => Ok(Val::Float(-v)),
+                Val::Vector(v) => Ok(Val::Vector(v.iter().map(|c| -c).collect())),
+                Val::Str(_) => self.err(pos, "cannot negate a string"),
+            };
+        }
+        if self.eat_punct('+') {
+            return self.unary();
+        }
+        if self.eat_punct('!') {
+            let v = self.unary()?;
+            return Ok(truth(!self.truth_of(v, pos)?));
+        }
+        let v = self.primary()?;
+        self.components(v)
+    }
+
+    /// `.x`, `.red`, ... after a value.
+    fn components(&mut self, mut v: Val) -> Result<Val> {
+        while self.is_punct('.') {
+            self.next();
+            let (tok, pos) = self.next();
+            let Tok::Ident(c) = tok else {
+                return self.err(
+                    pos,
+                    format!(
+                        "expected a component name after `.`, found {}",
+                        tok.describe()
+                    ),
+                );
+            };
+            let i = match c.as_str() {
+                "x" | "u" | "red" => 0,
+                "y" | "v" | "green" => 1,
+                "z" | "blue" => 2,
+                "t" | "filter" => 3,
+                "transmit" => 4,
+                "gray" | "grey" => {
+                    let Val::Vector(c) = &v else {
+                        return self.err(pos, "`.gray` needs a colour");
+                    };
+                    let g = |i: usize| c.get(i).copied().unwrap_or(0.0);
+                    v = Val::Float(0.297 * g(0) + 0.589 * g(1) + 0.114 * g(2));
+                    continue;
+                }
+                _ => return self.err(pos, format!("unknown component `.{c}`")),
+            };
+            v = match v {
+                Val::Vector(c) if i < c.len() => Val::Float(c[i]),
+                Val::Vector(c) => {
+                    return self.err(
+                        pos,
+                        format!("`.{}` of a vector of {} components", tok_name(i), c.len()),
+                    )
+                }
+                other => {
+                    return self.err(pos, format!("`.{c}` of a {}", other.kind()));
+                }
+            };
+        }
+        Ok(v)
+    }
+
+    fn primary(&mut self) -> Result<Val> {
+        if let Some(v) = self.pending.take() {
+            return Ok(v);
+        }
+        if let Some(w) = self.word() {
+            if is_colour_word(&w) {
+                return Ok(Val::Vector(self.colour_value()?.to_vec()));
+            }
+        }
         let (tok, pos) = self.next();
         match tok {
             Tok::Number(v) => Ok(Val::Float(v)),
-            Tok::Punct('-') => Ok(match self.factor()? {
-                Val::Float(v) => Val::Float(-v),
-                Val::Vector(v) => Val::Vector(v.iter().map(|c| -c).collect()),
-            }),
-            Tok::Punct('+') => self.factor(),
+            Tok::Str(s) => Ok(Val::Str(s)),
             Tok::Punct('(') => {
-                let v = self.expr()?;
+                let outer = std::mem::replace(&mut self.in_vector, 0);
+                let v = self.expr();
+                self.in_vector = outer;
+                let v = v?;
                 self.punct(')')?;
                 Ok(v)
             }
             Tok::Punct('<') => {
                 let mut v = Vec::new();
-                loop {
+                self.in_vector += 1;
+                let r = (|| loop {
                     v.push(self.float()?);
                     if self.eat_punct('>') {
-                        break;
+                        return Ok(());
                     }
                     if !self.eat_punct(',') {
                         return self.expected("`,` or `>` in a vector");
                     }
-                }
+                })();
+                self.in_vector -= 1;
+                r?;
                 // Vectors have 2 to 5 components; a matrix literal has 12.
                 if !(2..=5).contains(&v.len()) && v.len() != 12 {
                     return self.err(
@@ -119,40 +302,172 @@ impl Cursor {
                 }
                 Ok(Val::Vector(v))
             }
-            Tok::Ident(name) => match name.as_str() {
-                "x" => Ok(Val::Vector(vec![1.0, 0.0, 0.0])),
-                "y" => Ok(Val::Vector(vec![0.0, 1.0, 0.0])),
-                "z" => Ok(Val::Vector(vec![0.0, 0.0, 1.0])),
-                "pi" => Ok(Val::Float(std::f64::consts::PI)),
-                "on" | "true" | "yes" => Ok(Val::Float(1.0)),
-                "off" | "false" | "no" => Ok(Val::Float(0.0)),
-                _ => match self.names.get(&name) {
+            Tok::Ident(name) => self.name_value(name, pos),
+            t => self.err(
+                pos,
+                format!(
+                    "expected a number, vector or string, found {}",
+                    t.describe()
+                ),
+            ),
+        }
+    }
+
+    fn name_value(&mut self, name: String, pos: Pos) -> Result<Val> {
+        match self.lookup(&name) {
+            Some(Declared::Value(v)) => return Ok(v.clone()),
+            Some(Declared::Array(_)) => {
+                let Some(Declared::Array(a)) = self.lookup(&name).cloned() else {
+                    unreachable!()
+                };
+                let i = self.array_index(&a.dims, &name)?;
+                return match &a.items[i] {
                     Some(Declared::Value(v)) => Ok(v.clone()),
                     Some(other) => self.err(
                         pos,
                         format!(
-                            "`{name}` is a declared {}, expected a number or vector",
+                            "`{name}[..]` is a {}, expected a number or vector",
                             other.kind()
                         ),
                     ),
-                    None if self.is_punct('(') => self.call(&name, pos),
-                    None => self.err(
-                        pos,
-                        format!("`{name}` is not declared: expected a number or vector"),
+                    None => self.err(pos, format!("`{name}[..]` has not been given a value")),
+                };
+            }
+            Some(Declared::Function(f)) => {
+                let f = f.clone();
+                return self.call_function(&name, &f, pos);
+            }
+            Some(Declared::Unsupported { what, at, message }) => {
+                let file = &self.files.names[at.file];
+                return self.err(
+                    pos,
+                    format!(
+                        "`{name}` cannot be used: its {what} (declared at {file}:{}:{}) is outside the supported subset: {message}",
+                        at.line, at.column
                     ),
-                },
-            },
-            t => self.err(
+                );
+            }
+            Some(other) => {
+                return self.err(
+                    pos,
+                    format!(
+                        "`{name}` is a declared {}, expected a number or vector",
+                        other.kind()
+                    ),
+                )
+            }
+            None => {}
+        }
+        match name.as_str() {
+            "x" => Ok(Val::Vector(vec![1.0, 0.0, 0.0])),
+            "y" => Ok(Val::Vector(vec![0.0, 1.0, 0.0])),
+            "z" => Ok(Val::Vector(vec![0.0, 0.0, 1.0])),
+            "t" => Ok(Val::Vector(vec![0.0, 0.0, 0.0, 1.0])),
+            "u" => Ok(Val::Vector(vec![1.0, 0.0])),
+            "v" => Ok(Val::Vector(vec![0.0, 1.0])),
+            "pi" => Ok(Val::Float(std::f64::consts::PI)),
+            "tau" => Ok(Val::Float(std::f64::consts::TAU)),
+            "on" | "true" | "yes" => Ok(Val::Float(1.0)),
+            "off" | "false" | "no" => Ok(Val::Float(0.0)),
+            "version" => Ok(Val::Float(3.7)),
+            _ if self.is_punct('(') => self.call(&name, pos),
+            _ => self.err(
                 pos,
-                format!("expected a number or vector, found {}", t.describe()),
+                format!("`{name}` is not declared: expected a number, vector or string"),
             ),
         }
     }
-}
 
-impl Cursor {
-    /// `name(args)`: a built-in float or vector function.
-    fn call(&mut self, name: &str, pos: Pos) -> Result<Val> {
+    /// `[i]` (once per dimension) after an array's name: the element's
+    /// index in row-major order.
+    pub(crate) fn array_index(&mut self, dims: &[usize], name: &str) -> Result<usize> {
+        let mut index = 0usize;
+        for &d in dims {
+            let pos = self.pos();
+            self.punct('[')?;
+            let i = self.float()?;
+            self.punct(']')?;
+            if !(i >= 0.0 && (i as usize) < d) {
+                return self.err(
+                    pos,
+                    format!("index {i} is outside `{name}`, which has {d} elements here"),
+                );
+            }
+            index = index * d + i as usize;
+        }
+        Ok(index)
+    }
+
+    /// Evaluates a declared function at the arguments that follow.
+    fn call_function(
+        &mut self,
+        name: &str,
+        f: &super::values::FunctionDef,
+        pos: Pos,
+    ) -> Result<Val> {
+        let args = self.arguments()?;
+        if args.len() != f.params.len() {
+            return self.err(
+                pos,
+                format!(
+                    "the function `{name}` takes {} argument(s), got {}",
+                    f.params.len(),
+                    args.len()
+                ),
+            );
+        }
+        let mut locals = HashMap::new();
+        for (p, a) in f.params.iter().zip(args) {
+            match a {
+                Val::Float(_) => {
+                    locals.insert(p.clone(), Declared::Value(a));
+                }
+                other => {
+                    return self.err(
+                        pos,
+                        format!(
+                            "the function `{name}` takes numbers, got a {}",
+                            other.kind()
+                        ),
+                    )
+                }
+            }
+        }
+        // The body is read as its own stream (the `)` before it was the
+        // last token read, so no lookahead waits).
+        self.enter(
+            f.toks.clone(),
+            (f.start, f.end),
+            FrameKind::Function,
+            Some(locals),
+            pos,
+        )?;
+        let v = self.expr();
+        let at_end = v.is_ok() && *self.peek() == Tok::End;
+        let found = self.peek().describe();
+        self.next();
+        self.leave_frame()?;
+        let v = v?;
+        if !at_end {
+            return self.err(
+                pos,
+                format!("the body of the function `{name}` has {found} after its expression"),
+            );
+        }
+        match v {
+            Val::Float(_) => Ok(v),
+            other => self.err(
+                pos,
+                format!(
+                    "the function `{name}` gives a {}, expected a number",
+                    other.kind()
+                ),
+            ),
+        }
+    }
+
+    /// `( a, b, ... )`.
+    fn arguments(&mut self) -> Result<Vec<Val>> {
         self.punct('(')?;
         let mut args = Vec::new();
         if !self.eat_punct(')') {
@@ -166,115 +481,437 @@ impl Cursor {
                 }
             }
         }
-        let n = args.len();
-        let arity = |want: usize| -> Result<()> {
-            if n == want {
-                Ok(())
-            } else {
-                self.err(pos, format!("`{name}` takes {want} argument(s), got {n}"))
+        Ok(args)
+    }
+}
+
+fn tok_name(i: usize) -> &'static str {
+    ["x", "y", "z", "t", "transmit"][i]
+}
+
+/// Words that start a colour: `rgb <..>`, `color red 1`, ...
+pub(crate) fn is_colour_word(w: &str) -> bool {
+    matches!(
+        w,
+        "color"
+            | "colour"
+            | "rgb"
+            | "rgbf"
+            | "rgbt"
+            | "rgbft"
+            | "srgb"
+            | "srgbf"
+            | "srgbt"
+            | "srgbft"
+            | "red"
+            | "green"
+            | "blue"
+            | "filter"
+            | "transmit"
+            | "gray"
+            | "grey"
+    )
+}
+
+/// sRGB-encoded to linear, as POV-Ray's `srgb` keywords decode.
+fn srgb_to_linear(c: f64) -> f64 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+impl Cursor {
+    /// A colour: `color`/`colour` optional, then any of `rgb v`, `rgbf v`,
+    /// `rgbt v`, `rgbft v`, the `srgb` forms, `red f`, `green f`,
+    /// `blue f`, `filter f`, `transmit f`, or a colour expression.
+    /// Returns red, green, blue, filter, transmit.
+    pub(crate) fn colour_value(&mut self) -> Result<[f64; 5]> {
+        let mut c = [0.0; 5];
+        let keyword = self.eat_ident("color") || self.eat_ident("colour");
+        let mut items = 0;
+        while let Some(w) = self.word() {
+            let pos = self.pos();
+            let n = match w.as_str() {
+                "rgb" | "srgb" => 3,
+                "rgbf" | "rgbt" | "srgbf" | "srgbt" => 4,
+                "rgbft" | "srgbft" => 5,
+                "red" | "green" | "blue" | "filter" | "transmit" | "gray" | "grey" => 1,
+                _ => break,
+            };
+            self.next();
+            items += 1;
+            if n == 1 {
+                let v = self.float()?;
+                match w.as_str() {
+                    "red" => c[0] = v,
+                    "green" => c[1] = v,
+                    "blue" => c[2] = v,
+                    "filter" => c[3] = v,
+                    "transmit" => c[4] = v,
+                    _ => c[..3].fill(v),
+                }
+                continue;
             }
-        };
-        let float = |v: &Val| -> Result<f64> {
-            match v {
-                Val::Float(x) => Ok(*x),
-                Val::Vector(_) => self.err(pos, format!("`{name}` expects numbers, got a vector")),
+            let v = match self.expr()? {
+                Val::Float(f) => vec![f; n],
+                Val::Vector(v) => v,
+                Val::Str(_) => {
+                    return self.err(pos, format!("`{w}` takes a vector, found a string"))
+                }
+            };
+            if v.len() < n || v.iter().any(|x| !x.is_finite()) {
+                return self.err(
+                    pos,
+                    format!("`{w}` takes {n} finite components, got {}", v.len()),
+                );
             }
-        };
-        let vec3 = |v: &Val| -> Result<glam::DVec3> {
-            match v {
-                Val::Vector(c) if c.len() >= 3 => Ok(glam::DVec3::new(c[0], c[1], c[2])),
-                Val::Float(x) => Ok(glam::DVec3::splat(*x)),
-                Val::Vector(_) => self.err(pos, format!("`{name}` expects 3-component vectors")),
-            }
-        };
-        let v3 = |v: glam::DVec3| Val::Vector(vec![v.x, v.y, v.z]);
-        let f1 = |f: fn(f64) -> f64| -> Result<Val> {
-            arity(1)?;
-            Ok(Val::Float(f(float(&args[0])?)))
-        };
-        let f2 = |f: fn(f64, f64) -> f64| -> Result<Val> {
-            arity(2)?;
-            Ok(Val::Float(f(float(&args[0])?, float(&args[1])?)))
-        };
-        match name {
-            "sin" => f1(f64::sin),
-            "cos" => f1(f64::cos),
-            "tan" => f1(f64::tan),
-            "asin" => f1(f64::asin),
-            "acos" => f1(f64::acos),
-            "atan" => f1(f64::atan),
-            "sinh" => f1(f64::sinh),
-            "cosh" => f1(f64::cosh),
-            "tanh" => f1(f64::tanh),
-            "sqrt" => f1(f64::sqrt),
-            "abs" => f1(f64::abs),
-            "exp" => f1(f64::exp),
-            "log" => f1(f64::log10),
-            "ln" => f1(f64::ln),
-            "floor" => f1(f64::floor),
-            "ceil" => f1(f64::ceil),
-            "int" => f1(f64::trunc),
-            "radians" => f1(f64::to_radians),
-            "degrees" => f1(f64::to_degrees),
-            "atan2" => f2(f64::atan2),
-            "pow" => f2(f64::powf),
-            // POV-Ray's mod keeps the sign of the dividend, like Rust's %.
-            "mod" => f2(|a, b| a % b),
-            "div" => f2(|a, b| (a / b).trunc()),
-            "min" | "max" if n >= 1 => {
-                let xs = args.iter().map(float).collect::<Result<Vec<f64>>>()?;
-                let pick = if name == "min" { f64::min } else { f64::max };
-                Ok(Val::Float(
-                    xs.into_iter().reduce(pick).expect("one or more"),
-                ))
-            }
-            "select" if n == 3 || n == 4 => {
-                let a = float(&args[0])?;
-                // select(A, neg, non-neg) or select(A, neg, zero, pos).
-                let i = if a < 0.0 {
-                    1
-                } else if n == 3 || a == 0.0 {
-                    2
+            let srgb = w.starts_with('s');
+            for (i, x) in v.iter().take(n).enumerate() {
+                let x = if srgb && i < 3 {
+                    srgb_to_linear(*x)
                 } else {
-                    3
+                    *x
                 };
-                Ok(args[i].clone())
+                let slot = match (w.trim_start_matches('s'), i) {
+                    ("rgbt", 3) => 4,
+                    (_, i) => i,
+                };
+                c[slot] = x;
             }
-            "vlength" => {
-                arity(1)?;
-                Ok(Val::Float(vec3(&args[0])?.length()))
+            if n < 5 && w.trim_start_matches('s') == "rgb" {
+                c[3] = 0.0;
+                c[4] = 0.0;
             }
-            "vnormalize" => {
-                arity(1)?;
-                Ok(v3(vec3(&args[0])?.normalize_or_zero()))
+        }
+        if items == 0 {
+            if !keyword {
+                return self.expected("a colour");
             }
-            "vdot" => {
-                arity(2)?;
-                Ok(Val::Float(vec3(&args[0])?.dot(vec3(&args[1])?)))
+            // `color Name` or `color <r, g, b>`: an expression, then items.
+            let pos = self.pos();
+            let v = match self.sum()? {
+                Val::Float(f) => vec![f, f, f, 0.0, 0.0],
+                Val::Vector(v) => v,
+                Val::Str(_) => return self.err(pos, "expected a colour, found a string"),
+            };
+            for (i, x) in v.iter().take(5).enumerate() {
+                c[i] = *x;
             }
-            "vcross" => {
-                arity(2)?;
-                Ok(v3(vec3(&args[0])?.cross(vec3(&args[1])?)))
+            // Modifiers may follow: `color Red filter 0.5`.
+            while let Some(w) = self.word() {
+                let slot = match w.as_str() {
+                    "red" => 0,
+                    "green" => 1,
+                    "blue" => 2,
+                    "filter" => 3,
+                    "transmit" => 4,
+                    _ => break,
+                };
+                self.next();
+                c[slot] = self.float()?;
             }
-            "vrotate" => {
-                // Rotations about x, then y, then z, in degrees, as `rotate`.
-                arity(2)?;
-                let (v, r) = (vec3(&args[0])?, vec3(&args[1])?);
-                let q = glam::DQuat::from_rotation_z(r.z.to_radians())
-                    * glam::DQuat::from_rotation_y(r.y.to_radians())
-                    * glam::DQuat::from_rotation_x(r.x.to_radians());
-                Ok(v3(q * v))
+        }
+        Ok(c)
+    }
+}
+
+impl Cursor {
+    /// `name(args)`: a built-in float, vector or string function.
+    fn call(&mut self, name: &str, pos: Pos) -> Result<Val> {
+        if name == "defined" {
+            self.punct('(')?;
+            let d = self.defined()?;
+            self.punct(')')?;
+            return Ok(truth(d));
+        }
+        if name == "dimensions" || name == "dimension_size" {
+            self.punct('(')?;
+            let (a, apos) = self.raw_name("an array's name")?;
+            let dims = match self.lookup(&a) {
+                Some(Declared::Array(arr)) => arr.dims.clone(),
+                _ => return self.err(apos, format!("`{a}` is not an array")),
+            };
+            if name == "dimensions" {
+                self.punct(')')?;
+                return Ok(Val::Float(dims.len() as f64));
             }
-            "vaxis_rotate" => {
-                arity(3)?;
-                let (v, axis, deg) = (vec3(&args[0])?, vec3(&args[1])?, float(&args[2])?);
-                let q = glam::DQuat::from_axis_angle(axis.normalize_or_zero(), deg.to_radians());
-                Ok(v3(q * v))
+            self.punct(',')?;
+            let k = self.float()?;
+            self.punct(')')?;
+            let k = k as usize;
+            if !(1..=dims.len()).contains(&k) {
+                return self.err(pos, format!("`{a}` has no dimension {k}"));
             }
-            _ => self.err(
+            return Ok(Val::Float(dims[k - 1] as f64));
+        }
+        let args = self.arguments()?;
+        builtin(self, name, &args, pos)
+    }
+}
+
+/// The built-in functions.
+fn builtin(c: &Cursor, name: &str, args: &[Val], pos: Pos) -> Result<Val> {
+    let n = args.len();
+    let arity = |want: usize| -> Result<()> {
+        if n == want {
+            Ok(())
+        } else {
+            c.err(pos, format!("`{name}` takes {want} argument(s), got {n}"))
+        }
+    };
+    let float = |v: &Val| -> Result<f64> {
+        match v {
+            Val::Float(x) => Ok(*x),
+            other => c.err(
                 pos,
-                format!("the function `{name}` is not in the supported POV-Ray subset"),
+                format!("`{name}` expects numbers, got a {}", other.kind()),
             ),
         }
+    };
+    let string = |v: &Val| -> Result<String> {
+        match v {
+            Val::Str(s) => Ok(s.clone()),
+            other => c.err(
+                pos,
+                format!("`{name}` expects a string, got a {}", other.kind()),
+            ),
+        }
+    };
+    let vec3 = |v: &Val| -> Result<glam::DVec3> {
+        match v {
+            Val::Vector(c) if c.len() >= 3 => Ok(glam::DVec3::new(c[0], c[1], c[2])),
+            Val::Vector(v) if v.len() == 2 => Ok(glam::DVec3::new(v[0], v[1], 0.0)),
+            Val::Float(x) => Ok(glam::DVec3::splat(*x)),
+            _ => c.err(pos, format!("`{name}` expects 3-component vectors")),
+        }
+    };
+    let v3 = |v: glam::DVec3| Val::Vector(vec![v.x, v.y, v.z]);
+    let f1 = |f: fn(f64) -> f64| -> Result<Val> {
+        arity(1)?;
+        Ok(Val::Float(f(float(&args[0])?)))
+    };
+    let f2 = |f: fn(f64, f64) -> f64| -> Result<Val> {
+        arity(2)?;
+        Ok(Val::Float(f(float(&args[0])?, float(&args[1])?)))
+    };
+    match name {
+        "sin" => f1(f64::sin),
+        "cos" => f1(f64::cos),
+        "tan" => f1(f64::tan),
+        "asin" => f1(f64::asin),
+        "acos" => f1(f64::acos),
+        "atan" => f1(f64::atan),
+        "sinh" => f1(f64::sinh),
+        "cosh" => f1(f64::cosh),
+        "tanh" => f1(f64::tanh),
+        "asinh" => f1(f64::asinh),
+        "acosh" => f1(f64::acosh),
+        "atanh" => f1(f64::atanh),
+        "sqrt" => f1(f64::sqrt),
+        "abs" => f1(f64::abs),
+        "exp" => f1(f64::exp),
+        "log" => f1(f64::log10),
+        "ln" => f1(f64::ln),
+        "floor" => f1(f64::floor),
+        "ceil" => f1(f64::ceil),
+        "int" => f1(f64::trunc),
+        "radians" => f1(f64::to_radians),
+        "degrees" => f1(f64::to_degrees),
+        "atan2" => f2(f64::atan2),
+        "pow" => f2(f64::powf),
+        // POV-Ray's mod keeps the sign of the dividend, like Rust's %.
+        "mod" => f2(|a, b| a % b),
+        "div" => f2(|a, b| (a / b).trunc()),
+        "bitwise_and" | "bitwise_or" | "bitwise_xor" if n >= 2 => {
+            let xs = args.iter().map(float).collect::<Result<Vec<f64>>>()?;
+            let v = xs
+                .iter()
+                .map(|x| *x as i64)
+                .reduce(|a, b| match name {
+                    "bitwise_and" => a & b,
+                    "bitwise_or" => a | b,
+                    _ => a ^ b,
+                })
+                .expect("two or more");
+            Ok(Val::Float(v as f64))
+        }
+        "min" | "max" if n >= 1 => {
+            let xs = args.iter().map(float).collect::<Result<Vec<f64>>>()?;
+            let pick = if name == "min" { f64::min } else { f64::max };
+            Ok(Val::Float(
+                xs.into_iter().reduce(pick).expect("one or more"),
+            ))
+        }
+        "select" if n == 3 || n == 4 => {
+            let a = float(&args[0])?;
+            // select(A, neg, non-neg) or select(A, neg, zero, pos).
+            let i = if a < 0.0 {
+                1
+            } else if n == 3 || a == 0.0 {
+                2
+            } else {
+                3
+            };
+            Ok(args[i].clone())
+        }
+        "vlength" => {
+            arity(1)?;
+            Ok(Val::Float(vec3(&args[0])?.length()))
+        }
+        "vnormalize" => {
+            arity(1)?;
+            Ok(v3(vec3(&args[0])?.normalize_or_zero()))
+        }
+        "vdot" => {
+            arity(2)?;
+            Ok(Val::Float(vec3(&args[0])?.dot(vec3(&args[1])?)))
+        }
+        "vcross" => {
+            arity(2)?;
+            Ok(v3(vec3(&args[0])?.cross(vec3(&args[1])?)))
+        }
+        "vrotate" => {
+            // Rotations about x, then y, then z, in degrees, as `rotate`.
+            arity(2)?;
+            let (v, r) = (vec3(&args[0])?, vec3(&args[1])?);
+            let q = glam::DQuat::from_rotation_z(r.z.to_radians())
+                * glam::DQuat::from_rotation_y(r.y.to_radians())
+                * glam::DQuat::from_rotation_x(r.x.to_radians());
+            Ok(v3(q * v))
+        }
+        "vaxis_rotate" => {
+            arity(3)?;
+            let (v, axis, deg) = (vec3(&args[0])?, vec3(&args[1])?, float(&args[2])?);
+            let q = glam::DQuat::from_axis_angle(axis.normalize_or_zero(), deg.to_radians());
+            Ok(v3(q * v))
+        }
+        "vturbulence" | "f_noise3d" | "seed" | "rand" => c.err(
+            pos,
+            format!("the function `{name}` is not in the supported POV-Ray subset"),
+        ),
+        // Strings.
+        "str" => {
+            arity(3)?;
+            let (v, w, p) = (float(&args[0])?, float(&args[1])?, float(&args[2])?);
+            Ok(Val::Str(format_float(v, w, p)))
+        }
+        "vstr" => {
+            arity(5)?;
+            let (k, v) = (float(&args[0])? as usize, &args[1]);
+            let sep = string(&args[2])?;
+            let (w, p) = (float(&args[3])?, float(&args[4])?);
+            let comps = match v {
+                Val::Vector(c) => c.clone(),
+                Val::Float(f) => vec![*f; k],
+                Val::Str(_) => return c.err(pos, "`vstr` takes a vector"),
+            };
+            let parts: Vec<String> = comps
+                .iter()
+                .take(k)
+                .map(|&x| format_float(x, w, p))
+                .collect();
+            Ok(Val::Str(parts.join(&sep)))
+        }
+        "concat" => {
+            let parts = args.iter().map(string).collect::<Result<Vec<String>>>()?;
+            Ok(Val::Str(parts.concat()))
+        }
+        "chr" => {
+            arity(1)?;
+            let code = float(&args[0])? as u32;
+            let ch = char::from_u32(code).ok_or_else(|| super::cursor::PovError {
+                pos,
+                message: format!("`chr({code})` is not a character"),
+            })?;
+            Ok(Val::Str(ch.to_string()))
+        }
+        "asc" => {
+            arity(1)?;
+            let s = string(&args[0])?;
+            Ok(Val::Float(
+                s.chars().next().map_or(0.0, |ch| ch as u32 as f64),
+            ))
+        }
+        "strlen" => {
+            arity(1)?;
+            Ok(Val::Float(string(&args[0])?.chars().count() as f64))
+        }
+        "strupr" => {
+            arity(1)?;
+            Ok(Val::Str(string(&args[0])?.to_uppercase()))
+        }
+        "strlwr" => {
+            arity(1)?;
+            Ok(Val::Str(string(&args[0])?.to_lowercase()))
+        }
+        "substr" => {
+            arity(3)?;
+            let s: Vec<char> = string(&args[0])?.chars().collect();
+            let (start, len) = (float(&args[1])?, float(&args[2])?);
+            // 1-based, as in POV-Ray.
+            if start < 1.0 || len < 0.0 || (start as usize - 1 + len as usize) > s.len() {
+                return c.err(
+                    pos,
+                    format!(
+                        "`substr` from {start} for {len} is outside a string of {} characters",
+                        s.len()
+                    ),
+                );
+            }
+            let a = start as usize - 1;
+            Ok(Val::Str(s[a..a + len as usize].iter().collect()))
+        }
+        "strcmp" => {
+            arity(2)?;
+            let (a, b) = (string(&args[0])?, string(&args[1])?);
+            Ok(Val::Float(match a.cmp(&b) {
+                std::cmp::Ordering::Less => -1.0,
+                std::cmp::Ordering::Equal => 0.0,
+                std::cmp::Ordering::Greater => 1.0,
+            }))
+        }
+        "val" => {
+            arity(1)?;
+            let s = string(&args[0])?;
+            // POV-Ray's val reads the leading number, like C's atof.
+            let t = s.trim_start();
+            let end = t
+                .char_indices()
+                .take_while(|(i, ch)| {
+                    ch.is_ascii_digit() || *ch == '.' || ((*ch == '-' || *ch == '+') && *i == 0)
+                })
+                .count();
+            Ok(Val::Float(t[..end].parse::<f64>().unwrap_or(0.0)))
+        }
+        "file_exists" => {
+            arity(1)?;
+            let s = string(&args[0])?;
+            Ok(truth(c.files.resolve(&s).is_ok()))
+        }
+        _ => c.err(
+            pos,
+            format!("the function `{name}` is not in the supported POV-Ray subset"),
+        ),
+    }
+}
+
+/// `str(v, w, p)`: at least `|w|` wide (zero-padded when w < 0), `p`
+/// decimals (p < 0: as many as needed).
+fn format_float(v: f64, w: f64, p: f64) -> String {
+    let s = if p < 0.0 {
+        format!("{v}")
+    } else {
+        format!("{v:.*}", p as usize)
+    };
+    let width = w.abs() as usize;
+    if s.len() >= width {
+        s
+    } else if w < 0.0 {
+        let (sign, digits) = s.strip_prefix('-').map_or(("", s.as_str()), |d| ("-", d));
+        format!("{sign}{}{digits}", "0".repeat(width - s.len()))
+    } else {
+        format!("{}{s}", " ".repeat(width - s.len()))
     }
 }

@@ -1,8 +1,10 @@
 //! POV-Ray SDL tokens with their line and column.
 
-/// Where a token starts: 1-based line and column (in characters).
+/// Where a token starts: the file (an index into the parse's file list)
+/// and the 1-based line and column (in characters).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Pos {
+    pub file: usize,
     pub line: usize,
     pub column: usize,
 }
@@ -15,8 +17,11 @@ pub(crate) enum Tok {
     /// `#version`, `#declare`, ...: the word after `#`.
     Directive(String),
     Str(String),
-    /// One of `{ } < > ( ) , ; = + - * / .`
+    /// One of `{ } [ ] < > ( ) , ; = + - * / . ? : ! & |`, or `≤ ≥ ≠`
+    /// for `<= >= !=`.
     Punct(char),
+    /// The end of a function body being evaluated (never in a file).
+    End,
     Eof,
 }
 
@@ -28,7 +33,11 @@ impl Tok {
             Tok::Ident(s) => format!("`{s}`"),
             Tok::Directive(s) => format!("`#{s}`"),
             Tok::Str(s) => format!("the string \"{s}\""),
+            Tok::Punct('≤') => "`<=`".into(),
+            Tok::Punct('≥') => "`>=`".into(),
+            Tok::Punct('≠') => "`!=`".into(),
             Tok::Punct(c) => format!("`{c}`"),
+            Tok::End => "the end of the function".into(),
             Tok::Eof => "the end of the file".into(),
         }
     }
@@ -42,8 +51,8 @@ pub(crate) struct LexError {
 }
 
 /// Splits SDL text into tokens, dropping `//` and (nested) `/* */`
-/// comments.
-pub(crate) fn tokenize(text: &str) -> Result<Vec<(Tok, Pos)>, LexError> {
+/// comments; `file` goes into every position.
+pub(crate) fn tokenize(text: &str, file: usize) -> Result<Vec<(Tok, Pos)>, LexError> {
     let chars: Vec<char> = text.chars().collect();
     let mut out = Vec::new();
     let (mut i, mut line, mut col) = (0usize, 1usize, 1usize);
@@ -59,7 +68,11 @@ pub(crate) fn tokenize(text: &str) -> Result<Vec<(Tok, Pos)>, LexError> {
     };
     while i < chars.len() {
         let c = chars[i];
-        let pos = Pos { line, column: col };
+        let pos = Pos {
+            file,
+            line,
+            column: col,
+        };
         if c.is_whitespace() {
             step(&mut i, &mut line, &mut col);
             continue;
@@ -133,6 +146,10 @@ pub(crate) fn tokenize(text: &str) -> Result<Vec<(Tok, Pos)>, LexError> {
         }
         if c == '#' {
             step(&mut i, &mut line, &mut col);
+            // POV-Ray allows blanks between `#` and the directive's name.
+            while i < chars.len() && (chars[i] == ' ' || chars[i] == '\t') {
+                step(&mut i, &mut line, &mut col);
+            }
             let start = i;
             while i < chars.len() && (chars[i].is_alphanumeric() || chars[i] == '_') {
                 step(&mut i, &mut line, &mut col);
@@ -148,8 +165,26 @@ pub(crate) fn tokenize(text: &str) -> Result<Vec<(Tok, Pos)>, LexError> {
         }
         if c == '"' {
             step(&mut i, &mut line, &mut col);
-            let start = i;
+            let mut s = String::new();
             while i < chars.len() && chars[i] != '"' && chars[i] != '\n' {
+                // Escapes as POV-Ray reads them; others keep the backslash.
+                if chars[i] == '\\' && i + 1 < chars.len() && chars[i + 1] != '\n' {
+                    step(&mut i, &mut line, &mut col);
+                    match chars[i] {
+                        'n' => s.push('\n'),
+                        't' => s.push('\t'),
+                        'r' => s.push('\r'),
+                        '"' => s.push('"'),
+                        '\\' => s.push('\\'),
+                        '\'' => s.push('\''),
+                        other => {
+                            s.push('\\');
+                            s.push(other);
+                        }
+                    }
+                } else {
+                    s.push(chars[i]);
+                }
                 step(&mut i, &mut line, &mut col);
             }
             if i >= chars.len() || chars[i] != '"' {
@@ -158,12 +193,22 @@ pub(crate) fn tokenize(text: &str) -> Result<Vec<(Tok, Pos)>, LexError> {
                     message: "unterminated string: expected `\"`".into(),
                 });
             }
-            let s = chars[start..i].iter().collect();
             step(&mut i, &mut line, &mut col);
             out.push((Tok::Str(s), pos));
             continue;
         }
-        if "{}<>(),;=+-*/.".contains(c) {
+        if let Some(op) = match (c, chars.get(i + 1)) {
+            ('<', Some('=')) => Some('≤'),
+            ('>', Some('=')) => Some('≥'),
+            ('!', Some('=')) => Some('≠'),
+            _ => None,
+        } {
+            step(&mut i, &mut line, &mut col);
+            step(&mut i, &mut line, &mut col);
+            out.push((Tok::Punct(op), pos));
+            continue;
+        }
+        if "{}[]<>(),;=+-*/.?:!&|".contains(c) {
             step(&mut i, &mut line, &mut col);
             out.push((Tok::Punct(c), pos));
             continue;
@@ -173,7 +218,14 @@ pub(crate) fn tokenize(text: &str) -> Result<Vec<(Tok, Pos)>, LexError> {
             message: format!("unexpected character `{c}`"),
         });
     }
-    out.push((Tok::Eof, Pos { line, column: col }));
+    out.push((
+        Tok::Eof,
+        Pos {
+            file,
+            line,
+            column: col,
+        },
+    ));
     Ok(out)
 }
 
@@ -183,12 +235,21 @@ mod tests {
 
     #[test]
     fn numbers_names_comments_and_positions() {
-        let t =
-            tokenize("// c\n  sphere { <1, .5e1>, 2. } /* a /* nested */ b */ #declare X=-3e-2;")
-                .unwrap();
+        let t = tokenize(
+            "// c\n  sphere { <1, .5e1>, 2. } /* a /* nested */ b */ #declare X=-3e-2;",
+            0,
+        )
+        .unwrap_or_else(|e| panic!("{}", e.message));
         let toks: Vec<&Tok> = t.iter().map(|(t, _)| t).collect();
         assert_eq!(toks[0], &Tok::Ident("sphere".into()));
-        assert_eq!(t[0].1, Pos { line: 2, column: 3 });
+        assert_eq!(
+            t[0].1,
+            Pos {
+                file: 0,
+                line: 2,
+                column: 3
+            }
+        );
         assert_eq!(toks[4], &Tok::Punct(','));
         assert_eq!(toks[5], &Tok::Number(5.0));
         assert_eq!(toks[8], &Tok::Number(2.0));
@@ -200,8 +261,15 @@ mod tests {
 
     #[test]
     fn unterminated_comment_is_located() {
-        let e = tokenize("sphere\n  /* open").unwrap_err();
-        assert_eq!(e.pos, Pos { line: 2, column: 3 });
+        let e = tokenize("sphere\n  /* open", 4).unwrap_err();
+        assert_eq!(
+            e.pos,
+            Pos {
+                file: 4,
+                line: 2,
+                column: 3
+            }
+        );
         assert!(e.message.contains("*/"));
     }
 }

@@ -9,24 +9,36 @@
 //! also the usual conversion of POV-Ray coordinates to right-handed y-up.
 
 //!
-//! Modules, in import order (each uses only those before it): `lexer`,
-//! `values` (what names bind), `cursor` and `expr` (tokens, expressions),
-//! `transform`, `texture`, `camera`, `state` (the scene so far, object
-//! modifiers), `blob`, `objects`, `parser` (statements and directives).
+//! The language is read as POV-Ray reads it: directives (`#declare`,
+//! `#if`, `#while`, `#macro`, `#include`, ...) are handled as the tokens
+//! are read, so the parsers of objects and textures see the expanded
+//! stream.
+//!
+//! Modules: `lexer` (tokens), `source` (files, include search, frames),
+//! `values` (what names bind), `cursor` (the token stream, scopes),
+//! `directive` (the directives), `expr` (expressions), `declare` (what a
+//! declaration holds), `transform`, `texture`, `camera`, `state` (the
+//! scene so far, object modifiers), `blob`, `objects`, `parser`
+//! (statements).
 
 mod blob;
 mod camera;
 mod cursor;
+mod declare;
+mod directive;
 mod expr;
 mod lexer;
 mod objects;
 mod parser;
+mod source;
 mod state;
 mod texture;
 mod transform;
 mod values;
 
 use crate::{Scene, SceneError};
+pub use source::SYSTEM_INCLUDE_DIRS;
+use std::path::PathBuf;
 
 /// POV-Ray's animation values, as `+KFI`, `+KFF`, `+KI` and `+KF` set
 /// them for one frame.
@@ -111,31 +123,152 @@ impl PovClock {
     }
 }
 
-/// Parses POV-Ray SDL text into a validated scene; `file` names it in
+/// How to read a .pov file: the frame's animation values, where include
+/// files are searched, and the image size (`image_width`, `image_height`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PovOptions {
+    /// `clock`, `frame_number`, ...
+    pub clock: PovClock,
+    /// Folders searched for `#include` files after the scene's own folder
+    /// and before [`SYSTEM_INCLUDE_DIRS`] (POV-Ray's `+L`).
+    pub include_paths: Vec<PathBuf>,
+    /// The scene file's path, when the text came from one: its folder is
+    /// searched first.
+    pub path: Option<PathBuf>,
+    /// `image_width` and `image_height`.
+    pub image_size: (u32, u32),
+}
+
+impl Default for PovOptions {
+    fn default() -> Self {
+        PovOptions {
+            clock: PovClock::default(),
+            include_paths: Vec::new(),
+            path: None,
+            image_size: (800, 600),
+        }
+    }
+}
+
+/// A message from reading a .pov file: `#debug` output, or a warning
+/// (`#warning`, or a construct left out of the picture).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PovMessage {
+    /// The file it is in.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// The text.
+    pub message: String,
+    /// A warning, else `#debug` output.
+    pub warning: bool,
+}
+
+impl std::fmt::Display for PovMessage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let kind = if self.warning { "warning" } else { "debug" };
+        write!(
+            f,
+            "{}:{}:{}: {kind}: {}",
+            self.file, self.line, self.column, self.message
+        )
+    }
+}
+
+/// A scene read from a .pov file, with the messages reading it gave.
+#[derive(Clone, Debug)]
+pub struct PovImport {
+    /// The scene.
+    pub scene: Scene,
+    /// `#debug` output and warnings, in order.
+    pub messages: Vec<PovMessage>,
+}
+
+/// Parses POV-Ray SDL text into a validated scene;/// Parses POV-Ray SDL text into a validated scene; `file` names it in
 /// errors. The animation values are a still render's ([`PovClock::default`]).
 pub fn parse_pov(text: &str, file: &str) -> Result<Scene, SceneError> {
     parse_pov_at(text, file, &PovClock::default())
 }
 
 /// Parses POV-Ray SDL text as POV-Ray would for one frame of an animation:
-/// `clock`, `frame_number` and the rest have `clock`'s values.
+/// `clock`, `frame_number` and the rest have `clock`'s values. When `file`
+/// names a file, its folder is searched for include files.
 pub fn parse_pov_at(text: &str, file: &str, clock: &PovClock) -> Result<Scene, SceneError> {
-    let located = |pos: lexer::Pos, message: String| SceneError::Parse {
-        file: file.to_string(),
+    let path = std::path::Path::new(file);
+    let options = PovOptions {
+        clock: *clock,
+        path: path.is_file().then(|| path.to_path_buf()),
+        ..PovOptions::default()
+    };
+    parse_pov_with(text, file, &options).map(|i| i.scene)
+}
+
+/// Stack for the parse: the language nests (macros, includes, objects) and
+/// its limits are counted, but a debug build's frames are large.
+const PARSE_STACK: usize = 256 << 20;
+
+/// Parses POV-Ray SDL text with `options`; `file` names it in errors.
+pub fn parse_pov_with(
+    text: &str,
+    file: &str,
+    options: &PovOptions,
+) -> Result<PovImport, SceneError> {
+    std::thread::scope(|s| {
+        std::thread::Builder::new()
+            .name("pov-parse".into())
+            .stack_size(PARSE_STACK)
+            .spawn_scoped(s, || parse_here(text, file, options))
+            .map_err(|e| SceneError::Parse {
+                file: file.to_string(),
+                line: 1,
+                column: 1,
+                message: format!("cannot start the parser's thread: {e}"),
+            })?
+            .join()
+            .unwrap_or_else(|p| std::panic::resume_unwind(p))
+    })
+}
+
+fn parse_here(text: &str, file: &str, options: &PovOptions) -> Result<PovImport, SceneError> {
+    let files = source::Files::new(file, options.path.as_deref(), &options.include_paths);
+    let located = |files: &source::Files, pos: lexer::Pos, message: String| SceneError::Parse {
+        file: files.names[pos.file].clone(),
         line: pos.line,
         column: pos.column,
         message,
     };
-    let toks = lexer::tokenize(text).map_err(|e| located(e.pos, e.message))?;
-    let (scene, camera_pos) =
-        parser::parse(toks, &clock.names()).map_err(|e| located(e.pos, e.message))?;
+    let toks = lexer::tokenize(text, 0).map_err(|e| located(&files, e.pos, e.message))?;
+    let mut c = cursor::Cursor::new(files, toks.into());
+    let (w, h) = options.image_size;
+    let mut builtins: Vec<(&str, f64)> = options.clock.names().to_vec();
+    builtins.push(("image_width", f64::from(w)));
+    builtins.push(("image_height", f64::from(h)));
+    let parsed = parser::parse(&mut c, &builtins);
+    let (scene, camera_pos) = parsed.map_err(|e| located(&c.files, e.pos, e.message))?;
     crate::validate::validate(&scene).map_err(|e| {
         let pos = if e.path.starts_with("camera") {
             camera_pos
         } else {
-            lexer::Pos { line: 1, column: 1 }
+            lexer::Pos {
+                file: 0,
+                line: 1,
+                column: 1,
+            }
         };
-        located(pos, format!("{}: {}", e.path, e.message))
+        located(&c.files, pos, format!("{}: {}", e.path, e.message))
     })?;
-    Ok(scene)
+    let messages = c
+        .notes
+        .iter()
+        .map(|n| PovMessage {
+            file: c.files.names[n.pos.file].clone(),
+            line: n.pos.line,
+            column: n.pos.column,
+            message: n.message.clone(),
+            warning: n.warning,
+        })
+        .collect();
+    Ok(PovImport { scene, messages })
 }

@@ -4,9 +4,10 @@
 use super::blob::blob;
 use super::cursor::{Cursor, Result};
 use super::lexer::{Pos, Tok};
-use super::state::{finish_object, modifier, Mods, State};
+use super::state::{finish_object, modifier, Mods};
 use super::values::Declared;
-use blobtree_field::{BlobTree, Node, Shape, ShapeLeaf, Transform, MAX_DEPTH};
+use blobtree_field::{BlobTree, Node, Shape, ShapeLeaf, Term, Transform, MAX_DEPTH};
+
 pub(crate) fn is_object(w: &str) -> bool {
     matches!(
         w,
@@ -18,6 +19,11 @@ pub(crate) fn is_object(w: &str) -> bool {
             | "torus"
             | "plane"
             | "superellipsoid"
+            | "quadric"
+            | "cubic"
+            | "quartic"
+            | "poly"
+            | "disc"
             | "union"
             | "merge"
             | "intersection"
@@ -26,12 +32,41 @@ pub(crate) fn is_object(w: &str) -> bool {
     )
 }
 
+/// POV-Ray objects outside the subset: a located error where they are
+/// used (they change the geometry).
+pub(crate) fn is_unsupported_object(w: &str) -> bool {
+    matches!(
+        w,
+        "lathe"
+            | "prism"
+            | "sor"
+            | "mesh"
+            | "mesh2"
+            | "text"
+            | "bicubic_patch"
+            | "height_field"
+            | "julia_fractal"
+            | "isosurface"
+            | "parametric"
+            | "polygon"
+            | "triangle"
+            | "smooth_triangle"
+            | "sphere_sweep"
+            | "ovus"
+            | "lemon"
+            | "polynomial"
+    )
+}
+
+/// Thickness given to POV-Ray's surface-only objects (discs, open
+/// cylinders), relative to their radius: they become thin solids.
+const SHEET: f64 = 1e-4;
+
 /// The error for anything else inside an object.
-fn bad_item<T>(c: &Cursor, kind: &str) -> Result<T> {
-    match c.peek() {
-        Tok::Ident(w) => c.err(
-            c.pos(),
-            format!("`{w}` is not in the supported POV-Ray subset inside `{kind}`: expected a transform, texture, pigment, finish, inverse or `}}`"),
+fn bad_item<T>(c: &mut Cursor, kind: &str) -> Result<T> {
+    match c.word() {
+        Some(w) => c.err_here(
+            format!("`{w}` is not in the supported POV-Ray subset inside `{kind}`: expected a transform, texture, pigment, finish, inverse, bounded_by, clipped_by or `}}`"),
         ),
         _ => c.expected(&format!("a modifier of `{kind}` or `}}`")),
     }
@@ -40,24 +75,31 @@ fn bad_item<T>(c: &Cursor, kind: &str) -> Result<T> {
 /// An object after its keyword at `pos`. Nesting is limited to the tree's
 /// own depth limit, refused where it is passed rather than overflowing the
 /// stack.
-pub(crate) fn object(c: &mut Cursor, s: &mut State, kind: &str, pos: Pos) -> Result<Node> {
-    if s.depth >= MAX_DEPTH {
+pub(crate) fn object(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
+    if is_unsupported_object(kind) {
+        return c.err(
+            pos,
+            format!("the object `{kind}` is not in the supported POV-Ray subset"),
+        );
+    }
+    if c.s.depth >= MAX_DEPTH {
         return c.err(
             pos,
             format!("objects nested deeper than the limit of {MAX_DEPTH} levels"),
         );
     }
-    s.depth += 1;
-    let node = object_body(c, s, kind, pos);
-    s.depth -= 1;
+    c.s.depth += 1;
+    let node = object_body(c, kind, pos);
+    c.s.depth -= 1;
     node
 }
 
-fn object_body(c: &mut Cursor, s: &mut State, kind: &str, pos: Pos) -> Result<Node> {
+fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
     c.punct('{')?;
     let mut mods = Mods::default();
+    let mut open = false;
     let node = match kind {
-        "blob" => blob(c, s, &mut mods)?,
+        "blob" => blob(c, &mut mods)?,
         "union" | "merge" | "intersection" | "difference" => {
             let mut children = Vec::new();
             loop {
@@ -67,11 +109,11 @@ fn object_body(c: &mut Cursor, s: &mut State, kind: &str, pos: Pos) -> Result<No
                 if modifier(c, &mut mods)? {
                     continue;
                 }
-                match c.ident().map(str::to_string) {
-                    Some(w) if is_object(&w) => {
+                match c.word() {
+                    Some(w) if is_object(&w) || is_unsupported_object(&w) => {
                         let p = c.pos();
                         c.next();
-                        children.push(object(c, s, &w, p)?);
+                        children.push(object(c, &w, p)?);
                     }
                     _ => return bad_item(c, kind),
                 }
@@ -91,14 +133,27 @@ fn object_body(c: &mut Cursor, s: &mut State, kind: &str, pos: Pos) -> Result<No
         "object" => {
             let (tok, npos) = c.next();
             match tok {
-                Tok::Ident(w) if is_object(&w) => object(c, s, &w, npos)?,
-                Tok::Ident(w) => match c.names.get(&w) {
+                Tok::Ident(w) if is_object(&w) || is_unsupported_object(&w) => object(c, &w, npos)?,
+                Tok::Ident(w) => match c.lookup(&w).cloned() {
                     Some(Declared::Object(o)) => {
                         // Shared, not copied: instancing.
                         Node::Transform {
                             transform: Transform::default(),
-                            child: o.clone(),
+                            child: o,
                         }
+                    }
+                    Some(Declared::Array(a)) => {
+                        let i = c.array_index(&a.dims, &w)?;
+                        match &a.items[i] {
+                            Some(Declared::Object(o)) => Node::Transform {
+                                transform: Transform::default(),
+                                child: o.clone(),
+                            },
+                            _ => return c.err(npos, format!("`{w}[..]` is not an object")),
+                        }
+                    }
+                    Some(d @ Declared::Unsupported { .. }) => {
+                        return c.err(npos, unsupported_use(c, &w, &d))
                     }
                     Some(other) => {
                         return c.err(
@@ -121,6 +176,7 @@ fn object_body(c: &mut Cursor, s: &mut State, kind: &str, pos: Pos) -> Result<No
                 }
             }
         }
+        "disc" => disc(c)?,
         _ => {
             let shape = shape(c, kind)?;
             let leaf = Node::Shape(ShapeLeaf {
@@ -139,16 +195,17 @@ fn object_body(c: &mut Cursor, s: &mut State, kind: &str, pos: Pos) -> Result<No
     };
     if kind != "blob" {
         while !c.is_punct('}') {
-            let p = c.pos();
-            if kind == "torus" && c.eat_ident("sturm") {
+            if matches!(
+                kind,
+                "torus" | "quartic" | "cubic" | "poly" | "superellipsoid"
+            ) && c.eat_ident("sturm")
+            {
                 c.optional_bool()?;
                 continue;
             }
-            if (kind == "cylinder" || kind == "cone") && c.ident() == Some("open") {
-                return c.err(
-                    p,
-                    format!("an open `{kind}` is not in the supported POV-Ray subset (closed solids only)"),
-                );
+            if (kind == "cylinder" || kind == "cone") && c.eat_ident("open") {
+                open = true;
+                continue;
             }
             if !modifier(c, &mut mods)? {
                 return bad_item(c, kind);
@@ -156,7 +213,124 @@ fn object_body(c: &mut Cursor, s: &mut State, kind: &str, pos: Pos) -> Result<No
         }
     }
     c.punct('}')?;
-    Ok(finish_object(s, node, mods))
+    let node = if open { opened(node) } else { node };
+    Ok(finish_object(c, node, mods))
+}
+
+/// Why a declared name outside the subset cannot be used.
+pub(crate) fn unsupported_use(c: &Cursor, name: &str, d: &Declared) -> String {
+    let Declared::Unsupported { what, at, message } = d else {
+        return format!("`{name}` is a declared {}", d.kind());
+    };
+    format!(
+        "`{name}` cannot be used: its {what} (declared at {}:{}:{}) is outside the supported subset: {message}",
+        c.files.names[at.file], at.line, at.column
+    )
+}
+
+/// An open cylinder or cone: its side only, as a thin shell.
+fn opened(node: Node) -> Node {
+    let Node::Shape(ShapeLeaf { shape, material }) = &node else {
+        return node;
+    };
+    let inner = match *shape {
+        Shape::Cylinder { base, cap, radius } => {
+            let d = (cap - base) * SHEET;
+            Shape::Cylinder {
+                base: base - d,
+                cap: cap + d,
+                radius: radius * (1.0 - SHEET),
+            }
+        }
+        Shape::Cone {
+            base,
+            base_radius,
+            cap,
+            cap_radius,
+        } => {
+            let t = (base_radius.max(cap_radius)) * SHEET;
+            let d = (cap - base) * SHEET;
+            Shape::Cone {
+                base: base - d,
+                base_radius: (base_radius - t).max(0.0),
+                cap: cap + d,
+                cap_radius: (cap_radius - t).max(0.0),
+            }
+        }
+        _ => return node,
+    };
+    Node::Difference {
+        children: vec![
+            node.clone(),
+            Node::Shape(ShapeLeaf {
+                shape: inner,
+                material: material.clone(),
+            }),
+        ],
+    }
+}
+
+/// `disc { center, normal, radius [, hole] }`: a thin cylinder.
+fn disc(c: &mut Cursor) -> Result<Node> {
+    let pos = c.pos();
+    let center = c.vector()?;
+    c.comma();
+    let normal = c.vector()?;
+    c.comma();
+    let radius = c.float()?;
+    let hole = if c.eat_punct(',') { c.float()? } else { 0.0 };
+    if radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        || normal.length() == 0.0
+        || !(0.0..radius).contains(&hole)
+    {
+        return c.err(
+            pos,
+            format!("a disc needs a radius > 0, a non-zero normal and a hole in [0, radius): got radius {radius}, normal {normal}, hole {hole}"),
+        );
+    }
+    let d = normal.normalize() * (radius * SHEET);
+    let cyl = |r: f64, k: f64| {
+        Node::Shape(ShapeLeaf {
+            shape: Shape::Cylinder {
+                base: center - d * k,
+                cap: center + d * k,
+                radius: r,
+            },
+            material: None,
+        })
+    };
+    Ok(if hole > 0.0 {
+        Node::Difference {
+            children: vec![cyl(radius, 1.0), cyl(hole, 2.0)],
+        }
+    } else {
+        cyl(radius, 1.0)
+    })
+}
+
+/// POV-Ray's order of a polynomial's terms: powers of x, then y, then z,
+/// each from high to low, the constant last.
+fn poly_terms(order: u32, coefficients: &[f64]) -> Vec<Term> {
+    let mut powers = Vec::new();
+    for i in (0..=order).rev() {
+        for j in (0..=order - i).rev() {
+            for k in (0..=order - i - j).rev() {
+                powers.push((i, j, k));
+            }
+        }
+    }
+    powers
+        .into_iter()
+        .zip(coefficients)
+        .filter(|(_, &c)| c != 0.0)
+        .map(|((x, y, z), &c)| Term { c, x, y, z })
+        .collect()
+}
+
+/// The number of terms of a polynomial of `order` in three variables.
+fn term_count(order: u32) -> usize {
+    let n = order as usize;
+    (n + 1) * (n + 2) * (n + 3) / 6
 }
 
 fn shape(c: &mut Cursor, kind: &str) -> Result<Shape> {
@@ -222,6 +396,66 @@ fn shape(c: &mut Cursor, kind: &str) -> Result<Shape> {
         "superellipsoid" => {
             let v = c.vector_n(2)?;
             Shape::Superellipsoid { e: v[0], n: v[1] }
+        }
+        "quadric" => {
+            // A x² + B y² + C z² + D xy + E xz + F yz + G x + H y + I z + J.
+            let a = c.vector()?;
+            c.comma();
+            let d = c.vector()?;
+            c.comma();
+            let g = c.vector()?;
+            c.comma();
+            let j = c.float()?;
+            let terms = [
+                (a.x, 2, 0, 0),
+                (a.y, 0, 2, 0),
+                (a.z, 0, 0, 2),
+                (d.x, 1, 1, 0),
+                (d.y, 1, 0, 1),
+                (d.z, 0, 1, 1),
+                (g.x, 1, 0, 0),
+                (g.y, 0, 1, 0),
+                (g.z, 0, 0, 1),
+                (j, 0, 0, 0),
+            ]
+            .into_iter()
+            .filter(|t| t.0 != 0.0)
+            .map(|(c, x, y, z)| Term { c, x, y, z })
+            .collect();
+            Shape::Polynomial { terms, clip: None }
+        }
+        "cubic" | "quartic" | "poly" => {
+            let pos = c.pos();
+            let order = match kind {
+                "cubic" => 3,
+                "quartic" => 4,
+                _ => {
+                    let o = c.float()?;
+                    c.comma();
+                    if !(2.0..=8.0).contains(&o) || o.fract() != 0.0 {
+                        return c.err(
+                            pos,
+                            format!("a poly of order {o}: the supported orders are 2 to 8"),
+                        );
+                    }
+                    o as u32
+                }
+            };
+            let n = term_count(order);
+            let coefficients = c.vector_any()?;
+            if coefficients.len() != n {
+                return c.err(
+                    pos,
+                    format!(
+                        "a polynomial of order {order} has {n} coefficients, got {}",
+                        coefficients.len()
+                    ),
+                );
+            }
+            Shape::Polynomial {
+                terms: poly_terms(order, &coefficients),
+                clip: None,
+            }
         }
         _ => unreachable!("not a shape: {kind}"),
     })

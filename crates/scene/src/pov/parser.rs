@@ -4,97 +4,36 @@
 use super::camera::{camera, global_settings, light};
 use super::cursor::{Cursor, Result};
 use super::lexer::{Pos, Tok};
-use super::objects::{is_object, object};
-use super::state::{transformed, State};
-use super::texture::{colour, finish_body, pigment_body, texture_body};
+use super::objects::{is_object, is_unsupported_object, object};
+use super::state::transformed;
+use super::texture::colour;
 use super::values::{Declared, TexSpec, Val};
 use crate::{Scene, DEFAULT_MATERIAL};
 use blobtree_field::Node;
 use blobtree_trace::{Camera, Light, Material};
 use glam::{DAffine3, DVec3};
 use std::collections::BTreeMap;
-use std::sync::Arc;
 
-const STATEMENTS: &str = "camera, light_source, background, global_settings, #declare, #version or an object (blob, sphere, box, cylinder, cone, torus, plane, superellipsoid, union, merge, intersection, difference, object)";
+const STATEMENTS: &str = "camera, light_source, background, global_settings, a directive or an object (blob, sphere, box, cylinder, cone, torus, plane, superellipsoid, union, merge, intersection, difference, object)";
 
-/// `builtins`: the values of POV-Ray's built-in names (`clock`, ...).
-pub(crate) fn parse(toks: Vec<(Tok, Pos)>, builtins: &[(&str, f64)]) -> Result<(Scene, Pos)> {
-    let mut c = Cursor::new(toks);
+/// Reads the statements of `c`'s scene. `builtins`: the values of
+/// POV-Ray's built-in names (`clock`, `image_width`, ...).
+pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, Pos)> {
     for (name, v) in builtins {
-        c.names
-            .insert((*name).to_string(), Declared::Value(Val::Float(*v)));
+        c.declare_global((*name).to_string(), Declared::Value(Val::Float(*v)));
     }
-    let mut s = State {
-        iso: None,
-        materials: Vec::new(),
-        lights: Vec::new(),
-        background: DVec3::ZERO,
-        camera: None,
-        objects: Vec::new(),
-        depth: 0,
-    };
-    loop {
-        let (tok, pos) = (c.peek().clone(), c.pos());
-        match tok {
-            Tok::Eof => break,
-            Tok::Directive(d) => directive(&mut c, &mut s, &d, pos)?,
-            Tok::Ident(w) => {
-                c.next();
-                match w.as_str() {
-                    "camera" => {
-                        if s.camera.is_some() {
-                            return c.err(pos, "a second camera: expected one");
-                        }
-                        s.camera = Some((camera(&mut c)?, pos));
-                    }
-                    "light_source" => {
-                        let l = light(&mut c)?;
-                        s.lights.push(l);
-                    }
-                    "background" => {
-                        c.punct('{')?;
-                        s.background = colour(&mut c)?;
-                        c.punct('}')?;
-                    }
-                    "global_settings" => global_settings(&mut c)?,
-                    _ if is_object(&w) => {
-                        let n = object(&mut c, &mut s, &w, pos)?;
-                        s.objects.push(n);
-                    }
-                    _ if c.names.contains_key(&w) => {
-                        return c.err(
-                            pos,
-                            format!(
-                            "the declared name `{w}` cannot stand alone: use `object {{ {w} }}`"
-                        ),
-                        )
-                    }
-                    _ => {
-                        return c.err(
-                            pos,
-                            format!(
-                            "`{w}` is not in the supported POV-Ray subset: expected {STATEMENTS}"
-                        ),
-                        )
-                    }
-                }
-            }
-            t => {
-                return c.err(
-                    pos,
-                    format!("expected {STATEMENTS}, found {}", t.describe()),
-                )
-            }
-        }
+    let r = statements(c);
+    // A directive's failure comes first: what followed it only saw the end.
+    if let Some(e) = c.failed.take() {
+        return Err(e);
     }
+    r?;
+    let mut s = std::mem::take(&mut c.s);
     let Some((cam, cam_pos)) = s.camera.take() else {
-        return c.err(
-            c.pos(),
-            "the scene has no camera: expected `camera { ... }`",
-        );
+        return c.err_here("the scene has no camera: expected `camera { ... }`");
     };
     let root = match s.objects.len() {
-        0 => return c.err(c.pos(), "the scene has no objects"),
+        0 => return c.err_here("the scene has no objects"),
         1 => s.objects.pop().expect("one object"),
         _ => Node::Union {
             children: std::mem::take(&mut s.objects),
@@ -127,7 +66,10 @@ pub(crate) fn parse(toks: Vec<(Tok, Pos)>, builtins: &[(&str, f64)]) -> Result<(
         (root, camera, s.lights)
     };
     let mut materials: BTreeMap<String, Material> = s.materials.into_iter().collect();
-    materials.insert(DEFAULT_MATERIAL.into(), TexSpec::default().material());
+    materials.insert(
+        DEFAULT_MATERIAL.into(),
+        TexSpec::default().material(&s.default),
+    );
     let scene = Scene {
         camera,
         lights,
@@ -141,65 +83,74 @@ pub(crate) fn parse(toks: Vec<(Tok, Pos)>, builtins: &[(&str, f64)]) -> Result<(
     Ok((scene, cam_pos))
 }
 
-fn directive(c: &mut Cursor, s: &mut State, d: &str, pos: Pos) -> Result<()> {
-    c.next();
-    match d {
-        "version" => {
-            c.float()?;
-            c.eat_punct(';');
-            Ok(())
-        }
-        "declare" | "local" => {
-            let (tok, npos) = c.next();
-            let Tok::Ident(name) = tok else {
-                return c.err(npos, format!("expected a name after `#{d}`, found {}", tok.describe()));
-            };
-            if is_keyword(&name) {
-                return c.err(npos, format!("`{name}` is a keyword and cannot be declared"));
+/// Top-level statements up to the end of the scene file.
+fn statements(c: &mut Cursor) -> Result<()> {
+    loop {
+        let pos = c.pos();
+        let tok = c.peek().clone();
+        match tok {
+            Tok::Eof => return Ok(()),
+            Tok::Ident(w) => {
+                c.next();
+                match w.as_str() {
+                    "camera" => {
+                        if c.s.camera.is_some() {
+                            return c.err(pos, "a second camera: expected one");
+                        }
+                        let cam = camera(c)?;
+                        c.s.camera = Some((cam, pos));
+                    }
+                    "light_source" => {
+                        let l = light(c)?;
+                        c.s.lights.push(l);
+                    }
+                    "background" => {
+                        c.punct('{')?;
+                        c.s.background = colour(c)?;
+                        c.punct('}')?;
+                    }
+                    "global_settings" => global_settings(c)?,
+                    "sky_sphere" | "fog" | "rainbow" | "media" | "atmosphere" | "photons"
+                    | "radiosity" => {
+                        c.warn(
+                            pos,
+                            format!("`{w}` is left out: it changes only how the scene looks"),
+                        );
+                        c.skip_block()?;
+                    }
+                    _ if is_object(&w) || is_unsupported_object(&w) => {
+                        let n = object(c, &w, pos)?;
+                        c.s.objects.push(n);
+                    }
+                    _ if c.lookup(&w).is_some() => {
+                        return c.err(
+                            pos,
+                            format!(
+                            "the declared name `{w}` cannot stand alone: use `object {{ {w} }}`"
+                        ),
+                        )
+                    }
+                    _ => {
+                        return c.err(
+                            pos,
+                            format!(
+                            "`{w}` is not in the supported POV-Ray subset: expected {STATEMENTS}"
+                        ),
+                        )
+                    }
+                }
             }
-            c.punct('=')?;
-            let vpos = c.pos();
-            let value = match c.ident().map(str::to_string) {
-                Some(w) if w == "texture" => {
-                    c.next();
-                    let (t, n) = texture_body(c)?;
-                    Declared::Texture(t, n.or(Some(name.clone())))
-                }
-                Some(w) if w == "pigment" => {
-                    c.next();
-                    Declared::Pigment(pigment_body(c)?)
-                }
-                Some(w) if w == "finish" => {
-                    c.next();
-                    Declared::Finish(finish_body(c)?)
-                }
-                Some(w) if w == "color" || w == "colour" || w == "rgb" => {
-                    Declared::Value(Val::Vector(colour(c)?.to_array().to_vec()))
-                }
-                Some(w) if is_object(&w) => {
-                    c.next();
-                    Declared::Object(Arc::new(object(c, s, &w, vpos)?))
-                }
-                _ => {
-                    let v = c.expr()?;
-                    c.eat_punct(';');
-                    Declared::Value(v)
-                }
-            };
-            c.names.insert(name, value);
-            Ok(())
+            t => {
+                return c.err(
+                    pos,
+                    format!("expected {STATEMENTS}, found {}", t.describe()),
+                )
+            }
         }
-        "include" | "macro" | "while" | "for" | "if" | "ifdef" | "ifndef" | "switch" | "undef"
-        | "default" | "fopen" | "read" | "write" | "debug" | "warning" | "error" | "render"
-        | "statistics" | "else" | "end" => c.err(
-            pos,
-            format!("the directive `#{d}` is not in the supported POV-Ray subset (only #version, #declare and #local are)"),
-        ),
-        _ => c.err(pos, format!("unknown directive `#{d}`")),
     }
 }
 
-fn is_keyword(w: &str) -> bool {
+pub(crate) fn is_keyword(w: &str) -> bool {
     is_object(w)
         || matches!(
             w,

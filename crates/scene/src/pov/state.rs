@@ -12,7 +12,9 @@ use blobtree_field::{Node, Transform};
 use blobtree_trace::{Light, Material};
 use glam::{DAffine3, DVec3};
 use std::sync::Arc;
-/// Threshold of the first blob: the scene's iso. Later blobs are rescaled.
+/// The scene as read so far. `iso` is the threshold of the first blob:
+/// the scene's iso (later blobs are rescaled).
+#[derive(Default)]
 pub(crate) struct State {
     pub iso: Option<f64>,
     pub materials: Vec<(String, Material)>,
@@ -22,6 +24,8 @@ pub(crate) struct State {
     pub objects: Vec<Node>,
     /// Objects open around the one being read.
     pub depth: usize,
+    /// `#default { texture { ... } }`: what textures start from.
+    pub default: TexSpec,
 }
 
 /// What follows an object's own arguments: transforms, texture, inverse.
@@ -31,14 +35,103 @@ pub(crate) struct Mods {
     pub texture: TexSpec,
     pub texture_name: Option<String>,
     pub inverse: bool,
+    /// `bounded_by` and `clipped_by` objects: the object is cut to them.
+    pub clip: Vec<Node>,
+}
+
+/// Modifiers that change only how an object looks and are left out, with
+/// a warning: POV-Ray's `normal`, `interior`, `photons`, ...
+fn is_look_block(w: &str) -> bool {
+    matches!(
+        w,
+        "normal" | "interior" | "photons" | "radiosity" | "interior_texture"
+    )
 }
 
 /// Parses an object modifier if the next token starts one.
 pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
+    let pos = c.pos();
     match c.ident() {
-        Some("translate" | "rotate" | "scale" | "matrix") => {
+        Some("translate" | "rotate" | "scale" | "matrix" | "transform") => {
             let t = transform(c)?;
             m.transform = Some(t * m.transform.unwrap_or(DAffine3::IDENTITY));
+        }
+        Some("bounded_by" | "clipped_by") => {
+            c.next();
+            c.punct('{')?;
+            while !c.eat_punct('}') {
+                if c.eat_ident("clipped_by") || c.eat_ident("bounded_by") {
+                    // `clipped_by { bounded_by }` and the reverse: the
+                    // other already cuts as much.
+                    continue;
+                }
+                let Some(w) = c.word() else {
+                    return c.expected("an object or `}`");
+                };
+                if !(super::objects::is_object(&w) || super::objects::is_unsupported_object(&w)) {
+                    return c.expected("an object or `}`");
+                }
+                let p = c.pos();
+                c.next();
+                let o = super::objects::object(c, &w, p)?;
+                m.clip.push(o);
+            }
+        }
+        Some("no_shadow" | "no_image" | "no_reflection" | "double_illuminate" | "hollow") => {
+            // Shadows and visibility flags are not modelled; hollow only
+            // matters to media.
+            let w = c.word().expect("a word");
+            c.next();
+            if w == "hollow" {
+                c.optional_bool()?;
+            } else if w != "hollow" {
+                c.warn(
+                    pos,
+                    format!("`{w}` is left out: every object casts shadows and shows"),
+                );
+            }
+        }
+        Some("material") => {
+            c.next();
+            c.punct('{')?;
+            while !c.eat_punct('}') {
+                if c.ident() == Some("texture") {
+                    c.next();
+                    let (t, n) = texture_body(c)?;
+                    m.texture = t;
+                    m.texture_name = n;
+                } else if c.ident().is_some_and(is_look_block) {
+                    let w = c.word().expect("a word");
+                    c.next();
+                    c.warn(
+                        pos,
+                        format!("`{w}` is left out: it changes only how the object looks"),
+                    );
+                    c.skip_block()?;
+                } else if let Some(w) = c.word() {
+                    match c.lookup(&w) {
+                        Some(super::values::Declared::Texture(t, n)) => {
+                            m.texture = t.clone();
+                            m.texture_name = n.clone();
+                            c.next();
+                        }
+                        _ => return c.expected("`texture`, `interior` or `}` in a material"),
+                    }
+                } else {
+                    return c.expected("`texture`, `interior` or `}` in a material");
+                }
+            }
+        }
+        Some(w) if is_look_block(w) => {
+            let w = w.to_string();
+            c.next();
+            c.warn(
+                pos,
+                format!("`{w}` is left out: it changes only how the object looks"),
+            );
+            if c.is_punct('{') {
+                c.skip_block()?;
+            }
         }
         Some("texture") => {
             c.next();
@@ -66,12 +159,17 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
     Ok(true)
 }
 
-/// Applies the modifiers: texture to leaves without one, then inverse,
-/// then the transform.
-pub(crate) fn finish_object(s: &mut State, mut node: Node, mods: Mods) -> Node {
+/// Applies the modifiers: texture to leaves without one, then the cut
+/// by `clipped_by`/`bounded_by`, inverse, then the transform.
+pub(crate) fn finish_object(c: &mut Cursor, mut node: Node, mods: Mods) -> Node {
     if !mods.texture.is_empty() {
-        let name = material_name(s, &mods.texture, mods.texture_name.as_deref());
+        let name = material_name(&mut c.s, &mods.texture, mods.texture_name.as_deref());
         fill_material(&mut node, &name);
+    }
+    if !mods.clip.is_empty() {
+        let mut children = vec![node];
+        children.extend(mods.clip);
+        node = Node::Intersection { children };
     }
     if mods.inverse {
         node = Node::Complement {
@@ -100,7 +198,7 @@ pub(crate) fn transformed(mut node: Node, m: &DAffine3) -> Node {
 /// The name of a texture's material: its declared name, or a shared name
 /// for equal anonymous textures.
 pub(crate) fn material_name(s: &mut State, t: &TexSpec, declared: Option<&str>) -> String {
-    let m = t.material();
+    let m = t.material(&s.default);
     if let Some(n) = declared {
         if let Some((_, existing)) = s.materials.iter().find(|(k, _)| k == n) {
             if *existing == m {

@@ -2,15 +2,61 @@
 
 use super::cursor::{Cursor, Result};
 use super::lexer::Tok;
+use super::values::Declared;
 use glam::{DAffine3, DMat3, DVec3};
 
-/// One `translate | rotate | scale | matrix` as an affine map.
+/// Whether `w` starts a transform.
+pub(crate) fn is_transform(w: &str) -> bool {
+    matches!(w, "translate" | "rotate" | "scale" | "matrix" | "transform")
+}
+
+/// `{ transforms... [inverse] }` after `transform`, or a declared name.
+pub(crate) fn transform_block(c: &mut Cursor) -> Result<DAffine3> {
+    if let Some(w) = c.word() {
+        let pos = c.pos();
+        c.next();
+        return match c.lookup(&w) {
+            Some(Declared::Transform(t)) => Ok(*t),
+            Some(other) => c.err(
+                pos,
+                format!("`{w}` is a declared {}, expected a transform", other.kind()),
+            ),
+            None => c.err(pos, format!("`{w}` is not declared: expected a transform")),
+        };
+    }
+    c.punct('{')?;
+    let mut m = DAffine3::IDENTITY;
+    while !c.eat_punct('}') {
+        if c.eat_ident("inverse") {
+            m = m.inverse();
+            continue;
+        }
+        if let Some(w) = c.word() {
+            if let Some(Declared::Transform(t)) = c.lookup(&w) {
+                m = *t * m;
+                c.next();
+                continue;
+            }
+        }
+        if !c.ident().is_some_and(is_transform) {
+            return c.expected("a transform, `inverse` or `}`");
+        }
+        m = transform(c)? * m;
+    }
+    Ok(m)
+}
+
+/// One `translate | rotate | scale | matrix | transform` as an affine map.
 pub(crate) fn transform(c: &mut Cursor) -> Result<DAffine3> {
     let (tok, pos) = c.next();
     let Tok::Ident(w) = tok else {
-        return c.expected("a transform");
+        return c.err(
+            pos,
+            format!("expected a transform, found {}", tok.describe()),
+        );
     };
     Ok(match w.as_str() {
+        "transform" => transform_block(c)?,
         "translate" => DAffine3::from_translation(c.vector()?),
         "rotate" => {
             // POV-Ray rotates about x, then y, then z.

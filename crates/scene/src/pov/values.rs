@@ -1,14 +1,56 @@
 //! The values a scene binds to names and the specs textures build up:
 //! below the cursor, which holds the declared names.
 
+use super::lexer::Pos;
+use super::source::Tokens;
 use blobtree_field::Node;
-use glam::DVec3;
+use glam::{DAffine3, DVec3};
+use std::rc::Rc;
 use std::sync::Arc;
-/// A float or a vector of 2 to 5 components.
+/// A float, a vector of 2 to 5 components (colours have 5: red, green,
+/// blue, filter, transmit), or a string.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Val {
     Float(f64),
     Vector(Vec<f64>),
+    Str(String),
+}
+
+impl Val {
+    pub(crate) fn kind(&self) -> &'static str {
+        match self {
+            Val::Float(_) => "number",
+            Val::Vector(_) => "vector",
+            Val::Str(_) => "string",
+        }
+    }
+}
+
+/// A macro: its parameters and the token range of its body.
+#[derive(Debug)]
+pub(crate) struct MacroDef {
+    pub params: Vec<String>,
+    pub toks: Tokens,
+    pub start: usize,
+    pub end: usize,
+}
+
+/// A user function (`function(a, b) { ... }`): its parameters (x, y, z
+/// by default) and the token range of its body.
+#[derive(Debug)]
+pub(crate) struct FunctionDef {
+    pub params: Vec<String>,
+    pub toks: Tokens,
+    pub start: usize,
+    pub end: usize,
+}
+
+/// An array: its dimensions and its elements, row-major, unset until
+/// assigned.
+#[derive(Clone, Debug)]
+pub(crate) struct ArrayVal {
+    pub dims: Vec<usize>,
+    pub items: Vec<Option<Declared>>,
 }
 
 /// A value bound by `#declare`.
@@ -19,16 +61,32 @@ pub(crate) enum Declared {
     Pigment(DVec3),
     Finish(FinishSpec),
     Object(Arc<Node>),
+    Transform(DAffine3),
+    Macro(Rc<MacroDef>),
+    Function(Rc<FunctionDef>),
+    Array(Box<ArrayVal>),
+    /// A declaration outside the renderable subset: kept so that only a
+    /// use of it is an error, which then says why and where it was.
+    Unsupported {
+        what: String,
+        at: Pos,
+        message: String,
+    },
 }
 
 impl Declared {
     pub(crate) fn kind(&self) -> &'static str {
         match self {
-            Declared::Value(_) => "value",
+            Declared::Value(v) => v.kind(),
             Declared::Texture(..) => "texture",
             Declared::Pigment(_) => "pigment",
             Declared::Finish(_) => "finish",
             Declared::Object(_) => "object",
+            Declared::Transform(_) => "transform",
+            Declared::Macro(_) => "macro",
+            Declared::Function(_) => "function",
+            Declared::Array(_) => "array",
+            Declared::Unsupported { .. } => "declaration outside the supported subset",
         }
     }
 }
@@ -70,15 +128,18 @@ impl TexSpec {
     /// Blinn highlight of exponent 1/roughness (default 0.05), `phong` a
     /// Phong one of `phong_size` (default 40), about a Blinn exponent 4×
     /// as large. POV-Ray's defaults: black pigment, ambient 0.1, diffuse 0.6.
-    pub(crate) fn material(&self) -> blobtree_trace::Material {
-        let f = &self.finish;
+    pub(crate) fn material(&self, default: &TexSpec) -> blobtree_trace::Material {
+        let mut f = default.finish.clone();
+        f.merge(&self.finish);
+        let f = &f;
+        let pigment = self.pigment.or(default.pigment);
         let (specular, shininess) = match (f.specular, f.phong) {
             (Some(s), _) if s > 0.0 => (s, 1.0 / f.roughness.unwrap_or(0.05)),
             (_, Some(p)) if p > 0.0 => (p, 4.0 * f.phong_size.unwrap_or(40.0)),
             _ => (0.0, 20.0),
         };
         blobtree_trace::Material {
-            color: self.pigment.unwrap_or(DVec3::ZERO),
+            color: pigment.unwrap_or(DVec3::ZERO),
             ambient: f.ambient.unwrap_or(0.1),
             diffuse: f.diffuse.unwrap_or(0.6),
             specular,
