@@ -104,7 +104,11 @@ pub(crate) struct Cursor {
     nesting: usize,
     /// Frames at or below this depth keep their directives waiting.
     hold: Option<usize>,
+    /// The depth of the frame the directive being handled came from.
+    directive_frame: usize,
     pub iterations: u64,
+    /// Include directives run so far.
+    pub includes: usize,
     pub notes: Vec<Note>,
     /// The scene so far.
     pub s: State,
@@ -139,7 +143,9 @@ impl Cursor {
             failed: None,
             nesting: 0,
             hold: None,
+            directive_frame: 1,
             iterations: 0,
+            includes: 0,
             notes: Vec::new(),
             s: State::default(),
             depth: 0,
@@ -160,7 +166,10 @@ impl Cursor {
                 let Some((Tok::Directive(d), pos)) = self.cur.take() else {
                     unreachable!("matched above")
                 };
+                // Frames above this one were read after the directive.
+                let outer = std::mem::replace(&mut self.directive_frame, self.frames.len());
                 let r = self.nested(pos, |c| c.directive(&d, pos));
+                self.directive_frame = outer;
                 self.record(r);
                 continue;
             }
@@ -202,7 +211,7 @@ impl Cursor {
     /// this frame held: an expression that looks past its end must not
     /// run the next directive before this one is done.
     pub fn held<T>(&mut self, f: impl FnOnce(&mut Self) -> T) -> T {
-        let outer = self.hold.replace(self.frames.len());
+        let outer = self.hold.replace(self.directive_frame);
         let r = f(self);
         self.hold = outer;
         r

@@ -93,7 +93,7 @@ impl Cursor {
             }
             if w == "array" {
                 self.next();
-                return self.array();
+                return self.held(|c| c.array());
             }
             return Ok(Declared::Value(self.held(|c| c.expr())?));
         }

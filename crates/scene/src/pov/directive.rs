@@ -5,7 +5,7 @@
 
 use super::cursor::{Control, Cursor, Result, MAX_ITERATIONS};
 use super::lexer::{Pos, Tok};
-use super::source::{FrameKind, IncludeError, MAX_INCLUDE_DEPTH};
+use super::source::{FrameKind, IncludeError, MAX_INCLUDES, MAX_INCLUDE_DEPTH};
 use super::values::{Declared, MacroDef, Val};
 use std::collections::HashMap;
 use std::rc::Rc;
@@ -431,7 +431,23 @@ impl Cursor {
     }
 
     fn include(&mut self, pos: Pos) -> Result<()> {
-        let name = self.held(|c| c.string())?;
+        // A plain name is read as written: looking past it could leave the
+        // file before the include is entered.
+        let name = if self.raw_is(|t| matches!(t, Tok::Str(_))) {
+            match self.raw()? {
+                (Tok::Str(s), _) => s,
+                _ => unreachable!("checked"),
+            }
+        } else {
+            self.held(|c| c.string())?
+        };
+        self.includes += 1;
+        if self.includes > MAX_INCLUDES {
+            return self.err(
+                pos,
+                format!("more than {MAX_INCLUDES} include files read: refused as runaway"),
+            );
+        }
         let open = self.open_files();
         if open.len() >= MAX_INCLUDE_DEPTH {
             return self.err(

@@ -22,6 +22,9 @@ pub const SYSTEM_INCLUDE_DIRS: [&str; 4] = [
 /// Includes open at once before the nesting is refused as runaway.
 pub(crate) const MAX_INCLUDE_DEPTH: usize = 64;
 
+/// Include directives one parse may run.
+pub(crate) const MAX_INCLUDES: usize = 100_000;
+
 /// What a frame reads.
 #[derive(Clone, Debug)]
 pub(crate) enum FrameKind {
