@@ -130,6 +130,14 @@ fn pov_csg_matches_povray() {
     check_pov("csg");
 }
 
+/// The SDL language (macros, loops, arrays, #switch, a declared function,
+/// colour forms, a quartic with bounded_by): POV-Ray 3.7's picture at
+/// 320x240.
+#[test]
+fn pov_language_matches_povray() {
+    check_pov("language");
+}
+
 #[test]
 fn pov_isosurface_is_refused_with_its_location() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

@@ -174,12 +174,8 @@ fn inverse_is_a_complement_and_textures_inherit() {
 fn syntax_errors_are_located() {
     // Lines 1-2 are HEAD; the body starts on line 3.
     assert_eq!(
-        err("sphere { <0, 0 0>, 1 }"),
-        (
-            3,
-            16,
-            "expected `,` or `>` in a vector, found the number 0".into()
-        )
+        err("sphere { <0, 0 ; 0>, 1 }"),
+        (3, 16, "expected `,` or `>` in a vector, found `;`".into())
     );
     assert_eq!(
         err("sphere <0, 0, 0>, 1 }"),
@@ -214,11 +210,11 @@ fn unsupported_constructs_are_named() {
         )
     );
     assert_eq!(
-        err("sphere { 0, 1 pigment { checker rgb 1 rgb 0 } }"),
+        err("sphere { 0, 1 pigment { image_map { png \"a.png\" } } }"),
         (
             3,
             25,
-            "the pigment `checker` is not in the supported POV-Ray subset (a plain colour)".into()
+            "the pigment `image_map` is not in the supported POV-Ray subset (a colour or the patterns checker, gradient, onion, wood, marble, leopard)".into()
         )
     );
     assert_eq!(

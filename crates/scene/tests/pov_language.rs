@@ -573,3 +573,47 @@ fn the_standard_include_files_parse() {
     let s = ok("#include \"math.inc\"\n#include \"shapes.inc\"\nsphere { 0, even(4) + odd(4) + 1 }\nobject { Round_Box(<-1, -1, -1>, <1, 1, 1>, 0.1, no) }");
     assert_eq!(spheres(&s)[0].1, 2.0);
 }
+
+#[test]
+fn pattern_pigments_move_with_their_objects() {
+    use glam::DVec3;
+    let s = ok("sphere { 0, 1 pigment { checker color rgb 1 color rgb 0 scale 2 } translate <3, 0, 0> }\nsphere { <0, 5, 0>, 1 translate <1, 0, 0> pigment { gradient y color_map { [0 rgb 0] [1 rgb <1, 0, 0>] } } }");
+    let patterned: Vec<&blobtree_trace::Material> = s
+        .materials
+        .values()
+        .filter(|m| m.pigment.is_some())
+        .collect();
+    assert_eq!(patterned.len(), 2);
+    let find = |checker: bool| {
+        patterned
+            .iter()
+            .find(|m| {
+                let p = m.pigment.as_ref().unwrap();
+                (p.pattern == blobtree_trace::Pattern::Checker) == checker
+            })
+            .unwrap()
+    };
+    let (checker_material, gradient, checker) = (
+        find(true),
+        find(false).pigment.as_ref().unwrap(),
+        find(true).pigment.as_ref().unwrap(),
+    );
+    // The checker, scaled by 2 then moved by 3 along x: cells 2 wide from
+    // x = 3.
+    assert_eq!(checker.colour_at(DVec3::new(3.5, 0.5, 0.5)), DVec3::ONE);
+    assert_eq!(checker.colour_at(DVec3::new(5.5, 0.5, 0.5)), DVec3::ZERO);
+    assert_eq!(checker.colour_at(DVec3::new(2.5, 0.5, 0.5)), DVec3::ZERO);
+    // The gradient came after the translate: it does not move.
+    let g = gradient.colour_at(DVec3::new(1.0, 5.25, 0.0));
+    assert!((g - DVec3::new(0.25, 0.0, 0.0)).length() < 1e-3, "{g}");
+    // The mean stands for the colour of consumers without positions.
+    assert_eq!(checker_material.color, DVec3::splat(0.5));
+    let got = import(
+        "sphere { 0, 1 pigment { granite color_map { [0 rgb 0] [1 rgb 1] } } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert!(got.messages[0]
+        .message
+        .contains("the pattern `granite` is left out"));
+}

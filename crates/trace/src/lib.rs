@@ -18,6 +18,7 @@ mod exact;
 mod fractal;
 pub mod intervals;
 mod material;
+mod pigment;
 mod png;
 mod render;
 mod robust;
@@ -27,6 +28,7 @@ mod tracer;
 
 pub use camera::{Camera, CameraBasis};
 pub use material::{Light, Material};
+pub use pigment::{Pattern, Pigment, Wave};
 pub use png::{stitch, write_apng, PART_KEY};
 pub use render::{
     render, render_with_progress, Encoding, Image, Part, Region, RenderError, RenderSettings,

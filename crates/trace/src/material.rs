@@ -47,6 +47,10 @@ pub struct Material {
     pub shininess: f64,
     /// Mirror reflectance in [0, 1].
     pub reflection: f64,
+    /// A pattern that colours the surface point by point instead of
+    /// `color` (which stays the colour of consumers without positions).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub pigment: Option<Box<crate::Pigment>>,
 }
 
 impl Default for Material {
@@ -58,6 +62,7 @@ impl Default for Material {
             specular: 0.0,
             shininess: 32.0,
             reflection: 0.0,
+            pigment: None,
         }
     }
 }
@@ -79,6 +84,30 @@ impl Material {
         )
     }
 
+    /// This material at world point `p`: its pigment's colour there, and
+    /// no pigment.
+    pub fn at(&self, p: DVec3) -> Material {
+        Material {
+            color: self.pigment.as_ref().map_or(self.color, |g| g.colour_at(p)),
+            ambient: self.ambient,
+            diffuse: self.diffuse,
+            specular: self.specular,
+            shininess: self.shininess,
+            reflection: self.reflection,
+            pigment: None,
+        }
+    }
+
+    /// The weighted mix of materials at `p` (weights need not sum to one).
+    pub fn mix_at(parts: &[(f64, &Material)], p: DVec3) -> Material {
+        if parts.iter().all(|(_, m)| m.pigment.is_none()) {
+            return Material::mix(parts);
+        }
+        let at: Vec<(f64, Material)> = parts.iter().map(|(w, m)| (*w, m.at(p))).collect();
+        let refs: Vec<(f64, &Material)> = at.iter().map(|(w, m)| (*w, m)).collect();
+        Material::mix(&refs)
+    }
+
     /// The weighted mix of materials (weights need not sum to one).
     pub fn mix(parts: &[(f64, &Material)]) -> Material {
         let total: f64 = parts.iter().map(|p| p.0).sum();
@@ -92,6 +121,7 @@ impl Material {
             specular: 0.0,
             shininess: 0.0,
             reflection: 0.0,
+            pigment: None,
         };
         for (w, p) in parts {
             let w = w / total;

@@ -347,7 +347,7 @@ impl<'a> Shader<'a> {
 
     fn material_at(&self, p: DVec3) -> Material {
         if let Some(m) = &self.uniform {
-            return m.clone();
+            return m.at(p);
         }
         self.shading.material_at(self.tracer.field(), p)
     }
@@ -422,9 +422,9 @@ impl Shading {
             .map(|(w, m)| (*w, self.material(m.as_deref())))
             .collect();
         if mats.is_empty() {
-            return self.default_material.clone();
+            return self.default_material.at(p);
         }
-        Material::mix(&mats)
+        Material::mix_at(&mats, p)
     }
 
     /// The material a primitive names (or the default).

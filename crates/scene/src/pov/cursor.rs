@@ -611,7 +611,7 @@ impl Cursor {
             if self.eat_punct('>') {
                 break Ok(());
             }
-            if !self.eat_punct(',') {
+            if !self.eat_punct(',') && !super::expr::starts_operand(self.peek()) {
                 break self.expected("`,` or `>`");
             }
         };

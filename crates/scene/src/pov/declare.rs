@@ -14,7 +14,7 @@ use std::rc::Rc;
 use std::sync::Arc;
 
 /// Elements an array may have.
-const MAX_ARRAY: usize = 1 << 24;
+const MAX_ARRAY: usize = 1 << 20;
 
 /// Keywords of declarable things the importer does not read: skipped as
 /// balanced blocks and kept as [`Declared::Unsupported`].
@@ -27,8 +27,6 @@ fn is_block_keyword(w: &str) -> bool {
             | "media"
             | "density"
             | "spline"
-            | "color_map"
-            | "colour_map"
             | "pigment_map"
             | "normal_map"
             | "texture_map"
@@ -55,7 +53,13 @@ impl Cursor {
         };
         let deferred = matches!(
             w.as_str(),
-            "texture" | "pigment" | "finish" | "transform" | "function"
+            "texture"
+                | "pigment"
+                | "finish"
+                | "transform"
+                | "function"
+                | "color_map"
+                | "colour_map"
         ) || is_object(&w)
             || is_block_keyword(&w);
         if !deferred {
@@ -71,16 +75,11 @@ impl Cursor {
                 }
                 if let Declared::Array(_) = d {
                     // A whole array, or one of its elements.
-                    let d = d.clone();
                     self.next();
                     if !self.is_punct('[') {
-                        return Ok(d);
+                        return Ok(self.lookup(&w).cloned().expect("looked up"));
                     }
-                    let Declared::Array(a) = d else {
-                        unreachable!()
-                    };
-                    let i = self.array_index(&a.dims, &w)?;
-                    return match &a.items[i] {
+                    return match &self.array_element(&w)? {
                         Some(Declared::Value(v)) => {
                             // An element in an expression: `A[i] * 2`.
                             self.pending = Some(v.clone());
@@ -148,6 +147,7 @@ impl Cursor {
                 Declared::Texture(t, n.or(name.map(str::to_string)))
             }
             "pigment" => Declared::Pigment(pigment_body(self)?),
+            "color_map" | "colour_map" => Declared::ColourMap(super::texture::colour_map(self)?),
             "finish" => Declared::Finish(finish_body(self)?),
             "transform" => Declared::Transform(transform_block(self)?),
             "function" => self.function_def()?,

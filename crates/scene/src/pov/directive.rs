@@ -131,15 +131,14 @@ impl Cursor {
     pub(crate) fn defined(&mut self) -> Result<bool> {
         let (name, _) = self.raw_name("a name")?;
         if self.is_punct('[') {
-            let Some(Declared::Array(a)) = self.lookup(&name).cloned() else {
+            let Some(Declared::Array(_)) = self.lookup(&name) else {
                 // Read the index anyway.
                 self.next();
                 self.float()?;
                 self.punct(']')?;
                 return Ok(false);
             };
-            let i = self.array_index(&a.dims, &name)?;
-            return Ok(a.items[i].is_some());
+            return Ok(self.array_element(&name)?.is_some());
         }
         Ok(self.lookup(&name).is_some())
     }

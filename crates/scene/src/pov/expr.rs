@@ -284,7 +284,8 @@ impl Cursor {
                     if self.eat_punct('>') {
                         return Ok(());
                     }
-                    if !self.eat_punct(',') {
+                    // POV-Ray reads `<0 20 0>`: the commas are optional.
+                    if !self.eat_punct(',') && !starts_operand(self.peek()) {
                         return self.expected("`,` or `>` in a vector");
                     }
                 })();
@@ -317,11 +318,7 @@ impl Cursor {
         match self.lookup(&name) {
             Some(Declared::Value(v)) => return Ok(v.clone()),
             Some(Declared::Array(_)) => {
-                let Some(Declared::Array(a)) = self.lookup(&name).cloned() else {
-                    unreachable!()
-                };
-                let i = self.array_index(&a.dims, &name)?;
-                return match &a.items[i] {
+                return match &self.array_element(&name)? {
                     Some(Declared::Value(v)) => Ok(v.clone()),
                     Some(other) => self.err(
                         pos,
@@ -375,6 +372,20 @@ impl Cursor {
                 pos,
                 format!("`{name}` is not declared: expected a number, vector or string"),
             ),
+        }
+    }
+
+    /// The element of array `name` (just read) that the indices after it
+    /// name; only the element is copied.
+    pub(crate) fn array_element(&mut self, name: &str) -> Result<Option<Declared>> {
+        let dims = match self.lookup(name) {
+            Some(Declared::Array(a)) => a.dims.clone(),
+            _ => return self.err_here(format!("`{name}` is not an array")),
+        };
+        let i = self.array_index(&dims, name)?;
+        match self.lookup(name) {
+            Some(Declared::Array(a)) => Ok(a.items[i].clone()),
+            _ => self.err_here(format!("`{name}` is not an array")),
         }
     }
 
@@ -485,6 +496,12 @@ impl Cursor {
     }
 }
 
+/// Whether `t` can start an operand (after a vector component without
+/// its comma).
+pub(crate) fn starts_operand(t: &Tok) -> bool {
+    matches!(t, Tok::Number(_) | Tok::Ident(_) | Tok::Punct('(' | '<'))
+}
+
 fn tok_name(i: usize) -> &'static str {
     ["x", "y", "z", "t", "transmit"][i]
 }
@@ -529,7 +546,7 @@ impl Cursor {
     /// Returns red, green, blue, filter, transmit.
     pub(crate) fn colour_value(&mut self) -> Result<[f64; 5]> {
         let mut c = [0.0; 5];
-        let keyword = self.eat_ident("color") || self.eat_ident("colour");
+        let _ = self.eat_ident("color") || self.eat_ident("colour");
         let mut items = 0;
         while let Some(w) = self.word() {
             let pos = self.pos();
@@ -586,10 +603,7 @@ impl Cursor {
             }
         }
         if items == 0 {
-            if !keyword {
-                return self.expected("a colour");
-            }
-            // `color Name` or `color <r, g, b>`: an expression, then items.
+            // `color Name`, `Name` or `<r, g, b>`: an expression, then items.
             let pos = self.pos();
             let v = match self.sum()? {
                 Val::Float(f) => vec![f, f, f, 0.0, 0.0],
@@ -651,8 +665,25 @@ impl Cursor {
     }
 }
 
-/// The built-in functions.
+/// The longest string a scene may build.
+const MAX_STRING: usize = 1 << 20;
+
+/// The built-in functions; a string longer than [`MAX_STRING`] is refused.
 fn builtin(c: &Cursor, name: &str, args: &[Val], pos: Pos) -> Result<Val> {
+    let v = builtin_value(c, name, args, pos)?;
+    match &v {
+        Val::Str(s) if s.len() > MAX_STRING => c.err(
+            pos,
+            format!(
+                "`{name}` would make a string of {} bytes: the limit is {MAX_STRING}",
+                s.len()
+            ),
+        ),
+        _ => Ok(v),
+    }
+}
+
+fn builtin_value(c: &Cursor, name: &str, args: &[Val], pos: Pos) -> Result<Val> {
     let n = args.len();
     let arity = |want: usize| -> Result<()> {
         if n == want {
@@ -795,11 +826,11 @@ fn builtin(c: &Cursor, name: &str, args: &[Val], pos: Pos) -> Result<Val> {
         "str" => {
             arity(3)?;
             let (v, w, p) = (float(&args[0])?, float(&args[1])?, float(&args[2])?);
-            Ok(Val::Str(format_float(v, w, p)))
+            Ok(Val::Str(format_float(c, v, w, p, pos)?))
         }
         "vstr" => {
             arity(5)?;
-            let (k, v) = (float(&args[0])? as usize, &args[1]);
+            let (k, v) = ((float(&args[0])? as usize).min(5), &args[1]);
             let sep = string(&args[2])?;
             let (w, p) = (float(&args[3])?, float(&args[4])?);
             let comps = match v {
@@ -807,11 +838,11 @@ fn builtin(c: &Cursor, name: &str, args: &[Val], pos: Pos) -> Result<Val> {
                 Val::Float(f) => vec![*f; k],
                 Val::Str(_) => return c.err(pos, "`vstr` takes a vector"),
             };
-            let parts: Vec<String> = comps
+            let parts = comps
                 .iter()
                 .take(k)
-                .map(|&x| format_float(x, w, p))
-                .collect();
+                .map(|&x| format_float(c, x, w, p, pos))
+                .collect::<Result<Vec<String>>>()?;
             Ok(Val::Str(parts.join(&sep)))
         }
         "concat" => {
@@ -851,7 +882,8 @@ fn builtin(c: &Cursor, name: &str, args: &[Val], pos: Pos) -> Result<Val> {
             let s: Vec<char> = string(&args[0])?.chars().collect();
             let (start, len) = (float(&args[1])?, float(&args[2])?);
             // 1-based, as in POV-Ray.
-            if start < 1.0 || len < 0.0 || (start as usize - 1 + len as usize) > s.len() {
+            let inside = start >= 1.0 && len >= 0.0 && start + len <= s.len() as f64 + 1.0;
+            if !inside {
                 return c.err(
                     pos,
                     format!(
@@ -898,20 +930,26 @@ fn builtin(c: &Cursor, name: &str, args: &[Val], pos: Pos) -> Result<Val> {
 }
 
 /// `str(v, w, p)`: at least `|w|` wide (zero-padded when w < 0), `p`
-/// decimals (p < 0: as many as needed).
-fn format_float(v: f64, w: f64, p: f64) -> String {
-    let s = if p < 0.0 {
+/// decimals (p < 0: as many as needed); both at most 1000.
+fn format_float(c: &Cursor, v: f64, w: f64, p: f64, pos: Pos) -> Result<String> {
+    if !(w.abs() <= 1000.0 && p <= 1000.0) {
+        return c.err(
+            pos,
+            format!("`str` with width {w} and precision {p}: each must be at most 1000"),
+        );
+    }
+    let s = if p < 0.0 || p.is_nan() {
         format!("{v}")
     } else {
         format!("{v:.*}", p as usize)
     };
     let width = w.abs() as usize;
-    if s.len() >= width {
+    Ok(if s.len() >= width {
         s
     } else if w < 0.0 {
         let (sign, digits) = s.strip_prefix('-').map_or(("", s.as_str()), |d| ("-", d));
         format!("{sign}{}{digits}", "0".repeat(width - s.len()))
     } else {
         format!("{}{s}", " ".repeat(width - s.len()))
-    }
+    })
 }

@@ -134,7 +134,7 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
             let (tok, npos) = c.next();
             match tok {
                 Tok::Ident(w) if is_object(&w) || is_unsupported_object(&w) => object(c, &w, npos)?,
-                Tok::Ident(w) => match c.lookup(&w).cloned() {
+                Tok::Ident(w) => match c.lookup(&w).map(shallow) {
                     Some(Declared::Object(o)) => {
                         // Shared, not copied: instancing.
                         Node::Transform {
@@ -142,16 +142,13 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
                             child: o,
                         }
                     }
-                    Some(Declared::Array(a)) => {
-                        let i = c.array_index(&a.dims, &w)?;
-                        match &a.items[i] {
-                            Some(Declared::Object(o)) => Node::Transform {
-                                transform: Transform::default(),
-                                child: o.clone(),
-                            },
-                            _ => return c.err(npos, format!("`{w}[..]` is not an object")),
-                        }
-                    }
+                    Some(Declared::Array(_)) => match &c.array_element(&w)? {
+                        Some(Declared::Object(o)) => Node::Transform {
+                            transform: Transform::default(),
+                            child: o.clone(),
+                        },
+                        _ => return c.err(npos, format!("`{w}[..]` is not an object")),
+                    },
                     Some(d @ Declared::Unsupported { .. }) => {
                         return c.err(npos, unsupported_use(c, &w, &d))
                     }
@@ -215,6 +212,18 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
     c.punct('}')?;
     let node = if open { opened(node) } else { node };
     Ok(finish_object(c, node, mods))
+}
+
+/// A copy of `d`, but an array only as an empty stand-in (its elements
+/// are read one by one).
+fn shallow(d: &Declared) -> Declared {
+    match d {
+        Declared::Array(_) => Declared::Array(Box::new(super::values::ArrayVal {
+            dims: Vec::new(),
+            items: Vec::new(),
+        })),
+        d => d.clone(),
+    }
 }
 
 /// Why a declared name outside the subset cannot be used.

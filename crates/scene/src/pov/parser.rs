@@ -43,6 +43,8 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
     let mirror = DAffine3::from_scale(DVec3::new(1.0, 1.0, -1.0));
     let (root, camera, lights) = if left_handed {
         let m = |p: DVec3| mirror.transform_point3(p);
+        let mut root = root;
+        super::state::place_patterns(&mut s, &mut root, &mirror);
         (
             transformed(root, &mirror),
             Camera {
@@ -110,6 +112,8 @@ fn statements(c: &mut Cursor) -> Result<()> {
                         c.punct('}')?;
                     }
                     "global_settings" => global_settings(c)?,
+                    // POV-Ray 3.1's `default { ... }`, without the `#`.
+                    "default" => super::texture::default_directive(c)?,
                     "sky_sphere" | "fog" | "rainbow" | "media" | "atmosphere" | "photons"
                     | "radiosity" => {
                         c.warn(

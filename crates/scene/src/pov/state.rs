@@ -29,7 +29,6 @@ pub(crate) struct State {
 }
 
 /// What follows an object's own arguments: transforms, texture, inverse.
-#[derive(Default)]
 pub(crate) struct Mods {
     pub transform: Option<DAffine3>,
     pub texture: TexSpec,
@@ -37,6 +36,21 @@ pub(crate) struct Mods {
     pub inverse: bool,
     /// `bounded_by` and `clipped_by` objects: the object is cut to them.
     pub clip: Vec<Node>,
+    /// The transforms after the texture: a pattern moves with these only.
+    pub since_texture: DAffine3,
+}
+
+impl Default for Mods {
+    fn default() -> Self {
+        Mods {
+            transform: None,
+            texture: TexSpec::default(),
+            texture_name: None,
+            inverse: false,
+            clip: Vec::new(),
+            since_texture: DAffine3::IDENTITY,
+        }
+    }
 }
 
 /// Modifiers that change only how an object looks and are left out, with
@@ -55,6 +69,7 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
         Some("translate" | "rotate" | "scale" | "matrix" | "transform") => {
             let t = transform(c)?;
             m.transform = Some(t * m.transform.unwrap_or(DAffine3::IDENTITY));
+            m.since_texture = t * m.since_texture;
         }
         Some("bounded_by" | "clipped_by") => {
             c.next();
@@ -76,6 +91,11 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
                 let o = super::objects::object(c, &w, p)?;
                 m.clip.push(o);
             }
+        }
+        Some("sturm") => {
+            // The root solver is ours to choose.
+            c.next();
+            c.optional_bool()?;
         }
         Some("no_shadow" | "no_image" | "no_reflection" | "double_illuminate" | "hollow") => {
             // Shadows and visibility flags are not modelled; hollow only
@@ -138,11 +158,13 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
             let (t, n) = texture_body(c)?;
             m.texture = t;
             m.texture_name = n;
+            m.since_texture = DAffine3::IDENTITY;
         }
         Some("pigment") => {
             c.next();
             m.texture.pigment = Some(pigment_body(c)?);
             m.texture_name = None;
+            m.since_texture = DAffine3::IDENTITY;
         }
         Some("finish") => {
             c.next();
@@ -162,8 +184,21 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
 /// Applies the modifiers: texture to leaves without one, then the cut
 /// by `clipped_by`/`bounded_by`, inverse, then the transform.
 pub(crate) fn finish_object(c: &mut Cursor, mut node: Node, mods: Mods) -> Node {
+    // Patterns of the parts move with the whole object's transform; this
+    // object's own pattern with the transforms after its texture.
+    if let Some(t) = &mods.transform {
+        place_patterns(&mut c.s, &mut node, t);
+    }
     if !mods.texture.is_empty() {
-        let name = material_name(&mut c.s, &mods.texture, mods.texture_name.as_deref());
+        let mut tex = mods.texture.clone();
+        let mut declared = mods.texture_name.as_deref();
+        if let Some(super::values::PigmentSpec::Pattern(p)) = &mut tex.pigment {
+            if mods.since_texture != DAffine3::IDENTITY {
+                p.to_pattern *= mods.since_texture.inverse();
+                declared = None;
+            }
+        }
+        let name = material_name(&mut c.s, &tex, declared);
         fill_material(&mut node, &name);
     }
     if !mods.clip.is_empty() {
@@ -219,6 +254,53 @@ pub(crate) fn material_name(s: &mut State, t: &TexSpec, declared: Option<&str>) 
     let name = format!("texture{}", s.materials.len() + 1);
     s.materials.push((name.clone(), m));
     name
+}
+
+/// Moves the patterns of `node`'s materials by `t` (the map from the
+/// node's space to its parent's): their leaves get materials whose
+/// pattern is placed so. Shared subtrees with patterns are copied.
+pub(crate) fn place_patterns(s: &mut State, node: &mut Node, t: &DAffine3) {
+    if !s.materials.iter().any(|(_, m)| m.pigment.is_some()) {
+        return;
+    }
+    let inv = t.inverse();
+    let mut rename = |s: &mut State, name: &mut Option<String>| {
+        let Some(n) = name.as_deref() else { return };
+        let Some((_, m)) = s.materials.iter().find(|(k, _)| k == n) else {
+            return;
+        };
+        let Some(p) = &m.pigment else { return };
+        let mut moved = m.clone();
+        let mut q = p.clone();
+        q.to_pattern *= inv;
+        moved.pigment = Some(q);
+        let existing = s
+            .materials
+            .iter()
+            .find(|(_, e)| *e == moved)
+            .map(|(k, _)| k.clone());
+        *name = Some(existing.unwrap_or_else(|| {
+            let k = format!("texture{}", s.materials.len() + 1);
+            s.materials.push((k.clone(), moved));
+            k
+        }));
+    };
+    fn walk(s: &mut State, n: &mut Node, f: &mut dyn FnMut(&mut State, &mut Option<String>)) {
+        match n {
+            Node::Primitive(p) => f(s, &mut p.material),
+            Node::Shape(l) => f(s, &mut l.material),
+            Node::Blend { children }
+            | Node::Union { children }
+            | Node::Intersection { children }
+            | Node::Difference { children }
+            | Node::SmoothUnion { children, .. } => children.iter_mut().for_each(|c| walk(s, c, f)),
+            Node::Complement { child } => walk(s, child, f),
+            Node::Transform { child, .. } | Node::Warp { child, .. } => {
+                walk(s, Arc::make_mut(child), f)
+            }
+        }
+    }
+    walk(s, node, &mut rename);
 }
 
 /// Gives `name` to every leaf that has no material yet.

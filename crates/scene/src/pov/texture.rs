@@ -4,8 +4,9 @@ use super::cursor::{Cursor, Result};
 use super::expr::is_colour_word;
 use super::lexer::Tok;
 use super::transform::is_transform;
-use super::values::{Declared, FinishSpec, TexSpec, Val};
-use glam::DVec3;
+use super::values::{Declared, FinishSpec, PigmentSpec, TexSpec, Val};
+use blobtree_trace::{Pattern, Pigment, Wave};
+use glam::{DAffine3, DVec3};
 
 /// A colour: red, green, blue (filter and transmit are read; transparency
 /// is left out with a warning).
@@ -35,15 +36,77 @@ fn starts_colour(c: &mut Cursor) -> bool {
     }
 }
 
-pub(crate) fn pigment_body(c: &mut Cursor) -> Result<DVec3> {
+/// Patterns outside the subset: the pigment becomes its colour map's mean,
+/// with a warning (they change only how the surface looks).
+fn is_other_pattern(w: &str) -> bool {
+    matches!(
+        w,
+        "agate"
+            | "bozo"
+            | "spotted"
+            | "granite"
+            | "radial"
+            | "ripples"
+            | "waves"
+            | "wrinkles"
+            | "bumps"
+            | "dents"
+            | "crackle"
+            | "spiral1"
+            | "spiral2"
+            | "hexagon"
+            | "brick"
+            | "mandel"
+            | "julia"
+            | "quilted"
+            | "cells"
+            | "planar"
+            | "spherical"
+            | "cylindrical"
+            | "boxed"
+            | "facets"
+            | "tiling"
+            | "pavement"
+            | "square"
+            | "triangular"
+            | "cubic"
+            | "magnet"
+            | "average"
+            | "slope"
+            | "aoi"
+            | "function"
+            | "pigment_pattern"
+            | "object"
+    )
+}
+
+/// POV-Ray's default colour maps of the patterns read here.
+fn default_map(pattern: &Pattern) -> Vec<(f64, DVec3)> {
+    let rgb = |r, g, b| DVec3::new(r, g, b);
+    match pattern {
+        Pattern::Checker => vec![(0.0, rgb(0.0, 0.0, 1.0)), (1.0, rgb(0.0, 1.0, 0.0))],
+        Pattern::Marble => vec![
+            (0.0, rgb(0.9, 0.8, 0.8)),
+            (0.9, rgb(0.9, 0.08, 0.08)),
+            (0.9, rgb(0.0, 0.0, 0.0)),
+        ],
+        Pattern::Wood => vec![
+            (0.6, rgb(0.666, 0.312, 0.2)),
+            (0.6, rgb(0.4, 0.1333, 0.066)),
+        ],
+        _ => vec![(0.0, DVec3::ZERO), (1.0, DVec3::ONE)],
+    }
+}
+
+pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
     c.punct('{')?;
     let pos = c.pos();
-    let mut v = None;
+    let mut base: Option<PigmentSpec> = None;
     if let Some(w) = c.word() {
         match c.lookup(&w).cloned() {
             Some(Declared::Pigment(p)) => {
                 c.next();
-                v = Some(p);
+                base = Some(p);
             }
             Some(d @ Declared::Unsupported { .. }) => {
                 return c.err(pos, super::objects::unsupported_use(c, &w, &d))
@@ -51,31 +114,245 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<DVec3> {
             _ => {}
         }
     }
-    if v.is_none() {
-        if !starts_colour(c) {
-            return match c.word() {
-                Some(w) => c.err(
-                    pos,
-                    format!(
-                        "the pigment `{w}` is not in the supported POV-Ray subset (a plain colour)"
+    // The pattern and its map, if any.
+    let mut pattern: Option<Pattern> = None;
+    let mut other: Option<String> = None;
+    let mut list: Vec<DVec3> = Vec::new();
+    if base.is_none() {
+        match c.word().as_deref() {
+            Some("checker") => {
+                c.next();
+                pattern = Some(Pattern::Checker);
+                // Up to two colours follow.
+                while list.len() < 2 && starts_colour(c) {
+                    list.push(colour(c)?);
+                    c.comma();
+                }
+            }
+            Some("gradient") => {
+                c.next();
+                let d = c.vector()?;
+                if d.length() == 0.0 {
+                    return c.err(pos, "a gradient needs a non-zero direction");
+                }
+                pattern = Some(Pattern::Gradient {
+                    direction: d.normalize(),
+                });
+            }
+            Some("onion") => {
+                c.next();
+                pattern = Some(Pattern::Onion);
+            }
+            Some("wood") => {
+                c.next();
+                pattern = Some(Pattern::Wood);
+            }
+            Some("marble") => {
+                c.next();
+                pattern = Some(Pattern::Marble);
+            }
+            Some("leopard") => {
+                c.next();
+                pattern = Some(Pattern::Leopard);
+            }
+            Some(w) if is_other_pattern(w) => {
+                let w = w.to_string();
+                c.next();
+                // Arguments some of them take.
+                match w.as_str() {
+                    "brick" | "hexagon" => {
+                        while starts_colour(c) {
+                            list.push(colour(c)?);
+                            c.comma();
+                        }
+                    }
+                    "mandel" | "julia" | "tiling" | "pavement" | "magnet" => {
+                        if w == "julia" {
+                            c.vector_n(2)?;
+                            c.comma();
+                        }
+                        c.float()?;
+                    }
+                    "slope" => {
+                        c.vector()?;
+                    }
+                    "function" | "pigment_pattern" | "object" | "average" if c.is_punct('{') => {
+                        c.skip_block()?;
+                    }
+                    _ => {}
+                }
+                other = Some(w);
+            }
+            _ => {}
+        }
+        if pattern.is_none() && other.is_none() {
+            if !starts_colour(c) {
+                return match c.word() {
+                    Some(w) => c.err(
+                        pos,
+                        format!("the pigment `{w}` is not in the supported POV-Ray subset (a colour or the patterns checker, gradient, onion, wood, marble, leopard)"),
                     ),
-                ),
-                None => c.expected("a colour"),
-            };
+                    None => c.expected("a colour or a pattern"),
+                };
+            }
+            base = Some(PigmentSpec::Plain(colour(c)?));
         }
-        v = Some(colour(c)?);
     }
-    // A plain colour ignores transforms; `quick_color` is for previews.
+    let mut map: Option<Vec<(f64, DVec3)>> = None;
+    let mut place = DAffine3::IDENTITY;
+    let (mut frequency, mut phase, mut wave) = (1.0, 0.0, None);
     while !c.eat_punct('}') {
-        if c.ident().is_some_and(is_transform) {
-            super::transform::transform(c)?;
-        } else if c.eat_ident("quick_color") || c.eat_ident("quick_colour") {
-            colour(c)?;
-        } else {
-            return c.expected("`}` after the pigment's colour");
+        let ipos = c.pos();
+        let Some(w) = c.word() else {
+            return c.expected("a pigment item or `}`");
+        };
+        match w.as_str() {
+            _ if is_transform(&w) => place = super::transform::transform(c)? * place,
+            "color_map" | "colour_map" => {
+                c.next();
+                map = Some(colour_map(c)?);
+            }
+            "quick_color" | "quick_colour" => {
+                c.next();
+                colour(c)?;
+            }
+            "frequency" => {
+                c.next();
+                frequency = c.float()?;
+            }
+            "phase" => {
+                c.next();
+                phase = c.float()?;
+            }
+            "ramp_wave" | "triangle_wave" | "sine_wave" | "scallop_wave" | "cubic_wave" => {
+                c.next();
+                wave = Some(match w.as_str() {
+                    "ramp_wave" => Wave::Ramp,
+                    "triangle_wave" => Wave::Triangle,
+                    "sine_wave" => Wave::Sine,
+                    "scallop_wave" => Wave::Scallop,
+                    _ => Wave::Cubic,
+                });
+            }
+            "poly_wave" => {
+                c.next();
+                let e = if matches!(c.peek(), Tok::Number(_) | Tok::Punct('(')) {
+                    c.float()?
+                } else {
+                    1.0
+                };
+                wave = Some(Wave::Poly(e));
+            }
+            "turbulence" | "octaves" | "omega" | "lambda" | "noise_generator" => {
+                c.next();
+                if w == "turbulence" {
+                    c.vector()?;
+                    c.warn(
+                        ipos,
+                        "`turbulence` is left out: the pattern is not disturbed",
+                    );
+                } else {
+                    c.float()?;
+                }
+            }
+            "warp" => {
+                c.next();
+                c.warn(ipos, "`warp` is left out: the pattern is not disturbed");
+                c.skip_block()?;
+            }
+            "pigment_map" | "colour_map_name" => {
+                c.next();
+                c.warn(ipos, format!("`{w}` is left out"));
+                c.skip_block()?;
+            }
+            _ => return c.expected("a pigment item or `}`"),
         }
     }
-    Ok(v.expect("read above"))
+    if let Some(w) = other {
+        let m = map.unwrap_or_else(|| {
+            if list.is_empty() {
+                vec![(0.0, DVec3::splat(0.5))]
+            } else {
+                list.iter().map(|&col| (0.0, col)).collect()
+            }
+        });
+        let mean = m.iter().map(|e| e.1).sum::<DVec3>() / m.len().max(1) as f64;
+        c.warn(
+            pos,
+            format!("the pattern `{w}` is left out: the pigment is its colour map's mean"),
+        );
+        return Ok(PigmentSpec::Plain(mean));
+    }
+    let Some(pattern) = pattern else {
+        // A plain or declared pigment; a pattern one takes the transforms.
+        return Ok(match base.expect("read above") {
+            PigmentSpec::Pattern(mut p) => {
+                p.to_pattern *= place.inverse();
+                PigmentSpec::Pattern(p)
+            }
+            plain => plain,
+        });
+    };
+    let map = match (&pattern, map) {
+        (Pattern::Checker, _) if !list.is_empty() => {
+            let second = list.get(1).copied().unwrap_or(DVec3::new(0.0, 1.0, 0.0));
+            vec![(0.0, list[0]), (1.0, second)]
+        }
+        (_, Some(m)) => m,
+        (p, None) => default_map(p),
+    };
+    let wave = wave.unwrap_or(match pattern {
+        Pattern::Wood | Pattern::Marble => Wave::Triangle,
+        _ => Wave::Ramp,
+    });
+    Ok(PigmentSpec::Pattern(Box::new(Pigment {
+        pattern,
+        map,
+        to_pattern: place.inverse(),
+        frequency,
+        phase,
+        wave,
+    })))
+}
+
+/// `{ [v colour] ... }`, the old `[v1 v2 colour1 colour2]` form, or a
+/// declared map.
+pub(crate) fn colour_map(c: &mut Cursor) -> Result<Vec<(f64, DVec3)>> {
+    c.punct('{')?;
+    let mut m: Vec<(f64, DVec3)> = Vec::new();
+    if let Some(w) = c.word() {
+        if let Some(Declared::ColourMap(d)) = c.lookup(&w) {
+            m = d.clone();
+            c.next();
+        }
+    }
+    while !c.eat_punct('}') {
+        let pos = c.pos();
+        c.punct('[')?;
+        let v = c.float()?;
+        c.comma();
+        if matches!(c.peek(), Tok::Number(_)) {
+            let v2 = c.float()?;
+            c.comma();
+            let a = colour(c)?;
+            c.comma();
+            let b = colour(c)?;
+            m.push((v, a));
+            m.push((v2, b));
+        } else {
+            m.push((v, colour(c)?));
+        }
+        c.punct(']')?;
+        if m.len() > 256 {
+            return c.err(pos, "a colour map has at most 256 entries");
+        }
+    }
+    if m.is_empty() {
+        return c.expected("`[` and a colour map entry");
+    }
+    // Entries in increasing value, as POV-Ray requires.
+    m.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(m)
 }
 
 pub(crate) fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {
@@ -196,7 +473,20 @@ pub(crate) fn texture_body(c: &mut Cursor) -> Result<(TexSpec, Option<String>)> 
     let mut t = TexSpec::default();
     let mut name = None;
     if let Some(w) = c.word() {
-        match c.lookup(&w).cloned() {
+        let mut found = match c.lookup(&w) {
+            Some(Declared::Array(_)) => None,
+            d => d.cloned(),
+        };
+        if let Some(Declared::Array(_)) = c.lookup(&w) {
+            // An element of an array of textures.
+            c.next();
+            found = c.array_element(&w)?;
+            match found {
+                Some(Declared::Texture(..)) => c.unread(Tok::Ident(w.clone())),
+                _ => return c.err_here(format!("`{w}[..]` is not a texture")),
+            }
+        }
+        match found {
             Some(Declared::Texture(d, n)) => {
                 t = d;
                 name = n;

@@ -58,7 +58,9 @@ pub(crate) struct ArrayVal {
 pub(crate) enum Declared {
     Value(Val),
     Texture(TexSpec, Option<String>),
-    Pigment(DVec3),
+    Pigment(PigmentSpec),
+    /// A `color_map`: `(value, colour)` entries.
+    ColourMap(Vec<(f64, DVec3)>),
     Finish(FinishSpec),
     Object(Arc<Node>),
     Transform(DAffine3),
@@ -80,6 +82,7 @@ impl Declared {
             Declared::Value(v) => v.kind(),
             Declared::Texture(..) => "texture",
             Declared::Pigment(_) => "pigment",
+            Declared::ColourMap(_) => "colour map",
             Declared::Finish(_) => "finish",
             Declared::Object(_) => "object",
             Declared::Transform(_) => "transform",
@@ -112,10 +115,27 @@ impl FinishSpec {
     }
 }
 
+/// A pigment: a plain colour or a pattern.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum PigmentSpec {
+    Plain(DVec3),
+    Pattern(Box<blobtree_trace::Pigment>),
+}
+
+impl PigmentSpec {
+    /// The colour of consumers without positions.
+    pub(crate) fn colour(&self) -> DVec3 {
+        match self {
+            PigmentSpec::Plain(c) => *c,
+            PigmentSpec::Pattern(p) => p.mean(),
+        }
+    }
+}
+
 /// A texture: a pigment colour and a finish, unset parts default.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct TexSpec {
-    pub(crate) pigment: Option<DVec3>,
+    pub(crate) pigment: Option<PigmentSpec>,
     pub(crate) finish: FinishSpec,
 }
 
@@ -132,14 +152,18 @@ impl TexSpec {
         let mut f = default.finish.clone();
         f.merge(&self.finish);
         let f = &f;
-        let pigment = self.pigment.or(default.pigment);
+        let pigment = self.pigment.as_ref().or(default.pigment.as_ref());
         let (specular, shininess) = match (f.specular, f.phong) {
             (Some(s), _) if s > 0.0 => (s, 1.0 / f.roughness.unwrap_or(0.05)),
             (_, Some(p)) if p > 0.0 => (p, 4.0 * f.phong_size.unwrap_or(40.0)),
             _ => (0.0, 20.0),
         };
         blobtree_trace::Material {
-            color: pigment.unwrap_or(DVec3::ZERO),
+            color: pigment.map_or(DVec3::ZERO, PigmentSpec::colour),
+            pigment: match pigment {
+                Some(PigmentSpec::Pattern(p)) => Some(p.clone()),
+                _ => None,
+            },
             ambient: f.ambient.unwrap_or(0.1),
             diffuse: f.diffuse.unwrap_or(0.6),
             specular,
