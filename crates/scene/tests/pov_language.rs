@@ -342,13 +342,13 @@ fn polynomials_use_povray_term_order() {
 
 #[test]
 fn unsupported_declarations_fail_only_when_used() {
-    let body = "#declare T = texture { pigment { checker rgb 1 rgb 0 } }\n#declare N = normal { bumps 0.5 }\nsphere { 0, 1 }";
+    let body = "#declare T = texture { pigment { image_map { png \"x.png\" } } }\n#declare N = normal { bumps 0.5 }\nsphere { 0, 1 }";
     assert_eq!(radii(body).len(), 1);
     let e = err(
-        "#declare T = texture { pigment { checker rgb 1 rgb 0 } }\nsphere { 0, 1 texture { T } }",
+        "#declare T = texture { pigment { image_map { png \"x.png\" } } }\nsphere { 0, 1 texture { T } }",
     );
     assert!(
-        e.contains("t.pov:4:25: `T` cannot be used: its texture (declared at t.pov:3:14) is outside the supported subset: the pigment `checker` is not in the supported POV-Ray subset"),
+        e.contains("t.pov:4:25: `T` cannot be used: its texture (declared at t.pov:3:14) is outside the supported subset: the pigment `image_map` is not in the supported POV-Ray subset"),
         "{e}"
     );
 }
@@ -616,4 +616,26 @@ fn pattern_pigments_move_with_their_objects() {
     assert!(got.messages[0]
         .message
         .contains("the pattern `granite` is left out"));
+}
+
+/// POV-Ray shows an object's surface from inside it: a plane whose
+/// half-space holds the camera becomes its complement, so that it does
+/// not swallow the scene (objects not holding the camera stay as they are).
+#[test]
+fn objects_holding_the_camera_are_seen_from_inside() {
+    let s = ok("plane { z, 10 }\nsphere { 0, 1 }\nbox { <-20, -20, -20>, <20, 20, 20> }");
+    let Node::Union { children } = &s.tree else {
+        panic!("{:?}", s.tree)
+    };
+    assert!(matches!(&children[0], Node::Complement { .. }));
+    assert!(matches!(&children[1], Node::Shape(_)));
+    assert!(matches!(&children[2], Node::Complement { .. }));
+    // From the camera the sphere is the first thing straight ahead.
+    let tracer = blobtree_trace::Tracer::new(&s.blob_tree()).unwrap();
+    let ray = blobtree_field::Ray {
+        origin: s.camera.position,
+        dir: glam::DVec3::Z,
+    };
+    let hit = tracer.first_hit(&ray, 0.0, f64::INFINITY).unwrap();
+    assert!((hit.t - 4.0).abs() < 1e-6, "{}", hit.t);
 }

@@ -32,6 +32,25 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
     let Some((cam, cam_pos)) = s.camera.take() else {
         return c.err_here("the scene has no camera: expected `camera { ... }`");
     };
+    // POV-Ray shows each object's surface even from inside it (a room, a
+    // sky, a mirror plane whose half-space holds the camera); as a solid
+    // such an object would hide everything in it. Seen from inside, it is
+    // its complement: the same surface, and the rest of the scene outside.
+    let eye = cam.resolve().0.position;
+    let iso = s.iso.unwrap_or(0.5);
+    for o in &mut s.objects {
+        let tree = blobtree_field::BlobTree {
+            root: o.clone(),
+            iso,
+        };
+        let inside = blobtree_field::Field::compile(&tree).is_ok_and(|f| f.value(eye) > iso);
+        if inside {
+            let node = std::mem::replace(o, Node::Union { children: vec![] });
+            *o = Node::Complement {
+                child: Box::new(node),
+            };
+        }
+    }
     let root = match s.objects.len() {
         0 => return c.err_here("the scene has no objects"),
         1 => s.objects.pop().expect("one object"),
