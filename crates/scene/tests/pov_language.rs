@@ -639,3 +639,26 @@ fn objects_holding_the_camera_are_seen_from_inside() {
     let hit = tracer.first_hit(&ray, 0.0, f64::INFINITY).unwrap();
     assert!((hit.t - 4.0).abs() < 1e-6, "{}", hit.t);
 }
+
+#[test]
+fn the_view_comes_from_right_and_up() {
+    let cam = |c: &str| {
+        parse_pov_with(
+            &format!("camera {{ {c} }}\nsphere {{ 0, 1 }}"),
+            "t.pov",
+            &PovOptions::default(),
+        )
+        .unwrap()
+        .scene
+        .camera
+    };
+    let c = cam("location <0, 0, -5> look_at 0 right x * 2 up y");
+    assert_eq!(c.aspect, Some(2.0));
+    assert_eq!(c.orthographic, None);
+    let c = cam("orthographic location <0, 0, -5> look_at 0 right x * 4 up y * 3");
+    assert_eq!(c.orthographic, Some(4.0));
+    assert!((c.aspect.unwrap() - 4.0 / 3.0).abs() < 1e-12);
+    // With an angle, the width frames the look-at point.
+    let c = cam("orthographic location <0, 0, -5> look_at 0 angle 90");
+    assert!((c.orthographic.unwrap() - 10.0).abs() < 1e-9);
+}

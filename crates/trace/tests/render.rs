@@ -72,6 +72,7 @@ fn molecule() -> (BlobTree, Shading) {
             look_at: DVec3::new(0.0, -0.3, 0.0),
             up: DVec3::Y,
             fov: 60.0,
+            ..Camera::default()
         },
         lights: vec![
             Light::Point {

@@ -176,6 +176,7 @@ pub fn forest(count: usize, flat: bool) -> Scene {
             look_at: DVec3::new(c.x * 0.1, 1.0, extent.max.z - 12.0),
             up: DVec3::Y,
             fov: 70.0,
+            ..Camera::default()
         },
         lights: vec![
             Light::Directional {

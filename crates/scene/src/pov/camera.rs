@@ -16,6 +16,7 @@ pub(crate) struct CameraSpec {
     sky: Option<DVec3>,
     direction: Option<DVec3>,
     angle: Option<f64>,
+    orthographic: bool,
 }
 
 /// `global_settings`: gamma and trace depth change nothing here; the
@@ -107,12 +108,22 @@ impl CameraSpec {
             }
         };
         let look_at = self.look_at.unwrap_or(location + direction);
+        // The view's shape is |right| : |up|, as POV-Ray frames it.
+        let aspect = (up.length() > 0.0).then(|| right.length() / up.length());
+        // An orthographic view is |right| wide, or as wide as the angle
+        // frames the look-at point.
+        let orthographic = self.orthographic.then(|| match self.angle {
+            Some(a) => 2.0 * (look_at - location).length() * (0.5 * a.to_radians()).tan(),
+            None => right.length(),
+        });
         (
             Camera {
                 position: location,
                 look_at,
                 up: self.sky.unwrap_or(DVec3::Y),
                 fov,
+                aspect,
+                orthographic,
             },
             left_handed,
         )
@@ -129,7 +140,8 @@ pub(crate) fn camera(c: &mut Cursor) -> Result<CameraSpec> {
         };
         c.next();
         match w.as_str() {
-            "perspective" => {}
+            "perspective" => s.orthographic = false,
+            "orthographic" => s.orthographic = true,
             "location" => s.location = Some(c.vector()?),
             "look_at" => s.look_at = Some(c.vector()?),
             "right" => s.right = Some(c.vector()?),

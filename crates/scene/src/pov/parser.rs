@@ -70,7 +70,7 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
                 position: m(camera.position),
                 look_at: m(camera.look_at),
                 up: m(camera.up),
-                fov: camera.fov,
+                ..camera
             },
             s.lights
                 .iter()
