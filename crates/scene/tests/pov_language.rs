@@ -662,3 +662,26 @@ fn the_view_comes_from_right_and_up() {
     let c = cam("orthographic location <0, 0, -5> look_at 0 angle 90");
     assert!((c.orthographic.unwrap() - 10.0).abs() < 1e-9);
 }
+
+/// A declaration's warnings count where it is used: include files declare
+/// far more than a scene uses.
+#[test]
+fn warnings_of_declarations_come_with_their_use() {
+    let warnings = |body: &str| -> Vec<(usize, String)> {
+        import(body, &PovOptions::default())
+            .unwrap()
+            .messages
+            .into_iter()
+            .filter(|m| m.warning)
+            .map(|m| (m.line, m.message))
+            .collect()
+    };
+    let decl = "#declare T = texture { pigment { bozo } }\n";
+    assert!(warnings(&format!("{decl}sphere {{ 0, 1 }}")).is_empty());
+    let w = warnings(&format!("{decl}sphere {{ 0, 1 texture {{ T }} }}"));
+    assert_eq!(w.len(), 1);
+    assert!(
+        w[0].1.contains("the pattern `bozo` is left out") && w[0].0 == 3,
+        "{w:?}"
+    );
+}

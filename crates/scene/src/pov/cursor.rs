@@ -110,6 +110,8 @@ pub(crate) struct Cursor {
     /// Include directives run so far.
     pub includes: usize,
     pub notes: Vec<Note>,
+    /// Warnings met inside a declaration, given when the name is used.
+    pub deferred: HashMap<String, Vec<Note>>,
     /// The scene so far.
     pub s: State,
     /// Expression factors open around the one being read.
@@ -147,6 +149,7 @@ impl Cursor {
             iterations: 0,
             includes: 0,
             notes: Vec::new(),
+            deferred: HashMap::new(),
             s: State::default(),
             depth: 0,
             in_vector: 0,
@@ -469,6 +472,13 @@ impl Cursor {
     pub fn expected<T>(&mut self, what: &str) -> Result<T> {
         let found = self.peek().describe();
         self.err_here(format!("expected {what}, found {found}"))
+    }
+
+    /// `name` is used: the warnings its declaration met count now (once).
+    pub fn used(&mut self, name: &str) {
+        if let Some(n) = self.deferred.remove(name) {
+            self.notes.extend(n);
+        }
     }
 
     pub fn warn(&mut self, pos: Pos, message: impl Into<String>) {

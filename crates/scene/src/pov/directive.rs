@@ -524,8 +524,19 @@ impl Cursor {
             return Ok(());
         }
         self.punct('=')?;
+        // Warnings of a declaration count only where it is used: include
+        // files declare far more than a scene uses.
+        let before = self.notes.len();
         let v = self.rvalue(Some(&name))?;
         self.raw_eat(';');
+        let warnings: Vec<_> = self.notes.drain(before..).collect();
+        let (warnings, debug): (Vec<_>, Vec<_>) = warnings.into_iter().partition(|n| n.warning);
+        self.notes.extend(debug);
+        if warnings.is_empty() {
+            self.deferred.remove(&name);
+        } else {
+            self.deferred.insert(name.clone(), warnings);
+        }
         self.declare(name, v, local);
         Ok(())
     }

@@ -136,6 +136,7 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
                 Tok::Ident(w) if is_object(&w) || is_unsupported_object(&w) => object(c, &w, npos)?,
                 Tok::Ident(w) => match c.lookup(&w).map(shallow) {
                     Some(Declared::Object(o)) => {
+                        c.used(&w);
                         // Shared, not copied: instancing.
                         Node::Transform {
                             transform: Transform::default(),

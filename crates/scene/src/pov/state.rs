@@ -134,6 +134,7 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
                             m.texture = t.clone();
                             m.texture_name = n.clone();
                             c.next();
+                            c.used(&w);
                         }
                         _ => return c.expected("`texture`, `interior` or `}` in a material"),
                     }

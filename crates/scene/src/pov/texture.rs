@@ -106,6 +106,7 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
         match c.lookup(&w).cloned() {
             Some(Declared::Pigment(p)) => {
                 c.next();
+                c.used(&w);
                 base = Some(p);
             }
             Some(d @ Declared::Unsupported { .. }) => {
@@ -363,6 +364,7 @@ pub(crate) fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {
             Some(Declared::Finish(d)) => {
                 f = d;
                 c.next();
+                c.used(&w);
             }
             Some(d @ Declared::Unsupported { .. }) => {
                 return c.err_here(super::objects::unsupported_use(c, &w, &d))
@@ -491,6 +493,7 @@ pub(crate) fn texture_body(c: &mut Cursor) -> Result<(TexSpec, Option<String>)> 
                 t = d;
                 name = n;
                 c.next();
+                c.used(&w);
             }
             Some(d @ Declared::Unsupported { .. }) => {
                 return c.err_here(super::objects::unsupported_use(c, &w, &d))
