@@ -685,3 +685,24 @@ fn warnings_of_declarations_come_with_their_use() {
         "{w:?}"
     );
 }
+
+/// `assumed_gamma 2.2`: colours, light colours, the background and ambient
+/// are decoded with the gamma, as POV-Ray 3.7 shades them (its picture of
+/// `rgb 0.5` on that setting is 55/255 = 0.5^2.2 in linear output).
+#[test]
+fn assumed_gamma_decodes_colours() {
+    let s = ok("global_settings { assumed_gamma 2.2 }\nbackground { rgb 0.5 }\nlight_source { <0, 0, -10> rgb 0.5 }\nsphere { 0, 1 pigment { rgb <0.5, 0.25, 1> } finish { ambient 0.4 } }");
+    let g = |v: f64| v.powf(2.2);
+    assert!((s.background.x - g(0.5)).abs() < 1e-12);
+    let blobtree_trace::Light::Point { color, .. } = &s.lights[0] else {
+        panic!()
+    };
+    assert!((color.x - g(0.5)).abs() < 1e-12);
+    let m = s.materials.values().find(|m| m.color.z == 1.0).unwrap();
+    assert!((m.color.y - g(0.25)).abs() < 1e-12 && (m.ambient - g(0.4)).abs() < 1e-12);
+    let e = err("global_settings { assumed_gamma -1 }\nsphere { 0, 1 }");
+    assert!(
+        e.contains("expected an assumed_gamma in (0, 10], got -1"),
+        "{e}"
+    );
+}

@@ -30,8 +30,18 @@ pub(crate) fn global_settings(c: &mut Cursor) -> Result<()> {
         };
         c.next();
         match w.as_str() {
-            "assumed_gamma" | "max_trace_level" | "adc_bailout" | "number_of_waves"
-            | "noise_generator" | "max_intersections" | "charset" | "hf_gray_16" => {
+            "assumed_gamma" => {
+                let g = c.float()?;
+                if !(g > 0.0 && g <= 10.0) {
+                    return c.err(
+                        pos,
+                        format!("expected an assumed_gamma in (0, 10], got {g}"),
+                    );
+                }
+                c.s.gamma = g;
+            }
+            "max_trace_level" | "adc_bailout" | "number_of_waves" | "noise_generator"
+            | "max_intersections" | "charset" | "hf_gray_16" => {
                 if !matches!(c.peek(), Tok::Punct('}')) && !matches!(c.peek(), Tok::Ident(_)) {
                     c.float()?;
                 } else if w == "charset" {

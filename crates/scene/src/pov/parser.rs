@@ -91,11 +91,39 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
         DEFAULT_MATERIAL.into(),
         TexSpec::default().material(&s.default),
     );
+    // `assumed_gamma G`: the scene's colours (and ambient, a colour in
+    // POV-Ray) are encoded with gamma G; we shade in linear light.
+    let (mut lights, mut background) = (lights, s.background);
+    if s.gamma > 0.0 && s.gamma != 1.0 {
+        let g = s.gamma;
+        let dec = |c: DVec3| {
+            DVec3::new(
+                c.x.max(0.0).powf(g),
+                c.y.max(0.0).powf(g),
+                c.z.max(0.0).powf(g),
+            )
+        };
+        for m in materials.values_mut() {
+            m.color = dec(m.color);
+            m.ambient = m.ambient.max(0.0).powf(g);
+            if let Some(p) = &mut m.pigment {
+                p.map.iter_mut().for_each(|e| e.1 = dec(e.1));
+            }
+        }
+        for l in &mut lights {
+            match l {
+                Light::Point { color, .. } | Light::Directional { color, .. } => {
+                    *color = dec(*color)
+                }
+            }
+        }
+        background = dec(background);
+    }
     let scene = Scene {
         camera,
         lights,
         materials,
-        background: s.background,
+        background,
         iso: s.iso.unwrap_or(0.5),
         tree: root,
         mesh: Default::default(),

@@ -26,6 +26,8 @@ pub(crate) struct State {
     pub depth: usize,
     /// `#default { texture { ... } }`: what textures start from.
     pub default: TexSpec,
+    /// `assumed_gamma` (0 until given, which means 1).
+    pub gamma: f64,
 }
 
 /// What follows an object's own arguments: transforms, texture, inverse.
