@@ -706,3 +706,20 @@ fn assumed_gamma_decodes_colours() {
         "{e}"
     );
 }
+
+/// `seed` and `rand` give POV-Ray 3.7's numbers: `povray` printed
+/// 0.723583 0.329979 0.046073 0.755762 for this sequence.
+#[test]
+fn random_streams_match_povray() {
+    let got = import(
+        "#declare S = seed(42);\n#declare T = seed(-7);\n#debug concat(str(rand(S),0,6), \" \", str(rand(S),0,6), \" \", str(rand(T),0,6), \" \", str(rand(S),0,6))\nsphere { 0, 1 }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(
+        got.messages[0].message,
+        "0.723583 0.329979 0.046073 0.755762"
+    );
+    let e = err("sphere { 0, rand(3) }");
+    assert!(e.contains("`rand(3)`: no such random stream"), "{e}");
+}

@@ -110,6 +110,8 @@ pub(crate) struct Cursor {
     /// Include directives run so far.
     pub includes: usize,
     pub notes: Vec<Note>,
+    /// The states of the `seed()` streams.
+    pub random_streams: Vec<u32>,
     /// Warnings met inside a declaration, given when the name is used.
     pub deferred: HashMap<String, Vec<Note>>,
     /// The scene so far.
@@ -150,6 +152,7 @@ impl Cursor {
             includes: 0,
             notes: Vec::new(),
             deferred: HashMap::new(),
+            random_streams: Vec::new(),
             s: State::default(),
             depth: 0,
             in_vector: 0,

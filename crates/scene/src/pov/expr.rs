@@ -661,7 +661,44 @@ impl Cursor {
             return Ok(Val::Float(dims[k - 1] as f64));
         }
         let args = self.arguments()?;
+        if name == "seed" || name == "rand" {
+            return self.random(name, &args, pos);
+        }
         builtin(self, name, &args, pos)
+    }
+
+    /// `seed(S)` starts a stream of random numbers and gives its number;
+    /// `rand(I)` is the stream's next number in [0, 1]. POV-Ray's
+    /// generator: the 32-bit congruential `s ← 1812433253·s + 12345`,
+    /// giving `s / (2³² − 1)`, so that scenes place their random things
+    /// where POV-Ray does.
+    fn random(&mut self, name: &str, args: &[Val], pos: Pos) -> Result<Val> {
+        let [Val::Float(v)] = args else {
+            return self.err(pos, format!("`{name}` takes one number"));
+        };
+        if !v.is_finite() {
+            return self.err(pos, format!("`{name}` takes a finite number, got {v}"));
+        }
+        if name == "seed" {
+            if self.random_streams.len() >= 1 << 20 {
+                return self.err(pos, "more than 1048576 random streams");
+            }
+            // POV-Ray converts the seed to an int, then to unsigned.
+            self.random_streams.push(*v as i64 as i32 as u32);
+            return Ok(Val::Float((self.random_streams.len() - 1) as f64));
+        }
+        let i = *v as i64;
+        let Some(state) = usize::try_from(i)
+            .ok()
+            .and_then(|i| self.random_streams.get_mut(i))
+        else {
+            return self.err(
+                pos,
+                format!("`rand({i})`: no such random stream (seed() gives them)"),
+            );
+        };
+        *state = state.wrapping_mul(1_812_433_253).wrapping_add(12_345);
+        Ok(Val::Float(f64::from(*state) / f64::from(u32::MAX)))
     }
 }
 
@@ -818,7 +855,7 @@ fn builtin_value(c: &Cursor, name: &str, args: &[Val], pos: Pos) -> Result<Val> 
             let q = glam::DQuat::from_axis_angle(axis.normalize_or_zero(), deg.to_radians());
             Ok(v3(q * v))
         }
-        "vturbulence" | "f_noise3d" | "seed" | "rand" => c.err(
+        "vturbulence" | "f_noise3d" => c.err(
             pos,
             format!("the function `{name}` is not in the supported POV-Ray subset"),
         ),
