@@ -66,6 +66,36 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
                 finite3(&format!("{p}.position"), *position)?;
                 colour(&format!("{p}.color"), *color)?;
             }
+            Light::Spot {
+                position,
+                point_at,
+                radius,
+                falloff,
+                tightness,
+                color,
+            } => {
+                finite3(&format!("{p}.position"), *position)?;
+                finite3(&format!("{p}.point_at"), *point_at)?;
+                if (*point_at - *position).length_squared() == 0.0 {
+                    return Err(bad(
+                        format!("{p}.point_at"),
+                        "expected a point other than the light's position",
+                    ));
+                }
+                if !(*radius >= 0.0 && *falloff >= *radius && *falloff <= 180.0) {
+                    return Err(bad(
+                        format!("{p}.falloff"),
+                        format!("expected 0 <= radius <= falloff <= 180 degrees, got radius {radius} and falloff {falloff}"),
+                    ));
+                }
+                if !(tightness.is_finite() && *tightness >= 0.0) {
+                    return Err(bad(
+                        format!("{p}.tightness"),
+                        format!("expected a tightness >= 0, got {tightness}"),
+                    ));
+                }
+                colour(&format!("{p}.color"), *color)?;
+            }
             Light::Directional { direction, color } => {
                 finite3(&format!("{p}.direction"), *direction)?;
                 if direction.length_squared() == 0.0 {

@@ -723,3 +723,24 @@ fn random_streams_match_povray() {
     let e = err("sphere { 0, rand(3) }");
     assert!(e.contains("`rand(3)`: no such random stream"), "{e}");
 }
+
+#[test]
+fn spotlights_keep_their_cone() {
+    let s = ok("light_source { <0, 10, 0> color rgb 1 spotlight point_at <0, 0, 0> radius 10 falloff 20 tightness 5 translate <1, 0, 0> }\nsphere { 0, 1 }");
+    let blobtree_trace::Light::Spot {
+        position,
+        point_at,
+        radius,
+        falloff,
+        tightness,
+        ..
+    } = &s.lights[0]
+    else {
+        panic!("{:?}", s.lights[0])
+    };
+    assert_eq!(
+        (*position, *point_at),
+        (glam::DVec3::new(1.0, 10.0, 0.0), glam::DVec3::X)
+    );
+    assert_eq!((*radius, *falloff, *tightness), (10.0, 20.0, 5.0));
+}

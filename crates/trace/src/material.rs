@@ -15,6 +15,25 @@ pub enum Light {
         #[cfg_attr(feature = "serde", serde(default = "white"))]
         color: DVec3,
     },
+    /// A spotlight: a point light shining in a cone, full within
+    /// `radius` degrees of its axis, fading smoothly to nothing at
+    /// `falloff` degrees, and narrowed by `cos^tightness`.
+    Spot {
+        /// Position.
+        position: DVec3,
+        /// The point the axis goes through.
+        point_at: DVec3,
+        /// Half-angle of the full cone, in degrees.
+        radius: f64,
+        /// Half-angle where the light ends, in degrees (≥ `radius`).
+        falloff: f64,
+        /// Exponent of the cosine narrowing the beam (0: none).
+        #[cfg_attr(feature = "serde", serde(default))]
+        tightness: f64,
+        /// Linear RGB intensity.
+        #[cfg_attr(feature = "serde", serde(default = "white"))]
+        color: DVec3,
+    },
     /// A light at infinity.
     Directional {
         /// Direction the light travels in.
@@ -28,6 +47,41 @@ pub enum Light {
 #[cfg(feature = "serde")]
 fn white() -> DVec3 {
     DVec3::ONE
+}
+
+impl Light {
+    /// The share of a spotlight at `position` reaching along the unit
+    /// direction `to_point` (from the light to the point): 1 for other
+    /// lights.
+    pub fn spot_factor(&self, to_point: DVec3) -> f64 {
+        let Light::Spot {
+            position,
+            point_at,
+            radius,
+            falloff,
+            tightness,
+            ..
+        } = self
+        else {
+            return 1.0;
+        };
+        let axis = (*point_at - *position).normalize_or_zero();
+        let cos = axis.dot(to_point);
+        let (cos_r, cos_f) = (radius.to_radians().cos(), falloff.to_radians().cos());
+        if cos <= cos_f {
+            return 0.0;
+        }
+        let mut k = if *tightness > 0.0 {
+            cos.max(0.0).powf(*tightness)
+        } else {
+            1.0
+        };
+        if cos < cos_r && cos_r > cos_f {
+            let t = (cos - cos_f) / (cos_r - cos_f);
+            k *= t * t * (3.0 - 2.0 * t);
+        }
+        k
+    }
 }
 
 /// Blinn-Phong surface properties.
@@ -133,5 +187,36 @@ impl Material {
             m.reflection += p.reflection * w;
         }
         m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spotlights_are_full_inside_and_fade_to_nothing() {
+        let spot = Light::Spot {
+            position: DVec3::ZERO,
+            point_at: DVec3::NEG_Y,
+            radius: 20.0,
+            falloff: 40.0,
+            tightness: 0.0,
+            color: DVec3::ONE,
+        };
+        let at = |deg: f64| {
+            let a = deg.to_radians();
+            spot.spot_factor(DVec3::new(a.sin(), -a.cos(), 0.0))
+        };
+        assert_eq!(at(0.0), 1.0);
+        assert_eq!(at(19.0), 1.0);
+        assert_eq!(at(41.0), 0.0);
+        let mid = at(30.0);
+        assert!(mid > 0.0 && mid < 1.0 && at(25.0) > mid && at(35.0) < mid);
+        let point = Light::Point {
+            position: DVec3::ZERO,
+            color: DVec3::ONE,
+        };
+        assert_eq!(point.spot_factor(DVec3::X), 1.0);
     }
 }

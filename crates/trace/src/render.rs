@@ -370,6 +370,16 @@ impl<'a> Shader<'a> {
                     let v = *position - start;
                     (v.normalize(), v.length(), *color)
                 }
+                Light::Spot {
+                    position, color, ..
+                } => {
+                    let v = *position - start;
+                    let k = light.spot_factor(-v.normalize());
+                    if k <= 0.0 {
+                        continue;
+                    }
+                    (v.normalize(), v.length(), *color * k)
+                }
                 Light::Directional { direction, color } => {
                     (-direction.normalize(), f64::INFINITY, *color)
                 }

@@ -202,6 +202,10 @@ pub(crate) fn light(c: &mut Cursor) -> Result<Light> {
     let mut position = c.vector()?;
     c.comma();
     let mut color = DVec3::ONE;
+    // spotlight: radius 30, falloff 45, tightness 0 and point_at the
+    // origin by default, as in POV-Ray.
+    let mut spot: Option<(f64, f64, f64)> = None;
+    let mut point_at = DVec3::ZERO;
     while !c.eat_punct('}') {
         let pos = c.pos();
         let Some(w) = c.word() else {
@@ -218,12 +222,31 @@ pub(crate) fn light(c: &mut Cursor) -> Result<Light> {
             _ if super::transform::is_transform(&w) => {
                 let m = transform(c)?;
                 position = m.transform_point3(position);
+                point_at = m.transform_point3(point_at);
+            }
+            "spotlight" => {
+                c.next();
+                spot = Some(spot.unwrap_or((30.0, 45.0, 0.0)));
+            }
+            "point_at" => {
+                c.next();
+                point_at = c.vector()?;
+            }
+            "radius" | "falloff" | "tightness" => {
+                c.next();
+                let v = c.float()?;
+                let s = spot.get_or_insert((30.0, 45.0, 0.0));
+                match w.as_str() {
+                    "radius" => s.0 = v,
+                    "falloff" => s.1 = v,
+                    _ => s.2 = v,
+                }
             }
             // Softer shadows and fading change how the light looks, not
             // where it is.
             "area_light" | "jitter" | "adaptive" | "circular" | "orient" | "fade_distance"
             | "fade_power" | "media_interaction" | "media_attenuation" | "shadowless"
-            | "looks_like" | "photons" | "parallel" | "area_illumination" | "point_at" => {
+            | "looks_like" | "photons" | "parallel" | "area_illumination" => {
                 c.next();
                 if w == "area_light" {
                     c.vector()?;
@@ -236,8 +259,6 @@ pub(crate) fn light(c: &mut Cursor) -> Result<Light> {
                 } else if w == "looks_like" || w == "photons" {
                     c.eat_ident("object");
                     c.skip_block()?;
-                } else if w == "point_at" {
-                    c.vector()?;
                 } else if matches!(w.as_str(), "fade_distance" | "fade_power" | "adaptive") {
                     c.float()?;
                 } else if !matches!(c.peek(), Tok::Ident(_) | Tok::Punct('}')) {
@@ -245,10 +266,10 @@ pub(crate) fn light(c: &mut Cursor) -> Result<Light> {
                 }
                 c.warn(pos, format!("the light item `{w}` is left out: the light is a point light"));
             }
-            "spotlight" | "cylinder" | "radius" | "falloff" | "tightness" => {
+            "cylinder" => {
                 return c.err(
                     pos,
-                    format!("the light item `{w}` is not in the supported POV-Ray subset (point lights only)"),
+                    format!("the light item `{w}` is not in the supported POV-Ray subset (point lights and spotlights)"),
                 )
             }
             _ => {
@@ -259,5 +280,16 @@ pub(crate) fn light(c: &mut Cursor) -> Result<Light> {
             }
         }
     }
-    Ok(Light::Point { position, color })
+    Ok(match spot {
+        // POV-Ray clamps the radius to the falloff.
+        Some((radius, falloff, tightness)) => Light::Spot {
+            position,
+            point_at,
+            radius: radius.min(falloff).max(0.0),
+            falloff: falloff.clamp(0.0, 180.0),
+            tightness: tightness.max(0.0),
+            color,
+        },
+        None => Light::Point { position, color },
+    })
 }

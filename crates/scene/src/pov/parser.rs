@@ -79,6 +79,21 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
                         position: m(*position),
                         color: *color,
                     },
+                    Light::Spot {
+                        position,
+                        point_at,
+                        radius,
+                        falloff,
+                        tightness,
+                        color,
+                    } => Light::Spot {
+                        position: m(*position),
+                        point_at: m(*point_at),
+                        radius: *radius,
+                        falloff: *falloff,
+                        tightness: *tightness,
+                        color: *color,
+                    },
                     l => l.clone(),
                 })
                 .collect(),
@@ -112,9 +127,9 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
         }
         for l in &mut lights {
             match l {
-                Light::Point { color, .. } | Light::Directional { color, .. } => {
-                    *color = dec(*color)
-                }
+                Light::Point { color, .. }
+                | Light::Spot { color, .. }
+                | Light::Directional { color, .. } => *color = dec(*color),
             }
         }
         background = dec(background);
