@@ -1,13 +1,12 @@
-//! Importer for POV-Ray 3.7 scenes: the blob, CSG, camera, light and
-//! texture subset that blob scenes use. Anything outside the subset is an
-//! error naming the construct and where it is, never silently skipped.
+//! Importer for POV-Ray 3.7 scenes. Geometry, cameras and lights outside
+//! the subset are errors naming the construct and where it is; what only
+//! changes the look and is not done is left out with a located warning.
 //!
 //! Conventions carried over: a blob's field is `S·(1 − (r/R)²)²` (our
 //! `Quartic` potential) with the surface at its threshold, and cylinder
 //! components are capsules (our segments). A left-handed camera (POV-Ray's
 //! default, `right +x`) is honoured by mirroring the world in z, which is
 //! also the usual conversion of POV-Ray coordinates to right-handed y-up.
-
 //!
 //! The language is read as POV-Ray reads it: directives (`#declare`,
 //! `#if`, `#while`, `#macro`, `#include`, ...) are handled as the tokens
@@ -16,10 +15,10 @@
 //!
 //! Modules: `lexer` (tokens), `source` (files, include search, frames),
 //! `values` (what names bind), `cursor` (the token stream, scopes),
-//! `directive` (the directives), `expr` (expressions), `declare` (what a
-//! declaration holds), `transform`, `texture`, `camera`, `state` (the
-//! scene so far, object modifiers), `blob`, `objects`, `parser`
-//! (statements).
+//! `directive` (the directives), `expr` (expressions), `functions` (the
+//! built-in functions), `declare` (what a declaration holds),
+//! `transform`, `texture`, `camera`, `state` (the scene so far, object
+//! modifiers), `blob`, `objects`, `parser` (statements).
 
 mod blob;
 mod camera;
@@ -27,6 +26,7 @@ mod cursor;
 mod declare;
 mod directive;
 mod expr;
+mod functions;
 mod lexer;
 mod objects;
 mod parser;
