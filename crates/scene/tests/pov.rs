@@ -230,11 +230,11 @@ fn unsupported_constructs_are_named() {
         )
     );
     assert_eq!(
-        err("light_source { 0 color rgb 1 spotlight } sphere { 0, 1 }"),
+        err("light_source { 0 color rgb 1 cylinder } sphere { 0, 1 }"),
         (
             3,
             30,
-            "the light item `spotlight` is not in the supported POV-Ray subset (point lights only)"
+            "the light item `cylinder` is not in the supported POV-Ray subset (point lights and spotlights)"
                 .into()
         )
     );

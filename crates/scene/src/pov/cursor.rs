@@ -661,6 +661,12 @@ impl Cursor {
     pub fn skip_block(&mut self) -> Result<()> {
         let open = self.pos();
         self.punct('{')?;
+        self.skip_to_close(open)
+    }
+
+    /// Skips tokens as written through the `}` that closes the `{` at
+    /// `open`, just read.
+    pub fn skip_to_close(&mut self, open: Pos) -> Result<()> {
         let mut depth = 1usize;
         loop {
             let (t, _) = self.raw()?;

@@ -4,7 +4,6 @@
 //! subset is kept as such: only using it is an error.
 
 use super::cursor::{Cursor, Result};
-use super::lexer::Tok;
 use super::objects::{is_object, object};
 use super::source::Tokens;
 use super::texture::{finish_body, pigment_body, texture_body};
@@ -176,21 +175,7 @@ impl Cursor {
         self.punct('{')?;
         let toks: Tokens = self.top_frame().toks.clone();
         let start = self.top_frame().i;
-        let mut depth = 1usize;
-        loop {
-            let (t, _) = self.raw()?;
-            match t {
-                Tok::Punct('{') => depth += 1,
-                Tok::Punct('}') => {
-                    depth -= 1;
-                    if depth == 0 {
-                        break;
-                    }
-                }
-                Tok::Eof | Tok::End => return self.err(open, "this `{` has no matching `}`"),
-                _ => {}
-            }
-        }
+        self.skip_to_close(open)?;
         if !Rc::ptr_eq(&toks, &self.top_frame().toks) {
             return self.err(open, "a function's body must lie in one file or macro");
         }

@@ -74,27 +74,21 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
             },
             s.lights
                 .iter()
-                .map(|l| match l {
-                    Light::Point { position, color } => Light::Point {
-                        position: m(*position),
-                        color: *color,
-                    },
-                    Light::Spot {
-                        position,
-                        point_at,
-                        radius,
-                        falloff,
-                        tightness,
-                        color,
-                    } => Light::Spot {
-                        position: m(*position),
-                        point_at: m(*point_at),
-                        radius: *radius,
-                        falloff: *falloff,
-                        tightness: *tightness,
-                        color: *color,
-                    },
-                    l => l.clone(),
+                .map(|l| {
+                    let mut l = l.clone();
+                    match &mut l {
+                        Light::Point { position, .. } => *position = m(*position),
+                        Light::Spot {
+                            position, point_at, ..
+                        } => {
+                            *position = m(*position);
+                            *point_at = m(*point_at);
+                        }
+                        Light::Directional { direction, .. } => {
+                            *direction = mirror.transform_vector3(*direction)
+                        }
+                    }
+                    l
                 })
                 .collect(),
         )
