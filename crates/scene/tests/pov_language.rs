@@ -744,3 +744,23 @@ fn spotlights_keep_their_cone() {
     );
     assert_eq!((*radius, *falloff, *tightness), (10.0, 20.0, 5.0));
 }
+
+/// POV-Ray reads vectors without commas between them, and `metallic`
+/// with a declared amount.
+#[test]
+fn vectors_without_commas_and_optional_amounts() {
+    let s =
+        ok("#declare M = 0.5;\nbox { <-1, -1, -1> <1 2 3> finish { metallic M specular 0.6 } }");
+    let Node::Shape(ShapeLeaf {
+        shape: Shape::Box { min, max },
+        ..
+    }) = &s.tree
+    else {
+        panic!("{:?}", s.tree)
+    };
+    assert_eq!(
+        (*min, *max),
+        (glam::DVec3::splat(-1.0), glam::DVec3::new(1.0, 2.0, 3.0))
+    );
+    assert!(s.materials.values().any(|m| m.specular == 0.6));
+}

@@ -126,11 +126,17 @@ impl CameraSpec {
             Some(a) => 2.0 * (look_at - location).length() * (0.5 * a.to_radians()).tan(),
             None => right.length(),
         });
+        // Looking along the sky (straight down, say), POV-Ray keeps its
+        // frame's own up; +z stands in for it.
+        let mut sky = self.sky.unwrap_or(DVec3::Y);
+        if sky.cross(look_at - location).length_squared() == 0.0 {
+            sky = DVec3::Z;
+        }
         (
             Camera {
                 position: location,
                 look_at,
-                up: self.sky.unwrap_or(DVec3::Y),
+                up: sky,
                 fov,
                 aspect,
                 orthographic,

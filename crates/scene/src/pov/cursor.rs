@@ -641,6 +641,25 @@ impl Cursor {
         }
     }
 
+    /// A number if one follows (a literal, a sign, parentheses or a
+    /// declared number): the optional amount after `metallic`.
+    pub fn optional_float(&mut self) -> Result<Option<f64>> {
+        let starts = match self.peek() {
+            Tok::Number(_) | Tok::Punct('(' | '-' | '+') => true,
+            Tok::Ident(w) => {
+                let w = w.clone();
+                matches!(self.lookup(&w), Some(Declared::Value(Val::Float(_))))
+                    || matches!(w.as_str(), "on" | "off" | "true" | "false" | "yes" | "no")
+            }
+            _ => false,
+        };
+        if starts {
+            self.float().map(Some)
+        } else {
+            Ok(None)
+        }
+    }
+
     /// An optional boolean after a flag keyword (`sturm on`).
     pub fn optional_bool(&mut self) -> Result<bool> {
         match self.peek() {

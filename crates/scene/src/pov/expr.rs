@@ -83,6 +83,11 @@ impl Cursor {
     fn comparison(&mut self) -> Result<Val> {
         let mut a = self.sum()?;
         loop {
+            // Only numbers compare: after a vector, `<` starts the next
+            // vector (`box { <0 0 0> <1 1 1> }` without its comma).
+            if !matches!(a, Val::Float(_)) {
+                return Ok(a);
+            }
             let in_vector = self.in_vector;
             let op = match self.peek() {
                 Tok::Punct(c @ ('<' | '≤' | '=' | '≠' | '≥')) => *c,

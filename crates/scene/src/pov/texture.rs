@@ -167,7 +167,8 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
                             c.comma();
                         }
                     }
-                    "mandel" | "julia" | "tiling" | "pavement" | "magnet" => {
+                    "mandel" | "julia" | "tiling" | "pavement" | "magnet" | "spiral1"
+                    | "spiral2" => {
                         if w == "julia" {
                             c.vector_n(2)?;
                             c.comma();
@@ -384,7 +385,7 @@ pub(crate) fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {
             "ambient" | "emission" | "reflection" if !c.is_punct('{') => mean_of(c)?,
             "reflection" if c.is_punct('{') => reflection_block(c)?,
             "metallic" => {
-                c.optional_bool()?;
+                c.optional_float()?;
                 continue;
             }
             "conserve_energy" => continue,
