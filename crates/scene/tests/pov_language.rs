@@ -764,3 +764,17 @@ fn vectors_without_commas_and_optional_amounts() {
     );
     assert!(s.materials.values().any(|m| m.specular == 0.6));
 }
+
+/// A loop that never ends is refused at a million iterations, where it
+/// is (a fuzzed `#declare I = I + 1e-320;` built spheres for minutes).
+#[test]
+fn runaway_loops_are_refused() {
+    let e =
+        err("#declare I = 0;\n#while (I < 1)\n  #declare I = I + 1e-320;\n#end\nsphere { 0, 1 }");
+    assert!(
+        e.ends_with(
+            "t.pov:6:1: loops ran more than 1000000 times in this scene: refused as runaway"
+        ),
+        "{e}"
+    );
+}

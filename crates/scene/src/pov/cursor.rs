@@ -74,7 +74,7 @@ const MAX_DIRECTIVE_NESTING: usize = 64;
 const MAX_FRAMES: usize = 1000;
 
 /// Loop iterations (`#while`, `#for`) of one parse before it is refused.
-pub(crate) const MAX_ITERATIONS: u64 = 10_000_000;
+pub(crate) const MAX_ITERATIONS: u64 = 1_000_000;
 
 /// Where the cursor is, to come back to when a declaration turns out to
 /// be outside the subset.
