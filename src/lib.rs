@@ -48,7 +48,10 @@ pub use blobtree_field::{
     glam, Aabb, BlobTree, CompileError, Field, Grid, Hit, Interval, ModelError, Node, Potential,
     Primitive, Ray, RaySurface, Reference, Shape, ShapeLeaf, Skeleton, Transform, Warp,
 };
-pub use blobtree_mesh::{polygonize, polygonize_with, CheckReport, Mesh, MeshError, MeshSettings};
+pub use blobtree_mesh::{
+    polygonize, polygonize_as, polygonize_with, CheckReport, Extraction, Mesh, MeshError,
+    MeshSettings,
+};
 pub use blobtree_scene::{Scene, SceneError};
 pub use blobtree_trace::{
     render, Camera, Encoding, Image, Light, Material, RenderError, RenderSettings, Shading, Tracer,

@@ -101,15 +101,17 @@ fn data_scenes_load_compile_and_cover_every_kind() {
 /// The gallery scenes render (mostly covered) and mesh closed.
 #[test]
 fn shape_galleries_render_and_mesh() {
-    // Pixels on the model at 96x54; triangles, components and Euler
-    // characteristic at 64: deterministic, so pinned.
-    gallery("shapes", 5184, (19126, 8, -4));
-    gallery("superquadrics", 1398, (9604, 15, 26));
-    gallery("fractals", 3137, (716, 4, 8));
-    gallery("villarceau", 2182, (2472, 135, 268));
+    // Pixels on the model at 96x54; triangles (plain marching cubes, then
+    // sharp), components and Euler characteristic at 64: deterministic,
+    // so pinned. The feature fans add triangles, never change topology.
+    gallery("shapes", 5184, (19126, 22790, 8, -4));
+    gallery("superquadrics", 1398, (9604, 11786, 15, 26));
+    gallery("fractals", 3137, (716, 918, 4, 8));
+    gallery("villarceau", 2182, (2472, 3852, 135, 268));
 }
 
-fn gallery(name: &str, want_hits: usize, want_mesh: (usize, usize, i64)) {
+fn gallery(name: &str, want_hits: usize, want_mesh: (usize, usize, usize, i64)) {
+    use blobtree::mesh::{polygonize_as, Extraction};
     use blobtree::trace::{render, RenderSettings, Tracer};
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("data/scenes/{name}.ron"));
     let scene = blobtree::scene::load(&path).unwrap();
@@ -127,10 +129,18 @@ fn gallery(name: &str, want_hits: usize, want_mesh: (usize, usize, i64)) {
     assert_eq!(hits, want_hits, "{name}");
     let field = tracer.field();
     let bounds = scene.mesh.bounds.unwrap_or(field.support());
-    let mesh = blobtree::mesh::polygonize(field, &bounds, 64, None, &|_, _| {}).unwrap();
-    let t = mesh.topology();
-    assert!(t.is_closed_manifold(), "{name}: {t:?}");
-    assert_eq!((t.triangles, t.components, t.euler), want_mesh, "{name}");
+    let (mc, sharp, components, euler) = want_mesh;
+    for (ex, want) in [(Extraction::MarchingCubes, mc), (Extraction::Sharp, sharp)] {
+        let mesh = polygonize_as(field, &bounds, 64, ex, None, &|_, _| {}).unwrap();
+        let t = mesh.topology();
+        assert!(t.is_closed_manifold(), "{name} {ex:?}: {t:?}");
+        assert_eq!(mesh.self_intersections(), 0, "{name} {ex:?}");
+        assert_eq!(
+            (t.triangles, t.components, t.euler),
+            (want, components, euler),
+            "{name} {ex:?}"
+        );
+    }
 }
 
 fn collect_warps(n: &blobtree::Node, out: &mut BTreeSet<&'static str>) {

@@ -95,13 +95,21 @@ fn the_instanced_forest_meshes_closed() {
     let scene = forest(60, false);
     let field = blobtree::Field::compile(&scene.blob_tree()).unwrap();
     let bounds = scene.mesh.bounds.unwrap();
-    let mesh = blobtree::mesh::polygonize(&field, &bounds, 128, None, &|_, _| {}).unwrap();
-    let t = mesh.topology();
-    assert!(t.is_closed_manifold(), "{t:?}");
-    // The mesh is deterministic: its counts are pinned.
-    assert_eq!(
-        (t.components, t.euler, t.triangles, t.vertices),
-        (159, 90, 90312, 45246),
-        "{t:?}"
-    );
+    // The mesh is deterministic: its counts are pinned. Sharp extraction
+    // (the default here: the trees are unions) adds feature fans and
+    // keeps the topology.
+    use blobtree::mesh::{polygonize_as, Extraction};
+    for (ex, triangles, vertices) in [
+        (Extraction::MarchingCubes, 90312, 45246),
+        (Extraction::Sharp, 108166, 54173),
+    ] {
+        let mesh = polygonize_as(&field, &bounds, 128, ex, None, &|_, _| {}).unwrap();
+        let t = mesh.topology();
+        assert!(t.is_closed_manifold(), "{t:?}");
+        assert_eq!(
+            (t.components, t.euler, t.triangles, t.vertices),
+            (159, 90, triangles, vertices),
+            "{ex:?}: {t:?}"
+        );
+    }
 }

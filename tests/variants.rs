@@ -42,13 +42,15 @@ fn variants_mesh_closed_and_match_the_traced_surface() {
         assert!(r.topology.is_closed_manifold(), "{name}: {:?}", r.topology);
         // Deterministic: rays compared, grazing, triangles, pinned.
         let want = match &*name {
-            "difference.ron" => (3335, 15, 1748992),
+            // Unions and differences of blobs have creases: sharp by default.
+            "difference.ron" => (3335, 15, 1786340),
             "gaussian.ron" => (3199, 31, 1617158),
             "inverse_square.ron" => (3518, 23, 1653358),
             "nishimura.ron" => (3179, 30, 1639024),
             "segment.ron" => (3372, 23, 1688084),
             "smooth_union.ron" => (3307, 26, 1863638),
-            "transform.ron" | "union.ron" => (3335, 15, 1746968),
+            "transform.ron" => (3335, 15, 1746968),
+            "union.ron" => (3335, 15, 1784028),
             "twist.ron" => (3305, 15, 1748432),
             "wyvill.ron" => (3283, 18, 1738484),
             _ => panic!("{name}: no pinned counts"),

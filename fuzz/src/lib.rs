@@ -315,6 +315,7 @@ fn exercise(scene: &blobtree::Scene) {
         let settings = MeshSettings {
             bounds: Some(b),
             resolution: 6,
+            sharp: None,
         };
         let _ = blobtree::polygonize_with(f, &settings);
     }

@@ -130,9 +130,17 @@ pub(crate) fn run(a: Args) -> anyhow::Result<bool> {
         "topology: {} vertices, {} triangles, {} boundary edges, {} non-manifold edges, {} components, Euler {}, volume {:.5}, area {:.5}",
         t.vertices, t.triangles, t.boundary_edges, t.non_manifold_edges, t.components, t.euler, t.volume, t.area
     );
+    say!("self-intersections: {} triangles", r.self_intersections);
     let mut ok = t.is_closed_manifold();
     if !ok {
         say!("FAIL: the mesh is not closed and manifold");
+    }
+    if r.self_intersections > 0 {
+        say!(
+            "FAIL: {} triangles cross other triangles of the mesh",
+            r.self_intersections
+        );
+        ok = false;
     }
     if r.compared == 0 && r.missed + r.extra + r.other_sheet > 0 {
         say!("FAIL: no ray meets the mesh and the surface at the same place: nothing could be measured");

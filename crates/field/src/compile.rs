@@ -156,6 +156,23 @@ impl Field {
         })
     }
 
+    /// Whether the surface may have sharp creases or corners: the tree
+    /// holds an analytic shape (clip boxes and CSG of shapes make edges) or
+    /// a union, intersection or difference of several children. Sums,
+    /// smooth unions and warps of smooth fields stay smooth.
+    pub fn has_creases(&self) -> bool {
+        self.tape.nodes.iter().any(|n| match n.op {
+            Op::Shape(_) => true,
+            Op::Nary {
+                kind: Nary::Union | Nary::Intersection | Nary::Difference,
+                start,
+                end,
+                ..
+            } => end - start >= 2,
+            _ => false,
+        })
+    }
+
     /// The iso value of the surface.
     pub fn iso(&self) -> f64 {
         self.tape.iso

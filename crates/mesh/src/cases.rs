@@ -49,6 +49,10 @@ pub struct Case {
     /// no fan from one of their own vertices avoids a triangle lying flat
     /// on a cube face.
     pub centres: Vec<Vec<u8>>,
+    /// Every loop as its edges in order (clockwise seen from outside, as
+    /// fanned), with the span of `triangles` it makes: the unit the
+    /// sharp-feature pass refans around a feature vertex.
+    pub loops: Vec<(Vec<u8>, std::ops::Range<u8>)>,
 }
 
 /// The case for a corner mask (bit i set = corner i inside) and the
@@ -240,6 +244,7 @@ fn triangles(mask: u8, joined: u8) -> Case {
     // Chain into loops and fan them.
     let mut tris = Vec::new();
     let mut centres = Vec::new();
+    let mut loops = Vec::new();
     let mut used = [false; 12];
     for start in 0..12u8 {
         if next[start as usize] == u8::MAX || used[start as usize] {
@@ -257,6 +262,7 @@ fn triangles(mask: u8, joined: u8) -> Case {
         // a loop may run along a face twice in a row, and the neighbour cell
         // would then make the same triangle reversed (a doubled face).
         let n = lp.len();
+        let first = tris.len() as u8;
         let flat = |a: u8, b: u8, c: u8| edge_faces(a) & edge_faces(b) & edge_faces(c) != 0;
         let apex = (0..n)
             .find(|&s| (1..n - 1).all(|i| !flat(lp[s], lp[(s + i + 1) % n], lp[(s + i) % n])));
@@ -271,13 +277,15 @@ fn triangles(mask: u8, joined: u8) -> Case {
                 for i in 0..n {
                     tris.push([c, lp[(i + 1) % n], lp[i]]);
                 }
-                centres.push(lp);
+                centres.push(lp.clone());
             }
         }
+        loops.push((lp, first..tris.len() as u8));
     }
     Case {
         triangles: tris,
         centres,
+        loops,
     }
 }
 

@@ -41,6 +41,8 @@ pub struct CheckReport {
     pub max: f64,
     /// The mesh's topology.
     pub topology: Topology,
+    /// Triangles crossing another triangle ([`Mesh::self_intersections`]).
+    pub self_intersections: usize,
 }
 
 impl CheckReport {
@@ -59,7 +61,7 @@ pub const GRAZING_COS: f64 = 0.1;
 /// A BVH over a mesh's triangles for ray queries.
 pub struct MeshBvh<'a> {
     mesh: &'a Mesh,
-    bvh: Bvh2,
+    pub(crate) bvh: Bvh2,
 }
 
 impl<'a> MeshBvh<'a> {
@@ -216,6 +218,7 @@ pub fn check(
         rms: (devs.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
         max: devs.iter().copied().fold(0.0, f64::max),
         topology: mesh.topology(),
+        self_intersections: mesh.self_intersections(),
     }
 }
 

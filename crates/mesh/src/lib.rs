@@ -6,6 +6,7 @@
 
 pub mod cases;
 mod check;
+mod intersect;
 mod io;
 mod mesh;
 mod polygonize;
@@ -16,7 +17,7 @@ pub use check::{check, random_rays, CheckReport, MeshBvh, GRAZING_COS, SHEET_CEL
 pub use io::{Format, GRID_KEY};
 pub use mesh::{Mesh, MeshMaterial, Topology};
 pub use polygonize::{
-    check_memory, estimate, march_samples, polygonize, polygonize_with, Colorer, Estimate,
-    MeshError, MeshSettings, MAX_RESOLUTION,
+    check_memory, estimate, march_samples, polygonize, polygonize_as, polygonize_with, Colorer,
+    Estimate, Extraction, MeshError, MeshSettings, MAX_RESOLUTION,
 };
 pub use sequence::{encode_sequence, write_sequence};

@@ -6,6 +6,7 @@
 
 use super::merge::BlockOut;
 use super::refine::{cubic_root, project, refine};
+use super::sharp::{feature_vertex, Room};
 use super::{emit, BLOCK};
 use crate::cases::{ambiguous_faces, case, joined_faces, CORNERS, EDGES};
 use blobtree_field::{BlockField, Field, Grid};
@@ -78,6 +79,7 @@ pub(super) fn block(
     g: &Grid,
     lo: UVec3,
     hi: UVec3,
+    sharp: bool,
     scratch: &mut Scratch,
 ) -> BlockOut {
     let iso = field.iso();
@@ -104,8 +106,8 @@ pub(super) fn block(
     for (v, e) in own.iter().chain(&foreign).enumerate() {
         edge_ix[e.code.index()] = v as u32;
     }
-    let (mut out, cap) = place_vertices(&s, &local, g, &own, &foreign);
-    emit_cells(&s, &local, g, edge_ix, &cap, &mut out);
+    let (mut out, cap) = place_vertices(&s, &local, g, &own, &foreign, sharp);
+    emit_cells(&s, &local, g, edge_ix, &cap, sharp, &mut out);
     out
 }
 
@@ -228,13 +230,15 @@ impl<'a> Sampled<'a> {
 
 /// Every crossed edge's vertex, on the true surface, and which of them are
 /// caps (on the domain's faces); the lower-face table for the neighbours
-/// below and the owners of the copies.
+/// below and the owners of the copies. With `sharp`, the copies are refined
+/// too: the feature test needs their normals.
 fn place_vertices(
     s: &Sampled<'_>,
     local: &BlockField,
     g: &Grid,
     own: &[Edge],
     foreign: &[Edge],
+    sharp: bool,
 ) -> (BlockOut, Vec<bool>) {
     let (iso, lo, n, last, stride, vals) = (s.iso, s.lo, s.n, s.last, s.stride, s.vals);
     let key_of = |p: UVec3, a: usize| g.index(p.x, p.y, p.z) as u64 * 3 + a as u64;
@@ -251,9 +255,10 @@ fn place_vertices(
     };
     let mut cap = Vec::with_capacity(room);
     // Copies of the neighbours' vertices only seed loop centres here (the
-    // mesh takes the owner's): they keep the start, unrefined.
+    // mesh takes the owner's): they keep the start, unrefined, unless the
+    // feature test needs their normals.
     for (v, e) in own.iter().chain(foreign).enumerate() {
-        let copy = v >= own.len();
+        let copy = v >= own.len() && !sharp;
         let (sa, a, la) = (e.code.sample(), e.axis as usize, e.at());
         let sb = sa + stride[a];
         let mut lb = la;
@@ -285,7 +290,10 @@ fn place_vertices(
         let t0 = if a_inside { u } else { 1.0 - u };
         let (pos, normal, is_cap) = if gout > 0.0 {
             // Outside only because it lies on the domain's face: a cap.
-            (xout + (xin - xout) * 1e-7, face_normal(pout, last), true)
+            // Its normal is that of the face the edge runs into.
+            let mut normal = DVec3::ZERO;
+            normal[a] = if pout[a] == 0 { -1.0 } else { 1.0 };
+            (xout + (xin - xout) * 1e-7, normal, true)
         } else if copy {
             (
                 xin + (xout - xin) * t0.clamp(1e-7, 1.0 - 1e-7),
@@ -330,10 +338,12 @@ fn emit_cells(
     g: &Grid,
     edge_ix: &[u32],
     cap: &[bool],
+    sharp: bool,
     out: &mut BlockOut,
 ) {
     let (iso, n, stride, vals, face) = (s.iso, s.n, s.stride, s.vals, &s.face);
-    let mut cap = cap.to_vec();
+    let mut lp_pos: Vec<DVec3> = Vec::with_capacity(12);
+    let mut lp_nrm: Vec<DVec3> = Vec::with_capacity(12);
     let inner_x = (1u64 << (n.x - 1)) - 1;
     // Sample offsets of a cell's corners from its lowest corner, and of
     // its edges' codes from its lowest corner's.
@@ -383,7 +393,34 @@ fn emit_cells(
                 let cs = case(mask, joined);
                 let edge_vertex =
                     |e: u8, _: &mut BlockOut| edge_ix[3 * base + edge_code[e as usize]];
-                emit(cs, out, edge_vertex, |out, lp| {
+                let cell = UVec3::new(i, j, k);
+                let at = s.lo + cell;
+                let corner = g.point(at.x, at.y, at.z);
+                let feature = |out: &mut BlockOut, lp: &[u32]| {
+                    // One loop only: fans of two loops in a cell might cross.
+                    if !sharp || cs.loops.len() > 1 {
+                        return None;
+                    }
+                    lp_pos.clear();
+                    lp_nrm.clear();
+                    lp_pos.extend(lp.iter().map(|&v| out.pos[v as usize]));
+                    lp_nrm.extend(lp.iter().map(|&v| out.normal[v as usize].as_dvec3()));
+                    let room = Room::new(
+                        corner,
+                        h,
+                        at.cmpeq(UVec3::ZERO).into(),
+                        (at + UVec3::ONE).cmpeq(s.last).into(),
+                    );
+                    let surface = lp.iter().any(|&v| !cap[v as usize]);
+                    let f = |x| local.value_and_gradient(x, cell);
+                    let x = feature_vertex(&lp_pos, &lp_nrm, room, surface.then_some(iso), f)?;
+                    let m = lp_nrm.iter().sum::<DVec3>().normalize_or_zero();
+                    out.pos.push(x);
+                    out.normal.push(m.as_vec3());
+                    out.features.push(out.pos.len() as u32 - 1);
+                    Some(out.pos.len() as u32 - 1)
+                };
+                let centre = |out: &mut BlockOut, lp: &[u32]| {
                     // A loop's centre, moved onto the surface (cell-local).
                     let c =
                         lp.iter().map(|&v| out.pos[v as usize]).sum::<DVec3>() / lp.len() as f64;
@@ -394,30 +431,19 @@ fn emit_cells(
                     let (pos, normal) = match capped {
                         Some(n) => (c, n),
                         None => {
-                            let cell = UVec3::new(i, j, k);
+                            // Kept in the cell: a centre outside it could
+                            // put its fan through the neighbour's triangles.
                             let f = |x| local.value_and_gradient(x, cell);
-                            let p = project(f, c, iso, h);
+                            let p = project(f, c, iso, h).clamp(corner, corner + DVec3::splat(h));
                             (p, (-f(p).1).normalize_or_zero())
                         }
                     };
                     out.pos.push(pos);
                     out.normal.push(normal.as_vec3());
-                    cap.push(capped.is_some());
                     out.pos.len() as u32 - 1
-                });
+                };
+                emit(cs, out, edge_vertex, centre, feature);
             }
         }
     }
-}
-
-fn face_normal(p: UVec3, last: UVec3) -> DVec3 {
-    let mut n = DVec3::ZERO;
-    for a in 0..3 {
-        if p[a] == 0 {
-            n[a] -= 1.0;
-        } else if p[a] == last[a] {
-            n[a] += 1.0;
-        }
-    }
-    n.normalize_or_zero()
 }

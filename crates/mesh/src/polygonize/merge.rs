@@ -1,6 +1,5 @@
 //! The blocks joined into one mesh, in block order.
 
-use crate::polygonize::Colorer;
 use crate::Mesh;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -23,6 +22,8 @@ pub(super) struct BlockOut {
     pub(super) lower: Vec<(u64, u32)>,
     /// Triangles over the indices of `pos`.
     pub(super) triangles: Vec<[u32; 3]>,
+    /// The feature vertices among the loop centres (indices of `pos`).
+    pub(super) features: Vec<u32>,
 }
 
 impl BlockOut {
@@ -36,8 +37,9 @@ impl BlockOut {
 /// thread count. Each block adds its own vertices (those on edges whose
 /// lower end lies in it, below its upper faces) and its loop centres; a
 /// vertex on an upper face is the neighbour's, found in the neighbour's
-/// lower-face table. No global sort or hash: the cost is linear.
-pub(super) fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
+/// lower-face table. No global sort or hash: the cost is linear. Returns
+/// the mesh and its feature vertices, in order.
+pub(super) fn merge(blocks: Vec<BlockOut>) -> (Mesh, Vec<u32>) {
     let mut base = Vec::with_capacity(blocks.len() + 1);
     base.push(0usize);
     for b in &blocks {
@@ -80,6 +82,16 @@ pub(super) fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
         })
         .collect();
     let vertices = next;
+    let features: Vec<u32> = blocks
+        .iter()
+        .zip(&base)
+        .flat_map(|(b, &base)| {
+            let copies = b.foreign.len();
+            b.features
+                .iter()
+                .map(move |&i| (base + i as usize - copies) as u32)
+        })
+        .collect();
     let triangles: usize = blocks.iter().map(|b| b.triangles.len()).sum();
     let mut mesh = Mesh {
         positions: vec![DVec3::ZERO; vertices],
@@ -130,10 +142,7 @@ pub(super) fn merge(blocks: Vec<BlockOut>, color: Option<Colorer<'_>>) -> Mesh {
             }
         });
     }
-    if let Some(c) = color {
-        mesh.colors = mesh.positions.par_iter().map(|p| c(*p)).collect();
-    }
-    mesh
+    (mesh, features)
 }
 
 #[cfg(test)]
@@ -156,6 +165,7 @@ mod tests {
             foreign: vec![(7, 1), (9, 1)],
             lower: vec![],
             triangles: vec![[0, 1, 2], [1, 3, 4]],
+            features: vec![4],
         };
         // Block 1: own vertices with keys 3 and 7 on its lower face.
         let b1 = BlockOut {
@@ -165,8 +175,10 @@ mod tests {
             foreign: vec![],
             lower: vec![(3, 0), (7, 1)],
             triangles: vec![[0, 1, 0]],
+            features: vec![],
         };
-        let m = merge(vec![b0, b1], None);
+        let (m, features) = merge(vec![b0, b1]);
+        assert_eq!(features, vec![2]);
         // Block 0 adds 0, 1 and its centre; block 1 adds 3 and 7.5; the
         // orphan copy of key 9 comes last, where it was.
         assert_eq!(

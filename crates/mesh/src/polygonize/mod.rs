@@ -7,13 +7,14 @@
 //! the mesh is the same for any thread count.
 //!
 //! `settings` holds what may be asked and the estimate, `block` one block's
-//! sampling, crossings, vertices and cells, `refine` vertex placement, and
-//! `merge` the join.
+//! sampling, crossings, vertices and cells, `refine` vertex placement,
+//! `sharp` the feature vertices and crease flips, and `merge` the join.
 
 mod block;
 mod merge;
 mod refine;
 mod settings;
+mod sharp;
 
 pub use settings::{check_memory, estimate, Estimate, MeshError, MeshSettings, MAX_RESOLUTION};
 
@@ -33,9 +34,35 @@ const BLOCK: u32 = 16;
 /// Per-vertex colour, from the caller (materials live above this crate).
 pub type Colorer<'a> = &'a (dyn Fn(DVec3) -> [f32; 3] + Sync);
 
+/// How vertices are made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Extraction {
+    /// Plain marching cubes: one vertex per crossed edge.
+    MarchingCubes,
+    /// Marching cubes plus a feature vertex in each cell a crease or a
+    /// corner crosses, and crease edges flipped onto the feature
+    /// (extended marching cubes): sharp edges stay sharp, and the mesh
+    /// stays closed and 2-manifold.
+    Sharp,
+}
+
+impl Extraction {
+    /// Sharp where the field has creases (CSG of several children, analytic
+    /// shapes, clip boxes), plain marching cubes elsewhere.
+    pub fn auto(field: &Field) -> Extraction {
+        if field.has_creases() {
+            Extraction::Sharp
+        } else {
+            Extraction::MarchingCubes
+        }
+    }
+}
+
 /// Meshes `F = iso` inside `bounds` with `resolution` samples along the
-/// longest side, coloured by `color` when given. `progress(done, total)`
-/// counts blocks. [`polygonize_with`] is the short form.
+/// longest side, coloured by `color` when given, with the extraction
+/// [`Extraction::auto`] picks. `progress(done, total)` counts blocks.
+/// [`polygonize_with`] is the short form, [`polygonize_as`] names the
+/// extraction.
 pub fn polygonize(
     field: &Field,
     bounds: &Aabb,
@@ -43,7 +70,27 @@ pub fn polygonize(
     color: Option<Colorer<'_>>,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Mesh, MeshError> {
+    polygonize_as(
+        field,
+        bounds,
+        resolution,
+        Extraction::auto(field),
+        color,
+        progress,
+    )
+}
+
+/// [`polygonize`] with the extraction given.
+pub fn polygonize_as(
+    field: &Field,
+    bounds: &Aabb,
+    resolution: u32,
+    extraction: Extraction,
+    color: Option<Colorer<'_>>,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Mesh, MeshError> {
     check_settings(bounds, resolution)?;
+    let sharp = extraction == Extraction::Sharp;
     let grid = Grid::covering(bounds, resolution);
     let cells = grid.dims - UVec3::ONE;
     let nb = UVec3::new(
@@ -60,52 +107,82 @@ pub fn polygonize(
             let bi = UVec3::new(b % nb.x, (b / nb.x) % nb.y, b / (nb.x * nb.y));
             let lo = bi * BLOCK;
             let hi = (lo + UVec3::splat(BLOCK)).min(cells);
-            let out = block(field, &grid, lo, hi, scratch);
+            let out = block(field, &grid, lo, hi, sharp, scratch);
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(n, total);
             out
         })
         .collect();
+    let (mut mesh, features) = merge(blocks);
+    sharp::flip_creases(&mut mesh, &features);
+    if let Some(c) = color {
+        mesh.colors = mesh.positions.par_iter().map(|p| c(*p)).collect();
+    }
     Ok(Mesh {
         grid: Some(grid),
-        ..merge(blocks, color)
+        ..mesh
     })
 }
 
 /// Meshes `F = iso` with `settings`: inside their bounds (the field's
-/// support when they give none), uncoloured, without progress reports.
+/// support when they give none), with their extraction (else
+/// [`Extraction::auto`]'s), uncoloured, without progress reports.
 pub fn polygonize_with(field: &Field, settings: &MeshSettings) -> Result<Mesh, MeshError> {
     let bounds = settings.bounds.unwrap_or_else(|| field.support());
-    polygonize(field, &bounds, settings.resolution, None, &|_, _| {})
+    let extraction = match settings.sharp {
+        Some(true) => Extraction::Sharp,
+        Some(false) => Extraction::MarchingCubes,
+        None => Extraction::auto(field),
+    };
+    polygonize_as(
+        field,
+        &bounds,
+        settings.resolution,
+        extraction,
+        None,
+        &|_, _| {},
+    )
 }
 
-/// Emits a case's triangles: `edge` gives the vertex on a cell edge,
-/// `centre` makes the centre vertex of a loop (given its loop vertices).
+/// Emits a case's triangles loop by loop: `edge` gives the vertex on a cell
+/// edge, `centre` makes the centre vertex of a loop (given its vertices),
+/// and `feature` may make a feature vertex for a loop, which is then
+/// fanned around it instead.
 #[inline]
 fn emit(
     cs: &Case,
     out: &mut BlockOut,
     mut edge: impl FnMut(u8, &mut BlockOut) -> u32,
     mut centre: impl FnMut(&mut BlockOut, &[u32]) -> u32,
+    mut feature: impl FnMut(&mut BlockOut, &[u32]) -> Option<u32>,
 ) {
-    let centres: Vec<u32> = cs
-        .centres
-        .iter()
-        .map(|lp| {
-            let vs: Vec<u32> = lp.iter().map(|&e| edge(e, out)).collect();
-            centre(out, &vs)
-        })
-        .collect();
-    for tri in &cs.triangles {
-        let mut v = |e: u8| {
-            if e < 12 {
-                edge(e, out)
-            } else {
-                centres[(e - 12) as usize]
+    let mut vs: Vec<u32> = Vec::with_capacity(12);
+    for (lp, span) in &cs.loops {
+        vs.clear();
+        vs.extend(lp.iter().map(|&e| edge(e, out)));
+        if let Some(f) = feature(out, &vs) {
+            let n = vs.len();
+            for i in 0..n {
+                out.triangles.push([f, vs[(i + 1) % n], vs[i]]);
             }
-        };
-        let t = [v(tri[0]), v(tri[1]), v(tri[2])];
-        out.triangles.push(t);
+            continue;
+        }
+        let tris = &cs.triangles[span.start as usize..span.end as usize];
+        // A loop fanned from a centre has it at index 12 in its triangles.
+        let c = tris
+            .iter()
+            .any(|t| t.iter().any(|&e| e >= 12))
+            .then(|| centre(out, &vs));
+        for tri in tris {
+            let v = |e: u8| {
+                if e < 12 {
+                    vs[lp.iter().position(|&l| l == e).unwrap_or(0)]
+                } else {
+                    c.unwrap_or(0)
+                }
+            };
+            out.triangles.push([v(tri[0]), v(tri[1]), v(tri[2])]);
+        }
     }
 }
 
@@ -175,12 +252,18 @@ pub fn march_samples(dims: UVec3, values: &[f64], iso: f64) -> Result<Mesh, Mesh
                         out.pos.len() as u32 - 1
                     })
                 };
-                emit(cs, &mut out, &mut edge, |out, lp| {
-                    let c =
-                        lp.iter().map(|&v| out.pos[v as usize]).sum::<DVec3>() / lp.len() as f64;
-                    out.pos.push(c);
-                    out.pos.len() as u32 - 1
-                });
+                emit(
+                    cs,
+                    &mut out,
+                    &mut edge,
+                    |out, lp| {
+                        let c = lp.iter().map(|&v| out.pos[v as usize]).sum::<DVec3>()
+                            / lp.len() as f64;
+                        out.pos.push(c);
+                        out.pos.len() as u32 - 1
+                    },
+                    |_, _| None,
+                );
             }
         }
     }

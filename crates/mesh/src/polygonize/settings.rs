@@ -13,6 +13,10 @@ pub struct MeshSettings {
     pub bounds: Option<Aabb>,
     /// Samples per axis along the longest side.
     pub resolution: u32,
+    /// Sharp creases (true) or plain marching cubes (false); absent, sharp
+    /// where the field has creases.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub sharp: Option<bool>,
 }
 
 impl Default for MeshSettings {
@@ -20,6 +24,7 @@ impl Default for MeshSettings {
         MeshSettings {
             bounds: None,
             resolution: 128,
+            sharp: None,
         }
     }
 }

@@ -198,6 +198,7 @@ pub fn forest(count: usize, flat: bool) -> Scene {
                 extent.max + DVec3::new(3.0, 5.0, 3.0),
             )),
             resolution: 512,
+            sharp: None,
         },
         animation: None,
     }
