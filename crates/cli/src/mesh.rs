@@ -2,7 +2,7 @@
 
 use crate::frames::{Pattern, Source};
 use anyhow::{bail, Context};
-use blobtree_mesh::{check_memory, polygonize, Format, Mesh, MeshMaterial};
+use blobtree_mesh::{check_memory, polygonize_as, Extraction, Format, Mesh, MeshMaterial};
 use blobtree_scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -27,6 +27,14 @@ pub(crate) struct Args {
     /// the field's support); needed for unbounded shapes such as planes.
     #[arg(long, value_parser = crate::parse_bounds, allow_hyphen_values = true)]
     bounds: Option<blobtree_field::Aabb>,
+    /// Plain marching cubes: no feature vertices on creases (the default is
+    /// sharp where the model has CSG, shapes or clip boxes, or as the
+    /// scene's `mesh.sharp` says).
+    #[arg(long, conflicts_with = "sharp")]
+    no_sharp: bool,
+    /// Feature vertices on creases even where the model is all blends.
+    #[arg(long)]
+    sharp: bool,
     #[command(flatten)]
     frame: crate::frames::FrameArgs,
     /// Frames per second of a one-file sequence (default: the scene's, else 24).
@@ -101,7 +109,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     let meshes: Vec<Mesh> = scenes
         .par_iter()
         .map(|(f, scene)| {
-            let (mesh, _, _) = make(scene, &format!("{name} frame {f}"), &a, None)?;
+            let (mesh, ..) = make(scene, &format!("{name} frame {f}"), &a, None)?;
             let mesh = if one_file {
                 mesh
             } else {
@@ -155,14 +163,14 @@ fn probe(output: &std::path::Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// One still scene's mesh, with the resolution used and the estimated
-/// triangle count.
+/// One still scene's mesh, with the resolution used, the estimated
+/// triangle count and the extraction.
 fn make(
     scene: &Scene,
     name: &str,
     a: &Args,
     bar: Option<&ProgressBar>,
-) -> anyhow::Result<(Mesh, u32, u64)> {
+) -> anyhow::Result<(Mesh, u32, u64, Extraction)> {
     let tree = scene.blob_tree();
     let field = blobtree_field::Field::compile(&tree)?;
     let bounds = match a.bounds.or(scene.mesh.bounds) {
@@ -202,10 +210,16 @@ fn make(
         Some(c) => c,
         None => shading.material_at(&field, p).color.as_vec3().to_array(),
     };
-    let mut mesh = polygonize(
+    let extraction = match (a.sharp, a.no_sharp, scene.mesh.sharp) {
+        (true, _, _) | (false, false, Some(true)) => Extraction::Sharp,
+        (_, true, _) | (false, false, Some(false)) => Extraction::MarchingCubes,
+        (false, false, None) => Extraction::auto(&field),
+    };
+    let mut mesh = polygonize_as(
         &field,
         &bounds,
         resolution,
+        extraction,
         Some(&colour),
         &|done, total| {
             if let Some(bar) = bar {
@@ -250,7 +264,7 @@ fn make(
                 .map_or(default, |i| i as u32)
         });
     }
-    Ok((mesh, resolution, estimate.triangles as u64))
+    Ok((mesh, resolution, estimate.triangles as u64, extraction))
 }
 
 /// A still scene to one file, with the full report.
@@ -269,14 +283,18 @@ fn still(a: &Args) -> anyhow::Result<()> {
         ProgressStyle::with_template("{spinner} meshing {bar:40} {percent}% ({eta})")
             .expect("a valid template"),
     );
-    let (mesh, resolution, estimate) = make(&scene, &name, a, Some(&bar))?;
+    let (mesh, resolution, estimate, extraction) = make(&scene, &name, a, Some(&bar))?;
     bar.finish_and_clear();
     // The report is worked out while the file is written.
     let (written, t) = rayon::join(|| mesh.write(&a.output), || mesh.topology());
     written.with_context(|| format!("{}: cannot write", a.output.display()))?;
     say!(
-        "meshed {name} at resolution {resolution} ({:?}) to {}: {} vertices, {} triangles (estimated {}), {} components, Euler {}, {}; volume {:.4}, area {:.4}; {:.3} s",
+        "meshed {name} at resolution {resolution} ({:?}, {}) to {}: {} vertices, {} triangles (estimated {}), {} components, Euler {}, {}; volume {:.4}, area {:.4}; {:.3} s",
         format,
+        match extraction {
+            Extraction::Sharp => "sharp",
+            Extraction::MarchingCubes => "plain marching cubes",
+        },
         a.output.display(),
         t.vertices,
         t.triangles,

@@ -399,3 +399,48 @@ fn a_killed_writer_leaves_the_old_file_or_the_new_one() {
     assert_eq!(left, ["out.ply"], "{left:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Creases: sharp by default on a CSG scene, plain marching cubes with
+/// `--no-sharp`, and the check sees the difference.
+#[test]
+fn mesh_is_sharp_on_csg_unless_told_otherwise() {
+    let dir = std::env::temp_dir().join(format!("blobtree-sharp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rms = |flag: Option<&str>, name: &str| {
+        let out = dir.join(name);
+        let out_s = out.to_str().unwrap();
+        let mut args = vec![
+            "mesh",
+            "data/scenes/shapes.ron",
+            "--resolution",
+            "64",
+            "-o",
+            out_s,
+        ];
+        args.extend(flag);
+        let (code, stdout, err) = blobtree(&args);
+        assert_eq!(code, 0, "{err}");
+        let said = if flag.is_some() {
+            "plain marching cubes"
+        } else {
+            "sharp"
+        };
+        assert!(stdout.contains(&format!("(Ply, {said})")), "{stdout}");
+        let (code, stdout, err) =
+            blobtree(&["check", "data/scenes/shapes.ron", out_s, "--rays", "2000"]);
+        assert_eq!(code, 0, "{stdout}{err}");
+        assert!(
+            stdout.contains("self-intersections: 0 triangles"),
+            "{stdout}"
+        );
+        let line = stdout.lines().find(|l| l.starts_with("deviation")).unwrap();
+        line.split("RMS ").nth(1).unwrap()[..7]
+            .parse::<f64>()
+            .unwrap()
+    };
+    let (sharp, plain) = (rms(None, "s.ply"), rms(Some("--no-sharp"), "p.ply"));
+    assert!(sharp < 0.8 * plain, "RMS sharp {sharp}, plain {plain}");
+    let (code, _, err) = blobtree(&["mesh", "--sharp", "--no-sharp", "-o", "x.ply"]);
+    assert_eq!(code, 2, "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
