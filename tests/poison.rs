@@ -60,7 +60,7 @@ proptest! {
         let tracer = Tracer::new(&tree).expect("a field that compiles traces");
         let ray = Ray::new(DVec3::new(0.1, 0.2, -8.0), DVec3::Z);
         let _ = tracer.first_hit(&ray, 0.0, 20.0);
-        let settings = MeshSettings { bounds: Some(blobtree::Aabb::cube(DVec3::ZERO, 3.0)), resolution: 8, sharp: None };
+        let settings = MeshSettings { bounds: Some(blobtree::Aabb::cube(DVec3::ZERO, 3.0)), resolution: 8, sharp: None, simplify: None };
         let _ = blobtree::polygonize_with(&field, &settings);
     }
 }

@@ -316,6 +316,7 @@ fn exercise(scene: &blobtree::Scene) {
             bounds: Some(b),
             resolution: 6,
             sharp: None,
+            simplify: None,
         };
         let _ = blobtree::polygonize_with(f, &settings);
     }

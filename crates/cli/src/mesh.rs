@@ -35,6 +35,16 @@ pub(crate) struct Args {
     /// Feature vertices on creases even where the model is all blends.
     #[arg(long)]
     sharp: bool,
+    /// Fewer triangles where the surface is flat, each kept within MAX_DEV
+    /// cells of the surface (estimated from the normals; default 0.5).
+    #[arg(
+        long,
+        value_name = "MAX_DEV",
+        num_args = 0..=1,
+        default_missing_value = "0.5",
+        allow_negative_numbers = true
+    )]
+    simplify: Option<f64>,
     #[command(flatten)]
     frame: crate::frames::FrameArgs,
     /// Frames per second of a one-file sequence (default: the scene's, else 24).
@@ -195,6 +205,12 @@ fn make(
         }
         (None, None) => scene.mesh.resolution,
     };
+    let simplify = a.simplify.or(scene.mesh.simplify);
+    if let Some(d) = simplify {
+        if !(d.is_finite() && d > 0.0) {
+            bail!("--simplify takes the largest deviation in cells, a positive number; got {d}");
+        }
+    }
     let estimate = check_memory(&field, &bounds, resolution, available_memory())?;
     let shading = scene.shading();
     // One material for every primitive: a constant colour, no blending.
@@ -228,6 +244,16 @@ fn make(
             }
         },
     )?;
+    if let (Some(cells), Some(grid)) = (simplify, mesh.grid) {
+        let r = mesh.simplify(cells * grid.step.max_element());
+        say!(
+            "simplified from {} to {} triangles ({:.1}x fewer) within {cells} cells, in {} passes",
+            r.before,
+            r.after,
+            r.before as f64 / r.after.max(1) as f64,
+            r.passes
+        );
+    }
     // The scene's materials, each triangle with the one that weighs most
     // at its centre: a glTF primitive (an OBJ group) per material.
     let used: Vec<Option<String>> = names.into_iter().collect();

@@ -444,3 +444,35 @@ fn mesh_is_sharp_on_csg_unless_told_otherwise() {
     assert_eq!(code, 2, "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--simplify [MAX_DEV]`: fewer triangles, still a mesh `check` passes;
+/// a bound that is not a positive number is refused before any work.
+#[test]
+fn mesh_simplify_reports_and_refuses_bad_bounds() {
+    let dir = std::env::temp_dir().join(format!("blobtree-simplify-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("s.ply");
+    let out_s = out.to_str().unwrap();
+    let (code, stdout, err) = blobtree(&["mesh", "--resolution", "64", "--simplify", "-o", out_s]);
+    assert_eq!(code, 0, "{err}");
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("simplified"))
+        .unwrap();
+    assert!(line.contains("within 0.5 cells"), "{line}");
+    let (code, stdout, err) = blobtree(&["check", out_s, "--rays", "2000"]);
+    assert_eq!(code, 0, "{stdout}{err}");
+    for bad in ["0", "-1", "nan", "inf"] {
+        let (code, _, err) = blobtree(&[
+            "mesh",
+            "--simplify",
+            bad,
+            "-o",
+            dir.join("b.ply").to_str().unwrap(),
+        ]);
+        assert_ne!(code, 0, "{bad}");
+        assert!(err.contains("--simplify"), "{bad}: {err}");
+        assert!(!dir.join("b.ply").exists());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -12,6 +12,7 @@ mod mesh;
 mod polygonize;
 mod read;
 mod sequence;
+mod simplify;
 
 pub use check::{check, random_rays, CheckReport, MeshBvh, GRAZING_COS, SHEET_CELLS};
 pub use io::{Format, GRID_KEY};
@@ -21,3 +22,4 @@ pub use polygonize::{
     Estimate, Extraction, MeshError, MeshSettings, MAX_RESOLUTION,
 };
 pub use sequence::{encode_sequence, write_sequence};
+pub use simplify::SimplifyReport;

@@ -147,6 +147,36 @@ fn a_rotated_box_keeps_its_edges_and_volume() {
 }
 
 #[test]
+fn simplifying_a_sharp_box_keeps_its_edges() {
+    let (lo, hi) = (DVec3::new(-1.0, -0.7, -0.8), DVec3::new(1.0, 0.7, 0.8));
+    let rotate = DVec3::new(20.0, 30.0, 0.0);
+    let f = field(placed(
+        shape(Shape::Box { min: lo, max: hi }),
+        rotate,
+        DVec3::ZERO,
+    ));
+    let b = Aabb::cube(DVec3::ZERO, 2.0);
+    let h = 4.0 / 39.0;
+    let r = rotate * (std::f64::consts::PI / 180.0);
+    let q = glam::DQuat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x);
+    let full = mesh(&f, &b, 40, Extraction::Sharp);
+    let mut m = full.clone();
+    m.simplify(0.5 * h);
+    assert_sound(&m, "simplified box");
+    let fewer = full.triangles.len() as f64 / m.triangles.len() as f64;
+    // Measured: 2.5x fewer (the faces are flat, but a feature vertex's
+    // normal is its two faces' mean, so the estimate keeps the triangles
+    // at a crease small), 96 % of the edge points still within 0.1 cell,
+    // the volume within 0.03 % of 4.48.
+    let on = on_edges(&m, lo, hi, |p| q * p, h);
+    let v = m.topology().volume;
+    println!("{fewer:.1}x fewer, {on:.3} on the edges, volume {v}");
+    assert!(fewer > 2.0, "{fewer:.2}x");
+    assert!(on > 0.85, "{on:.3} of the edge points near the mesh");
+    assert!((v - 4.48).abs() / 4.48 < 1e-3, "volume {v}");
+}
+
+#[test]
 fn a_drilled_cube_has_its_rims() {
     // A box minus a rotated cylinder: concave and convex creases, corners.
     let f = field(Node::Difference {

@@ -126,22 +126,28 @@ pub fn polygonize_as(
 
 /// Meshes `F = iso` with `settings`: inside their bounds (the field's
 /// support when they give none), with their extraction (else
-/// [`Extraction::auto`]'s), uncoloured, without progress reports.
+/// [`Extraction::auto`]'s), simplified when they say so, uncoloured,
+/// without progress reports.
 pub fn polygonize_with(field: &Field, settings: &MeshSettings) -> Result<Mesh, MeshError> {
+    settings::check_simplify(settings.simplify)?;
     let bounds = settings.bounds.unwrap_or_else(|| field.support());
     let extraction = match settings.sharp {
         Some(true) => Extraction::Sharp,
         Some(false) => Extraction::MarchingCubes,
         None => Extraction::auto(field),
     };
-    polygonize_as(
+    let mut mesh = polygonize_as(
         field,
         &bounds,
         settings.resolution,
         extraction,
         None,
         &|_, _| {},
-    )
+    )?;
+    if let (Some(cells), Some(grid)) = (settings.simplify, mesh.grid) {
+        mesh.simplify(cells * grid.step.max_element());
+    }
+    Ok(mesh)
 }
 
 /// Emits a case's triangles loop by loop: `edge` gives the vertex on a cell

@@ -17,6 +17,10 @@ pub struct MeshSettings {
     /// where the field has creases.
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub sharp: Option<bool>,
+    /// Simplify where flat, keeping within this many cells of the surface
+    /// ([`crate::Mesh::simplify`]); absent, every marching-cubes triangle.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub simplify: Option<f64>,
 }
 
 impl Default for MeshSettings {
@@ -25,6 +29,7 @@ impl Default for MeshSettings {
             bounds: None,
             resolution: 128,
             sharp: None,
+            simplify: None,
         }
     }
 }
@@ -66,6 +71,16 @@ pub struct Estimate {
 const BYTES_PER_TRIANGLE: u64 = 160;
 /// Coarse cells per axis for the estimate.
 const COARSE: u32 = 16;
+
+/// Refuses a simplification bound that is not a positive number of cells.
+pub(super) fn check_simplify(cells: Option<f64>) -> Result<(), MeshError> {
+    match cells {
+        Some(d) if !(d.is_finite() && d > 0.0) => Err(MeshError::Settings(format!(
+            "simplify takes the largest deviation in cells, a positive number; got {d}"
+        ))),
+        _ => Ok(()),
+    }
+}
 
 pub(super) fn check_settings(bounds: &Aabb, resolution: u32) -> Result<(), MeshError> {
     if !bounds.is_finite() || bounds.min.cmpge(bounds.max).any() {

@@ -199,6 +199,7 @@ pub fn forest(count: usize, flat: bool) -> Scene {
             )),
             resolution: 512,
             sharp: None,
+            simplify: None,
         },
         animation: None,
     }
