@@ -50,6 +50,15 @@ impl Mesh {
 /// triangles sharing an edge are neighbours.
 pub(crate) fn cross(tri: [u32; 3], p: [DVec3; 3], other: [u32; 3], q: [DVec3; 3]) -> bool {
     let shared = tri.iter().filter(|v| other.contains(v)).count();
+    if shared >= 2 {
+        return false;
+    }
+    // Boxes apart: no crossing.
+    let (plo, phi) = (p[0].min(p[1]).min(p[2]), p[0].max(p[1]).max(p[2]));
+    let (qlo, qhi) = (q[0].min(q[1]).min(q[2]), q[0].max(q[1]).max(q[2]));
+    if plo.cmpgt(qhi).any() || qlo.cmpgt(phi).any() {
+        return false;
+    }
     match shared {
         0 => (0..3).any(|k| {
             segment_hits(p[k], p[(k + 1) % 3], q) || segment_hits(q[k], q[(k + 1) % 3], p)

@@ -10,7 +10,7 @@
 use crate::intersect::cross;
 use crate::Mesh;
 use glam::{DMat3, DVec3};
-use std::collections::{HashMap, HashSet};
+use rayon::prelude::*;
 
 /// Loop normals spreading wider than this (cosine; about 26°) mark a
 /// candidate feature.
@@ -197,54 +197,61 @@ pub(super) fn sym_eigen(m: DMat3) -> ([f64; 3], DMat3) {
 }
 
 /// Flips each edge shared by two feature fans so that it joins their
-/// feature vertices, where that makes no fold and no doubled edge, and
-/// sets the feature vertices' normals from their triangles. Edges are
-/// taken in order of their vertices: the same mesh for any thread count.
+/// feature vertices, where that makes no fold, no doubled edge and no
+/// crossing, and sets the feature vertices' normals from their triangles.
+/// Edges are taken in order of their vertices: the same mesh for any
+/// thread count. Sorted arrays, not hash maps: this runs on one thread.
 pub(super) fn flip_creases(mesh: &mut Mesh, features: &[u32]) {
     if features.is_empty() {
         return;
     }
-    let mut feat = vec![false; mesh.positions.len()];
-    for &f in features {
-        feat[f as usize] = true;
+    // Each vertex's feature index, or NONE.
+    const NONE: u32 = u32::MAX;
+    let mut fix = vec![NONE; mesh.positions.len()];
+    for (k, &f) in features.iter().enumerate() {
+        fix[f as usize] = k as u32;
     }
+    let feat = |v: u32| fix[v as usize] != NONE;
     let near: Vec<u32> = (0..mesh.triangles.len() as u32)
-        .filter(|&t| mesh.triangles[t as usize].iter().any(|&v| feat[v as usize]))
+        .into_par_iter()
+        .filter(|&t| mesh.triangles[t as usize].iter().any(|&v| feat(v)))
         .collect();
-    // Edges between two plain vertices, with the triangles on each side
-    // and their opposite corners; and the edges already joining features.
-    let mut sides: HashMap<(u32, u32), Vec<u32>> = HashMap::new();
-    let mut joined: HashSet<(u32, u32)> = HashSet::new();
-    // The triangles at each feature vertex: every triangle that can reach
-    // into a feature cell is one of them.
-    let mut incident: HashMap<u32, Vec<u32>> = HashMap::new();
     let key = |a: u32, b: u32| (a.min(b), a.max(b));
+    // Edges between two plain vertices with the triangles on each side,
+    // and the triangles at each feature vertex (every triangle that can
+    // reach into a feature cell is one of them).
+    let mut sides: Vec<((u32, u32), u32)> = Vec::with_capacity(2 * near.len());
+    let mut incident: Vec<Vec<u32>> = vec![Vec::new(); features.len()];
     for &t in &near {
         let tri = mesh.triangles[t as usize];
-        for &v in &tri {
-            if feat[v as usize] {
-                incident.entry(v).or_default().push(t);
-            }
-        }
         for k in 0..3 {
             let (a, b) = (tri[k], tri[(k + 1) % 3]);
-            match (feat[a as usize], feat[b as usize]) {
-                (false, false) => sides.entry(key(a, b)).or_default().push(t),
-                (true, true) => {
-                    joined.insert(key(a, b));
-                }
-                _ => {}
+            if fix[a as usize] != NONE {
+                incident[fix[a as usize] as usize].push(t);
+            }
+            if !feat(a) && !feat(b) {
+                sides.push((key(a, b), t));
             }
         }
     }
-    let mut edges: Vec<((u32, u32), Vec<u32>)> =
-        sides.into_iter().filter(|(_, t)| t.len() == 2).collect();
-    edges.sort_unstable_by_key(|e| e.0);
+    sides.sort_unstable();
     let mut flipped = vec![false; mesh.triangles.len()];
     let p = |v: u32| mesh.positions[v as usize];
     let normal = |a: DVec3, b: DVec3, c: DVec3| (b - a).cross(c - a);
-    for ((u, w), ts) in edges {
-        let (t1, t2) = (ts[0] as usize, ts[1] as usize);
+    let mut i = 0;
+    while i < sides.len() {
+        let mut j = i + 1;
+        while j < sides.len() && sides[j].0 == sides[i].0 {
+            j += 1;
+        }
+        let run = i..j;
+        i = j;
+        if run.len() != 2 {
+            continue;
+        }
+        let ((u, w), t1) = sides[run.start];
+        let t2 = sides[run.start + 1].1;
+        let (t1, t2) = (t1 as usize, t2 as usize);
         if flipped[t1] || flipped[t2] {
             continue;
         }
@@ -256,10 +263,15 @@ pub(super) fn flip_creases(mesh: &mut Mesh, features: &[u32]) {
             continue;
         };
         let ([f, a, b], [g, b2, a2]) = (r1, r2);
-        if b2 != b || a2 != a || !feat[f as usize] || !feat[g as usize] || f == g {
+        if b2 != b || a2 != a || !feat(f) || !feat(g) || f == g {
             continue;
         }
-        if joined.contains(&key(f, g)) {
+        // An edge f–g already there would be doubled.
+        let (kf, kg) = (fix[f as usize] as usize, fix[g as usize] as usize);
+        if incident[kf]
+            .iter()
+            .any(|&t| mesh.triangles[t as usize].contains(&g))
+        {
             continue;
         }
         let n1 = normal(p(f), p(a), p(g));
@@ -274,9 +286,9 @@ pub(super) fn flip_creases(mesh: &mut Mesh, features: &[u32]) {
         let new = [[f, a, g], [g, b, f]];
         let crosses = new.iter().any(|&tn| {
             let pn = tn.map(p);
-            [f, g]
+            incident[kf]
                 .iter()
-                .flat_map(|v| &incident[v])
+                .chain(&incident[kg])
                 .filter(|&&s| s as usize != t1 && s as usize != t2)
                 .any(|&s| {
                     let ts = mesh.triangles[s as usize];
@@ -290,23 +302,28 @@ pub(super) fn flip_creases(mesh: &mut Mesh, features: &[u32]) {
         mesh.triangles[t2] = new[1];
         flipped[t1] = true;
         flipped[t2] = true;
-        joined.insert(key(f, g));
-        incident.entry(g).or_default().push(t1 as u32);
-        incident.entry(f).or_default().push(t2 as u32);
+        incident[kg].push(t1 as u32);
+        incident[kf].push(t2 as u32);
     }
     // A feature vertex's normal: the area-weighted mean of its triangles'.
-    let mut acc: HashMap<u32, DVec3> = HashMap::new();
-    for &t in &near {
-        let [a, b, c] = mesh.triangles[t as usize];
-        let n = normal(p(a), p(b), p(c));
-        for v in [a, b, c] {
-            if feat[v as usize] {
-                *acc.entry(v).or_default() += n;
-            }
-        }
-    }
-    for (v, n) in acc {
-        mesh.normals[v as usize] = n.normalize_or_zero().as_vec3();
+    let normals: Vec<glam::Vec3> = incident
+        .par_iter()
+        .map(|ts| {
+            let mut ts = ts.clone();
+            ts.sort_unstable();
+            ts.dedup();
+            ts.iter()
+                .map(|&t| {
+                    let [a, b, c] = mesh.triangles[t as usize].map(p);
+                    normal(a, b, c)
+                })
+                .sum::<DVec3>()
+                .normalize_or_zero()
+                .as_vec3()
+        })
+        .collect();
+    for (&f, n) in features.iter().zip(normals) {
+        mesh.normals[f as usize] = n;
     }
 }
 
