@@ -33,6 +33,8 @@ pub struct SimplifyReport {
 const MIN_GAIN: f64 = 0.01;
 /// The most passes.
 const MAX_PASSES: usize = 32;
+/// Neighbours a vertex tries per pass, cheapest first.
+const TRIES: usize = 3;
 /// The estimate's share of the deviation asked for. The normals at the
 /// corners miss curvature that changes inside a triangle: on blobs_N1000
 /// at 256 the worst deviation `blobtree check` measured was up to 2.5
@@ -58,11 +60,13 @@ impl Mesh {
         let mut passes = 0;
         if tolerance > 0.0 && tolerance.is_finite() && !self.triangles.is_empty() {
             let mut alive = vec![true; self.triangles.len()];
+            let mut live: Vec<u32> = (0..self.triangles.len() as u32).collect();
             let mut err = vec![0.0; self.positions.len()];
             let mut dirty = vec![true; self.positions.len()];
             while passes < MAX_PASSES {
                 passes += 1;
-                let removed = self.pass(&mut alive, &mut err, &mut dirty, tolerance);
+                let removed = self.pass(&live, &mut alive, &mut err, &mut dirty, tolerance);
+                live.retain(|&t| alive[t as usize]);
                 if (removed as f64) < MIN_GAIN * self.positions.len() as f64 {
                     break;
                 }
@@ -76,18 +80,23 @@ impl Mesh {
         }
     }
 
-    /// One pass; returns the vertices removed.
+    /// One pass over the `live` triangles; returns the vertices removed.
     /// Only `dirty` vertices (whose surroundings changed since their last
-    /// try) propose.
-    fn pass(&mut self, alive: &mut [bool], err: &mut [f64], dirty: &mut [bool], tol: f64) -> usize {
+    /// try) propose, each its few cheapest neighbours.
+    fn pass(
+        &mut self,
+        live: &[u32],
+        alive: &mut [bool],
+        err: &mut [f64],
+        dirty: &mut [bool],
+        tol: f64,
+    ) -> usize {
         let n = self.positions.len();
         // Live triangles per vertex (CSR, by a counting sort).
         let mut start = vec![0u32; n + 1];
-        for (t, tri) in self.triangles.iter().enumerate() {
-            if alive[t] {
-                for &v in tri {
-                    start[v as usize + 1] += 1;
-                }
+        for &t in live {
+            for &v in &self.triangles[t as usize] {
+                start[v as usize + 1] += 1;
             }
         }
         for i in 0..n {
@@ -95,36 +104,38 @@ impl Mesh {
         }
         let mut fill = start.clone();
         let mut adj = vec![0u32; start[n] as usize];
-        for (t, tri) in self.triangles.iter().enumerate() {
-            if alive[t] {
-                for &v in tri {
-                    adj[fill[v as usize] as usize] = t as u32;
-                    fill[v as usize] += 1;
-                }
+        for &t in live {
+            for &v in &self.triangles[t as usize] {
+                adj[fill[v as usize] as usize] = t;
+                fill[v as usize] += 1;
             }
         }
         let around = |v: u32| &adj[start[v as usize] as usize..start[v as usize + 1] as usize];
-        // Each vertex's cheapest neighbour by the curvature along the edge.
-        let proposals: Vec<(f64, u32, u32)> = (0..n as u32)
+        // Each vertex's cheapest neighbours by the curvature along the edge.
+        let proposals: Vec<(u32, [u32; TRIES])> = (0..n as u32)
             .into_par_iter()
-            .filter(|&v| dirty[v as usize])
-            .filter_map(|v| {
+            .filter(|&v| dirty[v as usize] && !around(v).is_empty())
+            .map(|v| {
                 let nv = self.normals[v as usize].as_dvec3();
                 let pv = self.positions[v as usize];
-                let mut best: Option<(f64, u32)> = None;
+                let mut best = [(f64::INFINITY, u32::MAX); TRIES];
                 for &t in around(v) {
                     for &u in &self.triangles[t as usize] {
-                        if u == v {
+                        if u == v || best.iter().any(|b| b.1 == u) {
                             continue;
                         }
                         let nu = self.normals[u as usize].as_dvec3();
                         let cost = (self.positions[u as usize] - pv).length() * (nu - nv).length();
-                        if best.is_none_or(|(c, w)| (cost, u) < (c, w)) {
-                            best = Some((cost, u));
+                        // Insert, keeping the few cheapest in order.
+                        let mut c = (cost, u);
+                        for b in best.iter_mut() {
+                            if c < *b {
+                                std::mem::swap(b, &mut c);
+                            }
                         }
                     }
                 }
-                best.map(|(c, u)| (c, v, u))
+                (v, best.map(|b| b.1))
             })
             .collect();
         // Taken in vertex order, which is block order: neighbours are near
@@ -132,20 +143,29 @@ impl Mesh {
         // deviation on blobs_N1000 at 256, 4 times slower (cache misses).
         let mut busy = vec![false; n];
         let mut removed = 0;
-        for (_, v, u) in proposals {
-            if busy[v as usize] || busy[u as usize] {
+        for (v, us) in proposals {
+            if busy[v as usize] {
                 continue;
             }
-            if self.collapse(v, u, around(v), around(u), alive, err, tol) {
-                busy[v as usize] = true;
-                busy[u as usize] = true;
-                removed += 1;
-                for &t in around(v) {
-                    for w in self.triangles[t as usize] {
-                        dirty[w as usize] = true;
+            let mut waited = false;
+            let mut done = false;
+            for u in us.into_iter().filter(|&u| u != u32::MAX) {
+                if busy[u as usize] {
+                    waited = true;
+                } else if self.collapse(v, u, around(v), around(u), alive, err, tol) {
+                    busy[v as usize] = true;
+                    busy[u as usize] = true;
+                    removed += 1;
+                    for &t in around(v) {
+                        for w in self.triangles[t as usize] {
+                            dirty[w as usize] = true;
+                        }
                     }
+                    done = true;
+                    break;
                 }
-            } else {
+            }
+            if !done && !waited {
                 dirty[v as usize] = false;
             }
         }
