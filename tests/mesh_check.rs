@@ -88,3 +88,39 @@ fn blobs_n1000_mesh_volume_matches_the_traced_volume() {
         t.volume
     );
 }
+
+/// Sharp creases on a CSG part (data/scenes/part.ron, every edge a crease,
+/// none thinner than a cell) at its own 80: the fidelity of blobs, where
+/// plain marching cubes' sawtooth is 8 times the RMS and 30 times the
+/// silhouette disagreements. Measured: sharp RMS 0.0067, max 0.37 cell,
+/// silhouette 0.015 %; plain RMS 0.057, max 0.89, silhouette 0.51 %.
+#[test]
+fn a_csg_part_meshes_sharp_to_the_fidelity_of_blobs() {
+    use blobtree::mesh::{polygonize_as, Extraction};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scenes/part.ron");
+    let scene = blobtree::scene::load(&path).unwrap();
+    let tracer = Tracer::new(&scene.blob_tree()).unwrap();
+    let bounds = scene.mesh.bounds.unwrap();
+    let cam = scene.camera.basis();
+    let mut rays: Vec<_> = (0..120 * 160)
+        .map(|i| cam.ray((i % 160) as f64 + 0.5, (i / 160) as f64 + 0.5, 160, 120))
+        .collect();
+    rays.extend(random_rays(&bounds, 20_000, 7));
+    let report = |ex| {
+        let mesh = polygonize_as(tracer.field(), &bounds, 80, ex, None, &|_, _| {}).unwrap();
+        assert_eq!(mesh.self_intersections(), 0, "{ex:?}");
+        let r = mesh.check_against(&tracer, &rays).unwrap();
+        assert!(r.topology.is_closed_manifold(), "{ex:?}");
+        println!(
+            "{ex:?}: {r:?}, silhouette {:.4} %",
+            r.silhouette_fraction() * 100.0
+        );
+        r
+    };
+    let (sharp, plain) = (report(Extraction::Sharp), report(Extraction::MarchingCubes));
+    assert!(sharp.rms <= 0.02, "sharp rms {} cells", sharp.rms);
+    assert!(sharp.max <= 0.4, "sharp max {} cells", sharp.max);
+    assert!(sharp.silhouette_fraction() <= 0.001);
+    assert!(plain.rms > 4.0 * sharp.rms, "plain rms {}", plain.rms);
+    assert!(plain.silhouette_fraction() > 10.0 * sharp.silhouette_fraction());
+}
