@@ -122,3 +122,35 @@ fn no_bound_no_change() {
         assert_eq!(m, full);
     }
 }
+
+mod soups {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Any triangle soup, however broken (repeated, degenerate,
+        /// non-manifold, NaN), simplifies without a panic and never gains
+        /// triangles or vertices.
+        #[test]
+        fn broken_meshes_do_not_panic(
+            pos in prop::collection::vec((-2.0f64..2.0, -2.0f64..2.0, prop_oneof![Just(f64::NAN), -2.0f64..2.0]), 3..40),
+            tris in prop::collection::vec((0usize..40, 0usize..40, 0usize..40), 0..80),
+            tol in prop_oneof![Just(0.0), 0.001f64..10.0],
+        ) {
+            let n = pos.len();
+            let mut m = Mesh {
+                positions: pos.iter().map(|&(x, y, z)| DVec3::new(x, y, z)).collect(),
+                normals: pos.iter().map(|&(x, y, z)| DVec3::new(x, y, z).normalize_or_zero().as_vec3()).collect(),
+                triangles: tris.iter().map(|&(a, b, c)| [(a % n) as u32, (b % n) as u32, (c % n) as u32]).collect(),
+                ..Mesh::default()
+            };
+            let (t0, v0) = (m.triangles.len(), m.positions.len());
+            let r = m.simplify(tol);
+            prop_assert_eq!(r.before, t0);
+            prop_assert!(m.triangles.len() <= t0 && m.positions.len() <= v0);
+            prop_assert!(m.triangles.iter().flatten().all(|&i| (i as usize) < m.positions.len()));
+        }
+    }
+}
