@@ -58,7 +58,7 @@ pub use potential::{Potential, ALL_POTENTIALS, GAUSSIAN_CUT, INVERSE_SQUARE_Q_MI
 pub use ray::{Hit, Ray, RaySurface};
 pub use reference::Reference;
 pub use shape::{Shape, ShapeLeaf, SHAPE_KINDS};
-pub use skeleton::Skeleton;
+pub use skeleton::{closest_on_triangle, Skeleton};
 pub use tree::{BlobTree, Node, Primitive, Transform, TreeStats, MAX_DEPTH};
 pub use validate::ModelError;
 pub use warp::Warp;

@@ -15,6 +15,7 @@
 //! The order is fixed, so the result is the same on any thread count.
 
 use crate::Mesh;
+use blobtree_field::closest_on_triangle;
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -312,22 +313,16 @@ impl Mesh {
                 next += 1;
             }
         }
-        let keep = |v: usize| used[v];
-        let positions = (0..self.positions.len())
-            .filter(|&v| keep(v))
-            .map(|v| self.positions[v])
-            .collect();
-        let normals = (0..self.normals.len())
-            .filter(|&v| keep(v))
-            .map(|v| self.normals[v])
-            .collect();
-        let colors = (0..self.colors.len())
-            .filter(|&v| keep(v))
-            .map(|v| self.colors[v])
-            .collect();
-        self.positions = positions;
-        self.normals = normals;
-        self.colors = colors;
+        fn kept<T: Copy>(all: &[T], used: &[bool]) -> Vec<T> {
+            all.iter()
+                .zip(used)
+                .filter(|p| *p.1)
+                .map(|p| *p.0)
+                .collect()
+        }
+        self.positions = kept(&self.positions, &used);
+        self.normals = kept(&self.normals, &used);
+        self.colors = kept(&self.colors, &used);
         self.triangles = tris
             .into_iter()
             .map(|t| t.map(|v| index[v as usize]))
@@ -376,40 +371,6 @@ impl Ring {
         }
         true
     }
-}
-
-/// The closest point of triangle `abc` to `p` (Ericson, Real-Time
-/// Collision Detection, 5.1.5).
-fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
-    let (ab, ac, ap) = (b - a, c - a, p - a);
-    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = p - b;
-    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return a + ab * (d1 / (d1 - d3));
-    }
-    let cp = p - c;
-    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return a + ac * (d2 / (d2 - d6));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
-        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    }
-    let den = 1.0 / (va + vb + vc);
-    a + ab * (vb * den) + ac * (vc * den)
 }
 
 /// The radius of the smallest circle holding the triangle: half the

@@ -2,7 +2,9 @@
 //! 2-manifold, outward and free of self-intersections, on chosen shapes
 //! and on random CSG trees of shapes.
 
-use blobtree_field::{Aabb, BlobTree, Field, Node, Shape, ShapeLeaf, Transform};
+use blobtree_field::{
+    closest_on_triangle, Aabb, BlobTree, Field, Node, Shape, ShapeLeaf, Transform,
+};
 use blobtree_mesh::{polygonize_as, Extraction, Mesh};
 use glam::DVec3;
 use proptest::prelude::*;
@@ -46,40 +48,6 @@ fn assert_sound(m: &Mesh, what: &str) {
     assert_eq!(m.self_intersections(), 0, "{what}");
 }
 
-/// The closest point of triangle `abc` to `p` (Ericson, Real-Time
-/// Collision Detection, 5.1.5).
-fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
-    let (ab, ac, ap) = (b - a, c - a, p - a);
-    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = p - b;
-    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        return a + ab * (d1 / (d1 - d3));
-    }
-    let cp = p - c;
-    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        return a + ac * (d2 / (d2 - d6));
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
-        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    }
-    let den = 1.0 / (va + vb + vc);
-    a + ab * (vb * den) + ac * (vc * den)
-}
-
 /// The fraction of points along the box's twelve edges within 0.1 cell of
 /// the mesh: marching cubes cuts every edge off, the feature vertices and
 /// flipped crease edges lie on it.
@@ -109,30 +77,55 @@ fn on_edges(m: &Mesh, lo: DVec3, hi: DVec3, to_world: impl Fn(DVec3) -> DVec3, h
     near as f64 / all as f64
 }
 
-#[test]
-fn a_rotated_box_keeps_its_edges_and_volume() {
+/// A 2 × 1.4 × 1.6 box turned 20° about x and 30° about y, in a cube of
+/// side 4 meshed at 40: its field, corners, rotation and cell.
+struct TurnedBox {
+    field: Field,
+    lo: DVec3,
+    hi: DVec3,
+    turn: glam::DQuat,
+    h: f64,
+}
+
+fn turned_box() -> TurnedBox {
     let (lo, hi) = (DVec3::new(-1.0, -0.7, -0.8), DVec3::new(1.0, 0.7, 0.8));
     let rotate = DVec3::new(20.0, 30.0, 0.0);
-    let f = field(placed(
+    let field = field(placed(
         shape(Shape::Box { min: lo, max: hi }),
         rotate,
         DVec3::ZERO,
     ));
-    let b = Aabb::cube(DVec3::ZERO, 2.0);
-    let res = 40;
-    let h = 4.0 / f64::from(res - 1);
     let r = rotate * (std::f64::consts::PI / 180.0);
-    let q = glam::DQuat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x);
-    let exact = 8.0 * hi.x * hi.y * hi.z;
-    let plain = mesh(&f, &b, res, Extraction::MarchingCubes);
-    let sharp = mesh(&f, &b, res, Extraction::Sharp);
+    let turn = glam::DQuat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x);
+    TurnedBox {
+        field,
+        lo,
+        hi,
+        turn,
+        h: 4.0 / 39.0,
+    }
+}
+
+impl TurnedBox {
+    fn mesh(&self, ex: Extraction) -> Mesh {
+        mesh(&self.field, &Aabb::cube(DVec3::ZERO, 2.0), 40, ex)
+    }
+
+    fn on_edges(&self, m: &Mesh) -> f64 {
+        on_edges(m, self.lo, self.hi, |p| self.turn * p, self.h)
+    }
+}
+
+#[test]
+fn a_rotated_box_keeps_its_edges_and_volume() {
+    let bx = turned_box();
+    let exact = 8.0 * bx.hi.x * bx.hi.y * bx.hi.z;
+    let plain = bx.mesh(Extraction::MarchingCubes);
+    let sharp = bx.mesh(Extraction::Sharp);
     assert_sound(&plain, "plain box");
     assert_sound(&sharp, "sharp box");
     let (vp, vs) = (plain.topology().volume, sharp.topology().volume);
-    let (ep, es) = (
-        on_edges(&plain, lo, hi, |p| q * p, h),
-        on_edges(&sharp, lo, hi, |p| q * p, h),
-    );
+    let (ep, es) = (bx.on_edges(&plain), bx.on_edges(&sharp));
     // Measured: volume error plain 0.57 %, sharp 0.026 %; edge points
     // within 0.1 cell of the mesh: plain 7 %, sharp 96 %.
     println!(
@@ -148,27 +141,17 @@ fn a_rotated_box_keeps_its_edges_and_volume() {
 
 #[test]
 fn simplifying_a_sharp_box_keeps_its_edges() {
-    let (lo, hi) = (DVec3::new(-1.0, -0.7, -0.8), DVec3::new(1.0, 0.7, 0.8));
-    let rotate = DVec3::new(20.0, 30.0, 0.0);
-    let f = field(placed(
-        shape(Shape::Box { min: lo, max: hi }),
-        rotate,
-        DVec3::ZERO,
-    ));
-    let b = Aabb::cube(DVec3::ZERO, 2.0);
-    let h = 4.0 / 39.0;
-    let r = rotate * (std::f64::consts::PI / 180.0);
-    let q = glam::DQuat::from_euler(glam::EulerRot::ZYX, r.z, r.y, r.x);
-    let full = mesh(&f, &b, 40, Extraction::Sharp);
+    let bx = turned_box();
+    let full = bx.mesh(Extraction::Sharp);
     let mut m = full.clone();
-    m.simplify(0.5 * h);
+    m.simplify(0.5 * bx.h);
     assert_sound(&m, "simplified box");
     let fewer = full.triangles.len() as f64 / m.triangles.len() as f64;
     // Measured: 2.5x fewer (the faces are flat, but a feature vertex's
     // normal is its two faces' mean, so the estimate keeps the triangles
     // at a crease small), 96 % of the edge points still within 0.1 cell,
     // the volume within 0.03 % of 4.48.
-    let on = on_edges(&m, lo, hi, |p| q * p, h);
+    let on = bx.on_edges(&m);
     let v = m.topology().volume;
     println!("{fewer:.1}x fewer, {on:.3} on the edges, volume {v}");
     assert!(fewer > 2.0, "{fewer:.2}x");
