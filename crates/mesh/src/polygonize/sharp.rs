@@ -350,9 +350,9 @@ mod tests {
         for (got, want) in sorted.iter().zip([0.5, 1.0, 3.0]) {
             assert!((got - want).abs() < 1e-12, "{vals:?}");
         }
-        for k in 0..3 {
+        for (k, val) in vals.iter().enumerate() {
             let v = vecs.col(k);
-            assert!((m * v - v * vals[k]).length() < 1e-12);
+            assert!((m * v - v * *val).length() < 1e-12);
         }
     }
 
