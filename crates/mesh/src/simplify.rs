@@ -51,10 +51,11 @@ const FACE_COS: f64 = 0.5;
 impl Mesh {
     /// Collapses edges while every triangle stays within `max_deviation`
     /// (in the mesh's units) of the surface, by the estimate from the
-    /// vertex normals (with a safety factor measured against the traced
-    /// surface; see [`SimplifyReport`]). Vertices keep their positions,
-    /// normals and colours; the mesh stays closed and 2-manifold where it
-    /// was.
+    /// vertex normals, held to 0.4 of the bound (a factor measured against
+    /// the traced surface). Vertices keep their positions, normals and
+    /// colours; unused vertices are dropped; the mesh stays closed and
+    /// 2-manifold where it was. A bound that is not a positive number
+    /// changes nothing.
     pub fn simplify(&mut self, max_deviation: f64) -> SimplifyReport {
         let before = self.triangles.len();
         let tolerance = SAFETY * max_deviation;
