@@ -6,7 +6,7 @@
 
 use super::merge::BlockOut;
 use super::refine::{cubic_root, project, refine};
-use super::sharp::{feature_vertex, Room};
+use super::sharp::{feature_vertex, spreads, Room};
 use super::{emit, BLOCK};
 use crate::cases::{ambiguous_faces, case, joined_faces, CORNERS, EDGES};
 use blobtree_field::{BlockField, Field, Grid};
@@ -398,7 +398,10 @@ fn emit_cells(
                 let corner = g.point(at.x, at.y, at.z);
                 let feature = |out: &mut BlockOut, lp: &[u32]| {
                     // One loop only: fans of two loops in a cell might cross.
-                    if !sharp || cs.loops.len() > 1 {
+                    if !sharp
+                        || cs.loops.len() > 1
+                        || !spreads(lp.len(), |i| out.normal[lp[i] as usize].as_dvec3())
+                    {
                         return None;
                     }
                     lp_pos.clear();

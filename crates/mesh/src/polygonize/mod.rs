@@ -162,31 +162,32 @@ fn emit(
     mut centre: impl FnMut(&mut BlockOut, &[u32]) -> u32,
     mut feature: impl FnMut(&mut BlockOut, &[u32]) -> Option<u32>,
 ) {
-    let mut vs: Vec<u32> = Vec::with_capacity(12);
     for (lp, span) in &cs.loops {
-        vs.clear();
-        vs.extend(lp.iter().map(|&e| edge(e, out)));
-        if let Some(f) = feature(out, &vs) {
-            let n = vs.len();
+        // A loop has at most 12 vertices: kept on the stack.
+        let mut buf = [0u32; 12];
+        let n = lp.len();
+        for (b, &e) in buf.iter_mut().zip(lp) {
+            *b = edge(e, out);
+        }
+        let vs = &buf[..n];
+        if let Some(f) = feature(out, vs) {
             for i in 0..n {
                 out.triangles.push([f, vs[(i + 1) % n], vs[i]]);
             }
             continue;
         }
         let tris = &cs.triangles[span.start as usize..span.end as usize];
-        // A loop fanned from a centre has it at index 12 in its triangles.
-        let c = tris
-            .iter()
-            .any(|t| t.iter().any(|&e| e >= 12))
-            .then(|| centre(out, &vs));
+        // Each edge's vertex; a loop fanned from a centre refers to it by
+        // an index from 12 on.
+        let mut at = [0u32; 13];
+        for (&e, &v) in lp.iter().zip(vs) {
+            at[e as usize] = v;
+        }
+        if tris.iter().any(|t| t.iter().any(|&e| e >= 12)) {
+            at[12] = centre(out, vs);
+        }
         for tri in tris {
-            let v = |e: u8| {
-                if e < 12 {
-                    vs[lp.iter().position(|&l| l == e).unwrap_or(0)]
-                } else {
-                    c.unwrap_or(0)
-                }
-            };
+            let v = |e: u8| at[usize::from(e.min(12))];
             out.triangles.push([v(tri[0]), v(tri[1]), v(tri[2])]);
         }
     }

@@ -65,10 +65,7 @@ pub(super) fn feature_vertex(
     if normal.iter().any(|m| m.length_squared() < 0.5) {
         return None;
     }
-    let spread = (0..n)
-        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
-        .any(|(i, j)| normal[i].dot(normal[j]) < SHARP_COS);
-    if !spread {
+    if !spreads(n, |i| normal[i]) {
         return None;
     }
     let c = pos.iter().sum::<DVec3>() / n as f64;
@@ -119,6 +116,14 @@ pub(super) fn feature_vertex(
         }
     }
     Some(x)
+}
+
+/// Whether any two of the `n` normals differ by more than [`SHARP_COS`]:
+/// the cheap test that comes first, in every cell.
+pub(super) fn spreads(n: usize, normal: impl Fn(usize) -> DVec3) -> bool {
+    (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+        .any(|(i, j)| normal(i).dot(normal(j)) < SHARP_COS)
 }
 
 fn inside(x: DVec3, (lo, hi): (DVec3, DVec3)) -> bool {
