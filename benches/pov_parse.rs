@@ -4,31 +4,12 @@
 //! arrays), and data/pov/blobs_N10000.pov (10,000 blob components).
 //! The target for the first is under 50 ms. `cargo bench --bench pov_parse`.
 
-use blobtree::scene::{parse_pov_with, PovOptions, SYSTEM_INCLUDE_DIRS};
+use blobtree::scene::{parse_pov_with, PovOptions, STANDARD_INCLUDES, SYSTEM_INCLUDE_DIRS};
 use std::path::Path;
 
 fn main() {
     divan::main();
 }
-
-const INCLUDES: [&str; 16] = [
-    "colors",
-    "shapes",
-    "shapes2",
-    "shapesq",
-    "textures",
-    "finish",
-    "metals",
-    "golds",
-    "glass",
-    "stones",
-    "woods",
-    "functions",
-    "math",
-    "transforms",
-    "consts",
-    "strings",
-];
 
 #[divan::bench(sample_count = 20)]
 fn standard_include_files(bencher: divan::Bencher) {
@@ -40,7 +21,7 @@ fn standard_include_files(bencher: divan::Bencher) {
         return;
     }
     let mut text = String::from("#version 3.7;\n");
-    for f in INCLUDES {
+    for f in STANDARD_INCLUDES {
         text.push_str(&format!("#include \"{f}.inc\"\n"));
     }
     text.push_str(

@@ -181,13 +181,18 @@ fn a_drilled_cube_has_its_rims() {
     });
     let b = Aabb::cube(DVec3::ZERO, 1.5);
     for res in [24, 48] {
-        let plain = mesh(&f, &b, res, Extraction::MarchingCubes);
-        let sharp = mesh(&f, &b, res, Extraction::Sharp);
-        assert_sound(&plain, "plain");
-        assert_sound(&sharp, "sharp");
-        let (tp, ts) = (plain.topology(), sharp.topology());
-        assert_eq!((tp.components, tp.euler), (ts.components, ts.euler));
+        both_sound(&f, &b, res);
     }
+}
+
+/// Plain and sharp meshes of `f` are both sound, with the same topology.
+fn both_sound(f: &Field, b: &Aabb, res: u32) {
+    let plain = mesh(f, b, res, Extraction::MarchingCubes);
+    let sharp = mesh(f, b, res, Extraction::Sharp);
+    assert_sound(&plain, "plain");
+    assert_sound(&sharp, "sharp");
+    let (tp, ts) = (plain.topology(), sharp.topology());
+    assert_eq!((tp.components, tp.euler), (ts.components, ts.euler));
 }
 
 fn arb_shape() -> impl Strategy<Value = Node> {
@@ -244,13 +249,6 @@ proptest! {
     /// samples crossed itself in 7 triangles, plain and sharp.)
     #[test]
     fn random_csg_trees_mesh_sound(tree in arb_tree(), res in 12u32..40, shift in 0.0..0.1f64) {
-        let f = field(tree);
-        let b = Aabb::cube(DVec3::splat(shift), 1.6);
-        let plain = mesh(&f, &b, res, Extraction::MarchingCubes);
-        let sharp = mesh(&f, &b, res, Extraction::Sharp);
-        assert_sound(&plain, "plain");
-        assert_sound(&sharp, "sharp");
-        let (tp, ts) = (plain.topology(), sharp.topology());
-        prop_assert_eq!((tp.components, tp.euler), (ts.components, ts.euler));
+        both_sound(&field(tree), &Aabb::cube(DVec3::splat(shift), 1.6), res);
     }
 }

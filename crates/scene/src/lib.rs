@@ -23,6 +23,6 @@ pub use error::SceneError;
 pub use file::{load, parse, Format};
 pub use pov::{
     parse_pov, parse_pov_at, parse_pov_with, PovClock, PovImport, PovMessage, PovOptions,
-    SYSTEM_INCLUDE_DIRS,
+    STANDARD_INCLUDES, SYSTEM_INCLUDE_DIRS,
 };
 pub use scene::{Scene, DEFAULT_MATERIAL};

@@ -536,25 +536,8 @@ fn the_standard_include_files_parse() {
         eprintln!("skipped: {} is not installed", dir.display());
         return;
     }
-    let files = [
-        "colors",
-        "shapes",
-        "shapes2",
-        "shapesq",
-        "textures",
-        "finish",
-        "metals",
-        "golds",
-        "glass",
-        "stones",
-        "woods",
-        "functions",
-        "math",
-        "transforms",
-        "consts",
-        "strings",
-    ];
-    let includes: String = files
+    assert_eq!(blobtree_scene::STANDARD_INCLUDES.len(), 16);
+    let includes: String = blobtree_scene::STANDARD_INCLUDES
         .iter()
         .map(|f| format!("#include \"{f}.inc\"\n"))
         .collect();

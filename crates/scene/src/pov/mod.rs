@@ -37,7 +37,7 @@ mod transform;
 mod values;
 
 use crate::{Scene, SceneError};
-pub use source::SYSTEM_INCLUDE_DIRS;
+pub use source::{STANDARD_INCLUDES, SYSTEM_INCLUDE_DIRS};
 use std::path::PathBuf;
 
 /// POV-Ray's animation values, as `+KFI`, `+KFF`, `+KI` and `+KF` set

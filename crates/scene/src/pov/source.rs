@@ -19,6 +19,27 @@ pub const SYSTEM_INCLUDE_DIRS: [&str; 4] = [
     "/usr/local/share/povray/include",
 ];
 
+/// POV-Ray 3.7's standard include files (without `.inc`) that the importer
+/// reads in full, all in one scene: what its tests and benchmark include.
+pub const STANDARD_INCLUDES: [&str; 16] = [
+    "colors",
+    "shapes",
+    "shapes2",
+    "shapesq",
+    "textures",
+    "finish",
+    "metals",
+    "golds",
+    "glass",
+    "stones",
+    "woods",
+    "functions",
+    "math",
+    "transforms",
+    "consts",
+    "strings",
+];
+
 /// Includes open at once before the nesting is refused as runaway.
 pub(crate) const MAX_INCLUDE_DEPTH: usize = 64;
 
