@@ -140,21 +140,14 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
                     direction: d.normalize(),
                 });
             }
-            Some("onion") => {
+            Some(k @ ("onion" | "wood" | "marble" | "leopard")) => {
+                pattern = Some(match k {
+                    "onion" => Pattern::Onion,
+                    "wood" => Pattern::Wood,
+                    "marble" => Pattern::Marble,
+                    _ => Pattern::Leopard,
+                });
                 c.next();
-                pattern = Some(Pattern::Onion);
-            }
-            Some("wood") => {
-                c.next();
-                pattern = Some(Pattern::Wood);
-            }
-            Some("marble") => {
-                c.next();
-                pattern = Some(Pattern::Marble);
-            }
-            Some("leopard") => {
-                c.next();
-                pattern = Some(Pattern::Leopard);
             }
             Some(w) if is_other_pattern(w) => {
                 let w = w.to_string();
