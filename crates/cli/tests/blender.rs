@@ -19,6 +19,9 @@ fn srgb(c: f64) -> u8 {
 
 #[test]
 fn blender_shows_the_scene_colours() {
+    if !blobtree_testing::tools::program("blender", "blender python3-numpy") {
+        return;
+    }
     let dir = std::env::temp_dir().join(format!("blobtree-blender-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let glb = dir.join("shapes.glb");

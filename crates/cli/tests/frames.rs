@@ -370,6 +370,9 @@ fn the_pov_clock_runs_as_povray_s() {
 /// a frame per job, gives the bytes of a sequential run.
 #[test]
 fn gnu_parallel_fans_frames_out_to_the_same_bytes() {
+    if !blobtree_testing::tools::program("parallel", "parallel") {
+        return;
+    }
     let d = scratch("parallel");
     let seq = d.join("seq/f_####.png");
     ok(&[

@@ -530,10 +530,11 @@ fn unclosed_and_stray_directives_are_located() {
 #[test]
 fn the_standard_include_files_parse() {
     let dir = Path::new(blobtree_scene::SYSTEM_INCLUDE_DIRS[0]);
-    if !dir.join("colors.inc").is_file() {
-        // .ci/run installs povray-includes; a machine without it cannot
-        // run this check.
-        eprintln!("skipped: {} is not installed", dir.display());
+    if !blobtree_testing::tools::file(
+        &dir.join("colors.inc"),
+        "POV-Ray's include files",
+        "povray-includes",
+    ) {
         return;
     }
     assert_eq!(blobtree_scene::STANDARD_INCLUDES.len(), 16);

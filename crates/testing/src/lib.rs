@@ -1,7 +1,10 @@
 //! Random models for the workspace's tests: every skeleton × potential
-//! pair and every node type, from a fixed seed. A dev-dependency only
-//! (`publish = false`).
+//! pair and every node type, from a fixed seed; and [`tools`], the rule
+//! for tests that need a program from outside cargo. A dev-dependency
+//! only (`publish = false`).
 #![allow(missing_docs)]
+
+pub mod tools;
 
 use blobtree_field::{
     Aabb, BlobTree, Node, Potential, Primitive, Quadric, Shape, ShapeLeaf, Skeleton, Term,
