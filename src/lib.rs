@@ -21,6 +21,46 @@
 //! Every fallible call returns its crate's error, and each converts into
 //! [`Error`], so `?` works in a function returning `Result<_, blobtree::Error>`.
 //!
+//! ## The workflow
+//!
+//! A scene file holds the tree, the camera, the lights and the materials:
+//! [`load_scene`] reads blobtree's RON or a POV-Ray `.pov`, with every
+//! mistake located at its file, line and column. [`Scene::at`] gives the
+//! static scene at one time of an animated one. [`Tracer::new`] compiles
+//! the tree for rays; [`render`] makes the picture; [`polygonize_with`]
+//! makes a closed mesh; [`Mesh::write`] writes it (glTF, OBJ, PLY, STL) and
+//! [`Mesh::check_against`] measures it against the traced surface.
+//!
+//! ```
+//! use blobtree::{load_scene, mesh::random_rays, render, Encoding, MeshSettings, RenderSettings, Tracer};
+//!
+//! let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+//! let scene = load_scene(&data.join("scenes/animated/merge.ron"))?;
+//! // Frame 60 of 120: the two blobs have merged.
+//! let scene = scene.at(2.0)?;
+//! let tracer = Tracer::new(&scene.blob_tree())?;
+//!
+//! let settings = RenderSettings { width: 96, height: 72, ..Default::default() };
+//! let image = render(&tracer, &scene.shading(), &settings)?;
+//! let out = std::env::temp_dir().join(format!("blobtree-doc-{}", std::process::id()));
+//! std::fs::create_dir_all(&out)?;
+//! image.write_png(&out.join("merge.png"), Encoding::Srgb)?;
+//!
+//! let mesh = blobtree::polygonize_with(tracer.field(), &MeshSettings { resolution: 48, ..scene.mesh.clone() })?;
+//! mesh.write(&out.join("merge.glb"))?;
+//! let report = mesh.check_against(&tracer, &random_rays(&tracer.field().support(), 1000, 1))?;
+//! assert!(report.topology.is_closed_manifold() && report.topology.components == 1);
+//! assert!(report.rms < 0.1, "{report:?}");
+//!
+//! // A POV-Ray scene loads the same way.
+//! let pov = load_scene(&data.join("pov/csg.pov"))?;
+//! assert!(Tracer::new(&pov.blob_tree()).is_ok());
+//! # std::fs::remove_dir_all(&out).ok();
+//! # Ok::<(), blobtree::Error>(())
+//! ```
+//!
+//! A model can also be built in code:
+//!
 //! ```
 //! use blobtree::glam::DVec3;
 //! use blobtree::{BlobTree, MeshSettings, Node, Primitive, Tracer};
@@ -46,13 +86,13 @@ pub use blobtree_trace as trace;
 
 pub use blobtree_field::{
     glam, Aabb, BlobTree, CompileError, Field, Grid, Hit, Interval, ModelError, Node, Potential,
-    Primitive, Ray, RaySurface, Reference, Shape, ShapeLeaf, Skeleton, Transform, Warp,
+    Primitive, Ray, RaySurface, Shape, ShapeLeaf, Skeleton, Transform, Warp,
 };
 pub use blobtree_mesh::{
     polygonize, polygonize_as, polygonize_with, CheckReport, Extraction, Mesh, MeshError,
     MeshSettings,
 };
-pub use blobtree_scene::{Scene, SceneError};
+pub use blobtree_scene::{load as load_scene, Scene, SceneError};
 pub use blobtree_trace::{
     render, Camera, Encoding, Image, Light, Material, RenderError, RenderSettings, Shading, Tracer,
 };

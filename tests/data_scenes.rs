@@ -1,8 +1,9 @@
 //! Every scene in data/scenes loads, validates and compiles, and together
 //! they use every skeleton, potential and node type.
 
+use blobtree::field::Reference;
 use blobtree::glam::DVec3;
-use blobtree::{Field, Reference};
+use blobtree::Field;
 use std::collections::BTreeSet;
 use std::path::Path;
 

@@ -136,7 +136,45 @@ fn intersect(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<f64> {
 
 impl Mesh {
     /// Checks the mesh against `surface` along `rays` on the grid it was
-    /// made on (recorded by the polygonizer; see [`check`]).
+    /// made on (recorded by the polygonizer; see [`check`]). The surface
+    /// is any ray oracle: the tracer (`blobtree_trace::Tracer`) in the CLI
+    /// and tests, or, as here, an exact sphere.
+    ///
+    /// ```
+    /// use blobtree_field::glam::DVec3;
+    /// use blobtree_field::{BlobTree, Field, Hit, Node, Primitive, Ray, RaySurface};
+    /// use blobtree_mesh::{polygonize_with, random_rays, MeshSettings};
+    ///
+    /// /// The ball of radius `r` at the origin, intersected exactly.
+    /// struct Ball(f64);
+    /// impl RaySurface for Ball {
+    ///     fn first_inside(&self, ray: &Ray, t0: f64, t1: f64) -> Option<Hit> {
+    ///         let (o, d) = (ray.origin, ray.dir);
+    ///         let (a, b, c) = (d.dot(d), o.dot(d), o.dot(o) - self.0 * self.0);
+    ///         let disc = b * b - a * c;
+    ///         if disc < 0.0 {
+    ///             return None;
+    ///         }
+    ///         let (enter, exit) = ((-b - disc.sqrt()) / a, (-b + disc.sqrt()) / a);
+    ///         if exit < t0 || enter > t1 {
+    ///             return None;
+    ///         }
+    ///         let t = enter.max(t0);
+    ///         let normal = if enter < t0 { DVec3::ZERO } else { ray.at(t).normalize() };
+    ///         Some(Hit { t, normal })
+    ///     }
+    /// }
+    ///
+    /// let tree = BlobTree { root: Node::Primitive(Primitive::point(DVec3::ZERO, 2.0)), iso: 0.5 };
+    /// let field = Field::compile(&tree)?;
+    /// let mesh = polygonize_with(&field, &MeshSettings { resolution: 64, ..Default::default() })?;
+    /// let rays = random_rays(&field.support(), 2000, 7);
+    /// let report = mesh.check_against(&Ball(2.0 * (1.0 - 0.5f64.sqrt()).sqrt()), &rays)?;
+    /// // Deviations are in cells of the grid the mesh was made on.
+    /// assert!(report.rms < 0.05 && report.max < 0.5, "{report:?}");
+    /// assert!(report.topology.is_closed_manifold());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn check_against(
         &self,
         surface: &(dyn RaySurface + Sync),

@@ -66,7 +66,32 @@ impl Mesh {
         }
     }
 
-    /// Writes the mesh in the format its extension names, atomically.
+    /// Writes the mesh in the format its extension names (.glb, .gltf,
+    /// .obj, .ply, .stl), atomically: a temporary file beside it, then a
+    /// rename, so an interrupted run never leaves half a file.
+    ///
+    /// ```
+    /// use blobtree_field::glam::DVec3;
+    /// use blobtree_field::{BlobTree, Field, Node, Primitive};
+    /// use blobtree_mesh::{polygonize_with, Mesh, MeshSettings};
+    ///
+    /// let tree = BlobTree { root: Node::Primitive(Primitive::point(DVec3::ZERO, 2.0)), iso: 0.5 };
+    /// let field = Field::compile(&tree)?;
+    /// let mesh = polygonize_with(&field, &MeshSettings { resolution: 32, ..Default::default() })?;
+    /// let dir = std::env::temp_dir().join(format!("blobtree-write-doc-{}", std::process::id()));
+    /// std::fs::create_dir_all(&dir)?;
+    /// for name in ["ball.glb", "ball.obj", "ball.ply", "ball.stl"] {
+    ///     mesh.write(&dir.join(name))?;
+    ///     // Read back: the same triangles, still closed.
+    ///     let back = Mesh::read(&dir.join(name))?;
+    ///     assert_eq!(back.triangle_count(), mesh.triangle_count());
+    ///     assert!(back.topology().is_closed_manifold(), "{name}");
+    /// }
+    /// // An unknown extension is refused before anything is written.
+    /// assert!(mesh.write(&dir.join("ball.txt")).is_err());
+    /// # std::fs::remove_dir_all(&dir).ok();
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn write(&self, path: &Path) -> std::io::Result<()> {
         let format = Format::from_path(path).ok_or_else(|| {
             std::io::Error::new(

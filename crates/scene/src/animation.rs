@@ -196,6 +196,36 @@ impl Scene {
     /// its target, and no animation left. The result is validated like a
     /// scene file, so a smooth curve that overshoots into a negative radius
     /// is an error naming the value and the time.
+    ///
+    /// ```
+    /// use blobtree_field::glam::DVec3;
+    /// use blobtree_field::Field;
+    /// use blobtree_scene::{parse, Format};
+    ///
+    /// // Two blobs that meet at t = 2 s.
+    /// let text = r#"(
+    ///     camera: (position: (0, 0, 9), look_at: (0, 0, 0), up: (0, 1, 0), fov: 45.0),
+    ///     iso: 0.5,
+    ///     tree: Blend(children: [
+    ///         Primitive(skeleton: Point(center: (-2.2, 0, 0)), potential: Quartic, radius: 1.8, strength: 1.0),
+    ///         Primitive(skeleton: Point(center: (2.2, 0, 0)), potential: Quartic, radius: 1.8, strength: 1.0),
+    ///     ]),
+    ///     animation: (fps: 30.0, duration: 4.0, tracks: [
+    ///         (target: "tree.children[0].skeleton.center", keys: [
+    ///             (time: 0.0, value: (-2.2, 0, 0)), (time: 2.0, value: (-0.5, 0, 0)),
+    ///         ]),
+    ///     ]),
+    /// )"#;
+    /// let scene = parse(text, Format::Ron, "merge.ron")?;
+    /// assert_eq!(scene.frame_count(), 120);
+    /// let field_at = |t: f64| Field::compile(&scene.at(t).unwrap().blob_tree()).unwrap();
+    /// let between = DVec3::new(-0.5, 0.0, 0.0);
+    /// assert!(field_at(0.0).value(between) < 0.5, "apart at the start");
+    /// assert!(field_at(2.0).value(between) > 0.5, "inside the moved blob at 2 s");
+    /// // The static scene has no animation left.
+    /// assert_eq!(scene.at(2.0)?.frame_count(), 1);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn at(&self, t: f64) -> Result<Scene, ModelError> {
         let Some(anim) = &self.animation else {
             return Ok(self.clone());

@@ -27,7 +27,35 @@ impl Format {
     }
 }
 
-/// Reads, parses and validates a scene file.
+/// Reads, parses and validates a scene file: blobtree's RON (JSON by a
+/// `.json` extension) or a POV-Ray 3.7 `.pov`, by its extension. Every
+/// error names the file, line and column, before any work is done.
+///
+/// ```
+/// use blobtree_scene::load;
+///
+/// let dir = std::env::temp_dir().join(format!("blobtree-load-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir)?;
+/// let ron = dir.join("ball.ron");
+/// std::fs::write(&ron, "(camera: (position: (0, 0, -8), look_at: (0, 0, 0), up: (0, 1, 0), fov: 50.0), iso: 0.5, tree: Primitive(skeleton: Point(center: (0, 0, 0)), potential: Quartic, radius: 2.0, strength: 1.0))")?;
+/// let scene = load(&ron)?;
+/// assert_eq!(scene.blob_tree().iso, 0.5);
+///
+/// // A POV-Ray scene: camera, light and a blob, read as POV-Ray reads them.
+/// let pov = dir.join("ball.pov");
+/// std::fs::write(&pov, "camera { location <0, 0, -8> look_at 0 }\n\
+///     light_source { <5, 5, -5> color rgb 1 }\n\
+///     blob { threshold 0.5 sphere { 0, 2, 1 } pigment { rgb <1, 0.5, 0.2> } }\n")?;
+/// let scene = load(&pov)?;
+/// assert_eq!(scene.lights.len(), 1);
+///
+/// // A mistake is located: file, line and column.
+/// std::fs::write(&ron, "(camera: (position: (0, 0, -8), look_at: (0, 0, 0), up: (0, 1, 0), fov: 50.0), iso: 0.5,\n tree: Primitive(radius: -2.0, potential: Quartic, strength: 1.0, skeleton: Point(center: (0, 0, 0))))")?;
+/// let e = load(&ron).unwrap_err().to_string();
+/// assert!(e.contains("ball.ron:2:") && e.contains("radius"), "{e}");
+/// # std::fs::remove_dir_all(&dir).ok();
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
     let file = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|source| SceneError::Io {

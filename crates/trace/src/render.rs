@@ -197,7 +197,28 @@ impl RenderSettings {
 /// Rows per parallel band.
 const TILE: u32 = 8;
 
-/// Renders the model.
+/// Renders the model: one image of `settings`' size seen through
+/// `shading`'s camera, lit by its lights, in parallel over bands of rows.
+/// The bytes do not depend on the number of threads.
+///
+/// ```
+/// use blobtree_field::glam::DVec3;
+/// use blobtree_field::{BlobTree, Node, Primitive};
+/// use blobtree_trace::{render, Encoding, RenderSettings, Shading, Tracer};
+///
+/// let tree = BlobTree { root: Node::Primitive(Primitive::point(DVec3::ZERO, 2.0)), iso: 0.5 };
+/// let tracer = Tracer::new(&tree)?;
+/// let settings = RenderSettings { width: 64, height: 48, ..Default::default() };
+/// // The default camera looks at the origin from ten units back along -z.
+/// let image = render(&tracer, &Shading::default(), &settings)?;
+/// let centre = (24 * 64 + 32) as usize;
+/// assert!(image.depth[centre] < 10.0, "the ball is in the middle");
+/// assert!(image.depth[0].is_infinite(), "and not in the corner");
+/// let out = std::env::temp_dir().join("blobtree-render-doc.png");
+/// image.write_png(&out, Encoding::Srgb)?;
+/// # std::fs::remove_file(&out).ok();
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn render(
     tracer: &Tracer,
     shading: &Shading,

@@ -123,7 +123,28 @@ pub struct Tracer {
 }
 
 impl Tracer {
-    /// Compiles a tree for tracing.
+    /// Compiles a tree for tracing: the field, then per node the fastest
+    /// exact way to meet a ray (blend spans, closed-form shapes, interval
+    /// brackets).
+    ///
+    /// ```
+    /// use blobtree_field::glam::DVec3;
+    /// use blobtree_field::{BlobTree, Node, Primitive, Ray, RaySurface};
+    /// use blobtree_trace::Tracer;
+    ///
+    /// // One point primitive of radius 2, iso 0.5 (the (1 - r²)² potential).
+    /// let tree = BlobTree { root: Node::Primitive(Primitive::point(DVec3::ZERO, 2.0)), iso: 0.5 };
+    /// let tracer = Tracer::new(&tree)?;
+    /// let ray = Ray::new(DVec3::new(0.0, 0.0, -5.0), DVec3::Z);
+    /// let hit = tracer.first_inside(&ray, 0.0, 10.0).expect("the ray meets the ball");
+    /// // The surface is where (1 - (r/2)²)² = 0.5: r = 2·sqrt(1 - sqrt(0.5)).
+    /// let r = 2.0 * (1.0 - 0.5f64.sqrt()).sqrt();
+    /// assert!((hit.t - (5.0 - r)).abs() < 1e-9);
+    /// // A bad model is refused with a message that says why.
+    /// let bad = BlobTree { root: Node::Primitive(Primitive::point(DVec3::ZERO, -1.0)), iso: 0.5 };
+    /// assert!(Tracer::new(&bad).is_err());
+    /// # Ok::<(), blobtree_field::CompileError>(())
+    /// ```
     pub fn new(tree: &BlobTree) -> Result<Tracer, CompileError> {
         let field = Field::compile(tree)?;
         let mut memo = HashMap::new();

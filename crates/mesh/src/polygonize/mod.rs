@@ -128,6 +128,24 @@ pub fn polygonize_as(
 /// support when they give none), with their extraction (else
 /// [`Extraction::auto`]'s), simplified when they say so, uncoloured,
 /// without progress reports.
+///
+/// ```
+/// use blobtree_field::glam::DVec3;
+/// use blobtree_field::{BlobTree, Field, Node, Primitive};
+/// use blobtree_mesh::{polygonize_with, MeshSettings};
+///
+/// let ball = |x: f64| Node::Primitive(Primitive::point(DVec3::new(x, 0.0, 0.0), 1.5));
+/// let tree = BlobTree { root: Node::Blend { children: vec![ball(-0.8), ball(0.8)] }, iso: 0.5 };
+/// let field = Field::compile(&tree)?;
+/// let mesh = polygonize_with(&field, &MeshSettings { resolution: 48, ..Default::default() })?;
+/// // Two blended balls: one closed, 2-manifold sheet of genus 0.
+/// let t = mesh.topology();
+/// assert!(t.is_closed_manifold());
+/// assert_eq!((t.components, t.euler), (1, 2));
+/// // Every vertex lies on F = iso (refined on the true field).
+/// assert!(mesh.positions.iter().all(|&p| (field.value(p) - 0.5).abs() < 1e-6));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn polygonize_with(field: &Field, settings: &MeshSettings) -> Result<Mesh, MeshError> {
     settings::check_simplify(settings.simplify)?;
     let bounds = settings.bounds.unwrap_or_else(|| field.support());
