@@ -222,9 +222,23 @@ fn make(
         let name = names.iter().next().expect("one name").as_deref();
         shading.material(name).color.as_vec3().to_array()
     });
+    // A vertex is within a cell of the surface (a crease vertex sits off
+    // it): where no leaf contributes at the point itself, the nearest
+    // leaf's material, looked for wider as the triangles' are below.
+    let cell = bounds.size().max_element() / f64::from(resolution.max(2) - 1);
     let colour = |p: glam::DVec3| match uniform {
         Some(c) => c,
-        None => shading.material_at(&field, p).color.as_vec3().to_array(),
+        None => shading
+            .blended_material(&field, p)
+            .unwrap_or_else(|| {
+                let name = [1.0, 8.0, 64.0]
+                    .iter()
+                    .find_map(|k| field.material_near(p, k * cell));
+                shading.material(name).at(p)
+            })
+            .color
+            .as_vec3()
+            .to_array(),
     };
     let extraction = match (a.sharp, a.no_sharp, scene.mesh.sharp) {
         (true, _, _) | (false, false, Some(true)) => Extraction::Sharp,
@@ -255,7 +269,8 @@ fn make(
         );
     }
     // The scene's materials, each triangle with the one that weighs most
-    // at its centre: a glTF primitive (an OBJ group) per material.
+    // at its centre: an OBJ group per material (a glTF keeps one
+    // primitive, its colours in COLOR_0).
     let used: Vec<Option<String>> = names.into_iter().collect();
     let materials = used
         .iter()
@@ -276,7 +291,7 @@ fn make(
         mesh.assign_materials(materials, |_| 0);
     } else {
         // A triangle's centre is within a cell of the surface.
-        let tol = bounds.size().max_element() / f64::from(resolution.max(2) - 1);
+        let tol = cell;
         let default = used.iter().position(Option::is_none).unwrap_or(0) as u32;
         // Where the mesh box cuts the model, the nearest surface is further:
         // look wider until a leaf is found.

@@ -1,8 +1,11 @@
-//! What a Blender user sees: a glb from `blobtree mesh` imported with
-//! Blender's own glTF importer (headless Blender 3.4, tools/blender_colours.py)
-//! and rendered flat with the materials' colours shows every colour of the
-//! scene. .ci/run installs Blender.
+//! What a Blender user gets: every data scene meshed by `blobtree mesh` at
+//! 64, imported by headless Blender 3.4 with its default options (glTF,
+//! OBJ, and PLY for the scenes with several materials) through
+//! tools/blender_mesh_check.py, is one mesh, closed and 2-manifold, with
+//! the components of the mesh we wrote and the scene's colours on screen.
+//! .ci/run installs Blender; elsewhere the test skips with one line.
 
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
@@ -17,64 +20,206 @@ fn srgb(c: f64) -> u8 {
     (255.0 * s).round() as u8
 }
 
-#[test]
-fn blender_shows_the_scene_colours() {
-    if !blobtree_testing::tools::program("blender", "blender python3-numpy") {
-        return;
+/// Every scene file under data/scenes, sorted.
+fn scenes() -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "ron") {
+                out.push(p);
+            }
+        }
     }
-    let dir = std::env::temp_dir().join(format!("blobtree-blender-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let glb = dir.join("shapes.glb");
-    let png = dir.join("shapes.png");
-    let scene_file = "data/scenes/shapes.ron";
-    let out = Command::new(env!("CARGO_BIN_EXE_blobtree"))
-        .args(["mesh", scene_file, "--resolution", "96", "-o"])
-        .arg(&glb)
-        .current_dir(ROOT)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let out = Command::new("blender")
-        .args([
-            "-b",
-            "--factory-startup",
-            "--python",
-            "tools/blender_colours.py",
-            "--",
-        ])
-        .arg(&glb)
-        .arg(&png)
-        .current_dir(ROOT)
-        .output()
-        .expect(
-            "Blender (Debian packages `blender python3-numpy`) is installed; .ci/run installs it",
-        );
-    let log = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success() && png.is_file(), "{log}");
-    let mut d = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap()));
+    let mut v = Vec::new();
+    walk(&Path::new(ROOT).join("data/scenes"), &mut v);
+    v.sort();
+    v
+}
+
+/// The RGB pixels of a PNG.
+fn pixels(png: &Path) -> Vec<[u8; 3]> {
+    let file = std::fs::File::open(png).unwrap_or_else(|e| panic!("{}: {e}", png.display()));
+    let mut d = png::Decoder::new(std::io::BufReader::new(file));
     d.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
     let mut r = d.read_info().unwrap();
     let mut buf = vec![0; r.output_buffer_size().unwrap()];
     let info = r.next_frame(&mut buf).unwrap();
     let channels = info.color_type.samples();
-    let pixels: Vec<&[u8]> = buf[..info.buffer_size()].chunks(channels).collect();
-    let scene = blobtree_scene::load(&std::path::Path::new(ROOT).join(scene_file)).unwrap();
-    for (name, m) in &scene.materials {
-        if name == blobtree_scene::DEFAULT_MATERIAL {
-            continue;
+    buf[..info.buffer_size()]
+        .chunks(channels)
+        .map(|p| [p[0], p[1], p[2]])
+        .collect()
+}
+
+/// The vertex colours (linear RGB) of a glb we wrote.
+fn glb_colours(glb: &Path) -> Vec<[f32; 3]> {
+    let (doc, buffers, _) = gltf::import(glb).unwrap();
+    let mut out = Vec::new();
+    for mesh in doc.meshes() {
+        for prim in mesh.primitives() {
+            let r = prim.reader(|b| Some(&buffers[b.index()]));
+            if let Some(c) = r.read_colors(0) {
+                out.extend(c.into_rgb_f32());
+            }
         }
-        let want = m.color.to_array().map(srgb);
-        let n = pixels
-            .iter()
-            .filter(|p| (0..3).all(|k| p[k].abs_diff(want[k]) <= 6))
-            .count();
-        println!("{name}: {want:?} in {n} pixels");
-        assert!(n >= 40, "{name} {want:?}: {n} pixels of that colour\n{log}");
-        assert!(log.contains(&format!("MATERIAL {name} ")), "{log}");
     }
+    out
+}
+
+/// The number after `"key": ` in a JSON line.
+fn field(json: &str, key: &str) -> String {
+    let at = json
+        .find(&format!("\"{key}\": "))
+        .unwrap_or_else(|| panic!("no {key} in {json}"))
+        + key.len()
+        + 4;
+    json[at..]
+        .chars()
+        .take_while(|c| !matches!(c, ',' | '}'))
+        .collect()
+}
+
+#[test]
+fn blender_imports_every_scene_closed_with_its_colours() {
+    if !blobtree_testing::tools::program("blender", "blender python3-numpy") {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("blobtree-blender-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // (mesh file, our own topology of it, the colours the scene uses).
+    let mut files: Vec<(PathBuf, blobtree_mesh::Topology, Vec<(String, [u8; 3])>)> = Vec::new();
+    for scene_file in scenes() {
+        let scene = blobtree_scene::load(&scene_file).unwrap();
+        let stem = scene_file
+            .file_stem()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        let mut used = std::collections::BTreeSet::new();
+        scene.blob_tree().for_each_material("tree", &mut |_, m| {
+            used.insert(m.map(str::to_string));
+        });
+        let shading = scene.shading();
+        let mut colours: Vec<(String, [f64; 3])> = used
+            .iter()
+            .map(|n| {
+                let m = shading.material(n.as_deref());
+                (
+                    n.clone()
+                        .unwrap_or_else(|| blobtree_scene::DEFAULT_MATERIAL.into()),
+                    m.color.to_array(),
+                )
+            })
+            .collect();
+        let mut formats = vec!["glb", "obj"];
+        if used.len() > 1 {
+            formats.extend(["gltf", "ply"]);
+        }
+        for ext in formats {
+            let out = dir.join(format!("{stem}.{ext}"));
+            let run = Command::new(env!("CARGO_BIN_EXE_blobtree"))
+                .args(["mesh"])
+                .arg(&scene_file)
+                .args(["--resolution", "64", "-o"])
+                .arg(&out)
+                .current_dir(ROOT)
+                .output()
+                .unwrap();
+            assert!(
+                run.status.success(),
+                "{}: {}",
+                scene_file.display(),
+                String::from_utf8_lossy(&run.stderr)
+            );
+            let ours = blobtree_mesh::Mesh::read(&out).unwrap().topology();
+            assert!(ours.is_closed_manifold(), "{}: {ours:?}", out.display());
+            if ext == "glb" {
+                // The colours to look for: the materials that colour at
+                // least 1 % of the mesh's vertices unblended (a part the
+                // mesh box leaves out, or a primitive of zero strength at
+                // this frame, shows nowhere).
+                let vertex = glb_colours(&out);
+                colours.retain(|(_, c)| {
+                    let near = vertex
+                        .iter()
+                        .filter(|v| (0..3).all(|k| (f64::from(v[k]) - c[k]).abs() < 1e-3))
+                        .count();
+                    100 * near >= vertex.len()
+                });
+                assert!(!colours.is_empty(), "{}: no colours", out.display());
+            }
+            let shown = colours
+                .iter()
+                .map(|(n, c)| (n.clone(), c.map(srgb)))
+                .collect();
+            files.push((out, ours, shown));
+        }
+    }
+    // One Blender start for every file.
+    let mut blender = Command::new("blender");
+    blender.args([
+        "-b",
+        "--factory-startup",
+        "--python",
+        "tools/blender_mesh_check.py",
+        "--",
+    ]);
+    for (f, _, _) in &files {
+        blender
+            .arg(f)
+            .arg(f.with_extension(format!("{}.png", f.extension().unwrap().to_string_lossy())));
+    }
+    let out = blender.current_dir(ROOT).output().unwrap();
+    let log = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{log}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut failures = Vec::new();
+    for (f, ours, colours) in &files {
+        let name = f.file_name().unwrap().to_string_lossy();
+        let line = log
+            .lines()
+            .find(|l| l.starts_with(&format!("TOPOLOGY {} ", f.display())))
+            .unwrap_or_else(|| panic!("{name}: no report\n{log}"));
+        let got = |k: &str| field(line, k);
+        println!("{name}: {line}");
+        let want = [
+            ("meshes", "1".to_string()),
+            ("boundary_edges", "0".into()),
+            ("non_manifold_edges", "0".into()),
+            ("faces", ours.triangles.to_string()),
+            ("components", ours.components.to_string()),
+        ];
+        for (k, v) in want {
+            if got(k) != v {
+                failures.push(format!("{name}: {k} {} in Blender, want {v}", got(k)));
+            }
+        }
+        let ext = f.extension().unwrap().to_string_lossy();
+        if matches!(&*ext, "glb" | "gltf" | "ply") && got("color_attributes") != "true" {
+            failures.push(format!("{name}: no colour attribute in Blender"));
+        }
+        if matches!(&*ext, "glb" | "gltf") && got("material_reads_colors") != "true" {
+            failures.push(format!("{name}: the material does not show the colours"));
+        }
+        let px = pixels(&f.with_extension(format!("{ext}.png")));
+        for (material, want) in colours {
+            let n = px
+                .iter()
+                .filter(|p| (0..3).all(|k| p[k].abs_diff(want[k]) <= 6))
+                .count();
+            println!("  {material} {want:?}: {n} pixels");
+            if n < 40 {
+                failures.push(format!(
+                    "{name}: {material} {want:?} in {n} pixels of the Blender picture"
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -116,15 +116,59 @@ impl Mesh {
         blobtree_field::write_atomic(path, |w| self.write_to(format, w))
     }
 
+    /// Whether the glTF carries COLOR_0: whenever the mesh has colours.
+    /// They are the colours the tracer blends at each vertex; the one
+    /// material is white where they are, so glTF's product of the two is
+    /// the vertex colour.
+    fn gltf_colors(&self) -> bool {
+        !self.colors.is_empty()
+    }
+
+    /// The one glTF material of the mesh, if it has materials: named after
+    /// the scene's material when there is one, `blobtree` when there are
+    /// several; base colour white under COLOR_0 (else the first
+    /// material's), metallic and roughness the triangle-weighted means
+    /// (glTF has no per-vertex factors).
+    fn gltf_material(&self) -> Option<crate::MeshMaterial> {
+        let first = self.materials.first()?;
+        let mut count = vec![0usize; self.materials.len()];
+        for &m in &self.triangle_materials {
+            if let Some(c) = count.get_mut(m as usize) {
+                *c += 1;
+            }
+        }
+        let total = count.iter().sum::<usize>();
+        let mean = |f: fn(&crate::MeshMaterial) -> f32| {
+            if total == 0 {
+                return f(first);
+            }
+            let s: f64 = self
+                .materials
+                .iter()
+                .zip(&count)
+                .map(|(m, &c)| f64::from(f(m)) * c as f64)
+                .sum();
+            (s / total as f64) as f32
+        };
+        Some(crate::MeshMaterial {
+            name: if self.materials.len() == 1 {
+                first.name.clone()
+            } else {
+                "blobtree".into()
+            },
+            color: if self.gltf_colors() {
+                [1.0; 3]
+            } else {
+                first.color
+            },
+            metallic: mean(|m| m.metallic),
+            roughness: mean(|m| m.roughness),
+        })
+    }
+
     /// Byte lengths of the buffer's sections: positions, normals,
     /// colours, indices (each padded to 4 bytes in the buffer; all are
     /// multiples of 4 already).
-    /// glTF multiplies COLOR_0 into a material's base colour: with
-    /// materials the colours stay out of the file.
-    fn gltf_colors(&self) -> bool {
-        !self.colors.is_empty() && self.materials.is_empty()
-    }
-
     pub(crate) fn section_sizes(&self) -> [usize; 4] {
         [
             12 * self.positions.len(),
@@ -290,40 +334,37 @@ impl Mesh {
         if let Some(c) = a_col {
             attributes.insert(Valid(json::mesh::Semantic::Colors(0)), c);
         }
-        // A primitive per material run, each reading its part of the
-        // index view.
-        let mut primitives = Vec::new();
-        for (m, first, end) in self.material_runs() {
-            let idx = root.push(json::Accessor {
-                buffer_view: Some(view_ix[3]),
-                byte_offset: (first > 0).then_some(USize64(12 * first as u64)),
-                count: USize64(3 * (end - first) as u64),
-                component_type: Valid(json::accessor::GenericComponentType(ComponentType::U32)),
-                extensions: None,
-                extras: Default::default(),
-                type_: Valid(Type::Scalar),
-                min: None,
-                max: None,
-                name: None,
-                normalized: false,
-                sparse: None,
-            });
-            let material = m.map(|k| push_material(root, &self.materials[k as usize]));
-            primitives.push(json::mesh::Primitive {
-                attributes: attributes.clone(),
+        // One primitive: importers (Blender's among them) split vertices
+        // per primitive, so a primitive per material would open the mesh
+        // along every material border.
+        let idx = root.push(json::Accessor {
+            buffer_view: Some(view_ix[3]),
+            byte_offset: None,
+            count: USize64(3 * self.triangles.len() as u64),
+            component_type: Valid(json::accessor::GenericComponentType(ComponentType::U32)),
+            extensions: None,
+            extras: Default::default(),
+            type_: Valid(Type::Scalar),
+            min: None,
+            max: None,
+            name: None,
+            normalized: false,
+            sparse: None,
+        });
+        let material = self.gltf_material().map(|m| push_material(root, &m));
+        root.push(json::Mesh {
+            extensions: None,
+            extras: Default::default(),
+            name: Some(name.into()),
+            primitives: vec![json::mesh::Primitive {
+                attributes,
                 extensions: None,
                 extras: Default::default(),
                 indices: Some(idx),
                 material,
                 mode: Valid(json::mesh::Mode::Triangles),
                 targets: None,
-            });
-        }
-        root.push(json::Mesh {
-            extensions: None,
-            extras: Default::default(),
-            name: Some(name.into()),
-            primitives,
+            }],
             weights: None,
         })
     }

@@ -43,8 +43,10 @@ pub struct MeshMaterial {
 impl Mesh {
     /// Gives each triangle the material `of(corners)` picks (an index into
     /// `materials`), and reorders the triangles so that each material's are
-    /// contiguous (stable: the order within a material is kept). Mesh files
-    /// then hold one primitive or group per material.
+    /// contiguous (stable: the order within a material is kept). An OBJ
+    /// then holds a `usemtl` group per material over its one vertex list;
+    /// a glTF keeps one primitive (so that it stays closed in importers
+    /// that split vertices per primitive) with the colours in COLOR_0.
     pub fn assign_materials(
         &mut self,
         materials: Vec<MeshMaterial>,

@@ -71,32 +71,60 @@ impl Mesh {
                 };
                 let (models, _) =
                     tobj::load_obj(path, &opts).map_err(|e| bad(path, obj_message(&e)))?;
-                let mut m = Mesh::default();
-                for model in models {
-                    let base = m.positions.len() as u32;
-                    let mm = model.mesh;
-                    m.positions.extend(
-                        mm.positions
-                            .chunks_exact(3)
-                            .map(|c| DVec3::new(c[0].into(), c[1].into(), c[2].into())),
-                    );
-                    m.normals.extend(
-                        mm.normals
-                            .chunks_exact(3)
-                            .map(|c| glam::Vec3::new(c[0], c[1], c[2])),
-                    );
-                    m.triangles.extend(
-                        mm.indices
-                            .chunks_exact(3)
-                            .map(|c| [c[0] + base, c[1] + base, c[2] + base]),
-                    );
-                }
-                Ok(m)
+                Ok(join_obj_models(models))
             }
             Format::Ply => read_ply(path, &std::fs::read(path)?),
             Format::Stl => read_stl(path, &std::fs::read(path)?),
         }
     }
+}
+
+/// One mesh from tobj's models. tobj starts a model at each `usemtl`
+/// group and gives it its own copy of the vertices it uses, while the file
+/// (and Blender's importer) has one vertex list: a vertex of a later model
+/// with exactly the position and normal of one in an earlier model is that
+/// vertex, so the groups stay joined along material borders. Within a
+/// model nothing is merged.
+fn join_obj_models(models: Vec<tobj::Model>) -> Mesh {
+    let mut m = Mesh::default();
+    let mut earlier: HashMap<([u32; 3], [u32; 3]), u32> = HashMap::new();
+    for model in models {
+        let mm = model.mesh;
+        let first = m.positions.len();
+        let mut map = Vec::with_capacity(mm.positions.len() / 3);
+        for (k, c) in mm.positions.chunks_exact(3).enumerate() {
+            let n = mm
+                .normals
+                .get(3 * k..3 * k + 3)
+                .map_or([0.0; 3], |n| [n[0], n[1], n[2]]);
+            let key = ([c[0], c[1], c[2]].map(f32::to_bits), n.map(f32::to_bits));
+            if let Some(&i) = earlier.get(&key) {
+                map.push(i);
+                continue;
+            }
+            map.push(m.positions.len() as u32);
+            m.positions
+                .push(DVec3::new(c[0].into(), c[1].into(), c[2].into()));
+            if !mm.normals.is_empty() {
+                m.normals.push(glam::Vec3::from_array(n));
+            }
+        }
+        for (k, p) in m.positions[first..].iter().enumerate() {
+            let n = m.normals.get(first + k).map_or([0.0; 3], |n| n.to_array());
+            earlier
+                .entry((
+                    p.as_vec3().to_array().map(f32::to_bits),
+                    n.map(f32::to_bits),
+                ))
+                .or_insert((first + k) as u32);
+        }
+        m.triangles.extend(
+            mm.indices.chunks_exact(3).map(|c| {
+                [c[0], c[1], c[2]].map(|i| map.get(i as usize).copied().unwrap_or(u32::MAX))
+            }),
+        );
+    }
+    m
 }
 
 /// The triangles of every primitive of a glTF file.

@@ -247,9 +247,10 @@ fn two_materials() -> Mesh {
     m
 }
 
-/// Triangles are grouped by material (stable), and every format carries
-/// the groups: a glTF primitive per material with its factors and name,
-/// OBJ `usemtl` groups with a .mtl beside, and PLY sRGB colour bytes.
+/// Triangles are grouped by material (stable). A glTF keeps one primitive
+/// with the vertex colours in COLOR_0 under one white material (the
+/// factors are the triangle-weighted means); OBJ has `usemtl` groups with
+/// a .mtl beside; PLY has sRGB colour bytes.
 #[test]
 fn materials_reach_every_format() {
     let plain = mesh();
@@ -270,17 +271,20 @@ fn materials_reach_every_format() {
     m.write(&glb).unwrap();
     let (doc, _, _) = gltf::import(&glb).unwrap();
     let mats: Vec<_> = doc.materials().collect();
-    assert_eq!(mats.len(), 2);
-    assert_eq!(mats[0].name(), Some("left red"));
-    let pbr = mats[1].pbr_metallic_roughness();
-    assert_eq!(pbr.base_color_factor(), [0.1, 0.2, 0.8, 1.0]);
-    assert_eq!((pbr.metallic_factor(), pbr.roughness_factor()), (0.5, 0.3));
+    assert_eq!(mats.len(), 1);
+    assert_eq!(mats[0].name(), Some("blobtree"));
+    let pbr = mats[0].pbr_metallic_roughness();
+    assert_eq!(pbr.base_color_factor(), [1.0; 4]);
+    let left = (runs[0].2 - runs[0].1) as f32;
+    let right = (runs[1].2 - runs[1].1) as f32;
+    let mean = |a: f32, b: f32| (a * left + b * right) / (left + right);
+    assert!((pbr.metallic_factor() - mean(0.0, 0.5)).abs() < 1e-6);
+    assert!((pbr.roughness_factor() - mean(0.9, 0.3)).abs() < 1e-6);
     let prims: Vec<_> = doc.meshes().next().unwrap().primitives().collect();
-    assert_eq!(prims.len(), 2);
-    assert_eq!(prims[1].material().index(), Some(1));
-    // glTF would multiply COLOR_0 into the base colour: it stays out.
-    assert!(prims[0].get(&gltf::Semantic::Colors(0)).is_none());
-    // Read back, the primitives share their vertices: still closed.
+    assert_eq!(prims.len(), 1);
+    assert_eq!(prims[0].material().index(), Some(0));
+    assert!(prims[0].get(&gltf::Semantic::Colors(0)).is_some());
+    // Read back: one primitive, its vertices shared, still closed.
     let back = Mesh::read(&glb).unwrap();
     assert_eq!(back.triangles.len(), plain.triangles.len());
     assert_eq!(back.positions.len(), plain.positions.len());
@@ -303,7 +307,13 @@ fn materials_reach_every_format() {
     let mtls = mtls.unwrap();
     assert_eq!(mtls.len(), 2);
     assert_eq!(mtls[1].diffuse, Some([0.1, 0.2, 0.8]));
+    // tobj splits the groups into models with their own vertices; read
+    // back, the file's one vertex list joins them again: still closed.
     assert_eq!(models.len(), 2);
+    let back = Mesh::read(&obj).unwrap();
+    assert_eq!(back.positions.len(), plain.positions.len());
+    assert_eq!(back.triangles.len(), plain.triangles.len());
+    assert!(back.topology().is_closed_manifold());
     // PLY colours are sRGB bytes: linear 0.5 is 188, 0.25 is 137.
     let ply = plain.encode(Format::Ply);
     let head =

@@ -442,6 +442,16 @@ impl Shading {
     /// colour holds on its own part of the surface and blends only where
     /// the fields are close.
     pub fn material_at(&self, field: &blobtree_field::Field, p: DVec3) -> Material {
+        self.blended_material(field, p)
+            .unwrap_or_else(|| self.default_material.at(p))
+    }
+
+    /// [`Shading::material_at`]'s blend, or `None` where no leaf
+    /// contributes at `p`: a point off the surface by more than the
+    /// contribution test's 1e-6, such as a mesh's crease vertex, which
+    /// then asks [`blobtree_field::Field::material_near`] with its own
+    /// tolerance.
+    pub fn blended_material(&self, field: &blobtree_field::Field, p: DVec3) -> Option<Material> {
         let mut parts: Vec<(f64, Option<String>)> = Vec::new();
         field.contributions(p, &mut |material, v| {
             if v > 0.0 {
@@ -453,9 +463,9 @@ impl Shading {
             .map(|(w, m)| (*w, self.material(m.as_deref())))
             .collect();
         if mats.is_empty() {
-            return self.default_material.at(p);
+            return None;
         }
-        Material::mix_at(&mats, p)
+        Some(Material::mix_at(&mats, p))
     }
 
     /// The material a primitive names (or the default).
