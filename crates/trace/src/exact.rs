@@ -200,15 +200,22 @@ impl ExactBlend {
         let mut a = t0;
         let mut w = self.window / ray.dir.length().max(1e-300);
         // Past the bounded supports only unbounded ones are left: one sweep.
-        let last = self.bounded.clip_ray(ray, t0, t1).map_or(t0, |r| r.1);
+        // Where they end is looked up only once the first window came back
+        // empty (most rays stop in it).
+        let mut last: Option<f64> = None;
         loop {
-            let b = if a + w >= last { t1 } else { a + w };
+            let b = match last {
+                None => (a + w).min(t1),
+                Some(l) if a + w >= l => t1,
+                Some(_) => a + w,
+            };
             let v = self.sweep(ray, a, b, iso, true, scratch);
             if !v.is_empty() || b >= t1 {
                 return v;
             }
             a = b;
             w *= 2.0;
+            last.get_or_insert_with(|| self.bounded.clip_ray(ray, t0, t1).map_or(t0, |r| r.1));
         }
     }
 
@@ -427,7 +434,7 @@ impl ExactBlend {
     }
 
     /// q of an active term along `o + s d`, as (a, b, c).
-    #[inline]
+    #[inline(always)]
     fn term_q(
         &self,
         id: u32,
@@ -478,35 +485,74 @@ impl ExactBlend {
         let len = tb - ta;
         let o = ray.at(ta);
         let d = ray.dir * len;
-        let polynomial = |&(id, _, _): &(u32, f64, f64)| {
-            let p = &self.prims[self.prim_of(id, pieces)];
-            p.coeffs.is_some() && !p.opaque
-        };
-        if !active.iter().all(polynomial) {
-            return self.solve_bounded(ray, ta, tb, iso, active, pieces, terms, open, out, first);
-        }
-        if let Combine::Smooth(n) = self.combine {
-            let mut polys = [[0.0f64; MAX_DEGREE + 1]; MAX_GROUPS];
-            let mut deg = 0;
-            let mut groups = 0;
-            for &(id, _, _) in active {
-                let p = &self.prims[self.prim_of(id, pieces)];
-                let g = p.group as usize;
-                add_term(&mut polys[g], &mut deg, p, self.term_q(id, pieces, o, d));
-                groups = groups.max(g + 1);
+        match self.combine {
+            Combine::Sum => {
+                // The sum built in the same pass that checks that every
+                // term is a polynomial.
+                let mut poly = [0.0f64; MAX_DEGREE + 1];
+                poly[0] = -iso;
+                let mut deg = 0;
+                for &(id, _, _) in active {
+                    let p = &self.prims[self.prim_of(id, pieces)];
+                    if p.coeffs.is_none() || p.opaque {
+                        return self.solve_bounded(
+                            ray, ta, tb, iso, active, pieces, terms, open, out, first,
+                        );
+                    }
+                    add_term(&mut poly, &mut deg, p, self.term_q(id, pieces, o, d));
+                }
+                self.solve_poly(
+                    &poly[..=deg],
+                    ta,
+                    len,
+                    ray,
+                    active,
+                    pieces,
+                    open,
+                    out,
+                    first,
+                )
             }
-            return bounded::solve_groups(&polys[..groups], deg, n, iso, &mut |inside, s| {
-                self.set_state(inside, ta + s * len, ray, active, pieces, open, out, first)
-            });
+            Combine::Smooth(n) => {
+                let polynomial = |&(id, _, _): &(u32, f64, f64)| {
+                    let p = &self.prims[self.prim_of(id, pieces)];
+                    p.coeffs.is_some() && !p.opaque
+                };
+                if !active.iter().all(polynomial) {
+                    return self
+                        .solve_bounded(ray, ta, tb, iso, active, pieces, terms, open, out, first);
+                }
+                let mut polys = [[0.0f64; MAX_DEGREE + 1]; MAX_GROUPS];
+                let mut deg = 0;
+                let mut groups = 0;
+                for &(id, _, _) in active {
+                    let p = &self.prims[self.prim_of(id, pieces)];
+                    let g = p.group as usize;
+                    add_term(&mut polys[g], &mut deg, p, self.term_q(id, pieces, o, d));
+                    groups = groups.max(g + 1);
+                }
+                bounded::solve_groups(&polys[..groups], deg, n, iso, &mut |inside, s| {
+                    self.set_state(inside, ta + s * len, ray, active, pieces, open, out, first)
+                })
+            }
         }
-        let mut poly = [0.0f64; MAX_DEGREE + 1];
-        poly[0] = -iso;
-        let mut deg = 0;
-        for &(id, _, _) in active {
-            let p = &self.prims[self.prim_of(id, pieces)];
-            add_term(&mut poly, &mut deg, p, self.term_q(id, pieces, o, d));
-        }
-        let poly = &poly[..=deg];
+    }
+
+    /// The inside states over the span `[ta, ta + len]` whose field minus
+    /// iso is `poly` in s ∈ [0, 1]. Returns true when `first` is satisfied.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_poly(
+        &self,
+        poly: &[f64],
+        ta: f64,
+        len: f64,
+        ray: &Ray,
+        active: &[(u32, f64, f64)],
+        pieces: &[(QuadraticPiece, u32)],
+        open: &mut Option<End>,
+        out: &mut Spans,
+        first: bool,
+    ) -> bool {
         let inside_at = |s: f64| roots::eval(poly, s) > 0.0;
         // Bernstein coefficients of one sign: no root in the span.
         if let Some(positive) = bernstein_sign(poly) {
@@ -641,7 +687,7 @@ fn piece_support(a: f64, b: f64, c: f64, lo: f64, hi: f64) -> Option<(f64, f64)>
 
 /// Adds `strength · p(q(s))` to `poly` (degree `deg`, raised as needed),
 /// with `q = a s² + b s + c`, for a polynomial potential.
-#[inline]
+#[inline(always)]
 fn add_term(
     poly: &mut [f64; MAX_DEGREE + 1],
     deg: &mut usize,

@@ -29,7 +29,11 @@ fn encoder<W: Write>(w: W, width: u32, height: u32, pixels: Pixels) -> png::Enco
             e.set_depth(png::BitDepth::Sixteen);
         }
     }
-    e.set_compression(png::Compression::Balanced);
+    // Fast deflate (fdeflate) with adaptive filters, the image crate's
+    // default and the bytes blobtree wrote before it used png directly:
+    // Balanced (zlib level 6) cost 36.6 M instructions for a 320x240
+    // frame of blobs_N1000 against 2.6 M, a tenth of the whole render.
+    e.set_compression(png::Compression::Fast);
     e.set_filter(png::Filter::Adaptive);
     e
 }

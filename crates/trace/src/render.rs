@@ -488,14 +488,50 @@ fn to_byte(c: f32) -> u8 {
     (255.0 * c.clamp(0.0, 1.0)).round() as u8
 }
 
+/// `to_byte(srgb(c.clamp(0, 1)))` without a powf: that function steps up
+/// at 255 thresholds, found once by bisection over the f32s of [0, 1] with
+/// the function itself, so the bytes are the same; a byte is then the
+/// count of thresholds at or below `c`.
+fn srgb_byte(c: f32) -> u8 {
+    static STEPS: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
+    let steps = STEPS.get_or_init(|| {
+        let f = |c: f32| to_byte(srgb(c.clamp(0.0, 1.0)));
+        std::array::from_fn(|k| {
+            // The least f32 in [0, 1] whose byte exceeds k: non-negative
+            // f32s order like their bits.
+            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if f(f32::from_bits(mid)) > k as u8 {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            f32::from_bits(lo)
+        })
+    });
+    if c.is_nan() {
+        return to_byte(srgb(c));
+    }
+    steps.partition_point(|&t| t <= c) as u8
+}
+
 impl Image {
     /// 8-bit RGB bytes in `encoding`.
     pub fn rgb8(&self, encoding: Encoding) -> Vec<u8> {
         let linear = encoding == Encoding::Linear;
-        self.color
-            .iter()
-            .flat_map(|c| c.map(|v| to_byte(if linear { v } else { srgb(v.clamp(0.0, 1.0)) })))
-            .collect()
+        let mut out = vec![0u8; 3 * self.color.len()];
+        // Three powf a pixel: in parallel, or it is a serial tail of
+        // several per cent after the parallel trace.
+        out.par_chunks_mut(3)
+            .zip(self.color.par_iter())
+            .for_each(|(o, c)| {
+                for (o, v) in o.iter_mut().zip(c) {
+                    *o = if linear { to_byte(*v) } else { srgb_byte(*v) };
+                }
+            });
+        out
     }
 
     /// Encodes `bytes` as a PNG of this image's size, atomically; a region
@@ -556,5 +592,62 @@ impl Image {
             })
             .collect();
         self.save_png(path, &bytes, crate::png::Pixels::Rgb8)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table's bytes are the powf formula's: around every threshold,
+    /// at the ends, outside [0, 1], and at 200,000 spread values.
+    #[test]
+    fn srgb_bytes_match_the_formula() {
+        let direct = |c: f32| to_byte(srgb(c.clamp(0.0, 1.0)));
+        let check = |c: f32| assert_eq!(srgb_byte(c), direct(c), "{c:e}");
+        for c in [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            2.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+        ] {
+            check(c);
+        }
+        for k in 0..=1.0f32.to_bits() / 5_000 {
+            check(f32::from_bits(k * 5_000));
+        }
+        let mut r = 1u64;
+        for _ in 0..200_000 {
+            r = r
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            check((r >> 40) as f32 / (1u64 << 24) as f32);
+        }
+        // Every step (found here by the formula, apart from the table),
+        // and the floats beside it.
+        let steps: Vec<f32> = (1..=255u8)
+            .map(|k| {
+                let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+                while lo < hi {
+                    let mid = lo + (hi - lo) / 2;
+                    if direct(f32::from_bits(mid)) >= k {
+                        hi = mid;
+                    } else {
+                        lo = mid + 1;
+                    }
+                }
+                f32::from_bits(lo)
+            })
+            .collect();
+        for t in steps {
+            let b = t.to_bits();
+            for x in b.saturating_sub(3)..=b + 3 {
+                check(f32::from_bits(x));
+            }
+        }
     }
 }
