@@ -53,15 +53,22 @@ fn pixels(png: &Path) -> Vec<[u8; 3]> {
         .collect()
 }
 
-/// The vertex colours (linear RGB) of a glb we wrote.
+/// The colour of each vertex (linear RGB) of a glb we wrote: its COLOR_0,
+/// or its material's base colour where it has none.
 fn glb_colours(glb: &Path) -> Vec<[f32; 3]> {
     let (doc, buffers, _) = gltf::import(glb).unwrap();
     let mut out = Vec::new();
     for mesh in doc.meshes() {
         for prim in mesh.primitives() {
             let r = prim.reader(|b| Some(&buffers[b.index()]));
-            if let Some(c) = r.read_colors(0) {
-                out.extend(c.into_rgb_f32());
+            match r.read_colors(0) {
+                Some(c) => out.extend(c.into_rgb_f32()),
+                None => {
+                    let [cr, cg, cb, _] =
+                        prim.material().pbr_metallic_roughness().base_color_factor();
+                    let n = r.read_positions().map_or(0, |p| p.len());
+                    out.extend(std::iter::repeat_n([cr, cg, cb], n));
+                }
             }
         }
     }
@@ -81,6 +88,10 @@ fn field(json: &str, key: &str) -> String {
         .collect()
 }
 
+/// A mesh file we wrote, our own topology of it, and the colours (by
+/// material name, as sRGB bytes) that should show in Blender.
+type Written = (PathBuf, blobtree_mesh::Topology, Vec<(String, [u8; 3])>);
+
 #[test]
 fn blender_imports_every_scene_closed_with_its_colours() {
     if !blobtree_testing::tools::program("blender", "blender python3-numpy") {
@@ -88,8 +99,7 @@ fn blender_imports_every_scene_closed_with_its_colours() {
     }
     let dir = std::env::temp_dir().join(format!("blobtree-blender-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    // (mesh file, our own topology of it, the colours the scene uses).
-    let mut files: Vec<(PathBuf, blobtree_mesh::Topology, Vec<(String, [u8; 3])>)> = Vec::new();
+    let mut files: Vec<Written> = Vec::new();
     for scene_file in scenes() {
         let scene = blobtree_scene::load(&scene_file).unwrap();
         let stem = scene_file
@@ -200,10 +210,13 @@ fn blender_imports_every_scene_closed_with_its_colours() {
             }
         }
         let ext = f.extension().unwrap().to_string_lossy();
-        if matches!(&*ext, "glb" | "gltf" | "ply") && got("color_attributes") != "true" {
+        // Several colours travel as vertex colours (one as the
+        // material's); PLY has them always.
+        let blended = colours.len() > 1 || ext == "ply";
+        if matches!(&*ext, "glb" | "gltf" | "ply") && blended && got("color_attributes") != "true" {
             failures.push(format!("{name}: no colour attribute in Blender"));
         }
-        if matches!(&*ext, "glb" | "gltf") && got("material_reads_colors") != "true" {
+        if matches!(&*ext, "glb" | "gltf") && blended && got("material_reads_colors") != "true" {
             failures.push(format!("{name}: the material does not show the colours"));
         }
         let px = pixels(&f.with_extension(format!("{ext}.png")));

@@ -106,6 +106,7 @@ impl Bins {
     }
 
     /// The primitives near the cell with block-local coordinates `p`.
+    #[inline]
     pub(crate) fn near(&self, p: UVec3) -> &[u32] {
         let b = (p / BIN).min(self.dims - UVec3::ONE);
         let b = (b.x + self.dims.x * (b.y + self.dims.y * b.z)) as usize;

@@ -122,7 +122,7 @@ fn fill(f: &Field, g: &Grid, lo: UVec3, hi: UVec3, out: &mut [f64]) {
         // The block evaluator's sampling: separable for points.
         let base = g.index(lo.x, lo.y, lo.z);
         let rows = (g.dims.x as usize, (g.dims.x * g.dims.y) as usize);
-        crate::BlockField::of_view(view, g, lo, hi - UVec3::ONE, false).sample_into(
+        crate::BlockField::of_view(view, g, lo, hi - UVec3::ONE).sample_into(
             lo,
             hi,
             &mut out[base..],

@@ -53,7 +53,7 @@ pub use fractal::MAX_FRACTAL_ITERATIONS;
 pub use grid::Grid;
 pub use interval::Interval;
 pub use line::QuadraticPiece;
-pub use local::BlockField;
+pub use local::{BlockField, CellField, Cells};
 pub use potential::{Potential, ALL_POTENTIALS, GAUSSIAN_CUT, INVERSE_SQUARE_Q_MIN};
 pub use ray::{Hit, Ray, RaySurface};
 pub use reference::Reference;

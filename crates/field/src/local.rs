@@ -17,6 +17,7 @@ use crate::compile::{combine, Item, Nary, Op, Tape};
 use crate::eval::combine_gradient;
 use crate::{ops, Aabb, Field, Grid, Interval, Potential, Skeleton};
 use glam::{DAffine3, DMat3, DVec3, UVec3};
+use std::sync::OnceLock;
 
 /// A field restricted to the cells `[lo, hi)` of a grid (samples `lo..=hi`).
 pub struct BlockField {
@@ -50,7 +51,13 @@ struct Sum {
     prims: Vec<u32>,
     points: Option<Vec<PointTerm>>,
     quartic: bool,
-    bins: Bins,
+    /// Core space to world space, for the bins.
+    fwd: DAffine3,
+    /// Every wrapper is a translation (or a combine).
+    translation: bool,
+    /// Made on the first value near a cell: most blocks are only sampled
+    /// (or skipped by their bound), and sampling needs no bins.
+    bins: OnceLock<Bins>,
 }
 
 enum Core {
@@ -66,7 +73,8 @@ enum Core {
 
 enum Slot {
     Const(f64),
-    Sum(Sum),
+    /// Boxed: a sum is large (its transform, its bins' cell).
+    Sum(Box<Sum>),
 }
 
 /// What the peeling stopped at.
@@ -82,20 +90,13 @@ impl Field {
     /// indices `lo..=hi`).
     pub fn block(&self, grid: &Grid, lo: UVec3, hi: UVec3) -> BlockField {
         let bx = Aabb::new(grid.point(lo.x, lo.y, lo.z), grid.point(hi.x, hi.y, hi.z));
-        BlockField::of_view(self.prune(&bx), grid, lo, hi, true)
+        BlockField::of_view(self.prune(&bx), grid, lo, hi)
     }
 }
 
 impl BlockField {
-    /// The evaluator of a view already pruned to the cells `[lo, hi)`;
-    /// without `bins` it can only sample.
-    pub(crate) fn of_view(
-        view: Field,
-        grid: &Grid,
-        lo: UVec3,
-        hi: UVec3,
-        bins: bool,
-    ) -> BlockField {
+    /// The evaluator of a view already pruned to the cells `[lo, hi)`.
+    pub(crate) fn of_view(view: Field, grid: &Grid, lo: UVec3, hi: UVec3) -> BlockField {
         let t = &view.tape;
         let mut wraps = Vec::new();
         let mut id = t.root;
@@ -164,14 +165,14 @@ impl BlockField {
                 _ => break Found::Node,
             }
         };
-        let sum = |prims| sum_core(t, prims, &wraps, grid, lo, hi, bins);
+        let sum = |prims| sum_core(t, prims, &wraps);
         let core = match found {
             Found::Sum(prims) => Core::Sum(sum(prims)),
             Found::Nary(kind, slots) => Core::Nary {
                 kind,
                 slots: slots
                     .into_iter()
-                    .map(|s| s.map_or_else(|p| Slot::Sum(sum(p)), Slot::Const))
+                    .map(|s| s.map_or_else(|p| Slot::Sum(Box::new(sum(p))), Slot::Const))
                     .collect(),
             },
             Found::Node => Core::Node(id),
@@ -187,21 +188,12 @@ impl BlockField {
     }
 }
 
-/// Bins and unpacks a core sum of primitives.
-fn sum_core(
-    t: &Tape,
-    prims: Vec<u32>,
-    wraps: &[Wrap],
-    g: &Grid,
-    lo: UVec3,
-    hi: UVec3,
-    with_bins: bool,
-) -> Sum {
+/// Unpacks a core sum of primitives (its bins wait for [`Sum::bins`]).
+fn sum_core(t: &Tape, prims: Vec<u32>, wraps: &[Wrap]) -> Sum {
     let translation = wraps.iter().all(|w| match w {
         Wrap::Affine { translation, .. } => *translation,
         Wrap::Combine { .. } => true,
     });
-    // Core space to world space, for the bins.
     let fwd: DAffine3 = wraps.iter().fold(DAffine3::IDENTITY, |m, w| match w {
         Wrap::Affine { fwd, .. } => m * *fwd,
         Wrap::Combine { .. } => m,
@@ -222,27 +214,6 @@ fn sum_core(
             }
         })
         .collect();
-    let boxes: Vec<Aabb> = if with_bins {
-        prims
-            .iter()
-            .map(|&i| t.prim_support[i as usize].transform(&fwd))
-            .collect()
-    } else {
-        Vec::new()
-    };
-    // A point's field is zero beyond its reach: bins out of reach (with a
-    // margin far above rounding) drop it. Kept to translations, where the
-    // ball stays a ball of the same radius.
-    let ball = |k: usize| -> Option<(DVec3, f64)> {
-        let pts = points.as_ref()?;
-        if !translation {
-            return None;
-        }
-        let p = &t.prims[prims[k] as usize];
-        let r = p.potential.support()? * p.radius * (1.0 + 1e-9);
-        Some((fwd.transform_point3(pts[k].center), r))
-    };
-    let bins = Bins::new(&boxes, g, lo, hi, ball);
     let quartic = points
         .as_ref()
         .is_some_and(|p| p.iter().all(|t| t.potential == Potential::Quartic));
@@ -250,7 +221,35 @@ fn sum_core(
         prims,
         points,
         quartic,
-        bins,
+        fwd,
+        translation,
+        bins: OnceLock::new(),
+    }
+}
+
+impl Sum {
+    /// The primitives near each bin of the cells `[lo, hi)` of `g`.
+    fn bins(&self, t: &Tape, g: &Grid, lo: UVec3, hi: UVec3) -> &Bins {
+        self.bins.get_or_init(|| {
+            let boxes: Vec<Aabb> = self
+                .prims
+                .iter()
+                .map(|&i| t.prim_support[i as usize].transform(&self.fwd))
+                .collect();
+            // A point's field is zero beyond its reach: bins out of reach
+            // (with a margin far above rounding) drop it. Kept to
+            // translations, where the ball stays a ball of the same radius.
+            let ball = |k: usize| -> Option<(DVec3, f64)> {
+                let pts = self.points.as_ref()?;
+                if !self.translation {
+                    return None;
+                }
+                let p = &t.prims[self.prims[k] as usize];
+                let r = p.potential.support()? * p.radius * (1.0 + 1e-9);
+                Some((self.fwd.transform_point3(pts[k].center), r))
+            };
+            Bins::new(&boxes, g, lo, hi, ball)
+        })
     }
 }
 
@@ -455,6 +454,27 @@ impl BlockField {
         }
     }
 
+    /// The block's cells, for the many values a block's vertices ask: the
+    /// block's form is resolved (and its bins made) once here, a cell's
+    /// bin once per [`Cells::at`], not per value.
+    pub fn cells(&self) -> Cells<'_> {
+        let form = match &self.core {
+            Core::Sum(sum) if self.wraps.is_empty() => match &sum.points {
+                Some(pts) => {
+                    let bins = sum.bins(&self.view.tape, &self.grid, self.lo, self.hi);
+                    if sum.quartic {
+                        CellsForm::Quartic(pts, bins)
+                    } else {
+                        CellsForm::Points(pts, bins)
+                    }
+                }
+                None => CellsForm::Block(self),
+            },
+            _ => CellsForm::Block(self),
+        };
+        Cells { form }
+    }
+
     /// Value and gradient at `x`, which lies in the cell with block-local
     /// coordinates `cell` (or on its faces).
     pub fn value_and_gradient(&self, x: DVec3, cell: UVec3) -> (f64, DVec3) {
@@ -463,12 +483,16 @@ impl BlockField {
             Wrap::Affine { inv, .. } => inv.transform_point3(p),
             Wrap::Combine { .. } => p,
         });
+        let at = |sum: &Sum| {
+            let near = sum.bins(t, &self.grid, self.lo, self.hi).near(cell);
+            sum.value_and_gradient(t, local, near)
+        };
         let (mut v, mut g) = match &self.core {
-            Core::Sum(sum) => sum.value_and_gradient(t, local, cell),
+            Core::Sum(sum) => at(sum),
             Core::Nary { kind, slots } => {
                 let part = |s: &Slot| match s {
                     Slot::Const(c) => (*c, DVec3::ZERO),
-                    Slot::Sum(sum) => sum.value_and_gradient(t, local, cell),
+                    Slot::Sum(sum) => at(sum),
                 };
                 // Few children: on the stack.
                 let mut few = [(0.0, DVec3::ZERO); 4];
@@ -509,6 +533,57 @@ impl BlockField {
             }
         }
         (v, g)
+    }
+}
+
+/// A block's cells ([`BlockField::cells`]).
+pub struct Cells<'a> {
+    form: CellsForm<'a>,
+}
+
+enum CellsForm<'a> {
+    Quartic(&'a [PointTerm], &'a Bins),
+    Points(&'a [PointTerm], &'a Bins),
+    Block(&'a BlockField),
+}
+
+impl<'a> Cells<'a> {
+    /// The field near the cell with block-local coordinates `cell`.
+    #[inline]
+    pub fn at(&self, cell: UVec3) -> CellField<'a> {
+        let form = match self.form {
+            CellsForm::Quartic(pts, bins) => CellForm::Quartic(pts, bins.near(cell)),
+            CellsForm::Points(pts, bins) => CellForm::Points(pts, bins.near(cell)),
+            CellsForm::Block(b) => CellForm::Block(b, cell),
+        };
+        CellField { form }
+    }
+}
+
+/// The field near one cell of a block ([`Cells::at`]): the same values and
+/// gradients as [`BlockField::value_and_gradient`] there.
+pub struct CellField<'a> {
+    form: CellForm<'a>,
+}
+
+enum CellForm<'a> {
+    /// A plain sum of quartic points: the bin's terms, written out.
+    Quartic(&'a [PointTerm], &'a [u32]),
+    /// A plain sum of other points.
+    Points(&'a [PointTerm], &'a [u32]),
+    /// Anything else: the block's own evaluation.
+    Block(&'a BlockField, UVec3),
+}
+
+impl CellField<'_> {
+    /// Value and gradient at `x`, in or on the cell.
+    #[inline(always)]
+    pub fn value_and_gradient(&self, x: DVec3) -> (f64, DVec3) {
+        match self.form {
+            CellForm::Quartic(pts, near) => PointTerm::sum::<true>(pts, near, x),
+            CellForm::Points(pts, near) => PointTerm::sum::<false>(pts, near, x),
+            CellForm::Block(b, cell) => b.value_and_gradient(x, cell),
+        }
     }
 }
 
@@ -558,9 +633,9 @@ impl Sum {
         }
     }
 
-    /// Value and gradient at core point `x` in the block-local `cell`.
-    fn value_and_gradient(&self, t: &Tape, x: DVec3, cell: UVec3) -> (f64, DVec3) {
-        let near = self.bins.near(cell);
+    /// Value and gradient at core point `x` from the primitives `near`
+    /// (a bin's, from [`Sum::bins`]).
+    fn value_and_gradient(&self, t: &Tape, x: DVec3, near: &[u32]) -> (f64, DVec3) {
         match &self.points {
             Some(pts) if self.quartic => PointTerm::sum::<true>(pts, near, x),
             Some(pts) => PointTerm::sum::<false>(pts, near, x),
@@ -579,15 +654,6 @@ impl Sum {
 /// support's box (plus one on each side) and the rows it reaches.
 fn separable_point(p: &PointTerm, xs: &[Vec<f64>; 3], out: &mut [f64], rows: (usize, usize)) {
     let c = p.center;
-    let d2 = |a: usize| -> Vec<f64> {
-        xs[a]
-            .iter()
-            .map(|x| {
-                let d = x - c[a];
-                d * d
-            })
-            .collect()
-    };
     let reach = p.potential.support().map(|r| r * p.radius);
     let span = |a: usize| -> (usize, usize) {
         let v = &xs[a];
@@ -606,14 +672,21 @@ fn separable_point(p: &PointTerm, xs: &[Vec<f64>; 3], out: &mut [f64], rows: (us
     if x0 >= x1 || y0 >= y1 || z0 >= z1 {
         return;
     }
-    let (dx2, dy2, dz2) = (d2(0), d2(1), d2(2));
-    let dx2 = &dx2[x0..x1];
+    // The squared distances along each axis over the span, on the stack
+    // for a block's few samples (this runs once per point and block).
+    let mut stack = [[0.0f64; SQUARES_ON_STACK]; 3];
+    let mut heap: [Vec<f64>; 3] = Default::default();
+    let [sx, sy, sz] = &mut stack;
+    let [hx, hy, hz] = &mut heap;
+    let dx2 = squares(&xs[0][x0..x1], c.x, sx, hx);
+    let dy2 = squares(&xs[1][y0..y1], c.y, sy, hy);
+    let dz2 = squares(&xs[2][z0..z1], c.z, sz, hz);
     // A row whose (dy² + dz²) alone is past the support adds zeros.
     let past = reach.map_or(f64::INFINITY, |r| r * r * (1.0 + 1e-9));
     let (kr, st) = (p.inv_r2, p.strength);
     let quartic = p.potential == Potential::Quartic;
-    for (kk, dz2) in dz2.iter().enumerate().take(z1).skip(z0) {
-        for (jj, dy2) in dy2.iter().enumerate().take(y1).skip(y0) {
+    for (kk, dz2) in (z0..).zip(dz2) {
+        for (jj, dy2) in (y0..).zip(dy2) {
             if dy2 + dz2 > past {
                 continue;
             }
@@ -631,6 +704,33 @@ fn separable_point(p: &PointTerm, xs: &[Vec<f64>; 3], out: &mut [f64], rows: (us
                 }
             }
         }
+    }
+}
+
+/// Samples per axis whose squared distances [`separable_point`] keeps on
+/// the stack.
+const SQUARES_ON_STACK: usize = 64;
+
+/// `(x − c)²` for each `x`, in `stack` when they fit, else in `heap`.
+fn squares<'a>(
+    xs: &[f64],
+    c: f64,
+    stack: &'a mut [f64; SQUARES_ON_STACK],
+    heap: &'a mut Vec<f64>,
+) -> &'a [f64] {
+    let sq = xs.iter().map(|x| {
+        let d = x - c;
+        d * d
+    });
+    if xs.len() <= SQUARES_ON_STACK {
+        let s = &mut stack[..xs.len()];
+        for (o, d) in s.iter_mut().zip(sq) {
+            *o = d;
+        }
+        s
+    } else {
+        *heap = sq.collect();
+        heap
     }
 }
 
@@ -699,7 +799,7 @@ struct PointTerm {
 impl PointTerm {
     /// The sum over `near` of the terms' values and gradients at `x`. With
     /// `QUARTIC` every term is [`Potential::Quartic`], written out.
-    #[inline]
+    #[inline(always)]
     fn sum<const QUARTIC: bool>(terms: &[PointTerm], near: &[u32], x: DVec3) -> (f64, DVec3) {
         let (mut v, mut g) = (0.0, DVec3::ZERO);
         for &k in near {

@@ -116,20 +116,29 @@ impl Mesh {
         blobtree_field::write_atomic(path, |w| self.write_to(format, w))
     }
 
-    /// Whether the glTF carries COLOR_0: whenever the mesh has colours.
-    /// They are the colours the tracer blends at each vertex; the one
-    /// material is white where they are, so glTF's product of the two is
-    /// the vertex colour.
-    fn gltf_colors(&self) -> bool {
-        !self.colors.is_empty()
+    /// Whether the glTF carries COLOR_0: whenever the mesh has colours,
+    /// unless it has materials and one colour everywhere (one scene
+    /// material), which the material's base colour then carries. They are
+    /// the colours the tracer blends at each vertex; the one material is
+    /// white where they are, so glTF's product of the two is the vertex
+    /// colour.
+    pub(crate) fn gltf_colors(&self) -> bool {
+        !self.colors.is_empty() && (self.materials.is_empty() || self.uniform_color().is_none())
     }
 
-    /// The one glTF material of the mesh, if it has materials: named after
+    /// The colour of every vertex, when they all have the same.
+    fn uniform_color(&self) -> Option<[f32; 3]> {
+        let first = *self.colors.first()?;
+        self.colors.iter().all(|c| *c == first).then_some(first)
+    }
+
+    /// The one glTF material of the mesh (`colors`: whether it has
+    /// COLOR_0), if it has materials: named after
     /// the scene's material when there is one, `blobtree` when there are
-    /// several; base colour white under COLOR_0 (else the first
-    /// material's), metallic and roughness the triangle-weighted means
-    /// (glTF has no per-vertex factors).
-    fn gltf_material(&self) -> Option<crate::MeshMaterial> {
+    /// several; base colour white under COLOR_0 (else the one vertex
+    /// colour, or the first material's), metallic and roughness the
+    /// triangle-weighted means (glTF has no per-vertex factors).
+    fn gltf_material(&self, colors: bool) -> Option<crate::MeshMaterial> {
         let first = self.materials.first()?;
         let mut count = vec![0usize; self.materials.len()];
         for &m in &self.triangle_materials {
@@ -156,10 +165,10 @@ impl Mesh {
             } else {
                 "blobtree".into()
             },
-            color: if self.gltf_colors() {
+            color: if colors {
                 [1.0; 3]
             } else {
-                first.color
+                self.uniform_color().unwrap_or(first.color)
             },
             metallic: mean(|m| m.metallic),
             roughness: mean(|m| m.roughness),
@@ -168,36 +177,32 @@ impl Mesh {
 
     /// Byte lengths of the buffer's sections: positions, normals,
     /// colours, indices (each padded to 4 bytes in the buffer; all are
-    /// multiples of 4 already).
-    pub(crate) fn section_sizes(&self) -> [usize; 4] {
+    /// multiples of 4 already), `colors` as [`Mesh::gltf_colors`] says.
+    pub(crate) fn section_sizes(&self, colors: bool) -> [usize; 4] {
         [
             12 * self.positions.len(),
             12 * self.normals.len(),
-            if self.gltf_colors() {
-                12 * self.colors.len()
-            } else {
-                0
-            },
+            if colors { 12 * self.colors.len() } else { 0 },
             12 * self.triangles.len(),
         ]
     }
 
     /// Writes the binary buffer: f32 positions, normals and colours, then
     /// u32 indices, little endian.
-    pub(crate) fn write_bin(&self, w: &mut dyn Write) -> std::io::Result<()> {
+    pub(crate) fn write_bin(&self, w: &mut dyn Write, colors: bool) -> std::io::Result<()> {
         put_triples(w, &self.positions, |p| {
             p.as_vec3().to_array().map(f32::to_le_bytes)
         })?;
         put_triples(w, &self.normals, |n| n.to_array().map(f32::to_le_bytes))?;
-        if self.gltf_colors() {
+        if colors {
             put_triples(w, &self.colors, |c| c.map(f32::to_le_bytes))?;
         }
         put_triples(w, &self.triangles, |t| t.map(u32::to_le_bytes))
     }
 
     /// The glTF JSON for the buffer [`Mesh::write_bin`] writes.
-    fn gltf_root(&self, uri: Option<String>) -> json::Root {
-        let bin_len: usize = self.section_sizes().iter().sum();
+    fn gltf_root(&self, uri: Option<String>, colors: bool) -> json::Root {
+        let bin_len: usize = self.section_sizes(colors).iter().sum();
         let mut root = json::Root::default();
         root.asset.generator = Some(format!("blobtree {}", env!("CARGO_PKG_VERSION")));
         if let Some(g) = &self.grid {
@@ -205,7 +210,7 @@ impl Mesh {
             root.asset.extras = serde_json::value::to_raw_value(&extras).ok();
         }
         let buffer = push_buffer(&mut root, bin_len, uri);
-        let mesh = self.push_gltf_mesh(&mut root, buffer, 0, "blobtree");
+        let mesh = self.push_gltf_mesh(&mut root, buffer, 0, "blobtree", colors);
         let node = root.push(json::Node {
             mesh: Some(mesh),
             ..Default::default()
@@ -228,8 +233,9 @@ impl Mesh {
         buffer: json::Index<json::Buffer>,
         base: usize,
         name: &str,
+        colors: bool,
     ) -> json::Index<json::Mesh> {
-        let sizes = self.section_sizes();
+        let sizes = self.section_sizes(colors);
         let targets = [
             json::buffer::Target::ArrayBuffer,
             json::buffer::Target::ArrayBuffer,
@@ -244,7 +250,7 @@ impl Mesh {
         }
         let mut view_ix = Vec::new();
         for (k, (offset, len, target)) in views.iter().enumerate() {
-            if k == 2 && !self.gltf_colors() {
+            if k == 2 && !colors {
                 // No colour section: a stand-in index, never referenced.
                 view_ix.push(json::Index::new(u32::MAX));
                 continue;
@@ -317,7 +323,7 @@ impl Mesh {
             None,
             None,
         );
-        let a_col = self.gltf_colors().then(|| {
+        let a_col = colors.then(|| {
             accessor(
                 root,
                 view_ix[2],
@@ -351,7 +357,7 @@ impl Mesh {
             normalized: false,
             sparse: None,
         });
-        let material = self.gltf_material().map(|m| push_material(root, &m));
+        let material = self.gltf_material(colors).map(|m| push_material(root, &m));
         root.push(json::Mesh {
             extensions: None,
             extras: Default::default(),
@@ -371,22 +377,24 @@ impl Mesh {
 
     /// Binary glTF: header, JSON chunk, BIN chunk.
     fn write_glb(&self, w: &mut dyn Write) -> std::io::Result<()> {
-        let root = self.gltf_root(None);
-        let bin_len: usize = self.section_sizes().iter().sum();
+        let colors = self.gltf_colors();
+        let root = self.gltf_root(None, colors);
+        let bin_len: usize = self.section_sizes(colors).iter().sum();
         w.write_all(&glb_head(&root, bin_len)?)?;
-        self.write_bin(w)
+        self.write_bin(w, colors)
     }
 
     /// glTF JSON with the buffer embedded as a base64 data URI.
     pub fn to_gltf(&self) -> String {
-        let mut bin = Vec::with_capacity(self.section_sizes().iter().sum());
-        self.write_bin(&mut bin)
+        let colors = self.gltf_colors();
+        let mut bin = Vec::with_capacity(self.section_sizes(colors).iter().sum());
+        self.write_bin(&mut bin, colors)
             .expect("writing to a Vec cannot fail");
         let uri = format!(
             "data:application/octet-stream;base64,{}",
             base64::encode(&bin)
         );
-        let root = self.gltf_root(Some(uri));
+        let root = self.gltf_root(Some(uri), colors);
         json::serialize::to_string_pretty(&root).expect("glTF JSON serialises")
     }
 

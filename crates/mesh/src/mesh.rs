@@ -22,7 +22,8 @@ pub struct Mesh {
     pub materials: Vec<MeshMaterial>,
     /// Each triangle's index into `materials`, in runs: triangles of one
     /// material are contiguous, in material order ([`Mesh::assign_materials`]
-    /// keeps it so). Empty when there are no materials.
+    /// keeps it so). Empty when there are no materials, or one (which every
+    /// triangle then has).
     pub triangle_materials: Vec<u32>,
 }
 
@@ -52,7 +53,14 @@ impl Mesh {
         materials: Vec<MeshMaterial>,
         of: impl Fn([DVec3; 3]) -> u32,
     ) {
-        let n = materials.len().max(1) as u32;
+        if materials.len() <= 1 {
+            // One material (or none): every triangle has it, in the order
+            // they are; nothing to look up, sort or store.
+            self.triangle_materials = Vec::new();
+            self.materials = materials;
+            return;
+        }
+        let n = materials.len() as u32;
         let mut tagged: Vec<(u32, [u32; 3])> = self
             .triangles
             .iter()
@@ -67,6 +75,9 @@ impl Mesh {
     /// The runs of [`Mesh::triangle_materials`]: (material, first triangle,
     /// one past the last); one run of no material when there are none.
     pub fn material_runs(&self) -> Vec<(Option<u32>, usize, usize)> {
+        if self.materials.len() == 1 && self.triangle_materials.is_empty() {
+            return vec![(Some(0), 0, self.triangles.len())];
+        }
         if self.materials.is_empty() || self.triangle_materials.len() != self.triangles.len() {
             return vec![(None, 0, self.triangles.len())];
         }

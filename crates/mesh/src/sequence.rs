@@ -44,14 +44,16 @@ pub fn encode_sequence(frames: &[Mesh], fps: f64, format: Format) -> std::io::Re
             k
         })
         .collect();
+    let colors: Vec<bool> = frames.iter().map(Mesh::gltf_colors).collect();
     let mesh_bytes: usize = frames
         .iter()
-        .map(|m| m.section_sizes().iter().sum::<usize>())
+        .zip(&colors)
+        .map(|(m, &c)| m.section_sizes(c).iter().sum::<usize>())
         .sum();
     let key_bytes: usize = keys.iter().map(|k| 16 * k.len()).sum();
     let mut bin = Vec::with_capacity(mesh_bytes + key_bytes);
-    for m in frames {
-        m.write_bin(&mut bin)?;
+    for (m, &c) in frames.iter().zip(&colors) {
+        m.write_bin(&mut bin, c)?;
     }
     let mut root = json::Root::default();
     root.asset.generator = Some(format!("blobtree {}", env!("CARGO_PKG_VERSION")));
@@ -62,8 +64,8 @@ pub fn encode_sequence(frames: &[Mesh], fps: f64, format: Format) -> std::io::Re
     let mut nodes = Vec::with_capacity(n);
     for (i, m) in frames.iter().enumerate() {
         let name = format!("frame_{i:0digits$}");
-        let mesh = m.push_gltf_mesh(&mut root, buffer, base, &name);
-        base += m.section_sizes().iter().sum::<usize>();
+        let mesh = m.push_gltf_mesh(&mut root, buffer, base, &name, colors[i]);
+        base += m.section_sizes(colors[i]).iter().sum::<usize>();
         nodes.push(root.push(json::Node {
             mesh: Some(mesh),
             name: Some(name),

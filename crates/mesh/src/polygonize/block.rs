@@ -9,7 +9,7 @@ use super::refine::{cubic_root, project, refine};
 use super::sharp::{feature_vertex, spreads, Room};
 use super::{emit, BLOCK};
 use crate::cases::{ambiguous_faces, case, joined_faces, CORNERS, EDGES};
-use blobtree_field::{BlockField, Field, Grid};
+use blobtree_field::{BlockField, Cells, Field, Grid};
 use glam::{DVec3, UVec3};
 
 /// Buffers a thread reuses from block to block.
@@ -106,8 +106,9 @@ pub(super) fn block(
     for (v, e) in own.iter().chain(&foreign).enumerate() {
         edge_ix[e.code.index()] = v as u32;
     }
-    let (mut out, cap) = place_vertices(&s, &local, g, &own, &foreign, sharp);
-    emit_cells(&s, &local, g, edge_ix, &cap, sharp, &mut out);
+    let cells = local.cells();
+    let (mut out, cap) = place_vertices(&s, &cells, g, &own, &foreign, sharp);
+    emit_cells(&s, &cells, g, edge_ix, &cap, sharp, &mut out);
     out
 }
 
@@ -234,7 +235,7 @@ impl<'a> Sampled<'a> {
 /// too: the feature test needs their normals.
 fn place_vertices(
     s: &Sampled<'_>,
-    local: &BlockField,
+    cells: &Cells<'_>,
     g: &Grid,
     own: &[Edge],
     foreign: &[Edge],
@@ -302,7 +303,8 @@ fn place_vertices(
             )
         } else {
             // Only the few primitives near this edge (the block's bins).
-            let (pos, grad) = refine(|x| local.value_and_gradient(x, la), xin, xout, t0, iso);
+            let near = cells.at(la);
+            let (pos, grad) = refine(|x| near.value_and_gradient(x), xin, xout, t0, iso);
             (pos, (-grad).normalize_or_zero(), false)
         };
         out.pos.push(pos);
@@ -334,7 +336,7 @@ fn place_vertices(
 /// surface (or kept on a cap).
 fn emit_cells(
     s: &Sampled<'_>,
-    local: &BlockField,
+    cells: &Cells<'_>,
     g: &Grid,
     edge_ix: &[u32],
     cap: &[bool],
@@ -415,7 +417,8 @@ fn emit_cells(
                         (at + UVec3::ONE).cmpeq(s.last).into(),
                     );
                     let surface = lp.iter().any(|&v| !cap[v as usize]);
-                    let f = |x| local.value_and_gradient(x, cell);
+                    let near = cells.at(cell);
+                    let f = |x| near.value_and_gradient(x);
                     let x = feature_vertex(&lp_pos, &lp_nrm, room, surface.then_some(iso), f)?;
                     let m = lp_nrm.iter().sum::<DVec3>().normalize_or_zero();
                     out.pos.push(x);
@@ -436,7 +439,8 @@ fn emit_cells(
                         None => {
                             // Kept in the cell: a centre outside it could
                             // put its fan through the neighbour's triangles.
-                            let f = |x| local.value_and_gradient(x, cell);
+                            let near = cells.at(cell);
+                            let f = |x| near.value_and_gradient(x);
                             let p = project(f, c, iso, h).clamp(corner, corner + DVec3::splat(h));
                             (p, (-f(p).1).normalize_or_zero())
                         }
