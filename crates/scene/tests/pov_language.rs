@@ -532,7 +532,7 @@ fn the_standard_include_files_parse() {
     let dir = Path::new(blobtree_scene::SYSTEM_INCLUDE_DIRS[0]);
     if !blobtree_testing::tools::file(
         &dir.join("colors.inc"),
-        "POV-Ray's include files",
+        "POV-Ray's colors.inc",
         "povray-includes",
     ) {
         return;

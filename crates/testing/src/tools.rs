@@ -63,29 +63,42 @@ fn is_executable(p: &Path) -> bool {
     }
 }
 
-/// Applies the rule: true to run the test, false (after printing the skip
-/// line) to return from it at once; panics when the program is required.
-fn apply(need: Need) -> bool {
+/// Applies the rule: true to run the test, false (after writing the skip
+/// line to `log`) to return from it at once; panics when the program is
+/// required.
+fn apply(need: Need, log: &mut dyn std::io::Write) -> bool {
     match need {
         Need::Run => true,
         Need::Skip(line) => {
-            eprintln!("{line}");
+            let _ = writeln!(log, "{line}");
             false
         }
         Need::Fail(msg) => panic!("{msg}"),
     }
 }
 
+/// Where skip lines go: the stderr stream itself, since the test harness
+/// captures `eprintln!` of a passing test and a skip must be seen.
+fn skip_log() -> std::io::Stderr {
+    std::io::stderr()
+}
+
 /// Whether a test that runs `program` (from Debian's `package`) may go on:
 /// `if !blobtree_testing::tools::program("blender", "blender python3-numpy") { return; }`
 pub fn program(program: &str, package: &str) -> bool {
-    apply(decide(program, package, on_path(program), required()))
+    apply(
+        decide(program, package, on_path(program), required()),
+        &mut skip_log(),
+    )
 }
 
 /// The same for a file a package installs, such as POV-Ray's include
 /// files (`what` names it in the skip line).
 pub fn file(path: &Path, what: &str, package: &str) -> bool {
-    apply(decide(what, package, path.is_file(), required()))
+    apply(
+        decide(what, package, path.is_file(), required()),
+        &mut skip_log(),
+    )
 }
 
 #[cfg(test)]
@@ -119,12 +132,22 @@ mod tests {
     #[test]
     #[should_panic(expected = "requires it")]
     fn a_required_missing_program_fails_the_test() {
-        apply(decide("nothing", "nothing", false, true));
+        apply(decide("nothing", "nothing", false, true), &mut Vec::new());
     }
 
     #[test]
-    fn a_skipped_program_returns_false() {
-        assert!(!apply(decide("nothing", "nothing", false, false)));
-        assert!(apply(decide("sh", "dash", true, false)));
+    fn a_skipped_program_returns_false_and_says_so_once() {
+        let mut log = Vec::new();
+        assert!(!apply(
+            decide("parallel", "parallel", false, false),
+            &mut log
+        ));
+        assert_eq!(
+            String::from_utf8(log).unwrap(),
+            "skipped: parallel is not installed (Debian package `parallel`)\n"
+        );
+        let mut log = Vec::new();
+        assert!(apply(decide("sh", "dash", true, false), &mut log));
+        assert!(log.is_empty());
     }
 }
