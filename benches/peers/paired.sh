@@ -4,8 +4,9 @@
 # it), then alternates the two binaries A B A B over the same commands and
 # prints, per command, the median of the pair ratios (this tree / REV) with
 # their min and max, the wall medians, and whether both wrote the same
-# bytes. On a noisy machine a one-off timing hides 20 %; a pair run back
-# to back sees the same noise, so the ratio of a pair is steadier.
+# bytes (or, for PNGs, the same pixels). On a noisy machine a one-off
+# timing hides 20 %; a pair run back to back sees the same noise, so the
+# ratio of a pair is steadier.
 #
 #   bash benches/peers/paired.sh REV [PAIRS] [-- blobtree ARGS...]
 #
@@ -48,7 +49,7 @@ cargo build --release -q -p blobtree-cli
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 python3 - "$pairs" "$out" "$root/target/release/blobtree" "$base/target/release/blobtree" "$rev" "${cmds[@]}" <<'PY'
-import hashlib, os, shlex, statistics, subprocess, sys, time
+import hashlib, os, shlex, statistics, subprocess, sys, time, zlib
 pairs, out, new, old, rev = int(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5]
 cmds = sys.argv[6:]
 os.environ["RAYON_NUM_THREADS"] = "2"
@@ -61,6 +62,22 @@ def run(binary, args, dest):
 def digest(path):
     with open(path, "rb") as f:
         return hashlib.sha256(f.read()).hexdigest()
+
+def pixels(path):
+    """A PNG's header and inflated image data: equal for the same pixels
+    whatever the compression."""
+    with open(path, "rb") as f:
+        d = f.read()
+    i, head, idat = 8, b"", b""
+    while i + 8 <= len(d):
+        n = int.from_bytes(d[i:i + 4], "big")
+        kind = d[i + 4:i + 8]
+        if kind == b"IHDR":
+            head = d[i + 8:i + 8 + n]
+        elif kind == b"IDAT":
+            idat += d[i + 8:i + 8 + n]
+        i += 12 + n
+    return head + zlib.decompress(idat)
 
 for cmd in cmds:
     args = shlex.split(cmd)
@@ -84,7 +101,12 @@ for cmd in cmds:
         ta.append(a)
         tb.append(b)
         ratios.append(a / b)
-    same = "same bytes" if digest(a_out) == digest(b_out) else "DIFFERENT bytes"
+    if digest(a_out) == digest(b_out):
+        same = "same bytes"
+    elif ext == ".png" and pixels(a_out) == pixels(b_out):
+        same = "same pixels, other bytes"
+    else:
+        same = "DIFFERENT bytes"
     print(f"{cmd}: this/{rev} median {statistics.median(ratios):.3f} "
           f"(min {min(ratios):.3f}, max {max(ratios):.3f}, {pairs} pairs); "
           f"wall {statistics.median(ta):.3f} s vs {statistics.median(tb):.3f} s; {same}")
