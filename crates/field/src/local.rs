@@ -549,7 +549,7 @@ enum CellsForm<'a> {
 
 impl<'a> Cells<'a> {
     /// The field near the cell with block-local coordinates `cell`.
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, cell: UVec3) -> CellField<'a> {
         let form = match self.form {
             CellsForm::Quartic(pts, bins) => CellForm::Quartic(pts, bins.near(cell)),

@@ -51,6 +51,7 @@ pub(crate) fn cubic_root(m: f64, a: f64, b: f64, p: f64) -> f64 {
 /// error after it is of the order of its square, far below the 1e-6 of a
 /// cell asked for. The result stays 1e-7 of the edge away from its ends,
 /// so that no triangle collapses when a corner value equals iso.
+#[inline(always)]
 pub(crate) fn refine(
     f: impl Fn(DVec3) -> (f64, DVec3),
     xin: DVec3,
