@@ -32,7 +32,8 @@
 //! [`Mesh::check_against`] measures it against the traced surface.
 //!
 //! ```
-//! use blobtree::{load_scene, mesh::random_rays, render, Encoding, MeshSettings, RenderSettings, Tracer};
+//! use blobtree::mesh::random_rays;
+//! use blobtree::{load_scene, render, Encoding, MeshSettings, RenderSettings, Tracer};
 //!
 //! let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
 //! let scene = load_scene(&data.join("scenes/animated/merge.ron"))?;
@@ -46,9 +47,11 @@
 //! std::fs::create_dir_all(&out)?;
 //! image.write_png(&out.join("merge.png"), Encoding::Srgb)?;
 //!
-//! let mesh = blobtree::polygonize_with(tracer.field(), &MeshSettings { resolution: 48, ..scene.mesh.clone() })?;
+//! let settings = MeshSettings { resolution: 48, ..scene.mesh.clone() };
+//! let mesh = blobtree::polygonize_with(tracer.field(), &settings)?;
 //! mesh.write(&out.join("merge.glb"))?;
-//! let report = mesh.check_against(&tracer, &random_rays(&tracer.field().support(), 1000, 1))?;
+//! let rays = random_rays(&tracer.field().support(), 1000, 1);
+//! let report = mesh.check_against(&tracer, &rays)?;
 //! assert!(report.topology.is_closed_manifold() && report.topology.components == 1);
 //! assert!(report.rms < 0.1, "{report:?}");
 //!
@@ -66,7 +69,8 @@
 //! use blobtree::{BlobTree, MeshSettings, Node, Primitive, Tracer};
 //!
 //! let ball = |x: f64| Node::Primitive(Primitive::point(DVec3::new(x, 0.0, 0.0), 2.0));
-//! let tree = BlobTree { root: Node::Blend { children: vec![ball(-0.6), ball(0.6)] }, iso: 0.5 };
+//! let root = Node::Blend { children: vec![ball(-0.6), ball(0.6)] };
+//! let tree = BlobTree { root, iso: 0.5 };
 //! let tracer = Tracer::new(&tree)?;
 //! // Between two blended balls the field exceeds iso: they have merged.
 //! assert!(tracer.field().value(DVec3::ZERO) > 0.5);
