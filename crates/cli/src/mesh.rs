@@ -222,24 +222,8 @@ fn make(
         let name = names.iter().next().expect("one name").as_deref();
         shading.material(name).color.as_vec3().to_array()
     });
-    // A vertex is within a cell of the surface (a crease vertex sits off
-    // it): where no leaf contributes at the point itself, the nearest
-    // leaf's material, looked for wider as the triangles' are below.
     let cell = bounds.size().max_element() / f64::from(resolution.max(2) - 1);
-    let colour = |p: glam::DVec3| match uniform {
-        Some(c) => c,
-        None => shading
-            .blended_material(&field, p)
-            .unwrap_or_else(|| {
-                let name = [1.0, 8.0, 64.0]
-                    .iter()
-                    .find_map(|k| field.material_near(p, k * cell));
-                shading.material(name).at(p)
-            })
-            .color
-            .as_vec3()
-            .to_array(),
-    };
+    let uniform_colour = |_: glam::DVec3| uniform.unwrap_or_default();
     let extraction = match (a.sharp, a.no_sharp, scene.mesh.sharp) {
         (true, _, _) | (false, false, Some(true)) => Extraction::Sharp,
         (_, true, _) | (false, false, Some(false)) => Extraction::MarchingCubes,
@@ -250,7 +234,8 @@ fn make(
         &bounds,
         resolution,
         extraction,
-        Some(&colour),
+        // Blended colours wait for the final vertices (after simplifying).
+        uniform.is_some().then_some(&uniform_colour as _),
         &|done, total| {
             if let Some(bar) = bar {
                 bar.set_length(total as u64);
@@ -266,6 +251,24 @@ fn make(
             r.after,
             r.before as f64 / r.after.max(1) as f64,
             r.passes
+        );
+    }
+    if uniform.is_none() {
+        mesh.colors = blended_colours(
+            &mesh,
+            |p| {
+                shading
+                    .blended_material(&field, p)
+                    .map(|m| m.color.as_vec3().to_array())
+            },
+            |p| {
+                // The nearest leaf's material, looked for wider as the
+                // triangles' are below.
+                let name = [1.0, 8.0, 64.0]
+                    .iter()
+                    .find_map(|k| field.material_near(p, k * cell));
+                shading.material(name).at(p).color.as_vec3().to_array()
+            },
         );
     }
     // The scene's materials, each triangle with the one that weighs most
@@ -306,6 +309,48 @@ fn make(
         });
     }
     Ok((mesh, resolution, estimate.triangles as u64, extraction))
+}
+
+/// Each vertex's colour as the tracer blends it there (`at`). A vertex off
+/// the surface, where no leaf contributes (a crease's feature vertex, a
+/// tenth of a cell off at most), takes the mean colour of its neighbours
+/// that are on it: the surface around it; one with no such neighbour
+/// takes the nearest leaf's (`near`).
+fn blended_colours(
+    mesh: &Mesh,
+    at: impl Fn(glam::DVec3) -> Option<[f32; 3]> + Sync,
+    near: impl Fn(glam::DVec3) -> [f32; 3] + Sync,
+) -> Vec<[f32; 3]> {
+    let found: Vec<Option<[f32; 3]>> = mesh.positions.par_iter().map(|p| at(*p)).collect();
+    if found.iter().all(Option::is_some) {
+        return found.into_iter().flatten().collect();
+    }
+    // Sums of the neighbours' colours, in triangle order (deterministic).
+    let mut sums = vec![([0.0f32; 3], 0u32); found.len()];
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let (i, j) = (t[k] as usize, t[(k + 1) % 3] as usize);
+            for (a, b) in [(i, j), (j, i)] {
+                if let (None, Some(c)) = (found[a], found[b]) {
+                    let s = &mut sums[a];
+                    for (sq, cq) in s.0.iter_mut().zip(c) {
+                        *sq += cq;
+                    }
+                    s.1 += 1;
+                }
+            }
+        }
+    }
+    found
+        .par_iter()
+        .zip(&sums)
+        .zip(&mesh.positions)
+        .map(|((f, (s, n)), p)| match (f, n) {
+            (Some(c), _) => *c,
+            (None, 0) => near(*p),
+            (None, n) => s.map(|x| x / *n as f32),
+        })
+        .collect()
 }
 
 /// A still scene to one file, with the full report.
