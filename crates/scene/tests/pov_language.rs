@@ -749,6 +749,39 @@ fn vectors_without_commas_and_optional_amounts() {
     assert!(s.materials.values().any(|m| m.specular == 0.6));
 }
 
+/// A loop whose bound is infinite or NaN is refused where it compares, at
+/// once (a fuzzed `#declare Ring_Count = 1e999;` ran to the iteration
+/// limit for 16 s): `#while` against an infinite bound on either side, and
+/// NaN; a `#for` to infinity; a finite bound still loops.
+#[test]
+fn loops_to_an_infinite_bound_are_refused_at_once() {
+    let e =
+        err("#declare N = 1e999;\n#declare I = 0;\n#while (I < N)\n  #declare I = I + 1;\n#end");
+    assert!(
+        e.ends_with("t.pov:5:11: `#while` compares with a bound that cannot be reached: this bound is infinite (a number past ±1.8e308, such as 1e999, reads as infinite)"),
+        "{e}"
+    );
+    let e = err("#declare I = 0;\n#while (-1e999 < I)\n  #declare I = I - 1;\n#end");
+    assert!(
+        e.contains("t.pov:4:16: `#while` compares") && e.contains("minus infinite"),
+        "{e}"
+    );
+    let e = err("#declare N = 1e999 - 1e999;\n#declare I = 0;\n#while (I < N | I < 3)\n  #declare I = I + 1;\n#end");
+    assert!(
+        e.contains("t.pov:5:11:") && e.contains("not a number (NaN)"),
+        "{e}"
+    );
+    // `#for` takes finite numbers only, as before.
+    let e = err("#for (I, 0, 1e999)\n  sphere { 0, 1 }\n#end");
+    assert!(
+        e.ends_with("t.pov:3:13: expected a finite number, got inf"),
+        "{e}"
+    );
+    // Finite bounds, and infinities outside loop conditions, are fine.
+    let s = ok("#declare I = 0;\n#while (I < 1e300)\n  #declare I = I + 1e299;\n#end\n#if (1e999 > 1)\nsphere { 0, 1 }\n#end");
+    assert_eq!(spheres(&s).len(), 1);
+}
+
 /// A loop that never ends is refused at a million iterations, where it
 /// is (a fuzzed `#declare I = I + 1e-320;` built spheres for minutes).
 #[test]

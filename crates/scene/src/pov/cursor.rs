@@ -107,6 +107,9 @@ pub(crate) struct Cursor {
     /// The depth of the frame the directive being handled came from.
     directive_frame: usize,
     pub iterations: u64,
+    /// A `#while` condition is being read: a comparison with an infinite
+    /// or NaN bound there is refused, as the loop could never end.
+    pub in_loop_condition: bool,
     /// Include directives run so far.
     pub includes: usize,
     pub notes: Vec<Note>,
@@ -149,6 +152,7 @@ impl Cursor {
             hold: None,
             directive_frame: 1,
             iterations: 0,
+            in_loop_condition: false,
             includes: 0,
             notes: Vec::new(),
             deferred: HashMap::new(),

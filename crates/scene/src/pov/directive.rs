@@ -66,7 +66,7 @@ impl Cursor {
             "end" => self.end(pos),
             "while" => {
                 let (frame, at) = self.here();
-                if self.condition()? {
+                if self.loop_condition()? {
                     self.controls.push(Control::While { pos, frame, at });
                     Ok(())
                 } else {
@@ -109,6 +109,15 @@ impl Cursor {
             ),
             _ => self.err(pos, format!("unknown directive `#{d}`")),
         }
+    }
+
+    /// A `#while` condition: `condition` with comparisons against
+    /// an infinite or NaN bound refused (see `comparison`).
+    fn loop_condition(&mut self) -> Result<bool> {
+        self.in_loop_condition = true;
+        let r = self.condition();
+        self.in_loop_condition = false;
+        r
     }
 
     /// `( float )` as a truth value.
@@ -221,7 +230,7 @@ impl Cursor {
             Control::While { frame, at, .. } => {
                 self.count_iteration(pos)?;
                 self.jump(frame, at, pos)?;
-                if !self.condition()? {
+                if !self.loop_condition()? {
                     self.controls.pop();
                     self.skip(Stop::End, pos)?;
                 }
@@ -548,5 +557,18 @@ fn done(v: f64, end: f64, step: f64) -> bool {
         v > end + 1e-10
     } else {
         v < end - 1e-10
+    }
+}
+
+/// What a non-finite bound is, for the runaway errors: a number past
+/// ±1.8e308 (such as `1e999`) reads as infinite.
+pub(crate) fn non_finite(v: f64) -> String {
+    if v.is_nan() {
+        "this bound is not a number (NaN)".into()
+    } else {
+        format!(
+            "this bound is {}infinite (a number past ±1.8e308, such as 1e999, reads as infinite)",
+            if v < 0.0 { "minus " } else { "" }
+        )
     }
 }

@@ -111,6 +111,16 @@ impl Cursor {
                     )
                 }
             };
+            if self.in_loop_condition && !(x.is_finite() && y.is_finite()) {
+                let v = if x.is_finite() { y } else { x };
+                return self.err(
+                    pos,
+                    format!(
+                        "`#while` compares with a bound that cannot be reached: {}",
+                        super::directive::non_finite(v)
+                    ),
+                );
+            }
             a = truth(match op {
                 '<' => x < y,
                 '≤' => x <= y,
