@@ -37,6 +37,7 @@ pub(crate) fn parse(
         include_paths: INCLUDE_PATHS.get().cloned().unwrap_or_default(),
         path: Some(PathBuf::from(file)),
         image_size: IMAGE_SIZE.get().copied().unwrap_or((640, 480)),
+        cancel: None,
     };
     let PovImport { scene, messages: m } = blobtree_scene::parse_pov_with(text, file, &options)?;
     if messages {

@@ -22,7 +22,7 @@ pub use builtin::{builtin, default_scene, forest, BUILTIN_NAMES, INSTANCES, PLAN
 pub use error::SceneError;
 pub use file::{load, parse, Format};
 pub use pov::{
-    parse_pov, parse_pov_at, parse_pov_with, PovClock, PovImport, PovMessage, PovOptions,
-    STANDARD_INCLUDES, SYSTEM_INCLUDE_DIRS,
+    parse_pov, parse_pov_at, parse_pov_with, PovCancel, PovClock, PovImport, PovMessage,
+    PovOptions, STANDARD_INCLUDES, SYSTEM_INCLUDE_DIRS,
 };
 pub use scene::{Scene, DEFAULT_MATERIAL};

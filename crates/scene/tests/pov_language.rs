@@ -3,7 +3,7 @@
 //! each against the value POV-Ray gives, and the errors of each.
 
 use blobtree_field::{Node, Shape, ShapeLeaf, Term};
-use blobtree_scene::{parse_pov_with, PovImport, PovOptions, Scene, SceneError};
+use blobtree_scene::{parse_pov_with, PovCancel, PovImport, PovOptions, Scene, SceneError};
 use std::path::{Path, PathBuf};
 
 /// A right-handed camera: the tree is not mirrored.
@@ -780,6 +780,59 @@ fn loops_to_an_infinite_bound_are_refused_at_once() {
     // Finite bounds, and infinities outside loop conditions, are fine.
     let s = ok("#declare I = 0;\n#while (I < 1e300)\n  #declare I = I + 1e299;\n#end\n#if (1e999 > 1)\nsphere { 0, 1 }\n#end");
     assert_eq!(spheres(&s).len(), 1);
+}
+
+/// A caller can stop a parse early (the preview does on the next save):
+/// a flag set before the parse stops it at the first loop pass; set from
+/// another thread, it stops a long loop in the middle.
+#[test]
+fn a_parse_can_be_cancelled() {
+    let cancel = PovCancel::new();
+    let options = PovOptions {
+        cancel: Some(cancel.clone()),
+        ..PovOptions::default()
+    };
+    cancel.cancel();
+    let e = import(
+        "#declare I = 0;\n#while (I < 3)\n  #declare I = I + 1;\n#end\nsphere { 0, 1 }",
+        &options,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.ends_with("t.pov:6:1: the parse was cancelled"), "{e}");
+    // The same text parses without the flag set.
+    assert!(import(
+        "#declare I = 0;\n#while (I < 3)\n  #declare I = I + 1;\n#end\nsphere { 0, 1 }",
+        &PovOptions::default()
+    )
+    .is_ok());
+    // A macro call checks it too.
+    let e = import("#macro M() sphere { 0, 1 } #end\nM()", &options)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("the parse was cancelled"), "{e}");
+    // From another thread, in the middle of 900,000 passes (seconds of
+    // work in this build): stopped, not finished.
+    let cancel = PovCancel::new();
+    let options = PovOptions {
+        cancel: Some(cancel.clone()),
+        ..PovOptions::default()
+    };
+    let stopper = {
+        let cancel = cancel.clone();
+        std::thread::spawn(move || {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+            cancel.cancel();
+        })
+    };
+    let e = import(
+        "#declare I = 0;\n#while (I < 900000)\n  #declare I = I + 1;\n#end\nsphere { 0, 1 }",
+        &options,
+    )
+    .unwrap_err()
+    .to_string();
+    stopper.join().unwrap();
+    assert!(e.ends_with("the parse was cancelled"), "{e}");
 }
 
 /// A loop that never ends is refused at a million iterations, where it

@@ -110,6 +110,8 @@ pub(crate) struct Cursor {
     /// A `#while` condition is being read: a comparison with an infinite
     /// or NaN bound there is refused, as the loop could never end.
     pub in_loop_condition: bool,
+    /// The caller's stop flag, looked at on every loop pass and macro call.
+    pub cancel: Option<super::PovCancel>,
     /// Include directives run so far.
     pub includes: usize,
     pub notes: Vec<Note>,
@@ -153,6 +155,7 @@ impl Cursor {
             directive_frame: 1,
             iterations: 0,
             in_loop_condition: false,
+            cancel: None,
             includes: 0,
             notes: Vec::new(),
             deferred: HashMap::new(),

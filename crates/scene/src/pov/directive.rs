@@ -267,7 +267,20 @@ impl Cursor {
         }
     }
 
+    /// Fails when the caller cancelled the parse.
+    pub(crate) fn check_cancel(&self, pos: Pos) -> Result<()> {
+        if self
+            .cancel
+            .as_ref()
+            .is_some_and(super::PovCancel::is_cancelled)
+        {
+            return self.err(pos, "the parse was cancelled");
+        }
+        Ok(())
+    }
+
     fn count_iteration(&mut self, pos: Pos) -> Result<()> {
+        self.check_cancel(pos)?;
         self.iterations += 1;
         if self.iterations > MAX_ITERATIONS {
             return self.err(
@@ -428,6 +441,7 @@ impl Cursor {
                 ),
             );
         }
+        self.check_cancel(pos)?;
         let locals: HashMap<String, Declared> = def.params.iter().cloned().zip(args).collect();
         self.enter(
             def.toks.clone(),

@@ -137,6 +137,10 @@ pub struct PovOptions {
     pub path: Option<PathBuf>,
     /// `image_width` and `image_height`.
     pub image_size: (u32, u32),
+    /// Set from another thread to stop the parse early, for example by a
+    /// live preview when the file is saved again; the parse then fails
+    /// with a located "cancelled" error at the loop or macro it was in.
+    pub cancel: Option<PovCancel>,
 }
 
 impl Default for PovOptions {
@@ -146,7 +150,36 @@ impl Default for PovOptions {
             include_paths: Vec::new(),
             path: None,
             image_size: (800, 600),
+            cancel: None,
         }
+    }
+}
+
+/// A flag that stops a parse ([`PovOptions::cancel`]); clones share it.
+#[derive(Clone, Debug, Default)]
+pub struct PovCancel(std::sync::Arc<std::sync::atomic::AtomicBool>);
+
+impl PovCancel {
+    /// A flag not yet set.
+    pub fn new() -> PovCancel {
+        PovCancel::default()
+    }
+
+    /// Asks every parse holding this flag to stop.
+    pub fn cancel(&self) {
+        self.0.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// Whether [`PovCancel::cancel`] was called.
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+impl PartialEq for PovCancel {
+    /// The same flag.
+    fn eq(&self, other: &PovCancel) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
     }
 }
 
@@ -241,6 +274,7 @@ fn parse_here(text: &str, file: &str, options: &PovOptions) -> Result<PovImport,
     };
     let toks = lexer::tokenize(text, 0).map_err(|e| located(&files, e.pos, e.message))?;
     let mut c = cursor::Cursor::new(files, toks.into());
+    c.cancel = options.cancel.clone();
     let (w, h) = options.image_size;
     let mut builtins: Vec<(&str, f64)> = options.clock.names().to_vec();
     builtins.push(("image_width", f64::from(w)));
