@@ -3,7 +3,8 @@
 //! OBJ, and PLY for the scenes with several materials) through
 //! tools/blender_mesh_check.py, is one mesh, closed and 2-manifold, with
 //! the components of the mesh we wrote and the scene's colours on screen.
-//! .ci/run installs Blender; elsewhere the test skips with one line.
+//! .ci/run installs Blender; elsewhere the test skips with one line, and
+//! fails instead under BLOBTREE_REQUIRE_TOOLS=1 (blobtree_testing::tools).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -367,7 +367,9 @@ fn the_pov_clock_runs_as_povray_s() {
 }
 
 /// A farm's way of working, run locally: GNU parallel with two job slots,
-/// a frame per job, gives the bytes of a sequential run.
+/// a frame per job, gives the bytes of a sequential run. Without GNU
+/// parallel it skips with one line, or fails under
+/// BLOBTREE_REQUIRE_TOOLS=1 (blobtree_testing::tools).
 #[test]
 fn gnu_parallel_fans_frames_out_to_the_same_bytes() {
     if !blobtree_testing::tools::program("parallel", "parallel") {

@@ -39,6 +39,7 @@ mod skeleton;
 mod slope;
 mod superquadric;
 mod surface;
+mod terms;
 mod tree;
 mod validate;
 mod warp;
