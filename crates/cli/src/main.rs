@@ -15,6 +15,7 @@ mod mesh;
 mod pov;
 mod render;
 mod report;
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -62,6 +63,8 @@ enum Command {
         #[arg(long, default_value_t = 24.0, allow_negative_numbers = true)]
         fps: f64,
     },
+    /// Show the scene in the browser, traced live: it draws again on every save.
+    View(view::Args),
     /// Print primitive counts, tree depth, surface bounds and field range.
     Info {
         /// Scene file (.ron, .json, or a POV-Ray .pov), or builtin:NAME (default, forest, forest-flat); the built-in default scene when absent.
@@ -71,7 +74,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    pov::set_include_paths(cli.include_path);
+    pov::set_include_paths(cli.include_path.clone());
     let result = match cli.command {
         Command::Info { scene } => info::run(scene.as_deref()),
         Command::Stitch { parts, output } => stitch(&parts, &output),
@@ -81,6 +84,7 @@ fn main() -> ExitCode {
             fps,
         } => assemble(&frames, &output, fps),
         Command::Render(a) => render::run(a),
+        Command::View(a) => view::run(a, cli.include_path),
         Command::Mesh(a) => mesh::run(a),
         Command::Check(a) => match check::run(a) {
             Ok(true) => Ok(()),

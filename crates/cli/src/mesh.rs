@@ -2,7 +2,7 @@
 
 use crate::frames::{Pattern, Source};
 use anyhow::{bail, Context};
-use blobtree_mesh::{check_memory, polygonize_as, Extraction, Format, Mesh, MeshMaterial};
+use blobtree_mesh::{check_memory, Extraction, Format, Mesh};
 use blobtree_scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -212,30 +212,17 @@ fn make(
         }
     }
     let estimate = check_memory(&field, &bounds, resolution, available_memory())?;
-    let shading = scene.shading();
-    // One material for every primitive: a constant colour, no blending.
-    let mut names = std::collections::BTreeSet::new();
-    tree.for_each_material("tree", &mut |_, m| {
-        names.insert(m.map(str::to_string));
-    });
-    let uniform = (names.len() == 1).then(|| {
-        let name = names.iter().next().expect("one name").as_deref();
-        shading.material(name).color.as_vec3().to_array()
-    });
-    let cell = bounds.size().max_element() / f64::from(resolution.max(2) - 1);
-    let uniform_colour = |_: glam::DVec3| uniform.unwrap_or_default();
     let extraction = match (a.sharp, a.no_sharp, scene.mesh.sharp) {
         (true, _, _) | (false, false, Some(true)) => Extraction::Sharp,
         (_, true, _) | (false, false, Some(false)) => Extraction::MarchingCubes,
         (false, false, None) => Extraction::auto(&field),
     };
-    let mut mesh = polygonize_as(
+    let (mesh, simplified) = scene.polygonize(
         &field,
         &bounds,
         resolution,
         extraction,
-        // Blended colours wait for the final vertices (after simplifying).
-        uniform.is_some().then_some(&uniform_colour as _),
+        simplify,
         &|done, total| {
             if let Some(bar) = bar {
                 bar.set_length(total as u64);
@@ -243,8 +230,7 @@ fn make(
             }
         },
     )?;
-    if let (Some(cells), Some(grid)) = (simplify, mesh.grid) {
-        let r = mesh.simplify(cells * grid.step.max_element());
+    if let (Some(cells), Some(r)) = (simplify, simplified) {
         say!(
             "simplified from {} to {} triangles ({:.1}x fewer) within {cells} cells, in {} passes",
             r.before,
@@ -253,104 +239,7 @@ fn make(
             r.passes
         );
     }
-    if uniform.is_none() {
-        mesh.colors = blended_colours(
-            &mesh,
-            |p| {
-                shading
-                    .blended_material(&field, p)
-                    .map(|m| m.color.as_vec3().to_array())
-            },
-            |p| {
-                // The nearest leaf's material, looked for wider as the
-                // triangles' are below.
-                let name = [1.0, 8.0, 64.0]
-                    .iter()
-                    .find_map(|k| field.material_near(p, k * cell));
-                shading.material(name).at(p).color.as_vec3().to_array()
-            },
-        );
-    }
-    // The scene's materials, each triangle with the one that weighs most
-    // at its centre: an OBJ group per material (a glTF keeps one
-    // primitive, its colours in COLOR_0).
-    let used: Vec<Option<String>> = names.into_iter().collect();
-    let materials = used
-        .iter()
-        .map(|n| {
-            let m = shading.material(n.as_deref());
-            let (metallic, roughness) = m.metallic_roughness();
-            MeshMaterial {
-                name: n
-                    .clone()
-                    .unwrap_or_else(|| blobtree_scene::DEFAULT_MATERIAL.into()),
-                color: m.color.as_vec3().to_array(),
-                metallic,
-                roughness,
-            }
-        })
-        .collect();
-    if used.len() == 1 {
-        mesh.assign_materials(materials, |_| 0);
-    } else {
-        // A triangle's centre is within a cell of the surface.
-        let tol = cell;
-        let default = used.iter().position(Option::is_none).unwrap_or(0) as u32;
-        // Where the mesh box cuts the model, the nearest surface is further:
-        // look wider until a leaf is found.
-        mesh.assign_materials(materials, |[a, b, c]| {
-            let p = (a + b + c) / 3.0;
-            let name = [1.0, 8.0, 64.0]
-                .iter()
-                .find_map(|k| field.material_near(p, k * tol));
-            used.iter()
-                .position(|n| n.as_deref() == name)
-                .map_or(default, |i| i as u32)
-        });
-    }
     Ok((mesh, resolution, estimate.triangles as u64, extraction))
-}
-
-/// Each vertex's colour as the tracer blends it there (`at`). A vertex off
-/// the surface, where no leaf contributes (a crease's feature vertex, a
-/// tenth of a cell off at most), takes the mean colour of its neighbours
-/// that are on it: the surface around it; one with no such neighbour
-/// takes the nearest leaf's (`near`).
-fn blended_colours(
-    mesh: &Mesh,
-    at: impl Fn(glam::DVec3) -> Option<[f32; 3]> + Sync,
-    near: impl Fn(glam::DVec3) -> [f32; 3] + Sync,
-) -> Vec<[f32; 3]> {
-    let found: Vec<Option<[f32; 3]>> = mesh.positions.par_iter().map(|p| at(*p)).collect();
-    if found.iter().all(Option::is_some) {
-        return found.into_iter().flatten().collect();
-    }
-    // Sums of the neighbours' colours, in triangle order (deterministic).
-    let mut sums = vec![([0.0f32; 3], 0u32); found.len()];
-    for t in &mesh.triangles {
-        for k in 0..3 {
-            let (i, j) = (t[k] as usize, t[(k + 1) % 3] as usize);
-            for (a, b) in [(i, j), (j, i)] {
-                if let (None, Some(c)) = (found[a], found[b]) {
-                    let s = &mut sums[a];
-                    for (sq, cq) in s.0.iter_mut().zip(c) {
-                        *sq += cq;
-                    }
-                    s.1 += 1;
-                }
-            }
-        }
-    }
-    found
-        .par_iter()
-        .zip(&sums)
-        .zip(&mesh.positions)
-        .map(|((f, (s, n)), p)| match (f, n) {
-            (Some(c), _) => *c,
-            (None, 0) => near(*p),
-            (None, n) => s.map(|x| x / *n as f32),
-        })
-        .collect()
 }
 
 /// A still scene to one file, with the full report.

@@ -39,7 +39,9 @@ pub(crate) fn parse(
         image_size: IMAGE_SIZE.get().copied().unwrap_or((640, 480)),
         cancel: None,
     };
-    let PovImport { scene, messages: m } = blobtree_scene::parse_pov_with(text, file, &options)?;
+    let PovImport {
+        scene, messages: m, ..
+    } = blobtree_scene::parse_pov_with(text, file, &options)?;
     if messages {
         print_messages(&m);
     }

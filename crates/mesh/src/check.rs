@@ -88,26 +88,32 @@ impl<'a> MeshBvh<'a> {
 
     /// The nearest hit `t > 0` of the ray (f64 Möller–Trumbore per triangle).
     pub fn first_hit(&self, ray: &Ray) -> Option<f64> {
+        self.first_hit_triangle(ray).map(|(t, _)| t)
+    }
+
+    /// The nearest hit `t > 0` of the ray and the index of the triangle hit.
+    pub fn first_hit_triangle(&self, ray: &Ray) -> Option<(f64, u32)> {
         let (origin, dir) = (ray.origin, ray.dir);
         if self.bvh.primitive_indices.is_empty() {
             return None;
         }
-        let mut best = f64::INFINITY;
+        let mut best = (f64::INFINITY, 0);
         let ray = obvhs::ray::Ray::new_inf(origin.as_vec3a(), dir.as_vec3a());
         let mut hit = obvhs::ray::RayHit::none();
         self.bvh.ray_traverse(ray, &mut hit, |_, id| {
-            let t = self.mesh.triangles[self.bvh.primitive_indices[id] as usize];
-            let [a, b, c] = t.map(|i| self.mesh.positions[i as usize]);
+            let k = self.bvh.primitive_indices[id];
+            let [a, b, c] =
+                self.mesh.triangles[k as usize].map(|i| self.mesh.positions[i as usize]);
             match intersect(origin, dir, a, b, c) {
-                Some(t) if t < best => {
-                    best = t;
+                Some(t) if t < best.0 => {
+                    best = (t, k);
                     // Round up so that the traversal never culls a nearer one.
                     (t as f32).next_up()
                 }
                 _ => f32::INFINITY,
             }
         });
-        best.is_finite().then_some(best)
+        best.0.is_finite().then_some(best)
     }
 }
 

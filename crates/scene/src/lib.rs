@@ -12,6 +12,7 @@ mod builtin;
 mod error;
 mod file;
 mod locate;
+mod mesh;
 mod pov;
 mod rephrase;
 mod scene;

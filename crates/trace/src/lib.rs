@@ -29,9 +29,9 @@ mod tracer;
 pub use camera::{Camera, CameraBasis};
 pub use material::{Light, Material};
 pub use pigment::{Pattern, Pigment, Wave};
-pub use png::{stitch, write_apng, PART_KEY};
+pub use png::{encode_rgb8, stitch, write_apng, PART_KEY};
 pub use render::{
-    render, render_with_progress, Encoding, Image, Part, Region, RenderError, RenderSettings,
-    Shading, MAX_SAMPLES, MAX_SIDE,
+    render, render_cancellable, render_with_progress, Encoding, Image, Part, Region, RenderError,
+    RenderSettings, Shading, MAX_SAMPLES, MAX_SIDE,
 };
 pub use tracer::Tracer;

@@ -38,6 +38,17 @@ fn encoder<W: Write>(w: W, width: u32, height: u32, pixels: Pixels) -> png::Enco
     e
 }
 
+/// The PNG bytes of 8-bit RGB pixels, `width` by `height`, with the encoder
+/// settings of every file blobtree writes.
+///
+/// # Panics
+///
+/// When `rgb` does not hold `3 * width * height` bytes.
+pub fn encode_rgb8(width: u32, height: u32, rgb: &[u8]) -> Vec<u8> {
+    assert_eq!(rgb.len(), 3 * width as usize * height as usize, "RGB bytes");
+    encode(width, height, Pixels::Rgb8, rgb, None).expect("encoding into memory does not fail")
+}
+
 /// The PNG bytes of an image; `text` becomes a [`PART_KEY`] chunk.
 pub(crate) fn encode(
     width: u32,

@@ -82,6 +82,10 @@ pub enum RenderError {
         /// What is wrong with it.
         message: String,
     },
+    /// The caller's stop flag was set before the image was finished
+    /// ([`render_cancellable`]).
+    #[error("the render was cancelled")]
+    Cancelled,
     /// The output could not be written.
     #[error("{path}: cannot write: {source}")]
     Write {
@@ -235,8 +239,22 @@ pub fn render_with_progress(
     settings: &RenderSettings,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Image, RenderError> {
+    render_cancellable(tracer, shading, settings, progress, &|| false)
+}
+
+/// Renders the model as [`render_with_progress`] does, but gives up with
+/// [`RenderError::Cancelled`] once `stop` says so: it is asked before each
+/// band of rows, so a live preview drops an out-of-date pass within a band's
+/// time. A finished image is the same as [`render`]'s.
+pub fn render_cancellable(
+    tracer: &Tracer,
+    shading: &Shading,
+    settings: &RenderSettings,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Image, RenderError> {
     settings.validate()?;
-    let run = || render_tiles(tracer, shading, settings, progress);
+    let run = || render_tiles(tracer, shading, settings, progress, stop);
     match settings.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n)
@@ -244,7 +262,8 @@ pub fn render_with_progress(
             .map_err(|_| RenderError::Threads(n))
             .map(|pool| pool.install(run)),
         None => Ok(run()),
-    }
+    }?
+    .ok_or(RenderError::Cancelled)
 }
 
 fn render_tiles(
@@ -252,7 +271,8 @@ fn render_tiles(
     shading: &Shading,
     s: &RenderSettings,
     progress: &(dyn Fn(usize) + Sync),
-) -> Image {
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Option<Image> {
     let (fw, fh) = (s.width, s.height);
     let r = s.region.unwrap_or(Region {
         x0: 0,
@@ -284,6 +304,9 @@ fn render_tiles(
         .zip(img.normal.par_chunks_mut(band))
         .enumerate()
         .for_each(|(b, ((color, depth), normal))| {
+            if stop() {
+                return;
+            }
             let y0 = b as u32 * TILE;
             for (k, ((c, d), nm)) in color
                 .iter_mut()
@@ -301,7 +324,8 @@ fn render_tiles(
                 done.fetch_add(color.len(), std::sync::atomic::Ordering::Relaxed) + color.len();
             progress(total);
         });
-    img
+    // A band skipped for the stop flag leaves the image unfinished.
+    (done.into_inner() == n).then_some(img)
 }
 
 struct Pixel {
@@ -552,21 +576,32 @@ impl Image {
         blobtree_field::write_atomic(path, |w| w.write_all(&png)).map_err(err)
     }
 
-    /// Writes the colour image as an 8-bit PNG, atomically.
-    pub fn write_png(&self, path: &Path, encoding: Encoding) -> Result<(), RenderError> {
-        let bytes = self.rgb8(encoding);
-        self.save_png(path, &bytes, crate::png::Pixels::Rgb8)
+    /// The colour image as PNG bytes, as [`Image::write_png`] writes them.
+    pub fn png(&self, encoding: Encoding) -> Vec<u8> {
+        crate::png::encode_rgb8(self.width, self.height, &self.rgb8(encoding))
     }
 
-    /// Writes depth as a 16-bit grey PNG (near is dark, misses white), atomically.
-    pub fn write_depth_png(&self, path: &Path) -> Result<(), RenderError> {
+    /// Normals as 8-bit RGB = (n + 1) / 2 (misses black): what
+    /// [`Image::write_normal_png`] writes.
+    pub fn normal_rgb8(&self) -> Vec<u8> {
+        self.normal
+            .iter()
+            .flat_map(|n| {
+                let miss = n.iter().all(|v| *v == 0.0);
+                n.map(|v| if miss { 0 } else { to_byte(0.5 * (v + 1.0)) })
+            })
+            .collect()
+    }
+
+    /// Depth as 16-bit values, near dark and misses white, scaled to the
+    /// hits' range: what [`Image::write_depth_png`] writes.
+    pub fn depth_grey16(&self) -> Vec<u16> {
         let finite = self.depth.iter().copied().filter(|d| d.is_finite());
         let (lo, hi) = finite.fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), d| {
             (a.min(d), b.max(d))
         });
         let span = (hi - lo).max(1e-12);
-        let px: Vec<u16> = self
-            .depth
+        self.depth
             .iter()
             .map(|d| {
                 if d.is_finite() {
@@ -575,23 +610,29 @@ impl Image {
                     u16::MAX
                 }
             })
-            .collect();
+            .collect()
+    }
+
+    /// Writes the colour image as an 8-bit PNG, atomically.
+    pub fn write_png(&self, path: &Path, encoding: Encoding) -> Result<(), RenderError> {
+        let bytes = self.rgb8(encoding);
+        self.save_png(path, &bytes, crate::png::Pixels::Rgb8)
+    }
+
+    /// Writes depth as a 16-bit grey PNG (near is dark, misses white), atomically.
+    pub fn write_depth_png(&self, path: &Path) -> Result<(), RenderError> {
         // PNG stores 16-bit samples big-endian.
-        let bytes: Vec<u8> = px.iter().flat_map(|v| v.to_be_bytes()).collect();
+        let bytes: Vec<u8> = self
+            .depth_grey16()
+            .iter()
+            .flat_map(|v| v.to_be_bytes())
+            .collect();
         self.save_png(path, &bytes, crate::png::Pixels::Grey16)
     }
 
     /// Writes normals as RGB = (n + 1) / 2 (misses black), atomically.
     pub fn write_normal_png(&self, path: &Path) -> Result<(), RenderError> {
-        let bytes: Vec<u8> = self
-            .normal
-            .iter()
-            .flat_map(|n| {
-                let miss = n.iter().all(|v| *v == 0.0);
-                n.map(|v| if miss { 0 } else { to_byte(0.5 * (v + 1.0)) })
-            })
-            .collect();
-        self.save_png(path, &bytes, crate::png::Pixels::Rgb8)
+        self.save_png(path, &self.normal_rgb8(), crate::png::Pixels::Rgb8)
     }
 }
 

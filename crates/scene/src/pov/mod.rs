@@ -217,6 +217,9 @@ pub struct PovImport {
     pub scene: Scene,
     /// `#debug` output and warnings, in order.
     pub messages: Vec<PovMessage>,
+    /// The files `#include` read, each once, in the order first read: what
+    /// a live preview watches beside the scene file.
+    pub includes: Vec<PathBuf>,
 }
 
 /// Parses POV-Ray SDL text into a validated scene;/// Parses POV-Ray SDL text into a validated scene; `file` names it in
@@ -304,5 +307,10 @@ fn parse_here(text: &str, file: &str, options: &PovOptions) -> Result<PovImport,
             warning: n.warning,
         })
         .collect();
-    Ok(PovImport { scene, messages })
+    let includes = c.files.paths.iter().skip(1).flatten().cloned().collect();
+    Ok(PovImport {
+        scene,
+        messages,
+        includes,
+    })
 }

@@ -80,7 +80,7 @@ pub(crate) struct Files {
     /// Canonical path → file id and tokens.
     cache: HashMap<PathBuf, (usize, Tokens)>,
     /// Canonical paths, indexed like `names` (the scene text has none).
-    paths: Vec<Option<PathBuf>>,
+    pub paths: Vec<Option<PathBuf>>,
     /// The scene's own folder, then the user's folders, then the system's.
     pub search: Vec<PathBuf>,
 }
