@@ -5,7 +5,7 @@
 //! on the tracer.
 
 use crate::{Mesh, MeshError, Topology};
-use blobtree_field::{Aabb, Grid, Ray, RaySurface};
+use blobtree_field::{Aabb, Grid, Hit, Ray, RaySurface};
 use glam::DVec3;
 use obvhs::bvh2::{builder::build_bvh2, Bvh2};
 use rayon::prelude::*;
@@ -58,15 +58,40 @@ pub const SHEET_CELLS: f64 = 1.0;
 /// Rays meeting the surface with |d·n| below this are grazing.
 pub const GRAZING_COS: f64 = 0.1;
 
-/// A BVH over a mesh's triangles for ray queries.
+/// A BVH over a mesh's triangles for ray queries. It borrows the mesh
+/// ([`MeshBvh::new`]) or owns it ([`MeshBvh::owning`], for a caller that
+/// keeps it across many queries, such as the live preview).
 pub struct MeshBvh<'a> {
-    mesh: &'a Mesh,
+    mesh: std::borrow::Cow<'a, Mesh>,
     pub(crate) bvh: Bvh2,
+}
+
+impl MeshBvh<'static> {
+    /// Builds the BVH over a mesh it keeps.
+    pub fn owning(mesh: Mesh) -> Self {
+        let bvh = Self::build(&mesh);
+        MeshBvh {
+            mesh: std::borrow::Cow::Owned(mesh),
+            bvh,
+        }
+    }
 }
 
 impl<'a> MeshBvh<'a> {
     /// Builds the BVH.
     pub fn new(mesh: &'a Mesh) -> Self {
+        MeshBvh {
+            bvh: Self::build(mesh),
+            mesh: std::borrow::Cow::Borrowed(mesh),
+        }
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    fn build(mesh: &Mesh) -> Bvh2 {
         // Triangles too far out for f32 boxes (a damaged file) are left
         // out: rays then miss them, and the check says so.
         let (boxes, ids): (Vec<_>, Vec<u32>) = mesh
@@ -83,7 +108,7 @@ impl<'a> MeshBvh<'a> {
         for p in bvh.primitive_indices.iter_mut() {
             *p = ids[*p as usize];
         }
-        MeshBvh { mesh, bvh }
+        bvh
     }
 
     /// The nearest hit `t > 0` of the ray (f64 Möller–Trumbore per triangle).
@@ -195,6 +220,83 @@ impl Mesh {
     }
 }
 
+/// What one ray finds at the mesh and at the surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RayCheck {
+    /// Neither is hit.
+    Neither,
+    /// The surface is hit and the mesh is not.
+    Missed,
+    /// The mesh is hit and the surface is not.
+    Extra,
+    /// Both are hit, more than [`SHEET_CELLS`] apart along the normal.
+    OtherSheet(f64),
+    /// Both are hit at a grazing angle; the offset in cells.
+    Grazing(f64),
+    /// Both are hit; the offset along the surface normal in cells.
+    Compared(f64),
+}
+
+/// Compares a mesh with the surface ray by ray, as [`check`] does: on the
+/// grid the mesh was made on, the surface clipped to the grid's box.
+pub struct RayChecker<'a> {
+    bvh: MeshBvh<'a>,
+    domain: Aabb,
+    cell: f64,
+}
+
+impl<'a> RayChecker<'a> {
+    /// A checker for `bvh`'s mesh made on `grid`.
+    pub fn new(bvh: MeshBvh<'a>, grid: &Grid) -> Self {
+        RayChecker {
+            bvh,
+            domain: Aabb::new(
+                grid.origin,
+                grid.point(grid.dims.x - 1, grid.dims.y - 1, grid.dims.z - 1),
+            ),
+            cell: grid.step.max_element(),
+        }
+    }
+
+    /// The mesh and its BVH.
+    pub fn bvh(&self) -> &MeshBvh<'a> {
+        &self.bvh
+    }
+
+    /// The mesh against `surface` along `ray`; with the surface's hit.
+    pub fn ray(&self, ray: &Ray, surface: &(dyn RaySurface + Sync)) -> (RayCheck, Option<Hit>) {
+        let reference = self
+            .domain
+            .clip_ray(ray, 0.0, f64::INFINITY)
+            .and_then(|(t0, t1)| {
+                let mut h = surface.first_inside(ray, t0, t1)?;
+                // A ray that enters the grid's box inside the solid meets
+                // the mesh's cap there.
+                if h.t <= t0 || h.normal == DVec3::ZERO {
+                    h.normal = -ray.dir.normalize();
+                }
+                Some(h)
+            });
+        let c = match (self.bvh.first_hit(ray), reference) {
+            (Some(tm), Some(h)) => {
+                let cos = ray.dir.normalize().dot(h.normal);
+                let dev = ((tm - h.t) * cos).abs() / self.cell;
+                if dev > SHEET_CELLS {
+                    RayCheck::OtherSheet(dev)
+                } else if cos.abs() < GRAZING_COS {
+                    RayCheck::Grazing(dev)
+                } else {
+                    RayCheck::Compared(dev)
+                }
+            }
+            (None, Some(_)) => RayCheck::Missed,
+            (Some(_), None) => RayCheck::Extra,
+            (None, None) => RayCheck::Neither,
+        };
+        (c, reference)
+    }
+}
+
 /// Casts `rays` at the mesh and at `surface`; deviations are in units of
 /// the grid's cell. The mesh is the surface inside its grid, closed where
 /// the grid cuts it, so the reference is the surface clipped the same way:
@@ -205,48 +307,22 @@ pub fn check(
     surface: &(dyn RaySurface + Sync),
     grid: &Grid,
 ) -> CheckReport {
-    let cell = grid.step.max_element();
-    let domain = Aabb::new(
-        grid.origin,
-        grid.point(grid.dims.x - 1, grid.dims.y - 1, grid.dims.z - 1),
-    );
-    let reference = |ray: &Ray| -> Option<(f64, DVec3)> {
-        let (t0, t1) = domain.clip_ray(ray, 0.0, f64::INFINITY)?;
-        let h = surface.first_inside(ray, t0, t1)?;
-        let n = if h.t <= t0 || h.normal == DVec3::ZERO {
-            -ray.dir.normalize()
-        } else {
-            h.normal
-        };
-        Some((h.t, n))
-    };
-    let bvh = MeshBvh::new(mesh);
-    // (mesh hit, surface hit, direction) per ray.
-    type Pair = (Option<f64>, Option<(f64, DVec3)>, DVec3);
-    let results: Vec<Pair> = rays
-        .par_iter()
-        .map(|r| (bvh.first_hit(r), reference(r), r.dir))
-        .collect();
+    let checker = RayChecker::new(MeshBvh::new(mesh), grid);
+    let results: Vec<RayCheck> = rays.par_iter().map(|r| checker.ray(r, surface).0).collect();
     let (mut missed, mut extra, mut other_sheet, mut grazing) = (0, 0, 0, 0);
     let mut grazing_max: f64 = 0.0;
     let mut devs = Vec::new();
-    for (m, s, d) in results {
-        match (m, s) {
-            (Some(tm), Some((ts, n))) => {
-                let dev = ((tm - ts) * d.normalize().dot(n)).abs() / cell;
-                let cos = d.normalize().dot(n).abs();
-                if dev > SHEET_CELLS {
-                    other_sheet += 1;
-                } else if cos < GRAZING_COS {
-                    grazing += 1;
-                    grazing_max = grazing_max.max(dev);
-                } else {
-                    devs.push(dev);
-                }
+    for r in results {
+        match r {
+            RayCheck::OtherSheet(_) => other_sheet += 1,
+            RayCheck::Grazing(dev) => {
+                grazing += 1;
+                grazing_max = grazing_max.max(dev);
             }
-            (None, Some(_)) => missed += 1,
-            (Some(_), None) => extra += 1,
-            (None, None) => {}
+            RayCheck::Compared(dev) => devs.push(dev),
+            RayCheck::Missed => missed += 1,
+            RayCheck::Extra => extra += 1,
+            RayCheck::Neither => {}
         }
     }
     let n = devs.len().max(1) as f64;

@@ -14,7 +14,9 @@ mod read;
 mod sequence;
 mod simplify;
 
-pub use check::{check, random_rays, CheckReport, MeshBvh, GRAZING_COS, SHEET_CELLS};
+pub use check::{
+    check, random_rays, CheckReport, MeshBvh, RayCheck, RayChecker, GRAZING_COS, SHEET_CELLS,
+};
 pub use io::{Format, GRID_KEY};
 pub use mesh::{Mesh, MeshMaterial, Topology};
 pub use polygonize::{

@@ -4,7 +4,7 @@
 use crate::http::{refuse, Params, Refusal, Route};
 use crate::views::{self, Draw, DrawError};
 use crate::{Frame, Good, Shared, State};
-use blobtree_mesh::{Extraction, Mesh};
+use blobtree_mesh::{Extraction, Mesh, MeshBvh, RayChecker};
 use blobtree_trace::Camera;
 use glam::DVec3;
 use serde_json::json;
@@ -233,21 +233,25 @@ fn mesh_of(f: &Frame, resolution: u32) -> Result<Mesh, Refusal> {
     .map_err(|e| refuse(409, e.to_string()))
 }
 
-/// The mesh for the mesh views, kept for the next picture.
+/// The mesh for the mesh views, with its BVH, kept for the next picture.
 fn cached_mesh(
     shared: &Shared,
     g: &Good,
     n: u64,
     f: &Frame,
     res: u32,
-) -> Result<Arc<Mesh>, Refusal> {
+) -> Result<Arc<RayChecker<'static>>, Refusal> {
     let key = (g.generation, n, res);
     if let Some((k, m)) = &*shared.mesh.lock().expect("mesh lock") {
         if *k == key {
             return Ok(m.clone());
         }
     }
-    let m = Arc::new(mesh_of(f, res)?);
+    let mesh = mesh_of(f, res)?;
+    let grid = mesh
+        .grid
+        .ok_or_else(|| refuse(500, "the mesh records no grid"))?;
+    let m = Arc::new(RayChecker::new(MeshBvh::owning(mesh), &grid));
     *shared.mesh.lock().expect("mesh lock") = Some((key, m.clone()));
     Ok(m)
 }
@@ -357,7 +361,8 @@ fn frame(shared: &Shared, q: &BTreeMap<String, String>) -> Result<Reply, Refusal
         .with_header(header("X-Size", &format!("{}x{}", d.width, d.height)))
         .with_header(header("X-Generation", &g.generation.to_string()));
     if let Some(m) = &mesh {
-        r = r.with_header(header("X-Triangles", &m.triangles.len().to_string()));
+        let triangles = m.bvh().mesh().triangles.len();
+        r = r.with_header(header("X-Triangles", &triangles.to_string()));
     }
     if !pic.note.is_empty() {
         r = r.with_header(header("X-Note", &pic.note));

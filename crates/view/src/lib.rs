@@ -129,7 +129,7 @@ struct Shared {
     /// The last frame traced: (generation, frame number).
     frame: Cached<(u64, u64), Frame>,
     /// The last mesh made: (generation, frame number, resolution).
-    mesh: Cached<(u64, u64, u32), blobtree_mesh::Mesh>,
+    mesh: Cached<(u64, u64, u32), blobtree_mesh::RayChecker<'static>>,
     /// Each page's render in progress, cancelled by its next request.
     pages: Mutex<HashMap<String, Arc<AtomicBool>>>,
     /// One render at a time: each uses every core.

@@ -5,7 +5,7 @@
 //! through the look-at point with its iso contour.
 
 use blobtree_field::Ray;
-use blobtree_mesh::{Mesh, MeshBvh};
+use blobtree_mesh::{Mesh, MeshBvh, RayCheck, RayChecker};
 use blobtree_trace::{
     encode_rgb8, render_cancellable, Camera, Encoding, RenderError, RenderSettings, Shading, Tracer,
 };
@@ -54,7 +54,7 @@ pub(crate) fn draw(
     tracer: &Tracer,
     shading: &Shading,
     iso: f64,
-    mesh: Option<&Mesh>,
+    mesh: Option<&RayChecker>,
     d: &Draw,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Picture, DrawError> {
@@ -89,15 +89,15 @@ pub(crate) fn draw(
             }))
         }
         "mesh" | "deviation" => {
-            let mesh = mesh.ok_or_else(|| DrawError::Failed("no mesh".into()))?;
-            let bvh = MeshBvh::new(mesh);
+            let checker = mesh.ok_or_else(|| DrawError::Failed("no mesh".into()))?;
             if d.view == "mesh" {
+                let bvh = checker.bvh();
                 let rgb = per_pixel(d, stop, |ray| {
-                    mesh_pixel(mesh, &bvh, ray, shading.background)
+                    mesh_pixel(bvh.mesh(), bvh, ray, shading.background)
                 })?;
                 Ok(plain(encode_rgb8(d.width, d.height, &rgb.concat())))
             } else {
-                deviation(tracer, mesh, &bvh, d, shading.background, stop)
+                deviation(tracer, checker, d, shading.background, stop)
             }
         }
         "slice" => slice(tracer, iso, d, stop),
@@ -168,7 +168,7 @@ fn mesh_pixel(mesh: &Mesh, bvh: &MeshBvh, ray: &Ray, background: DVec3) -> [u8; 
 }
 
 /// The colour of a deviation of `cells` cells: blue at 0, green, yellow,
-/// red at one cell and beyond.
+/// red at [`RED_CELLS`] and beyond.
 fn ramp(cells: f64) -> DVec3 {
     let stops = [
         DVec3::new(0.1, 0.25, 0.9),
@@ -176,55 +176,64 @@ fn ramp(cells: f64) -> DVec3 {
         DVec3::new(0.95, 0.85, 0.1),
         DVec3::new(0.95, 0.1, 0.05),
     ];
-    let x = cells.clamp(0.0, 1.0) * 3.0;
+    let x = (cells / RED_CELLS).clamp(0.0, 1.0) * 3.0;
     let i = (x as usize).min(2);
     stops[i].lerp(stops[i + 1], x - i as f64)
 }
 
+/// The deviation drawn red: half a cell, the most a mesh on its grid
+/// should be off (`check`'s usual bound).
+pub const RED_CELLS: f64 = 0.5;
+
 /// Magenta: one of the mesh and the surface is hit, the other missed.
 const MISMATCH: DVec3 = DVec3::new(1.0, 0.0, 1.0);
 
-/// The mesh's distance from the traced surface along each pixel's ray, in
-/// cells of the mesh grid, as colour.
+/// The mesh's distance from the traced surface per pixel, as `check`
+/// measures it along each ray ([`RayChecker`]): in cells of the mesh's
+/// grid along the surface normal, as colour; grazing pixels are drawn but
+/// left out of the figures, as `check` leaves them out.
 fn deviation(
     tracer: &Tracer,
-    mesh: &Mesh,
-    bvh: &MeshBvh,
+    checker: &RayChecker,
     d: &Draw,
     background: DVec3,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Picture, DrawError> {
-    let cell = mesh
-        .grid
-        .map_or(tracer.size() / 100.0, |g| g.step.max_element());
-    // Per pixel: the colour, and the deviation in cells (NaN for a
-    // mismatch) or none.
-    let pixels = per_pixel(d, stop, |ray| {
-        let s = tracer.first_hit(ray, 0.0, f64::INFINITY);
-        let m = bvh.first_hit_triangle(ray);
-        let len = ray.dir.length();
-        let (c, dev) = match (s, m) {
-            (None, None) => return (srgb(background), None),
-            (Some(s), Some((tm, _))) => {
-                let cells = (tm - s.t).abs() * len / cell;
-                let light = s.normal.dot(ray.dir / len).abs();
-                (ramp(cells) * (0.35 + 0.65 * light), cells)
-            }
-            _ => (MISMATCH, f64::NAN),
+    let pixels = per_pixel(d, stop, |ray| checker.ray(ray, tracer))?;
+    let basis = d.camera.basis();
+    let mut rgb = Vec::with_capacity(3 * pixels.len());
+    let (mut compared, mut wrong, mut sum, mut max) = (0usize, 0usize, 0.0, 0.0f64);
+    for (k, (c, hit)) in pixels.iter().enumerate() {
+        let shade = |cells: f64| {
+            let (x, y) = ((k % d.width as usize) as f64, (k / d.width as usize) as f64);
+            let dir = basis
+                .ray(x + 0.5, y + 0.5, d.width, d.height)
+                .dir
+                .normalize();
+            let light = hit.map_or(1.0, |h| h.normal.dot(dir).abs());
+            ramp(cells) * (0.35 + 0.65 * light)
         };
-        (srgb(c), Some(dev))
-    })?;
-    let found: Vec<f64> = pixels.iter().filter_map(|p| p.1).collect();
-    let rgb: Vec<u8> = pixels.iter().flat_map(|p| p.0).collect();
-    let hits: Vec<f64> = found.iter().copied().filter(|v| v.is_finite()).collect();
-    let max = hits.iter().copied().fold(0.0, f64::max);
-    let mean = hits.iter().sum::<f64>() / hits.len().max(1) as f64;
-    let wrong = found.len() - hits.len();
+        let colour = match *c {
+            RayCheck::Neither => background,
+            RayCheck::Missed | RayCheck::Extra | RayCheck::OtherSheet(_) => {
+                wrong += 1;
+                MISMATCH
+            }
+            RayCheck::Grazing(dev) => shade(dev),
+            RayCheck::Compared(dev) => {
+                compared += 1;
+                sum += dev;
+                max = max.max(dev);
+                shade(dev)
+            }
+        };
+        rgb.extend(srgb(colour));
+    }
+    let seen = compared + wrong;
     let note = format!(
-        "deviation: max {max:.3} cells, mean {mean:.4} cells over {} pixels; {} pixels ({:.2} %) hit one and miss the other",
-        hits.len(),
-        wrong,
-        100.0 * wrong as f64 / found.len().max(1) as f64
+        "deviation: max {max:.3} cells, mean {:.4} cells over {compared} pixels; {wrong} pixels ({:.2} %) hit one and miss the other",
+        sum / compared.max(1) as f64,
+        100.0 * wrong as f64 / seen.max(1) as f64
     );
     Ok(Picture {
         png: encode_rgb8(d.width, d.height, &rgb),
@@ -233,8 +242,8 @@ fn deviation(
 }
 
 /// The field on the plane through the look-at point facing the camera,
-/// where each pixel's ray crosses it: warm inside, cool outside, banded
-/// every quarter of the iso value, the iso contour in black.
+/// where each pixel's ray crosses it: warm inside (darker deeper in), cool
+/// outside banded every quarter of the iso value, the iso contour in black.
 fn slice(
     tracer: &Tracer,
     iso: f64,
@@ -283,20 +292,23 @@ fn slice(
                 .any(|&(i, j)| (values[j * w + i] > 0.0) != (s > 0.0));
             let c = if crosses {
                 DVec3::ZERO
+            } else if s > 0.0 {
+                // Inside: darker deeper in, up to twice the iso value.
+                let depth = (s / (2.0 * step * 4.0)).min(1.0);
+                DVec3::new(1.0, 0.55, 0.25) * (1.0 - 0.45 * depth)
             } else {
+                // Outside: a band per quarter of the iso value, so the
+                // reach of each blob's field shows.
                 let band = 0.75 + 0.25 * (std::f64::consts::TAU * s / step).cos();
-                let base = if s > 0.0 {
-                    DVec3::new(1.0, 0.55, 0.25)
-                } else {
-                    DVec3::new(0.3, 0.5, 0.95)
-                };
-                base * band
+                DVec3::new(0.3, 0.5, 0.95) * band
             };
             rgb.extend(srgb(c));
         }
     }
     Ok(Picture {
         png: encode_rgb8(d.width, d.height, &rgb),
-        note: format!("slice through the look-at point; bands every {step:.3} of the field"),
+        note: format!(
+            "slice through the look-at point; bands outside every {step:.3} of the field"
+        ),
     })
 }

@@ -525,3 +525,85 @@ fn exports_are_written_beside_the_scene() {
     );
     assert_eq!(r.status, 400, "{}", r.text());
 }
+
+#[test]
+fn the_timeline_of_a_keyed_scene() {
+    let keyed = SCENE.replace(
+        "\n)",
+        r#"
+    animation: (fps: 10.0, duration: 1.0, tracks: [
+        (target: "tree.children[0].skeleton.center", keys: [
+            (time: 0.0, value: (-0.8, 0, 0)), (time: 1.0, value: (-2.0, 1.0, 0)),
+        ]),
+    ]),
+)"#,
+    );
+    let f = fixture("timeline", "keyed.ron", &keyed);
+    let (_, state) = f.events();
+    let state = json(&state);
+    assert!(state["error"].is_null(), "{state}");
+    assert_eq!(state["scene"]["frames"], 10);
+    assert_eq!(state["scene"]["fps"], 10.0);
+    let at = |n: u32| f.get(&frame_query(&format!("&frame={n}"))).body;
+    let (a, b) = (at(0), at(9));
+    assert_ne!(a, b, "frame 9 moves the blob");
+    assert_eq!(at(0), a, "frame 0 again is the same picture");
+    // Past the end is the last frame; a number that is not one is refused.
+    assert_eq!(at(500), b);
+    assert_eq!(f.get(&frame_query("&frame=-1")).status, 400);
+}
+
+#[test]
+fn a_pov_file_that_reads_the_clock_has_a_timeline() {
+    let pov = "camera { location <0, 1, -6> look_at 0 }\nlight_source { <5, 5, -5> color rgb 1 }\nsphere { <-1 + 2 * clock, 0, 0>, 0.8 pigment { rgb <1, 0.5, 0.2> } }\n";
+    let f = fixture("clock", "moving.pov", pov);
+    let (_, state) = f.events();
+    let state = json(&state);
+    assert!(state["error"].is_null(), "{state}");
+    assert_eq!(state["scene"]["frames"], blobtree_view::POV_FRAMES);
+    assert_eq!(state["scene"]["clock"], true);
+    let at = |n: u64| f.get(&frame_query(&format!("&frame={n}"))).body;
+    assert_ne!(
+        at(0),
+        at(blobtree_view::POV_FRAMES - 1),
+        "clock 1 moves the sphere"
+    );
+    // A still .pov file has no timeline.
+    let still = fixture("still", "still.pov", &pov.replace("clock", "0.5"));
+    let (_, state) = still.events();
+    assert_eq!(json(&state)["scene"]["frames"], 1);
+}
+
+/// The pixel at (x, y) of a PNG.
+fn pixel(b: &[u8], x: usize, y: usize) -> [u8; 3] {
+    let mut r = png::Decoder::new(std::io::Cursor::new(b.to_vec()))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; r.output_buffer_size().unwrap()];
+    let info = r.next_frame(&mut buf).unwrap();
+    let i = 3 * (y * info.width as usize + x);
+    [buf[i], buf[i + 1], buf[i + 2]]
+}
+
+#[test]
+fn the_mesh_views_show_the_mesh() {
+    let f = fixture("meshview", "two.ron", SCENE);
+    for view in ["mesh", "deviation"] {
+        let b = f.get(&frame_query(&format!("&view={view}&res=32"))).body;
+        let (centre, corner) = (pixel(&b, 80, 60), pixel(&b, 2, 2));
+        assert_ne!(
+            centre, corner,
+            "{view}: the blobs at the centre, background in the corner"
+        );
+        if view == "deviation" {
+            // A mesh on a 32 grid is well within half a cell: blue, not red.
+            assert!(centre[2] > centre[0], "{view}: {centre:?}");
+        }
+    }
+    let slice = f.get(&frame_query("&view=slice")).body;
+    let (inside, outside) = (pixel(&slice, 80, 60), pixel(&slice, 2, 2));
+    assert!(
+        inside[0] > inside[2] && outside[2] > outside[0],
+        "{inside:?} {outside:?}"
+    );
+}
