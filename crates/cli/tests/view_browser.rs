@@ -3,13 +3,12 @@
 //! and a broken save's error, and its screenshot of the shaded view agrees
 //! with `blobtree render` of the camera the page copies.
 
-use serde_json::{json, Value};
+use blobtree_testing::browser::{decode, start_chromium, Killed, Rgb};
+use serde_json::json;
 use std::io::{BufRead, BufReader};
-use std::net::TcpStream;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
-use tungstenite::{stream::MaybeTlsStream, Message, WebSocket};
+use std::process::{Command, Stdio};
+use std::time::Duration;
 
 const SCENE: &str = r#"(
     camera: (position: (0, 1.5, 7), look_at: (0, 0, 0), up: (0, 1, 0), fov: 50.0),
@@ -24,210 +23,6 @@ const SCENE: &str = r#"(
 
 const WIDTH: u32 = 640;
 const HEIGHT: u32 = 480;
-
-/// A process killed when the test ends, however it ends.
-struct Killed(Child);
-
-impl Drop for Killed {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-/// A DevTools protocol session with one page.
-struct Cdp {
-    ws: WebSocket<MaybeTlsStream<TcpStream>>,
-    next: u64,
-    session: String,
-}
-
-impl Cdp {
-    fn connect(url: &str) -> Cdp {
-        let (ws, _) = tungstenite::connect(url).expect("the DevTools socket");
-        let mut c = Cdp {
-            ws,
-            next: 0,
-            session: String::new(),
-        };
-        let targets = c.call("Target.getTargets", json!({}));
-        let page = targets["targetInfos"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|t| t["type"] == "page")
-            .expect("a page target")["targetId"]
-            .clone();
-        let attached = c.call(
-            "Target.attachToTarget",
-            json!({"targetId": page, "flatten": true}),
-        );
-        c.session = attached["sessionId"].as_str().unwrap().to_string();
-        c
-    }
-
-    fn call(&mut self, method: &str, params: Value) -> Value {
-        self.next += 1;
-        let mut msg = json!({"id": self.next, "method": method, "params": params});
-        if !self.session.is_empty() {
-            msg["sessionId"] = json!(self.session);
-        }
-        self.ws.send(Message::text(msg.to_string())).unwrap();
-        loop {
-            let Message::Text(t) = self.ws.read().expect("a DevTools reply") else {
-                continue;
-            };
-            let v: Value = serde_json::from_str(&t).unwrap();
-            if v["id"] == self.next {
-                assert!(v["error"].is_null(), "{method}: {}", v["error"]);
-                return v["result"].clone();
-            }
-        }
-    }
-
-    fn eval(&mut self, expr: &str) -> Value {
-        let r = self.call(
-            "Runtime.evaluate",
-            json!({"expression": expr, "returnByValue": true, "awaitPromise": true}),
-        );
-        assert!(
-            r["exceptionDetails"].is_null(),
-            "{expr}: {}",
-            r["exceptionDetails"]
-        );
-        r["result"]["value"].clone()
-    }
-
-    /// Waits until `expr` is true in the page.
-    fn wait_for(&mut self, expr: &str, what: &str) {
-        let start = Instant::now();
-        while self.eval(expr) != json!(true) {
-            assert!(
-                start.elapsed() < Duration::from_secs(20),
-                "{what}: not within 60 s; the page: {}",
-                self.eval("JSON.stringify([location.href, document.readyState, window.viewState || null, document.getElementById('status') && document.getElementById('status').textContent])")
-            );
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    }
-
-    fn mouse(&mut self, kind: &str, x: f64, y: f64, buttons: u32) {
-        self.call(
-            "Input.dispatchMouseEvent",
-            json!({"type": kind, "x": x, "y": y, "button": "left", "buttons": buttons, "clickCount": 1}),
-        );
-    }
-
-    /// The page as RGB pixels (the screenshot's size).
-    fn screenshot(&mut self, save: &Path) -> Rgb {
-        let r = self.call("Page.captureScreenshot", json!({"format": "png"}));
-        let bytes = base64::decode(r["data"].as_str().unwrap()).unwrap();
-        std::fs::write(save, &bytes).unwrap();
-        decode(&bytes)
-    }
-}
-
-/// An RGB image.
-struct Rgb {
-    width: usize,
-    height: usize,
-    px: Vec<[u8; 3]>,
-}
-
-fn decode(bytes: &[u8]) -> Rgb {
-    let mut d = png::Decoder::new(std::io::Cursor::new(bytes.to_vec()));
-    d.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
-    let mut r = d.read_info().unwrap();
-    let mut buf = vec![0; r.output_buffer_size().unwrap()];
-    let info = r.next_frame(&mut buf).unwrap();
-    let channels = info.color_type.samples();
-    let px = buf[..info.buffer_size()]
-        .chunks(channels)
-        .map(|c| [c[0], c[1 % channels], c[2 % channels]])
-        .collect();
-    Rgb {
-        width: info.width as usize,
-        height: info.height as usize,
-        px,
-    }
-}
-
-impl Rgb {
-    /// The part at (x, y), `w` by `h`.
-    fn crop(&self, x: usize, y: usize, w: usize, h: usize) -> Rgb {
-        let px = (y..y + h)
-            .flat_map(|j| (x..x + w).map(move |i| (i, j)))
-            .map(|(i, j)| self.px[j * self.width + i])
-            .collect();
-        Rgb {
-            width: w,
-            height: h,
-            px,
-        }
-    }
-
-    /// Mean absolute difference per channel, in 0..255.
-    fn mean_diff(&self, other: &Rgb) -> f64 {
-        assert_eq!((self.width, self.height), (other.width, other.height));
-        let sum: u64 = self
-            .px
-            .iter()
-            .zip(&other.px)
-            .map(|(a, b)| (0..3).map(|k| u64::from(a[k].abs_diff(b[k]))).sum::<u64>())
-            .sum();
-        sum as f64 / (3 * self.px.len()) as f64
-    }
-
-    /// Distinct colours: a blank picture has one or two.
-    fn colours(&self) -> usize {
-        let mut c: Vec<[u8; 3]> = self.px.clone();
-        c.sort_unstable();
-        c.dedup();
-        c.len()
-    }
-}
-
-fn start_chromium(dir: &Path) -> (Killed, Cdp) {
-    let profile = dir.join("profile");
-    let child = Command::new("chromium")
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--no-first-run",
-            "--hide-scrollbars",
-            "--force-device-scale-factor=1",
-            "--force-color-profile=srgb",
-            "--remote-debugging-port=0",
-            &format!("--window-size={},{}", WIDTH + 200, HEIGHT + 200),
-            &format!("--user-data-dir={}", profile.display()),
-            "about:blank",
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("chromium starts");
-    let child = Killed(child);
-    // Chromium writes its DevTools port and path to this file once it listens.
-    let port_file = profile.join("DevToolsActivePort");
-    let start = Instant::now();
-    let text = loop {
-        if let Ok(t) = std::fs::read_to_string(&port_file) {
-            if t.lines().count() >= 2 {
-                break t;
-            }
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "chromium did not start"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    let mut lines = text.lines();
-    let (port, path) = (lines.next().unwrap(), lines.next().unwrap());
-    let cdp = Cdp::connect(&format!("ws://127.0.0.1:{port}{path}"));
-    (child, cdp)
-}
 
 fn start_view(scene: &Path) -> (Killed, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_blobtree"))
@@ -281,7 +76,7 @@ fn the_page_in_headless_chromium() {
     let scene = dir.join("two.ron");
     std::fs::write(&scene, SCENE).unwrap();
     let (_view, url) = start_view(&scene);
-    let (_chromium, mut cdp) = start_chromium(&dir);
+    let (_chromium, mut cdp) = start_chromium(&dir, WIDTH + 200, HEIGHT + 200);
     let shots = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     // The picture area is exactly WIDTH x HEIGHT: the page's bars are
     // measured and the window sized around them.
@@ -411,4 +206,46 @@ fn the_page_in_headless_chromium() {
         "window.viewState.error === null && document.getElementById('error').hidden",
         "the error to clear",
     );
+}
+
+/// The README's pictures of the page, written to docs/: run by hand with
+/// `cargo test --release -p blobtree-cli --test view_browser -- --ignored`.
+#[test]
+#[ignore = "writes docs/view_*.png; run by hand after changing the page"]
+fn docs_screenshots() {
+    assert!(blobtree_testing::tools::program("chromium", "chromium"));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dir = std::env::temp_dir().join(format!("blobtree-view-docs-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("shapes.ron");
+    let text = std::fs::read_to_string(root.join("data/scenes/shapes.ron")).unwrap();
+    std::fs::write(&scene, &text).unwrap();
+    let (_view, url) = start_view(&scene);
+    let (_chromium, mut cdp) = start_chromium(&dir, 1100, 720);
+    cdp.call(
+        "Emulation.setDeviceMetricsOverride",
+        json!({"width": 1100, "height": 720, "deviceScaleFactor": 1, "mobile": false}),
+    );
+    // The shaded view at its 4-sample pass (the 16-sample one takes long
+    // for these superquadrics), the others at full size.
+    for (view, pass) in [("shaded", 2), ("deviation", 1), ("slice", 1), ("mesh", 1)] {
+        cdp.call(
+            "Page.navigate",
+            json!({"url": format!("{url}&view={view}")}),
+        );
+        cdp.wait_for(
+            &format!("!!(window.viewState && window.viewState.shown && window.viewState.shown.pass === {pass} && window.viewState.shown.view === '{view}')"),
+            view,
+        );
+        cdp.screenshot(&root.join(format!("docs/view_{view}.png")));
+    }
+    cdp.call("Page.navigate", json!({"url": url}));
+    cdp.wait_for(
+        "!!(window.viewState && window.viewState.done)",
+        "shaded again",
+    );
+    std::fs::write(&scene, text.replacen("radius: ", "radius: -", 1)).unwrap();
+    cdp.wait_for("!!window.viewState.error", "the error");
+    cdp.screenshot(&root.join("docs/view_error.png"));
 }

@@ -4,6 +4,7 @@
 //! only (`publish = false`).
 #![allow(missing_docs)]
 
+pub mod browser;
 pub mod tools;
 
 use blobtree_field::{

@@ -105,6 +105,7 @@ pub(crate) fn answer(shared: &Shared, rq: tiny_http::Request) {
 pub(crate) fn state_json(shared: &Shared, st: &State) -> String {
     let good = st.good.as_ref().map(|g| {
         let s = &g.loaded.scene;
+        let stats = s.blob_tree().stats();
         let c = &s.camera;
         let v = |d: DVec3| [d.x, d.y, d.z];
         json!({
@@ -116,7 +117,8 @@ pub(crate) fn state_json(shared: &Shared, st: &State) -> String {
             "frames": g.loaded.frames,
             "fps": g.loaded.fps,
             "clock": g.loaded.pov_text.is_some() && g.loaded.frames > 1,
-            "primitives": s.blob_tree().stats().skeletons.values().sum::<usize>(),
+            "primitives": stats.skeletons.values().sum::<usize>(),
+            "shapes": stats.shapes.values().sum::<usize>(),
             "mesh_resolution": s.mesh.resolution,
         })
     });

@@ -130,14 +130,15 @@ impl Gate {
         Ok(Checked { route, query })
     }
 
-    /// Host values the server answers to: its address or a loopback name
-    /// with its port, or any IP address literal when bound to one that is
-    /// not loopback (a DNS rebinding attack needs a name, not a literal).
+    /// Host values the server answers to: its address or a loopback name,
+    /// or any IP address literal when bound to one that is not loopback (a
+    /// DNS rebinding attack needs a name, not a literal). The port is not
+    /// checked: `ssh -L 9000:127.0.0.1:8080` sends port 9000.
     fn host_ok(&self, host: &str) -> bool {
         let Some((name, port)) = host.rsplit_once(':') else {
             return false;
         };
-        if port.parse() != Ok(self.port) {
+        if port.parse::<u16>().is_err() {
             return false;
         }
         let name = name.trim_start_matches('[').trim_end_matches(']');
@@ -297,7 +298,9 @@ mod tests {
         assert!(host("localhost:8080").is_ok());
         assert!(host("[::1]:8080").is_ok());
         assert_eq!(host("evil.example:8080").unwrap_err().status, 403);
-        assert_eq!(host("127.0.0.1:9999").unwrap_err().status, 403);
+        assert!(host("127.0.0.1:9999").is_ok(), "a forwarded port");
+        assert_eq!(host("127.0.0.1").unwrap_err().status, 403);
+        assert_eq!(host("localhost.evil.example:8080").unwrap_err().status, 403);
         assert_eq!(host("192.168.1.5:8080").unwrap_err().status, 403);
         let save = |o| g.check("POST", "/api/save-png?token=t0k", Some("127.0.0.1:8080"), o);
         assert!(save(None).is_ok());
