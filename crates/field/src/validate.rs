@@ -124,21 +124,36 @@ impl BlobTree {
 }
 
 fn each_leaf(n: &Node, path: &str, depth: usize, f: &mut dyn FnMut(&str, &Node)) {
+    let mut buf = String::from(path);
+    each_leaf_in(n, &mut buf, depth, f);
+}
+
+/// [`each_leaf`] with the path in one buffer, grown and cut back per child.
+fn each_leaf_in(n: &Node, path: &mut String, depth: usize, f: &mut dyn FnMut(&str, &Node)) {
+    use std::fmt::Write;
     if depth > MAX_DEPTH {
         return;
     }
+    let len = path.len();
     match n {
         Node::Primitive(_) | Node::Shape(_) => f(path, n),
         Node::Transform { child, .. } | Node::Warp { child, .. } => {
-            each_leaf(child, &format!("{path}.child"), depth + 1, f)
+            path.push_str(".child");
+            each_leaf_in(child, path, depth + 1, f);
         }
-        Node::Complement { child } => each_leaf(child, &format!("{path}.child"), depth + 1, f),
+        Node::Complement { child } => {
+            path.push_str(".child");
+            each_leaf_in(child, path, depth + 1, f);
+        }
         _ => {
             for (i, c) in n.children().into_iter().enumerate() {
-                each_leaf(c, &format!("{path}.children[{i}]"), depth + 1, f);
+                let _ = write!(path, ".children[{i}]");
+                each_leaf_in(c, path, depth + 1, f);
+                path.truncate(len);
             }
         }
     }
+    path.truncate(len);
 }
 
 fn validate_node(n: &Node, path: &str, depth: usize) -> Result<(), ModelError> {
@@ -418,29 +433,30 @@ fn validate_primitive(p: &Primitive, path: &str) -> Result<(), ModelError> {
     if let Some(m) = p.potential.parameter_error() {
         return Err(err(path, "potential", m));
     }
-    let sp = format!("{path}.skeleton");
+    // Paths are built only for an error: a million primitives pay no
+    // formatting.
     match &p.skeleton {
-        Skeleton::Point { center } => finite3(&sp, "center", *center),
+        Skeleton::Point { center } => finite3(path, "skeleton.center", *center),
         Skeleton::Segment { a, b } => {
-            finite3(&sp, "a", *a)?;
-            finite3(&sp, "b", *b)
+            finite3(path, "skeleton.a", *a)?;
+            finite3(path, "skeleton.b", *b)
         }
         Skeleton::Triangle { a, b, c } => {
-            finite3(&sp, "a", *a)?;
-            finite3(&sp, "b", *b)?;
-            finite3(&sp, "c", *c)?;
+            finite3(path, "skeleton.a", *a)?;
+            finite3(path, "skeleton.b", *b)?;
+            finite3(path, "skeleton.c", *c)?;
             let area2 = (*b - *a).cross(*c - *a).length();
             let scale = (*b - *a).length_squared().max((*c - *a).length_squared());
             if area2 <= 1e-12 * scale {
                 return Err(err(
-                    &sp,
-                    "",
+                    path,
+                    "skeleton",
                     "degenerate triangle: its corners are collinear",
                 ));
             }
             Ok(())
         }
-        Skeleton::Polygon { vertices } => validate_polygon(&sp, vertices),
+        Skeleton::Polygon { vertices } => validate_polygon(&format!("{path}.skeleton"), vertices),
         Skeleton::Disc {
             center,
             normal,
@@ -451,33 +467,33 @@ fn validate_primitive(p: &Primitive, path: &str) -> Result<(), ModelError> {
             normal,
             radius,
         } => {
-            finite3(&sp, "center", *center)?;
-            nonzero(&sp, "normal", *normal)?;
-            positive(&sp, "radius", *radius)
+            finite3(path, "skeleton.center", *center)?;
+            nonzero(path, "skeleton.normal", *normal)?;
+            positive(path, "skeleton.radius", *radius)
         }
         Skeleton::Ellipsoid { center, axes } => {
-            finite3(&sp, "center", *center)?;
-            finite3(&sp, "axes", *axes)?;
+            finite3(path, "skeleton.center", *center)?;
+            finite3(path, "skeleton.axes", *axes)?;
             if axes.min_element() <= 0.0 {
                 return Err(err(
-                    &sp,
-                    "axes",
+                    path,
+                    "skeleton.axes",
                     format!("expected every axis > 0, got {axes}"),
                 ));
             }
             Ok(())
         }
         Skeleton::Plane { point, normal } => {
-            finite3(&sp, "point", *point)?;
-            nonzero(&sp, "normal", *normal)
+            finite3(path, "skeleton.point", *point)?;
+            nonzero(path, "skeleton.normal", *normal)
         }
         Skeleton::Box { min, max } => {
-            finite3(&sp, "min", *min)?;
-            finite3(&sp, "max", *max)?;
+            finite3(path, "skeleton.min", *min)?;
+            finite3(path, "skeleton.max", *max)?;
             if min.cmpgt(*max).any() {
                 return Err(err(
-                    &sp,
-                    "max",
+                    path,
+                    "skeleton.max",
                     format!("expected max >= min, got min {min}, max {max}"),
                 ));
             }

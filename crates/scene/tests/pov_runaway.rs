@@ -107,16 +107,85 @@ fn a_parse_can_be_cancelled() {
     assert!(e.ends_with("the parse was cancelled"), "{e}");
 }
 
-/// A loop that never ends is refused at a million iterations, where it
-/// is (a fuzzed `#declare I = I + 1e-320;` built spheres for minutes).
+/// A loop that makes no progress is refused at a million passes, where
+/// it is: `1 + 1e-320` is 1, so the counter never moves.
 #[test]
-fn runaway_loops_are_refused() {
+fn loops_that_never_move_are_refused_at_the_limit() {
     let e =
-        err("#declare I = 0;\n#while (I < 1)\n  #declare I = I + 1e-320;\n#end\nsphere { 0, 1 }");
+        err("#declare I = 1;\n#while (I < 2)\n  #declare I = I + 1e-320;\n#end\nsphere { 0, 1 }");
     assert!(
         e.ends_with(
             "t.pov:6:1: loops ran more than 1000000 times in this scene: refused as runaway"
         ),
         "{e}"
     );
+}
+
+/// A loop whose steady step would take it past the limit is refused after
+/// its third pass, at its `#while` (a fuzzed `#declare I = I + 1e-320;`
+/// built spheres for 16 s before the limit refused it), and a `#for` before
+/// its first pass.
+#[test]
+fn loops_due_to_run_past_the_limit_are_refused_at_once() {
+    let e =
+        err("#declare I = 0;\n#while (I < 1)\n  sphere { I, 1 }\n  #declare I = I + 1e-320;\n#end");
+    assert!(
+        e.ends_with("t.pov:4:1: this `#while` would run for ever at its step of 1e-320 a pass, past the limit of 1000000 loop passes in a scene: refused as runaway"),
+        "{e}"
+    );
+    // A typo in the bound: a billion rings.
+    let e = err("#declare N = 1e9;\n#declare I = 0;\n#while (I < N)\n  sphere { <I, 0, 0>, 1 }\n  #declare I = I + 1;\n#end");
+    assert!(
+        e.contains(
+            "t.pov:5:1: this `#while` would run about 1.000e9 more times at its step of 1 a pass"
+        ),
+        "{e}"
+    );
+    // Counting down, and with the bound on the left.
+    let e = err("#declare I = 1e9;\n#while (0 < I)\n  #declare I = I - 2;\n#end");
+    assert!(
+        e.contains("would run about 5.000e8 more times at its step of 2 a pass"),
+        "{e}"
+    );
+    let e = err("#for (I, 0, 1e9)\n  sphere { <I, 0, 0>, 1 }\n#end");
+    assert!(
+        e.contains("t.pov:3:1: this `#for` would run about 1.000e9 more times"),
+        "{e}"
+    );
+    // Loops already counted leave less for the next.
+    let e = err("#for (I, 1, 600000)\n#end\n#for (J, 1, 600000)\n#end");
+    assert!(
+        e.contains("t.pov:5:1: this `#for` would run about 6.000e5 more times"),
+        "{e}"
+    );
+}
+
+/// Loops whose step changes, or that wait on a flag, are not projected,
+/// and loops that fit run to their end.
+#[test]
+fn loops_that_fit_still_run() {
+    let body = "#declare S = 1e-9;\n#declare K = 0;\n#while (S < 1000)\n  #declare S = S * 2;\n  #declare K = K + 1;\n#end\n#declare Done = 0;\n#declare J = 0;\n#while (Done < 1)\n  #declare J = J + 1;\n  #if (J > 10) #declare Done = 1; #end\n#end\n#for (I, 1, 1000)\n#end\nsphere { <K, J, 0>, 1 }";
+    let scene = import(body, &PovOptions::default()).expect("parses").scene;
+    assert!(
+        format!("{:?}", scene.tree).contains("40.0"),
+        "doubling from 1e-9 to 1000 takes 40 passes"
+    );
+}
+
+/// A macro that calls itself twice runs away without a loop: refused at a
+/// million calls. Strings that double are refused at their limit.
+#[test]
+fn growing_recursion_and_strings_are_refused() {
+    let e = err("#macro Twice(N)\n  #if (N > 0) Twice(N - 1) Twice(N - 1) #end\n#end\nTwice(40)\nsphere { 0, 1 }");
+    assert!(
+        e.contains("macros were called more than 1000000 times in this scene: refused as runaway"),
+        "{e}"
+    );
+    let e = err("#declare S = \"ab\";\n#while (1)\n  #declare S = concat(S, S);\n#end");
+    assert!(
+        e.contains("would make a string of") && e.contains("the limit is 1048576"),
+        "{e}"
+    );
+    let e = err("#declare A = array[100000][100000];\nsphere { 0, 1 }");
+    assert!(e.contains("an array of more than 1048576 elements"), "{e}");
 }

@@ -72,7 +72,7 @@ pub(crate) fn global_settings(c: &mut Cursor) -> Result<()> {
 
 /// The transform whose keyword `w` was just read.
 fn transform_after(c: &mut Cursor, w: &str) -> Result<glam::DAffine3> {
-    c.unread(Tok::Ident(w.to_string()));
+    c.unread(Tok::Ident(w.into()));
     transform(c)
 }
 

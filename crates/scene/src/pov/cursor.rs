@@ -9,6 +9,7 @@ use super::state::State;
 use super::values::{Declared, Val};
 use glam::DVec3;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// A parse error at a position.
 #[derive(Debug)]
@@ -25,8 +26,14 @@ pub(crate) type Result<T> = std::result::Result<T, PovError>;
 pub(crate) enum Control {
     /// The taken branch of an `#if`; `#else` or `#elseif` ends it.
     If(Pos),
-    /// A loop: the frame it is in and the index of its condition.
-    While { pos: Pos, frame: usize, at: usize },
+    /// A loop: the frame it is in, the index of its condition, and how
+    /// its condition's comparison moves from pass to pass.
+    While {
+        pos: Pos,
+        frame: usize,
+        at: usize,
+        trend: super::runaway::Trend,
+    },
     /// A counted loop over `var`; `at` is where its body starts.
     For {
         pos: Pos,
@@ -76,6 +83,38 @@ const MAX_FRAMES: usize = 1000;
 /// Loop iterations (`#while`, `#for`) of one parse before it is refused.
 pub(crate) const MAX_ITERATIONS: u64 = 1_000_000;
 
+/// Macro calls of one parse before it is refused: a macro that calls
+/// itself twice runs away without a loop and within the nesting limit.
+pub(crate) const MAX_MACRO_CALLS: u64 = 1_000_000;
+
+/// FNV-1a over a name's bytes. A scope is looked up at every identifier
+/// read, and its keys are short names: SipHash's resistance to chosen
+/// collisions costs a fifth of a loop's parse here, and a parse's work is
+/// bounded anyway.
+#[derive(Clone, Copy)]
+pub(crate) struct Fnv(u64);
+
+impl Default for Fnv {
+    fn default() -> Fnv {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Hasher for Fnv {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = (self.0 ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
+/// Declared names of one scope.
+pub(crate) type Scope = HashMap<String, Declared, BuildHasherDefault<Fnv>>;
+
 /// Where the cursor is, to come back to when a declaration turns out to
 /// be outside the subset.
 pub(crate) struct Mark {
@@ -96,7 +135,7 @@ pub(crate) struct Cursor {
     last: Pos,
     /// Declared names: the global scope first, then one per include file
     /// and macro call.
-    scopes: Vec<HashMap<String, Declared>>,
+    scopes: Vec<Scope>,
     pub controls: Vec<Control>,
     /// The first error a directive met; later errors are its echoes.
     pub failed: Option<PovError>,
@@ -107,9 +146,13 @@ pub(crate) struct Cursor {
     /// The depth of the frame the directive being handled came from.
     directive_frame: usize,
     pub iterations: u64,
+    /// Macro calls so far.
+    pub macro_calls: u64,
     /// A `#while` condition is being read: a comparison with an infinite
     /// or NaN bound there is refused, as the loop could never end.
     pub in_loop_condition: bool,
+    /// The comparisons the loop condition being read has made.
+    pub loop_comparisons: Vec<super::runaway::Comparison>,
     /// The caller's stop flag, looked at on every loop pass and macro call.
     pub cancel: Option<super::PovCancel>,
     /// Include directives run so far.
@@ -147,14 +190,16 @@ impl Cursor {
             }],
             cur: None,
             last,
-            scopes: vec![HashMap::new()],
+            scopes: vec![Scope::default()],
             controls: Vec::new(),
             failed: None,
             nesting: 0,
             hold: None,
             directive_frame: 1,
             iterations: 0,
+            macro_calls: 0,
             in_loop_condition: false,
+            loop_comparisons: Vec::new(),
             cancel: None,
             includes: 0,
             notes: Vec::new(),
@@ -170,7 +215,18 @@ impl Cursor {
     /// Reads tokens until one that is not a directive or a macro call.
     /// A directive met while one is held (see [`Cursor::held`]) waits in
     /// the lookahead until the hold ends.
+    #[inline]
     fn fill(&mut self) {
+        // The usual case, inline: the expression parser peeks at the
+        // token it already holds at every level of precedence.
+        if matches!(&self.cur, Some((t, _)) if !matches!(t, Tok::Directive(_))) {
+            return;
+        }
+        self.fill_slow();
+    }
+
+    #[inline(never)]
+    fn fill_slow(&mut self) {
         loop {
             if let Some((Tok::Directive(_), _)) = &self.cur {
                 if self.hold.is_some_and(|h| self.frames.len() <= h) {
@@ -296,7 +352,7 @@ impl Cursor {
     /// Whether the next token as written is the word `w` (in the same
     /// frame); nothing is read.
     pub fn raw_is_word(&self, w: &str) -> bool {
-        self.raw_is(|t| matches!(t, Tok::Ident(s) if s == w))
+        self.raw_is(|t| matches!(t, Tok::Ident(s) if &**s == w))
     }
 
     /// Whether the next token as written passes `f`; nothing is read.
@@ -316,7 +372,7 @@ impl Cursor {
             None => self.raw()?,
         };
         match tok {
-            Tok::Ident(name) => Ok((name, pos)),
+            Tok::Ident(name) => Ok((name.to_string(), pos)),
             t => self.err(pos, format!("expected {what}, found {}", t.describe())),
         }
     }
@@ -347,7 +403,7 @@ impl Cursor {
         toks: Tokens,
         (start, end): (usize, usize),
         kind: FrameKind,
-        locals: Option<HashMap<String, Declared>>,
+        locals: Option<Scope>,
         pos: Pos,
     ) -> Result<()> {
         if self.frames.len() >= MAX_FRAMES {
@@ -656,7 +712,7 @@ impl Cursor {
             Tok::Ident(w) => {
                 let w = w.clone();
                 matches!(self.lookup(&w), Some(Declared::Value(Val::Float(_))))
-                    || matches!(w.as_str(), "on" | "off" | "true" | "false" | "yes" | "no")
+                    || matches!(&*w, "on" | "off" | "true" | "false" | "yes" | "no")
             }
             _ => false,
         };
@@ -671,11 +727,11 @@ impl Cursor {
     pub fn optional_bool(&mut self) -> Result<bool> {
         match self.peek() {
             Tok::Number(_) | Tok::Punct('(') => Ok(self.float()? != 0.0),
-            Tok::Ident(s) if matches!(s.as_str(), "on" | "true" | "yes") => {
+            Tok::Ident(s) if matches!(&**s, "on" | "true" | "yes") => {
                 self.next();
                 Ok(true)
             }
-            Tok::Ident(s) if matches!(s.as_str(), "off" | "false" | "no") => {
+            Tok::Ident(s) if matches!(&**s, "off" | "false" | "no") => {
                 self.next();
                 Ok(false)
             }

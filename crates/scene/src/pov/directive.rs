@@ -3,11 +3,11 @@
 //! macro calls, `#include`, `#default`, and the messages `#debug`,
 //! `#warning` and `#error`.
 
-use super::cursor::{Control, Cursor, Result, MAX_ITERATIONS};
+use super::cursor::{Control, Cursor, Result, MAX_ITERATIONS, MAX_MACRO_CALLS};
 use super::lexer::{Pos, Tok};
+use super::runaway::Trend;
 use super::source::{FrameKind, IncludeError, MAX_INCLUDES, MAX_INCLUDE_DEPTH};
 use super::values::{Declared, MacroDef, Val};
-use std::collections::HashMap;
 use std::rc::Rc;
 
 /// Which directives end a skip at its own nesting level.
@@ -67,7 +67,14 @@ impl Cursor {
             "while" => {
                 let (frame, at) = self.here();
                 if self.loop_condition()? {
-                    self.controls.push(Control::While { pos, frame, at });
+                    let mut trend = Trend::default();
+                    trend.pass(&self.loop_comparisons);
+                    self.controls.push(Control::While {
+                        pos,
+                        frame,
+                        at,
+                        trend,
+                    });
                     Ok(())
                 } else {
                     self.skip(Stop::End, pos).map(|_| ())
@@ -113,10 +120,18 @@ impl Cursor {
 
     /// A `#while` condition: `condition` with comparisons against
     /// an infinite or NaN bound refused (see `comparison`).
+    /// Its comparisons are left in `loop_comparisons` (a loop read inside
+    /// the condition, in a macro it calls, keeps its own).
     fn loop_condition(&mut self) -> Result<bool> {
-        self.in_loop_condition = true;
+        let outer = std::mem::replace(&mut self.in_loop_condition, true);
+        let outer_comparisons = std::mem::take(&mut self.loop_comparisons);
         let r = self.condition();
-        self.in_loop_condition = false;
+        self.in_loop_condition = outer;
+        if outer {
+            // This loop ran inside another's condition: that one's
+            // comparisons are the ones to keep.
+            self.loop_comparisons = outer_comparisons;
+        }
         r
     }
 
@@ -188,19 +203,19 @@ impl Cursor {
             let Tok::Directive(d) = t else { continue };
             if opens(&d) {
                 depth += 1;
-            } else if d == "end" {
+            } else if &*d == "end" {
                 if depth == 0 {
-                    return Ok((d, p));
+                    return Ok((d.to_string(), p));
                 }
                 depth -= 1;
             } else if depth == 0 {
                 let hit = match stop {
-                    Stop::Branch => d == "else" || d == "elseif",
-                    Stop::Case => matches!(d.as_str(), "case" | "range" | "else"),
+                    Stop::Branch => &*d == "else" || &*d == "elseif",
+                    Stop::Case => matches!(&*d, "case" | "range" | "else"),
                     Stop::End => false,
                 };
                 if hit {
-                    return Ok((d, p));
+                    return Ok((d.to_string(), p));
                 }
             }
         }
@@ -227,12 +242,24 @@ impl Cursor {
                 self.controls.pop();
                 Ok(())
             }
-            Control::While { frame, at, .. } => {
+            Control::While {
+                pos: start,
+                frame,
+                at,
+                mut trend,
+            } => {
                 self.count_iteration(pos)?;
                 self.jump(frame, at, pos)?;
                 if !self.loop_condition()? {
                     self.controls.pop();
                     self.skip(Stop::End, pos)?;
+                    return Ok(());
+                }
+                if let Some((passes, step)) = trend.pass(&self.loop_comparisons) {
+                    self.check_projected(start, passes, step, "`#while`")?;
+                }
+                if let Some(Control::While { trend: t, .. }) = self.controls.last_mut() {
+                    *t = trend;
                 }
                 Ok(())
             }
@@ -318,6 +345,8 @@ impl Cursor {
         if done(start, end, step) {
             return self.skip(Stop::End, pos).map(|_| ());
         }
+        let passes = ((end - start) / step).floor() + 1.0;
+        self.check_projected(pos, passes, step, "`#for`")?;
         self.set_loop_var(var.clone(), start);
         let (frame, at) = self.here();
         self.controls.push(Control::For {
@@ -442,7 +471,14 @@ impl Cursor {
             );
         }
         self.check_cancel(pos)?;
-        let locals: HashMap<String, Declared> = def.params.iter().cloned().zip(args).collect();
+        self.macro_calls += 1;
+        if self.macro_calls > MAX_MACRO_CALLS {
+            return self.err(
+                pos,
+                format!("macros were called more than {MAX_MACRO_CALLS} times in this scene: refused as runaway"),
+            );
+        }
+        let locals: super::cursor::Scope = def.params.iter().cloned().zip(args).collect();
         self.enter(
             def.toks.clone(),
             (def.start, def.end),
@@ -457,7 +493,7 @@ impl Cursor {
         // file before the include is entered.
         let name = if self.raw_is(|t| matches!(t, Tok::Str(_))) {
             match self.raw()? {
-                (Tok::Str(s), _) => s,
+                (Tok::Str(s), _) => s.to_string(),
                 _ => unreachable!("checked"),
             }
         } else {
@@ -503,7 +539,13 @@ impl Cursor {
             return self.err(pos, format!("include cycle: {}", chain.join(" includes ")));
         }
         let end = toks.len() - 1;
-        self.enter(toks, (0, end), FrameKind::File, Some(HashMap::new()), pos)
+        self.enter(
+            toks,
+            (0, end),
+            FrameKind::File,
+            Some(super::cursor::Scope::default()),
+            pos,
+        )
     }
 
     /// `#declare Name = value` or `#local`, with an optional `;`; also

@@ -8,7 +8,6 @@ use super::cursor::{Cursor, Result};
 use super::lexer::{Pos, Tok};
 use super::source::FrameKind;
 use super::values::{Declared, Val};
-use std::collections::HashMap;
 
 /// Nesting of parentheses, signs and vectors an expression may have:
 /// refused where it is passed, rather than overflowing the stack.
@@ -111,6 +110,10 @@ impl Cursor {
                     )
                 }
             };
+            if self.in_loop_condition {
+                self.loop_comparisons
+                    .push(super::runaway::Comparison { op, x, y });
+            }
             if self.in_loop_condition && !(x.is_finite() && y.is_finite()) {
                 let v = if x.is_finite() { y } else { x };
                 return self.err(
@@ -238,7 +241,7 @@ impl Cursor {
                     ),
                 );
             };
-            let i = match c.as_str() {
+            let i = match &*c {
                 "x" | "u" | "red" => 0,
                 "y" | "v" | "green" => 1,
                 "z" | "blue" => 2,
@@ -282,7 +285,7 @@ impl Cursor {
         let (tok, pos) = self.next();
         match tok {
             Tok::Number(v) => Ok(Val::Float(v)),
-            Tok::Str(s) => Ok(Val::Str(s)),
+            Tok::Str(s) => Ok(Val::Str(s.to_string())),
             Tok::Punct('(') => {
                 let outer = std::mem::replace(&mut self.in_vector, 0);
                 let v = self.expr();
@@ -318,7 +321,7 @@ impl Cursor {
                 }
                 Ok(Val::Vector(v))
             }
-            Tok::Ident(name) => self.name_value(name, pos),
+            Tok::Ident(name) => self.name_value(name.to_string(), pos),
             t => self.err(
                 pos,
                 format!(
@@ -442,7 +445,7 @@ impl Cursor {
                 ),
             );
         }
-        let mut locals = HashMap::new();
+        let mut locals = super::cursor::Scope::default();
         for (p, a) in f.params.iter().zip(args) {
             match a {
                 Val::Float(_) => {

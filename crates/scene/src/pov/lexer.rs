@@ -1,5 +1,7 @@
 //! POV-Ray SDL tokens with their line and column.
 
+use std::rc::Rc;
+
 /// Where a token starts: the file (an index into the parse's file list)
 /// and the 1-based line and column (in characters).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -12,11 +14,13 @@ pub(crate) struct Pos {
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Tok {
     Number(f64),
-    /// A keyword or a declared name.
-    Ident(String),
+    /// A keyword or a declared name. Text is shared (`Rc<str>`): the
+    /// cursor hands out a copy of every token it reads, and a loop reads
+    /// its body's tokens once per pass.
+    Ident(Rc<str>),
     /// `#version`, `#declare`, ...: the word after `#`.
-    Directive(String),
-    Str(String),
+    Directive(Rc<str>),
+    Str(Rc<str>),
     /// One of `{ } [ ] < > ( ) , ; = + - * / . ? : ! & |`, or `≤ ≥ ≠`
     /// for `<= >= !=`.
     Punct(char),
@@ -141,7 +145,10 @@ pub(crate) fn tokenize(text: &str, file: usize) -> Result<Vec<(Tok, Pos)>, LexEr
             while i < chars.len() && (chars[i].is_alphanumeric() || chars[i] == '_') {
                 step(&mut i, &mut line, &mut col);
             }
-            out.push((Tok::Ident(chars[start..i].iter().collect()), pos));
+            out.push((
+                Tok::Ident(chars[start..i].iter().collect::<String>().into()),
+                pos,
+            ));
             continue;
         }
         if c == '#' {
@@ -160,7 +167,10 @@ pub(crate) fn tokenize(text: &str, file: usize) -> Result<Vec<(Tok, Pos)>, LexEr
                     message: "expected a directive name after `#`".into(),
                 });
             }
-            out.push((Tok::Directive(chars[start..i].iter().collect()), pos));
+            out.push((
+                Tok::Directive(chars[start..i].iter().collect::<String>().into()),
+                pos,
+            ));
             continue;
         }
         if c == '"' {
@@ -194,7 +204,7 @@ pub(crate) fn tokenize(text: &str, file: usize) -> Result<Vec<(Tok, Pos)>, LexEr
                 });
             }
             step(&mut i, &mut line, &mut col);
-            out.push((Tok::Str(s), pos));
+            out.push((Tok::Str(s.into()), pos));
             continue;
         }
         if let Some(op) = match (c, chars.get(i + 1)) {

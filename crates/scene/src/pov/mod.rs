@@ -30,6 +30,7 @@ mod functions;
 mod lexer;
 mod objects;
 mod parser;
+mod runaway;
 mod source;
 mod state;
 mod texture;

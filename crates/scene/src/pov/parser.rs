@@ -43,7 +43,10 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
             root: o.clone(),
             iso,
         };
-        let inside = blobtree_field::Field::compile(&tree).is_ok_and(|f| f.value(eye) > iso);
+        // One value: the tree walked once, not compiled (a million blob
+        // components would be compiled for it).
+        let inside = tree.validate_at("tree").is_ok()
+            && blobtree_field::Reference::new(&tree).value(eye) > iso;
         if inside {
             let node = std::mem::replace(o, Node::Union { children: vec![] });
             *o = Node::Complement {
@@ -150,7 +153,7 @@ fn statements(c: &mut Cursor) -> Result<()> {
             Tok::Eof => return Ok(()),
             Tok::Ident(w) => {
                 c.next();
-                match w.as_str() {
+                match &*w {
                     "camera" => {
                         if c.s.camera.is_some() {
                             return c.err(pos, "a second camera: expected one");

@@ -478,7 +478,7 @@ pub(crate) fn texture_body(c: &mut Cursor) -> Result<(TexSpec, Option<String>)> 
             c.next();
             found = c.array_element(&w)?;
             match found {
-                Some(Declared::Texture(..)) => c.unread(Tok::Ident(w.clone())),
+                Some(Declared::Texture(..)) => c.unread(Tok::Ident(w.as_str().into())),
                 _ => return c.err_here(format!("`{w}[..]` is not a texture")),
             }
         }

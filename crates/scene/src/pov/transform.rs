@@ -55,7 +55,7 @@ pub(crate) fn transform(c: &mut Cursor) -> Result<DAffine3> {
             format!("expected a transform, found {}", tok.describe()),
         );
     };
-    Ok(match w.as_str() {
+    Ok(match &*w {
         "transform" => transform_block(c)?,
         "translate" => DAffine3::from_translation(c.vector()?),
         "rotate" => {
