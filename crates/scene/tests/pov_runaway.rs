@@ -107,15 +107,32 @@ fn a_parse_can_be_cancelled() {
     assert!(e.ends_with("the parse was cancelled"), "{e}");
 }
 
-/// A loop that makes no progress is refused at a million passes, where
-/// it is: `1 + 1e-320` is 1, so the counter never moves.
+/// A pass that changes nothing the condition could read repeats for ever:
+/// refused at the second pass (`1 + 1e-320` is 1, so the counter never
+/// moves; a forgotten increment).
 #[test]
-fn loops_that_never_move_are_refused_at_the_limit() {
+fn loops_that_change_nothing_are_refused_at_once() {
     let e =
-        err("#declare I = 1;\n#while (I < 2)\n  #declare I = I + 1e-320;\n#end\nsphere { 0, 1 }");
+        err("#declare I = 1;\n#while (I < 2)\n  sphere { I, 1 }\n  #declare I = I + 1e-320;\n#end");
+    assert!(
+        e.ends_with("t.pov:4:1: this `#while` would run for ever: a pass changed nothing its condition could read (no value, array element or random number), so every pass does the same: refused as runaway"),
+        "{e}"
+    );
+    let e = err("#declare I = 0;\n#declare J = 0;\n#while (I < 2)\n  #declare J = J;\n#end");
+    assert!(
+        e.contains("t.pov:5:1: this `#while` would run for ever"),
+        "{e}"
+    );
+}
+
+/// A loop that moves, but not steadily and not to its end, is refused at a
+/// million passes, where it is.
+#[test]
+fn loops_that_wander_are_refused_at_the_limit() {
+    let e = err("#declare R = seed(1);\n#declare I = 0;\n#while (I < 1)\n  #declare I = I + rand(R) * 1e-320;\n#end\nsphere { 0, 1 }");
     assert!(
         e.ends_with(
-            "t.pov:6:1: loops ran more than 1000000 times in this scene: refused as runaway"
+            "t.pov:7:1: loops ran more than 1000000 times in this scene: refused as runaway"
         ),
         "{e}"
     );

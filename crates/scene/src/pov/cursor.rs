@@ -33,6 +33,8 @@ pub(crate) enum Control {
         frame: usize,
         at: usize,
         trend: super::runaway::Trend,
+        /// [`Cursor::changes`] when its condition was last read.
+        changes: u64,
     },
     /// A counted loop over `var`; `at` is where its body starts.
     For {
@@ -148,6 +150,11 @@ pub(crate) struct Cursor {
     pub iterations: u64,
     /// Macro calls so far.
     pub macro_calls: u64,
+    /// Counts changes to what a loop condition can read: declarations that
+    /// change a value, removals, array elements set, random numbers drawn.
+    /// A `#while` pass that leaves it where it was changed nothing, so the
+    /// next pass does the same, for ever.
+    pub changes: u64,
     /// A `#while` condition is being read: a comparison with an infinite
     /// or NaN bound there is refused, as the loop could never end.
     pub in_loop_condition: bool,
@@ -198,6 +205,7 @@ impl Cursor {
             directive_frame: 1,
             iterations: 0,
             macro_calls: 0,
+            changes: 0,
             in_loop_condition: false,
             loop_comparisons: Vec::new(),
             cancel: None,
@@ -608,7 +616,9 @@ impl Cursor {
         self.scopes.iter().rev().find_map(|s| s.get(name))
     }
 
+    /// What `name` is bound to, to change it (counted as a change).
     pub fn lookup_mut(&mut self, name: &str) -> Option<&mut Declared> {
+        self.changes += 1;
         self.scopes.iter_mut().rev().find_map(|s| s.get_mut(name))
     }
 
@@ -624,11 +634,21 @@ impl Cursor {
                 .find(|&i| self.scopes[i].contains_key(&name))
                 .unwrap_or(0)
         };
+        // A number or vector given the value it has is no change; anything
+        // else may be one.
+        let same = match (self.scopes[scope].get(&name), &value) {
+            (Some(Declared::Value(old)), Declared::Value(new)) => old == new,
+            _ => false,
+        };
+        if !same {
+            self.changes += 1;
+        }
         self.scopes[scope].insert(name, value);
     }
 
     /// Binds `name` in the global scope (macros).
     pub fn declare_global(&mut self, name: String, value: Declared) {
+        self.changes += 1;
         self.scopes[0].insert(name, value);
     }
 
@@ -636,6 +656,7 @@ impl Cursor {
     pub fn undef(&mut self, name: &str) {
         if let Some(s) = self.scopes.iter_mut().rev().find(|s| s.contains_key(name)) {
             s.remove(name);
+            self.changes += 1;
         }
     }
 

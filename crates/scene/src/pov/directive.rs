@@ -69,11 +69,13 @@ impl Cursor {
                 if self.loop_condition()? {
                     let mut trend = Trend::default();
                     trend.pass(&self.loop_comparisons);
+                    let changes = self.changes;
                     self.controls.push(Control::While {
                         pos,
                         frame,
                         at,
                         trend,
+                        changes,
                     });
                     Ok(())
                 } else {
@@ -247,6 +249,7 @@ impl Cursor {
                 frame,
                 at,
                 mut trend,
+                changes,
             } => {
                 self.count_iteration(pos)?;
                 self.jump(frame, at, pos)?;
@@ -255,11 +258,24 @@ impl Cursor {
                     self.skip(Stop::End, pos)?;
                     return Ok(());
                 }
+                if self.changes == changes {
+                    return self.err(
+                        start,
+                        "this `#while` would run for ever: a pass changed nothing its condition could read (no value, array element or random number), so every pass does the same: refused as runaway",
+                    );
+                }
                 if let Some((passes, step)) = trend.pass(&self.loop_comparisons) {
                     self.check_projected(start, passes, step, "`#while`")?;
                 }
-                if let Some(Control::While { trend: t, .. }) = self.controls.last_mut() {
+                let now = self.changes;
+                if let Some(Control::While {
+                    trend: t,
+                    changes: c,
+                    ..
+                }) = self.controls.last_mut()
+                {
                     *t = trend;
+                    *c = now;
                 }
                 Ok(())
             }

@@ -697,6 +697,7 @@ impl Cursor {
         if !v.is_finite() {
             return self.err(pos, format!("`{name}` takes a finite number, got {v}"));
         }
+        self.changes += 1;
         if name == "seed" {
             if self.random_streams.len() >= 1 << 20 {
                 return self.err(pos, "more than 1048576 random streams");
