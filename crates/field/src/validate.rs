@@ -128,9 +128,25 @@ fn each_leaf(n: &Node, path: &str, depth: usize, f: &mut dyn FnMut(&str, &Node))
     each_leaf_in(n, &mut buf, depth, f);
 }
 
+/// Appends `i` in decimal, without the formatting machinery: a path per
+/// leaf of a million-leaf tree.
+fn push_index(path: &mut String, i: usize) {
+    let mut digits = [0u8; 20];
+    let mut n = i;
+    let mut k = digits.len();
+    loop {
+        k -= 1;
+        digits[k] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    path.extend(digits[k..].iter().map(|&d| char::from(d)));
+}
+
 /// [`each_leaf`] with the path in one buffer, grown and cut back per child.
 fn each_leaf_in(n: &Node, path: &mut String, depth: usize, f: &mut dyn FnMut(&str, &Node)) {
-    use std::fmt::Write;
     if depth > MAX_DEPTH {
         return;
     }
@@ -147,7 +163,9 @@ fn each_leaf_in(n: &Node, path: &mut String, depth: usize, f: &mut dyn FnMut(&st
         }
         _ => {
             for (i, c) in n.children().into_iter().enumerate() {
-                let _ = write!(path, ".children[{i}]");
+                path.push_str(".children[");
+                push_index(path, i);
+                path.push(']');
                 each_leaf_in(c, path, depth + 1, f);
                 path.truncate(len);
             }

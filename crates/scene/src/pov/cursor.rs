@@ -155,6 +155,8 @@ pub(crate) struct Cursor {
     /// A `#while` pass that leaves it where it was changed nothing, so the
     /// next pass does the same, for ever.
     pub changes: u64,
+    /// Macros declared so far (a macro call is looked for only after one).
+    macros: u64,
     /// A `#while` condition is being read: a comparison with an infinite
     /// or NaN bound there is refused, as the loop could never end.
     pub in_loop_condition: bool,
@@ -206,6 +208,7 @@ impl Cursor {
             iterations: 0,
             macro_calls: 0,
             changes: 0,
+            macros: 0,
             in_loop_condition: false,
             loop_comparisons: Vec::new(),
             cancel: None,
@@ -265,7 +268,10 @@ impl Cursor {
                 }
             };
             match &tok {
-                Tok::Ident(name) if matches!(self.lookup(name), Some(Declared::Macro(_))) => {
+                // Only a scene with macros pays for a lookup per name.
+                Tok::Ident(name)
+                    if self.macros > 0 && matches!(self.lookup(name), Some(Declared::Macro(_))) =>
+                {
                     let name = name.clone();
                     let r = self.nested(pos, |c| c.invoke_macro(&name, pos));
                     self.record(r);
@@ -309,7 +315,22 @@ impl Cursor {
 
     /// The next token of the frames as written: no directive is handled.
     /// Leaving a file or macro closes its scope.
+    #[inline]
     pub fn raw(&mut self) -> Result<(Tok, Pos)> {
+        // The usual case inline: a token left in the frame.
+        if let Some(f) = self.frames.last_mut() {
+            if f.i < f.end {
+                let t = f.toks[f.i].clone();
+                f.i += 1;
+                self.last = t.1;
+                return Ok(t);
+            }
+        }
+        self.raw_slow()
+    }
+
+    #[inline(never)]
+    fn raw_slow(&mut self) -> Result<(Tok, Pos)> {
         loop {
             let n = self.frames.len();
             let f = self.frames.last_mut().expect("the scene's frame");
@@ -643,12 +664,18 @@ impl Cursor {
         if !same {
             self.changes += 1;
         }
+        if matches!(value, Declared::Macro(_)) {
+            self.macros += 1;
+        }
         self.scopes[scope].insert(name, value);
     }
 
     /// Binds `name` in the global scope (macros).
     pub fn declare_global(&mut self, name: String, value: Declared) {
         self.changes += 1;
+        if matches!(value, Declared::Macro(_)) {
+            self.macros += 1;
+        }
         self.scopes[0].insert(name, value);
     }
 

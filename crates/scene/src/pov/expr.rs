@@ -321,7 +321,7 @@ impl Cursor {
                 }
                 Ok(Val::Vector(v))
             }
-            Tok::Ident(name) => self.name_value(name.to_string(), pos),
+            Tok::Ident(name) => self.name_value(&name, pos),
             t => self.err(
                 pos,
                 format!(
@@ -332,11 +332,11 @@ impl Cursor {
         }
     }
 
-    fn name_value(&mut self, name: String, pos: Pos) -> Result<Val> {
-        match self.lookup(&name) {
+    fn name_value(&mut self, name: &str, pos: Pos) -> Result<Val> {
+        match self.lookup(name) {
             Some(Declared::Value(v)) => return Ok(v.clone()),
             Some(Declared::Array(_)) => {
-                return match &self.array_element(&name)? {
+                return match &self.array_element(name)? {
                     Some(Declared::Value(v)) => Ok(v.clone()),
                     Some(other) => self.err(
                         pos,
@@ -350,7 +350,7 @@ impl Cursor {
             }
             Some(Declared::Function(f)) => {
                 let f = f.clone();
-                return self.call_function(&name, &f, pos);
+                return self.call_function(name, &f, pos);
             }
             Some(Declared::Unsupported { what, at, message }) => {
                 let file = &self.files.names[at.file];
@@ -373,7 +373,7 @@ impl Cursor {
             }
             None => {}
         }
-        match name.as_str() {
+        match name {
             "x" => Ok(Val::Vector(vec![1.0, 0.0, 0.0])),
             "y" => Ok(Val::Vector(vec![0.0, 1.0, 0.0])),
             "z" => Ok(Val::Vector(vec![0.0, 0.0, 1.0])),
@@ -385,7 +385,7 @@ impl Cursor {
             "on" | "true" | "yes" => Ok(Val::Float(1.0)),
             "off" | "false" | "no" => Ok(Val::Float(0.0)),
             "version" => Ok(Val::Float(3.7)),
-            _ if self.is_punct('(') => self.call(&name, pos),
+            _ if self.is_punct('(') => self.call(name, pos),
             _ => self.err(
                 pos,
                 format!("`{name}` is not declared: expected a number, vector or string"),

@@ -39,20 +39,22 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
     let eye = cam.resolve().0.position;
     let iso = s.iso.unwrap_or(0.5);
     for o in &mut s.objects {
+        // The object moves into a tree for one value and back (a clone of
+        // a million blob components would cost more than the value).
         let tree = blobtree_field::BlobTree {
-            root: o.clone(),
+            root: std::mem::replace(o, Node::Union { children: vec![] }),
             iso,
         };
-        // One value: the tree walked once, not compiled (a million blob
-        // components would be compiled for it).
+        // One value: the tree walked once, not compiled.
         let inside = tree.validate_at("tree").is_ok()
             && blobtree_field::Reference::new(&tree).value(eye) > iso;
-        if inside {
-            let node = std::mem::replace(o, Node::Union { children: vec![] });
-            *o = Node::Complement {
-                child: Box::new(node),
-            };
-        }
+        *o = if inside {
+            Node::Complement {
+                child: Box::new(tree.root),
+            }
+        } else {
+            tree.root
+        };
     }
     let root = match s.objects.len() {
         0 => return c.err_here("the scene has no objects"),
