@@ -33,6 +33,8 @@ fn main() {
     let start = Instant::now();
     let limit = seconds.map(Duration::from_secs);
     let mut last = Instant::now();
+    // The slowest case so far: seconds, the seed's name, extension, input.
+    let mut slowest: Option<(f64, String, &'static str, Vec<u8>)> = None;
     let report = blobtree_fuzz::fuzz(
         &seeds,
         seed,
@@ -46,6 +48,12 @@ fn main() {
         },
         |s, input| {
             let mut c = current.lock().expect("the watchdog never panics");
+            if let Some((name, ext, input, t)) = c.take() {
+                let secs = t.elapsed().as_secs_f64();
+                if slowest.as_ref().is_none_or(|w| secs > w.0) {
+                    slowest = Some((secs, name, ext, input));
+                }
+            }
             *c = Some((
                 s.name.clone(),
                 s.target.extension(),
@@ -56,6 +64,16 @@ fn main() {
     );
     *current.lock().expect("the watchdog never panics") = None;
     std::fs::remove_dir_all(&scratch).ok();
+    if let Some((secs, name, ext, input)) = &slowest {
+        // A case over a second is a finding: kept to look at.
+        let kept = if *secs > 1.0 {
+            let p = keep(&dir, &format!("slow-{seed}.{ext}"), input);
+            format!(", kept as {}", p.display())
+        } else {
+            String::new()
+        };
+        println!("slowest case: {secs:.3} s, from {name}{kept}");
+    }
     println!(
         "{} cases from {} seeds in {:.1} s (seed {seed}): {} crashes",
         report.cases,
