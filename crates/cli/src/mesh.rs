@@ -52,19 +52,6 @@ pub(crate) struct Args {
     fps: Option<f64>,
 }
 
-/// Memory the kernel says is available, in bytes.
-fn available_memory() -> u64 {
-    std::fs::read_to_string("/proc/meminfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("MemAvailable:"))
-                .and_then(|l| l.split_whitespace().nth(1))
-                .and_then(|kb| kb.parse::<u64>().ok())
-        })
-        .map_or(u64::MAX, |kb| kb * 1024)
-}
-
 pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     let Some(frames) = a.frame.frames else {
         return still(&a);
@@ -211,7 +198,12 @@ fn make(
             bail!("--simplify takes the largest deviation in cells, a positive number; got {d}");
         }
     }
-    let estimate = check_memory(&field, &bounds, resolution, available_memory())?;
+    let estimate = check_memory(
+        &field,
+        &bounds,
+        resolution,
+        blobtree_mesh::available_memory(),
+    )?;
     let extraction = match (a.sharp, a.no_sharp, scene.mesh.sharp) {
         (true, _, _) | (false, false, Some(true)) => Extraction::Sharp,
         (_, true, _) | (false, false, Some(false)) => Extraction::MarchingCubes,

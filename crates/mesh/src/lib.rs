@@ -20,8 +20,8 @@ pub use check::{
 pub use io::{Format, GRID_KEY};
 pub use mesh::{Mesh, MeshMaterial, Topology};
 pub use polygonize::{
-    check_memory, estimate, march_samples, polygonize, polygonize_as, polygonize_with, Colorer,
-    Estimate, Extraction, MeshError, MeshSettings, MAX_RESOLUTION,
+    available_memory, check_memory, estimate, march_samples, polygonize, polygonize_as,
+    polygonize_with, Colorer, Estimate, Extraction, MeshError, MeshSettings, MAX_RESOLUTION,
 };
 pub use sequence::{encode_sequence, write_sequence};
 pub use simplify::SimplifyReport;

@@ -215,9 +215,13 @@ fn mesh_of(f: &Frame, resolution: u32) -> Result<Mesh, Refusal> {
             ))
         }
     };
-    let available = 8u64 << 30;
-    blobtree_mesh::check_memory(field, &bounds, resolution, available)
-        .map_err(|e| refuse(400, e.to_string()))?;
+    blobtree_mesh::check_memory(
+        field,
+        &bounds,
+        resolution,
+        blobtree_mesh::available_memory(),
+    )
+    .map_err(|e| refuse(400, e.to_string()))?;
     let extraction = match s.mesh.sharp {
         Some(true) => Extraction::Sharp,
         Some(false) => Extraction::MarchingCubes,

@@ -16,7 +16,9 @@ mod refine;
 mod settings;
 mod sharp;
 
-pub use settings::{check_memory, estimate, Estimate, MeshError, MeshSettings, MAX_RESOLUTION};
+pub use settings::{
+    available_memory, check_memory, estimate, Estimate, MeshError, MeshSettings, MAX_RESOLUTION,
+};
 
 use crate::cases::{case, joined_faces, Case, CORNERS, EDGES};
 use crate::Mesh;

@@ -120,6 +120,20 @@ pub fn estimate(field: &Field, bounds: &Aabb, resolution: u32) -> Result<Estimat
     })
 }
 
+/// Memory the operating system says is available, in bytes (Linux's
+/// `MemAvailable`); `u64::MAX` where it does not say.
+pub fn available_memory() -> u64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("MemAvailable:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<u64>().ok())
+        })
+        .map_or(u64::MAX, |kb| kb * 1024)
+}
+
 /// Refuses a resolution whose estimate exceeds `available` bytes, naming
 /// the largest that would fit.
 pub fn check_memory(
