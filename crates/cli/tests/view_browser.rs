@@ -58,6 +58,7 @@ fn render(dir: &Path, scene_text: &str, name: &str) -> Rgb {
             out.to_str().unwrap(),
         ])
         .args(["--size", &format!("{WIDTH}x{HEIGHT}"), "--samples", "16"])
+        .stdout(Stdio::null())
         .status()
         .unwrap();
     assert!(st.success());
@@ -180,6 +181,59 @@ fn the_page_in_headless_chromium() {
         "after orbiting the page differs from `blobtree render` by {d:.3}/255"
     );
 
+    // The wheel zooms, a right drag pans, and Home goes back to the
+    // scene's camera: the first picture again.
+    let runs = cdp.eval("window.viewState.runs").as_u64().unwrap();
+    cdp.call(
+        "Input.dispatchMouseEvent",
+        json!({"type": "mouseWheel", "x": cx, "y": cy, "deltaX": 0, "deltaY": -400}),
+    );
+    cdp.wait_for(
+        &format!("window.viewState.runs > {runs} && {done}"),
+        "the zoomed picture",
+    );
+    let zoomed = crop(&cdp.screenshot(&shots.join("view-zoomed.png")));
+    assert!(zoomed.mean_diff(&orbited) > 3.0, "the wheel did not zoom");
+    let runs = cdp.eval("window.viewState.runs").as_u64().unwrap();
+    let right = |kind: &str, x: f64, buttons: u32| json!({"type": kind, "x": x, "y": cy, "button": "right", "buttons": buttons, "clickCount": 1});
+    cdp.call("Input.dispatchMouseEvent", right("mousePressed", cx, 2));
+    for k in 1..=8 {
+        cdp.call(
+            "Input.dispatchMouseEvent",
+            right("mouseMoved", cx + 10.0 * f64::from(k), 2),
+        );
+    }
+    cdp.call(
+        "Input.dispatchMouseEvent",
+        right("mouseReleased", cx + 80.0, 0),
+    );
+    cdp.wait_for(
+        &format!("window.viewState.runs > {runs} && {done}"),
+        "the panned picture",
+    );
+    let panned = crop(&cdp.screenshot(&shots.join("view-panned.png")));
+    assert!(
+        panned.mean_diff(&zoomed) > 3.0,
+        "the right drag did not pan"
+    );
+    let runs = cdp.eval("window.viewState.runs").as_u64().unwrap();
+    for kind in ["keyDown", "keyUp"] {
+        cdp.call(
+            "Input.dispatchKeyEvent",
+            json!({"type": kind, "key": "Home", "code": "Home", "windowsVirtualKeyCode": 36}),
+        );
+    }
+    cdp.wait_for(
+        &format!("window.viewState.runs > {runs} && {done}"),
+        "the reset camera",
+    );
+    let reset = crop(&cdp.screenshot(&shots.join("view-reset.png")));
+    let back = reset.mean_diff(&first);
+    assert!(
+        back < 0.5,
+        "Home did not give the scene's camera back: {back:.3}/255 off"
+    );
+
     // A save draws again.
     std::fs::write(&scene, SCENE.replace("(0.9, 0.3, 0)", "(1.3, 0.9, 0)")).unwrap();
     cdp.wait_for(
@@ -187,7 +241,7 @@ fn the_page_in_headless_chromium() {
         "the edited scene",
     );
     let edited = crop(&cdp.screenshot(&shots.join("view-edited.png")));
-    assert!(edited.mean_diff(&orbited) > 1.0, "the edit does not show");
+    assert!(edited.mean_diff(&reset) > 1.0, "the edit does not show");
 
     // A broken save shows its error, located, over the last good picture.
     std::fs::write(&scene, SCENE.replace("iso: 0.5,", "iso: 0.5")).unwrap();
