@@ -209,9 +209,11 @@ fn validate_node(n: &Node, path: &str, depth: usize) -> Result<(), ModelError> {
             }
             let mut cp = String::with_capacity(path.len() + 16);
             for (i, c) in children.iter().enumerate() {
-                use std::fmt::Write;
                 cp.clear();
-                let _ = write!(cp, "{path}.children[{i}]");
+                cp.push_str(path);
+                cp.push_str(".children[");
+                push_index(&mut cp, i);
+                cp.push(']');
                 validate_node(c, &cp, depth + 1)?;
             }
             Ok(())

@@ -329,6 +329,18 @@ impl Cursor {
         self.raw_slow()
     }
 
+    /// The token read ahead, if any (after [`Cursor::peek`]).
+    pub fn held_token(&self) -> Option<&Tok> {
+        self.cur.as_ref().map(|(t, _)| t)
+    }
+
+    /// The token after the one held, as written in the same frame, when
+    /// there is one there (no directive or macro is run to find it).
+    pub fn raw_after(&self) -> Option<&Tok> {
+        let f = self.frames.last()?;
+        (self.cur.is_some() && f.i < f.end).then(|| &f.toks[f.i].0)
+    }
+
     #[inline(never)]
     fn raw_slow(&mut self) -> Result<(Tok, Pos)> {
         loop {

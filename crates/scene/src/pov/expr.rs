@@ -19,6 +19,9 @@ fn truth(b: bool) -> Val {
 
 impl Cursor {
     pub fn expr(&mut self) -> Result<Val> {
+        if let Some(v) = self.lone_number() {
+            return Ok(v);
+        }
         if self.depth >= MAX_NESTING {
             return self.err_here(format!(
                 "an expression nested deeper than {MAX_NESTING} levels"
@@ -28,6 +31,36 @@ impl Cursor {
         let v = self.ternary();
         self.depth -= 1;
         v
+    }
+
+    /// A number, or a name declared as one, that is a whole expression (the
+    /// token after it ends it: `,` `)` `;` `}` `]`, or the `>` closing a
+    /// vector): its value, without the climb through every level of
+    /// precedence. Most operands of a scene are such (`sphere { <I, 0, 0>,
+    /// 1.5, 1 }`), and a loop reads each once a pass.
+    fn lone_number(&mut self) -> Option<Val> {
+        if self.pending.is_some() {
+            return None;
+        }
+        self.peek();
+        let v = match self.held_token()? {
+            Tok::Number(v) => *v,
+            Tok::Ident(name) => match self.lookup(name) {
+                Some(Declared::Value(Val::Float(v))) => *v,
+                _ => return None,
+            },
+            _ => return None,
+        };
+        let ends = match self.raw_after()? {
+            Tok::Punct(',' | ')' | ';' | '}' | ']') => true,
+            Tok::Punct('>') => self.in_vector > 0,
+            _ => false,
+        };
+        if !ends {
+            return None;
+        }
+        self.next();
+        Some(Val::Float(v))
     }
 
     fn ternary(&mut self) -> Result<Val> {
