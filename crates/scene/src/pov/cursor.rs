@@ -35,6 +35,9 @@ pub(crate) enum Control {
         trend: super::runaway::Trend,
         /// [`Cursor::changes`] when its condition was last read.
         changes: u64,
+        /// Scopes open when it began: a name bound in a scope above these
+        /// (a macro's `#local`) is gone before the pass ends.
+        scopes: usize,
     },
     /// A counted loop over `var`; `at` is where its body starts.
     For {
@@ -334,11 +337,12 @@ impl Cursor {
         self.cur.as_ref().map(|(t, _)| t)
     }
 
-    /// The token after the one held, as written in the same frame, when
-    /// there is one there (no directive or macro is run to find it).
-    pub fn raw_after(&self) -> Option<&Tok> {
+    /// The `k`-th token after the one held (0: the next), as written in
+    /// the same frame, when it is there (no directive or macro is run to
+    /// find it).
+    pub fn raw_after(&self, k: usize) -> Option<&Tok> {
         let f = self.frames.last()?;
-        (self.cur.is_some() && f.i < f.end).then(|| &f.toks[f.i].0)
+        (self.cur.is_some() && f.i + k < f.end).then(|| &f.toks[f.i + k].0)
     }
 
     #[inline(never)]
@@ -644,6 +648,11 @@ impl Cursor {
         self.eat_punct(',');
     }
 
+    /// Scopes open now.
+    pub fn scope_count(&self) -> usize {
+        self.scopes.len()
+    }
+
     /// What `name` is bound to, innermost scope first.
     pub fn lookup(&self, name: &str) -> Option<&Declared> {
         self.scopes.iter().rev().find_map(|s| s.get(name))
@@ -668,18 +677,28 @@ impl Cursor {
                 .unwrap_or(0)
         };
         // A number or vector given the value it has is no change; anything
-        // else may be one.
+        // else may be one, unless it is bound in a scope that closes before
+        // the loop's pass ends (a macro's locals).
         let same = match (self.scopes[scope].get(&name), &value) {
             (Some(Declared::Value(old)), Declared::Value(new)) => old == new,
             _ => false,
         };
-        if !same {
+        if !same && !self.passing(scope) {
             self.changes += 1;
         }
         if matches!(value, Declared::Macro(_)) {
             self.macros += 1;
         }
         self.scopes[scope].insert(name, value);
+    }
+
+    /// Whether scope `scope` opened inside the innermost `#while`'s pass,
+    /// so that what is bound there is gone when the pass ends.
+    fn passing(&self, scope: usize) -> bool {
+        self.controls.iter().rev().find_map(|c| match c {
+            Control::While { scopes, .. } => Some(scope >= *scopes),
+            _ => None,
+        }) == Some(true)
     }
 
     /// Binds `name` in the global scope (macros).

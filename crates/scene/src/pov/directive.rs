@@ -70,12 +70,14 @@ impl Cursor {
                     let mut trend = Trend::default();
                     trend.pass(&self.loop_comparisons);
                     let changes = self.changes;
+                    let scopes = self.scope_count();
                     self.controls.push(Control::While {
                         pos,
                         frame,
                         at,
                         trend,
                         changes,
+                        scopes,
                     });
                     Ok(())
                 } else {
@@ -250,6 +252,7 @@ impl Cursor {
                 at,
                 mut trend,
                 changes,
+                ..
             } => {
                 self.count_iteration(pos)?;
                 self.jump(frame, at, pos)?;

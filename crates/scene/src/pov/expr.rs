@@ -17,6 +17,18 @@ fn truth(b: bool) -> Val {
     Val::Float(f64::from(u8::from(b)))
 }
 
+/// `x op y` for the comparison operators (`≤ ≥ ≠` stand for `<= >= !=`).
+fn compare(op: char, x: f64, y: f64) -> bool {
+    match op {
+        '<' => x < y,
+        '≤' => x <= y,
+        '=' => x == y,
+        '≠' => x != y,
+        '≥' => x >= y,
+        _ => x > y,
+    }
+}
+
 impl Cursor {
     pub fn expr(&mut self) -> Result<Val> {
         if let Some(v) = self.lone_number() {
@@ -33,34 +45,74 @@ impl Cursor {
         v
     }
 
-    /// A number, or a name declared as one, that is a whole expression (the
-    /// token after it ends it: `,` `)` `;` `}` `]`, or the `>` closing a
-    /// vector): its value, without the climb through every level of
-    /// precedence. Most operands of a scene are such (`sphere { <I, 0, 0>,
-    /// 1.5, 1 }`), and a loop reads each once a pass.
+    /// A number (or a name declared as one) that is a whole expression, or
+    /// two joined by one operator (`I + 1`, `I < N`, `I * 0.01`): its value,
+    /// without the climb through every level of precedence. The token after
+    /// it must end the expression (`,` `)` `;` `}` `]`, or the `>` closing a
+    /// vector). Most expressions of a scene are such, and a loop reads each
+    /// once a pass. Anything else, or anything that would be an error, takes
+    /// the full path.
     fn lone_number(&mut self) -> Option<Val> {
         if self.pending.is_some() {
             return None;
         }
         self.peek();
-        let v = match self.held_token()? {
-            Tok::Number(v) => *v,
-            Tok::Ident(name) => match self.lookup(name) {
-                Some(Declared::Value(Val::Float(v))) => *v,
-                _ => return None,
-            },
+        let x = self.number_at(self.held_token()?)?;
+        let op = match self.raw_after(0)? {
+            t if self.ends_expression(t) => {
+                self.next();
+                return Some(Val::Float(x));
+            }
+            Tok::Punct(c @ ('+' | '-' | '*' | '/' | '<' | '≤' | '=' | '≠' | '≥')) => *c,
+            Tok::Punct('>') if self.in_vector == 0 => '>',
             _ => return None,
         };
-        let ends = match self.raw_after()? {
+        let y = self.number_at(self.raw_after(1)?)?;
+        if !self.ends_expression(self.raw_after(2)?) {
+            return None;
+        }
+        let v = match op {
+            '+' => x + y,
+            '-' => x - y,
+            '*' => x * y,
+            '/' => x / y,
+            _ => {
+                if self.in_loop_condition {
+                    if !(x.is_finite() && y.is_finite()) {
+                        // The full path says why.
+                        return None;
+                    }
+                    self.loop_comparisons
+                        .push(super::runaway::Comparison { op, x, y });
+                }
+                f64::from(u8::from(compare(op, x, y)))
+            }
+        };
+        for _ in 0..3 {
+            self.next();
+        }
+        Some(Val::Float(v))
+    }
+
+    /// The value of a number token, or of a name declared as a number.
+    fn number_at(&self, t: &Tok) -> Option<f64> {
+        match t {
+            Tok::Number(v) => Some(*v),
+            Tok::Ident(name) => match self.lookup(name) {
+                Some(Declared::Value(Val::Float(v))) => Some(*v),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
+    /// Whether `t` ends an expression here.
+    fn ends_expression(&self, t: &Tok) -> bool {
+        match t {
             Tok::Punct(',' | ')' | ';' | '}' | ']') => true,
             Tok::Punct('>') => self.in_vector > 0,
             _ => false,
-        };
-        if !ends {
-            return None;
         }
-        self.next();
-        Some(Val::Float(v))
     }
 
     fn ternary(&mut self) -> Result<Val> {
@@ -157,14 +209,7 @@ impl Cursor {
                     ),
                 );
             }
-            a = truth(match op {
-                '<' => x < y,
-                '≤' => x <= y,
-                '=' => x == y,
-                '≠' => x != y,
-                '≥' => x >= y,
-                _ => x > y,
-            });
+            a = truth(compare(op, x, y));
         }
     }
 
