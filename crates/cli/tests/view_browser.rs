@@ -142,6 +142,7 @@ fn the_page_in_headless_chromium() {
         .unwrap();
     let reference = render(&dir, &SCENE.replace(own.trim(), line), "first");
     let d = first.mean_diff(&reference);
+    println!("the page against blobtree render: {d:.4}/255");
     assert!(
         d <= 2.0,
         "the page differs from `blobtree render` by {d:.3}/255 on average"
@@ -176,6 +177,7 @@ fn the_page_in_headless_chromium() {
         "orbited",
     );
     let d = orbited.mean_diff(&reference);
+    println!("after orbiting, the page against blobtree render: {d:.4}/255");
     assert!(
         d <= 2.0,
         "after orbiting the page differs from `blobtree render` by {d:.3}/255"
