@@ -182,6 +182,8 @@ pub fn start_chromium(dir: &Path, width: u32, height: u32) -> (Killed, Cdp) {
             "--headless",
             "--no-sandbox",
             "--disable-gpu",
+            // Containers often have a small /dev/shm.
+            "--disable-dev-shm-usage",
             "--no-first-run",
             "--hide-scrollbars",
             "--force-device-scale-factor=1",

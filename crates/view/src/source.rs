@@ -69,6 +69,14 @@ impl Origin {
         })
     }
 
+    /// The scene's file, if it has one.
+    fn file(&self) -> Option<&Path> {
+        match self {
+            Origin::Builtin(_) => None,
+            Origin::File(p) | Origin::Pov(p, _) => Some(p),
+        }
+    }
+
     /// The name shown on the page.
     pub fn name(&self) -> String {
         match self {
@@ -92,6 +100,9 @@ impl Origin {
     /// Reads the scene; `cancel` stops a .pov parse early (a newer save).
     /// Also returns the files it read: the scene and its includes.
     pub fn load(&self, cancel: &PovCancel) -> (Result<Loaded, LoadError>, Vec<PathBuf>) {
+        if let Some(p) = self.file() {
+            wait_for(p);
+        }
         match self {
             Origin::Builtin(n) => {
                 let scene = if n == "default" {
@@ -180,6 +191,20 @@ impl Origin {
                     .map_err(|e| format!("frame {frame} ({t:.3} s): {e}"))
             }
         }
+    }
+}
+
+/// How long a scene file that is missing is waited for: an editor that
+/// saves by removing the file and writing it again leaves it missing for a
+/// moment, and a loaded machine can stretch that moment past the watch's
+/// quiet time.
+const REAPPEAR: std::time::Duration = std::time::Duration::from_millis(300);
+
+/// Waits up to [`REAPPEAR`] for `path` to exist.
+fn wait_for(path: &Path) {
+    let start = std::time::Instant::now();
+    while !path.exists() && start.elapsed() < REAPPEAR {
+        std::thread::sleep(std::time::Duration::from_millis(10));
     }
 }
 
