@@ -142,7 +142,7 @@ fn push_index(path: &mut String, i: usize) {
             break;
         }
     }
-    path.extend(digits[k..].iter().map(|&d| char::from(d)));
+    path.push_str(std::str::from_utf8(&digits[k..]).expect("ASCII digits"));
 }
 
 /// [`each_leaf`] with the path in one buffer, grown and cut back per child.

@@ -120,6 +120,8 @@ pub(crate) fn state_json(shared: &Shared, st: &State) -> String {
             "primitives": stats.skeletons.values().sum::<usize>(),
             "shapes": stats.shapes.values().sum::<usize>(),
             "mesh_resolution": s.mesh.resolution,
+            "warnings": g.loaded.warnings.iter().take(crate::source::MAX_WARNINGS).collect::<Vec<_>>(),
+            "warning_count": g.loaded.warnings.len(),
         })
     });
     json!({

@@ -2,7 +2,7 @@
 //! RON/JSON file or a .pov file with its includes), reading it again after
 //! a save, and the still scene at a point of its timeline.
 
-use blobtree_scene::{PovCancel, PovClock, PovOptions, Scene};
+use blobtree_scene::{PovCancel, PovClock, PovMessage, PovOptions, Scene};
 use std::path::{Path, PathBuf};
 
 /// Frames of a .pov file's timeline: POV-Ray's clock from 0 to 1, as
@@ -30,7 +30,30 @@ pub(crate) struct Loaded {
     pub frames: u64,
     /// Frames per second of the timeline.
     pub fps: f64,
+    /// A .pov file's warnings (what was left out of the picture), each once.
+    pub warnings: Vec<String>,
 }
+
+/// Each warning once, where it first came, with how often it came (as the
+/// command line prints them).
+fn warnings(messages: &[PovMessage]) -> Vec<String> {
+    let mut seen: Vec<(&PovMessage, usize)> = Vec::new();
+    for m in messages.iter().filter(|m| m.warning) {
+        match seen.iter_mut().find(|(s, _)| s.message == m.message) {
+            Some((_, n)) => *n += 1,
+            None => seen.push((m, 1)),
+        }
+    }
+    seen.iter()
+        .map(|(m, n)| match n {
+            1 => m.to_string(),
+            n => format!("{m} ({} more times)", n - 1),
+        })
+        .collect()
+}
+
+/// Warnings kept for the page; the rest are counted.
+pub const MAX_WARNINGS: usize = 50;
 
 /// A failed read: the message, located where the scene says where.
 #[derive(Clone, Debug, PartialEq)]
@@ -140,7 +163,7 @@ impl Origin {
                     }
                 };
                 match parse_pov(p, dirs, &text, &PovClock::default(), cancel) {
-                    Ok((scene, includes)) => {
+                    Ok((scene, includes, messages)) => {
                         // Only a scene that reads `clock` gets a timeline.
                         let animated = mentions_clock(&text)
                             || includes.iter().any(|f| {
@@ -148,11 +171,13 @@ impl Origin {
                             });
                         let mut files = vec![p.clone()];
                         files.extend(includes);
+                        let warnings = warnings(&messages);
                         let loaded = Loaded {
                             scene,
                             pov_text: Some(text),
                             frames: if animated { POV_FRAMES } else { 1 },
                             fps: 24.0,
+                            warnings,
                         };
                         (Ok(loaded), files)
                     }
@@ -180,7 +205,7 @@ impl Origin {
             (Origin::Pov(p, dirs), Some(text)) if loaded.frames > 1 => {
                 let clock = PovClock::frame(frame as i64, (0, POV_FRAMES as i64 - 1), (0.0, 1.0));
                 parse_pov(p, dirs, text, &clock, &PovCancel::new())
-                    .map(|(s, _)| s)
+                    .map(|(s, _, _)| s)
                     .map_err(|e| format!("clock {}: {e}", clock.clock))
             }
             _ => {
@@ -216,6 +241,7 @@ fn still_or_keyed(scene: Scene) -> Loaded {
         pov_text: None,
         frames,
         fps,
+        warnings: Vec::new(),
     }
 }
 
@@ -225,7 +251,7 @@ fn parse_pov(
     text: &str,
     clock: &PovClock,
     cancel: &PovCancel,
-) -> Result<(Scene, Vec<PathBuf>), blobtree_scene::SceneError> {
+) -> Result<(Scene, Vec<PathBuf>, Vec<PovMessage>), blobtree_scene::SceneError> {
     let options = PovOptions {
         clock: *clock,
         include_paths: dirs.to_vec(),
@@ -234,7 +260,7 @@ fn parse_pov(
         ..PovOptions::default()
     };
     let file = path.display().to_string();
-    blobtree_scene::parse_pov_with(text, &file, &options).map(|i| (i.scene, i.includes))
+    blobtree_scene::parse_pov_with(text, &file, &options).map(|i| (i.scene, i.includes, i.messages))
 }
 
 /// The file a located error is in.

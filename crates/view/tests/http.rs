@@ -568,6 +568,26 @@ fn a_pov_file_that_reads_the_clock_has_a_timeline() {
         at(blobtree_view::POV_FRAMES - 1),
         "clock 1 moves the sphere"
     );
+    assert_eq!(state["scene"]["warning_count"], 0);
+    // What is left out of the picture is listed, each warning once.
+    let warned = fixture(
+        "warned",
+        "warned.pov",
+        &format!("light_source {{ <1, 2, 3> color rgb 1 fade_distance 4 }}\nlight_source {{ <1, 2, 3> color rgb 1 fade_power 2 fade_power 2 }}\n{pov}"),
+    );
+    let (_, state) = warned.events();
+    let state = json(&state);
+    assert_eq!(state["scene"]["warning_count"], 2, "{state}");
+    let first = state["scene"]["warnings"][0].as_str().unwrap();
+    assert!(
+        first.contains("warned.pov:1:") && first.contains("left out"),
+        "{first}"
+    );
+    let second = state["scene"]["warnings"][1].as_str().unwrap();
+    assert!(
+        second.contains("warned.pov:2:38:") && second.ends_with("(1 more times)"),
+        "{second}"
+    );
     // A still .pov file has no timeline.
     let still = fixture("still", "still.pov", &pov.replace("clock", "0.5"));
     let (_, state) = still.events();
