@@ -4,11 +4,12 @@
 //! subset is kept as such: only using it is an error.
 
 use super::cursor::{Cursor, Result};
+use super::lexer::Tok;
 use super::objects::{is_object, object};
 use super::source::Tokens;
 use super::texture::{finish_body, pigment_body, texture_body};
 use super::transform::transform_block;
-use super::values::{ArrayVal, Declared, FunctionDef};
+use super::values::{ArrayVal, Declared, FunctionDef, Val};
 use std::rc::Rc;
 use std::sync::Arc;
 
@@ -47,6 +48,16 @@ impl Cursor {
     /// being declared (for a texture's material name).
     pub(crate) fn rvalue(&mut self, name: Option<&str>) -> Result<Declared> {
         let pos = self.pos();
+        // A name declared as a number starts an expression: no keyword
+        // tables to look through (`#declare I = I + 1;` a loop pass).
+        self.peek();
+        let number = matches!(
+            self.held_token(),
+            Some(Tok::Ident(w)) if matches!(self.lookup(w), Some(Declared::Value(Val::Float(_))))
+        );
+        if number {
+            return Ok(Declared::Value(self.held(|c| c.expr())?));
+        }
         let Some(w) = self.word() else {
             return Ok(Declared::Value(self.held(|c| c.expr())?));
         };

@@ -613,13 +613,20 @@ impl Cursor {
         let before = self.notes.len();
         let v = self.rvalue(Some(&name))?;
         self.raw_eat(';');
-        let warnings: Vec<_> = self.notes.drain(before..).collect();
-        let (warnings, debug): (Vec<_>, Vec<_>) = warnings.into_iter().partition(|n| n.warning);
-        self.notes.extend(debug);
-        if warnings.is_empty() {
-            self.deferred.remove(&name);
+        if self.notes.len() == before {
+            // Nothing said: the usual case, a loop's counter.
+            if !self.deferred.is_empty() {
+                self.deferred.remove(&name);
+            }
         } else {
-            self.deferred.insert(name.clone(), warnings);
+            let warnings: Vec<_> = self.notes.drain(before..).collect();
+            let (warnings, debug): (Vec<_>, Vec<_>) = warnings.into_iter().partition(|n| n.warning);
+            self.notes.extend(debug);
+            if warnings.is_empty() {
+                self.deferred.remove(&name);
+            } else {
+                self.deferred.insert(name.clone(), warnings);
+            }
         }
         self.declare(name, v, local);
         Ok(())
