@@ -262,6 +262,37 @@ fn the_page_in_headless_chromium() {
         "window.viewState.error === null && document.getElementById('error').hidden",
         "the error to clear",
     );
+
+    // Keys make a timeline: Play steps through the frames, Pause stops.
+    let keyed = SCENE.replace(
+        "\n)",
+        r#"
+    animation: (fps: 4.0, frames: 4, tracks: [
+        (target: "tree.children[1].skeleton.center", keys: [
+            (time: 0.0, value: (0.9, 0.3, 0)), (time: 0.75, value: (1.5, 1.4, 0)),
+        ]),
+    ]),
+)"#,
+    );
+    std::fs::write(&scene, keyed).unwrap();
+    cdp.wait_for(
+        "!document.getElementById('timeline').hidden",
+        "the timeline",
+    );
+    cdp.eval("document.getElementById('play').click()");
+    cdp.wait_for(
+        "window.viewState.shown.frame >= 2 && window.viewState.shown.pass === 1",
+        "frame 2 playing",
+    );
+    cdp.eval("document.getElementById('play').click()");
+    let paused = cdp.eval("document.getElementById('play').textContent");
+    assert_eq!(
+        paused,
+        json!("Play"),
+        "the button says Play again once paused"
+    );
+    let label = cdp.eval("document.getElementById('timelabel').textContent");
+    assert!(label.as_str().unwrap().starts_with("frame "), "{label}");
 }
 
 /// The README's pictures of the page, written to docs/: run by hand with
