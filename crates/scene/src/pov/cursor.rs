@@ -9,7 +9,8 @@ use super::state::State;
 use super::values::{Declared, Val};
 use glam::DVec3;
 use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
+
+pub(crate) use super::control::{Control, Scope};
 
 /// A parse error at a position.
 #[derive(Debug)]
@@ -19,56 +20,6 @@ pub(crate) struct PovError {
 }
 
 pub(crate) type Result<T> = std::result::Result<T, PovError>;
-
-/// An open `#if`, `#while`, `#for` or `#switch`, from its directive to its
-/// `#end`.
-#[derive(Clone, Debug)]
-pub(crate) enum Control {
-    /// The taken branch of an `#if`; `#else` or `#elseif` ends it.
-    If(Pos),
-    /// A loop: the frame it is in, the index of its condition, and how
-    /// its condition's comparison moves from pass to pass.
-    While {
-        pos: Pos,
-        frame: usize,
-        at: usize,
-        trend: super::runaway::Trend,
-        /// [`Cursor::changes`] when its condition was last read.
-        changes: u64,
-        /// Scopes open when it began: a name bound in a scope above these
-        /// (a macro's `#local`) is gone before the pass ends.
-        scopes: usize,
-    },
-    /// A counted loop over `var`; `at` is where its body starts.
-    For {
-        pos: Pos,
-        frame: usize,
-        at: usize,
-        var: String,
-        end: f64,
-        step: f64,
-    },
-    /// A `#switch` inside the case it took.
-    Switch(Pos),
-}
-
-impl Control {
-    pub fn pos(&self) -> Pos {
-        match self {
-            Control::If(p) | Control::Switch(p) => *p,
-            Control::While { pos, .. } | Control::For { pos, .. } => *pos,
-        }
-    }
-
-    pub fn name(&self) -> &'static str {
-        match self {
-            Control::If(_) => "#if",
-            Control::While { .. } => "#while",
-            Control::For { .. } => "#for",
-            Control::Switch(_) => "#switch",
-        }
-    }
-}
 
 /// A message the scene asked for (`#debug`, `#warning`) or a construct
 /// left out of the picture.
@@ -91,34 +42,6 @@ pub(crate) const MAX_ITERATIONS: u64 = 1_000_000;
 /// Macro calls of one parse before it is refused: a macro that calls
 /// itself twice runs away without a loop and within the nesting limit.
 pub(crate) const MAX_MACRO_CALLS: u64 = 1_000_000;
-
-/// FNV-1a over a name's bytes. A scope is looked up at every identifier
-/// read, and its keys are short names: SipHash's resistance to chosen
-/// collisions costs a fifth of a loop's parse here, and a parse's work is
-/// bounded anyway.
-#[derive(Clone, Copy)]
-pub(crate) struct Fnv(u64);
-
-impl Default for Fnv {
-    fn default() -> Fnv {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-}
-
-impl Hasher for Fnv {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.0 = (self.0 ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-}
-
-/// Declared names of one scope.
-pub(crate) type Scope = HashMap<String, Declared, BuildHasherDefault<Fnv>>;
 
 /// Where the cursor is, to come back to when a declaration turns out to
 /// be outside the subset.

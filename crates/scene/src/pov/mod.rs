@@ -22,6 +22,7 @@
 
 mod blob;
 mod camera;
+mod control;
 mod cursor;
 mod declare;
 mod directive;
