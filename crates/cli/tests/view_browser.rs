@@ -3,7 +3,7 @@
 //! and a broken save's error, and its screenshot of the shaded view agrees
 //! with `blobtree render` of the camera the page copies.
 
-use blobtree_testing::browser::{decode, start_chromium, Killed, Rgb};
+use blobtree_testing::browser::{decode, start_chromium, Cdp, Killed, Rgb};
 use serde_json::json;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -65,9 +65,30 @@ fn render(dir: &Path, scene_text: &str, name: &str) -> Rgb {
     decode(&std::fs::read(out).unwrap())
 }
 
+/// Checks that `shown` (the page's picture) is what `blobtree render` draws
+/// from the camera line the page's "Copy camera" gives (mean ≤ 2/255).
+fn like_render(cdp: &mut Cdp, dir: &Path, shown: &Rgb, name: &str) {
+    let line = cdp.eval("ronCamera()");
+    let own = SCENE
+        .lines()
+        .find(|l| l.trim_start().starts_with("camera:"))
+        .unwrap();
+    let reference = render(
+        dir,
+        &SCENE.replace(own.trim(), line.as_str().unwrap()),
+        name,
+    );
+    let d = shown.mean_diff(&reference);
+    println!("{name}: the page against blobtree render: {d:.4}/255");
+    assert!(
+        d <= 2.0,
+        "{name}: the page differs from `blobtree render` by {d:.3}/255 on average"
+    );
+}
+
 #[test]
 fn the_page_in_headless_chromium() {
-    if !blobtree_testing::tools::program("chromium", "chromium") {
+    if !blobtree_testing::browser::available() {
         return;
     }
     let dir: PathBuf =
@@ -133,19 +154,13 @@ fn the_page_in_headless_chromium() {
 
     // The shaded view is what `blobtree render` draws from the camera the
     // page copies.
-    let camera = cdp.eval("ronCamera()");
-    let line = camera.as_str().unwrap();
-    assert!(line.starts_with("camera: (position: ("), "{line}");
-    let own = SCENE
-        .lines()
-        .find(|l| l.trim_start().starts_with("camera:"))
-        .unwrap();
-    let reference = render(&dir, &SCENE.replace(own.trim(), line), "first");
-    let d = first.mean_diff(&reference);
-    println!("the page against blobtree render: {d:.4}/255");
+    like_render(&mut cdp, &dir, &first, "first");
     assert!(
-        d <= 2.0,
-        "the page differs from `blobtree render` by {d:.3}/255 on average"
+        cdp.eval("ronCamera()")
+            .as_str()
+            .unwrap()
+            .starts_with("camera: (position: ("),
+        "the copied camera line"
     );
 
     // Left drag orbits: the picture changes and is not blank.
@@ -170,18 +185,7 @@ fn the_page_in_headless_chromium() {
         "orbiting changed the picture by only {moved:.2}/255"
     );
     // Still the renderer's picture, from the new camera.
-    let line = cdp.eval("ronCamera()");
-    let reference = render(
-        &dir,
-        &SCENE.replace(own.trim(), line.as_str().unwrap()),
-        "orbited",
-    );
-    let d = orbited.mean_diff(&reference);
-    println!("after orbiting, the page against blobtree render: {d:.4}/255");
-    assert!(
-        d <= 2.0,
-        "after orbiting the page differs from `blobtree render` by {d:.3}/255"
-    );
+    like_render(&mut cdp, &dir, &orbited, "orbited");
 
     // The wheel zooms, a right drag pans, and Home goes back to the
     // scene's camera: the first picture again.
@@ -300,7 +304,7 @@ fn the_page_in_headless_chromium() {
 #[test]
 #[ignore = "writes docs/view_*.png; run by hand after changing the page"]
 fn docs_screenshots() {
-    assert!(blobtree_testing::tools::program("chromium", "chromium"));
+    assert!(blobtree_testing::browser::available(), "chromium is needed");
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let dir = std::env::temp_dir().join(format!("blobtree-view-docs-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

@@ -1,7 +1,8 @@
 //! Headless Chromium driven over the DevTools protocol (a WebSocket,
 //! through tungstenite): what the live preview's browser test and its
 //! screenshots for the docs use. The program is Debian's `chromium`; a
-//! caller checks for it with [`crate::tools::program`] first.
+//! caller asks [`available`] first, which skips with one line where it is
+//! missing, or fails under `BLOBTREE_REQUIRE_TOOLS=1` ([`crate::tools`]).
 
 use serde_json::{json, Value};
 use std::net::TcpStream;
@@ -9,6 +10,12 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 use tungstenite::{stream::MaybeTlsStream, Message, WebSocket};
+
+/// Whether Chromium is here: false prints the skip line; under
+/// `BLOBTREE_REQUIRE_TOOLS=1` a missing Chromium fails the test instead.
+pub fn available() -> bool {
+    crate::tools::program("chromium", "chromium")
+}
 
 /// A process killed when the test ends, however it ends.
 pub struct Killed(pub Child);
