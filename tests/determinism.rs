@@ -7,8 +7,6 @@ use blobtree::trace::{render, Encoding, RenderSettings, Tracer};
 use std::path::{Path, PathBuf};
 
 /// Files under data/ that are errors on purpose (outside the POV-Ray subset).
-const NOT_SCENES: [&str; 1] = ["iso.pov"];
-
 fn scenes() -> Vec<PathBuf> {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
     let mut out = Vec::new();
@@ -22,8 +20,7 @@ fn scenes() -> Vec<PathBuf> {
         for e in std::fs::read_dir(data.join(dir)).unwrap() {
             let p = e.unwrap().path();
             let ext = p.extension().and_then(|x| x.to_str());
-            let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            if matches!(ext, Some("ron" | "pov")) && !NOT_SCENES.contains(&name.as_str()) {
+            if matches!(ext, Some("ron" | "pov")) {
                 out.push(p);
             }
         }
@@ -67,24 +64,14 @@ fn run(path: &Path, threads: usize) -> (Vec<u8>, Vec<u32>, Vec<u8>) {
 #[test]
 fn every_data_scene_is_the_same_on_one_and_two_threads() {
     let all = scenes();
-    // data/scenes (10), its variants (10), animated (3), data/pov (8 scenes)
+    // data/scenes (11), its variants (10), animated (3), data/pov (9 scenes)
     // and its animated one.
-    assert_eq!(all.len(), 32, "{all:?}");
+    assert_eq!(all.len(), 34, "{all:?}");
     for p in &all {
         let name = p.file_name().unwrap().to_string_lossy();
         let (a, b) = (run(p, 1), run(p, 2));
         assert!(a.0 == b.0, "{name}: the image differs");
         assert!(a.1 == b.1, "{name}: the depths differ");
         assert!(a.2 == b.2, "{name}: the mesh bytes differ");
-    }
-}
-
-/// The files left out above are refused with a located error.
-#[test]
-fn the_files_that_are_not_scenes_are_located_errors() {
-    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/pov");
-    for name in NOT_SCENES {
-        let e = blobtree::scene::load(&data.join(name)).unwrap_err();
-        assert!(e.to_string().contains(&format!("{name}:")), "{e}");
     }
 }

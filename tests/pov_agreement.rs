@@ -138,17 +138,11 @@ fn pov_language_matches_povray() {
     check_pov("language");
 }
 
+/// The isosurface (a gyroid shell in a ball, `contained_by` a box, with
+/// max_gradient 5) as a function leaf, traced through its bounds.
 #[test]
-fn pov_isosurface_is_refused_with_its_location() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let e = blobtree::scene::load(&root.join("data/pov/iso.pov")).unwrap_err();
-    let msg = e.to_string();
-    assert!(
-        msg.ends_with(
-            "data/pov/iso.pov:17:1: the object `isosurface` is not in the supported POV-Ray subset"
-        ),
-        "{msg}"
-    );
+fn pov_isosurface_matches_povray() {
+    check_pov("iso");
 }
 
 /// Every construct of the subset in one scene: a left-handed camera,

@@ -270,12 +270,6 @@ fn pov_scenes_render_mesh_and_check() {
         .and_then(|s| s.trim().parse().ok())
         .unwrap_or_else(|| panic!("{stdout}"));
     assert!(silhouette < 10.0, "{stdout}");
-    let (code, _, err) = blobtree(&["render", "data/pov/iso.pov", "-o", png.to_str().unwrap()]);
-    assert_eq!(code, 2);
-    assert!(
-        err.contains("iso.pov:17:1: the object `isosurface` is not in the supported"),
-        "{err}"
-    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

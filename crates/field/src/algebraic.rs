@@ -4,7 +4,6 @@
 //! the tracer solves exactly; over a box P is bounded by interval
 //! arithmetic on its terms.
 
-use crate::interval::{widen_down, widen_up};
 use crate::{Aabb, Interval};
 use glam::{DMat3, DVec3};
 
@@ -111,10 +110,10 @@ impl Quadric {
         let iv = |i: usize| Interval::new(bx.min[i], bx.max[i]);
         let mut s = Interval::point(c);
         for i in 0..3 {
-            s = s + sq(iv(i)).scale(a.col(i)[i]);
+            s = s + iv(i).square().scale(a.col(i)[i]);
             s = s + iv(i).scale(2.0 * b[i]);
             for j in i + 1..3 {
-                s = s + mul(iv(i), iv(j)).scale(2.0 * a.col(j)[i]);
+                s = s + (iv(i) * iv(j)).scale(2.0 * a.col(j)[i]);
             }
         }
         s
@@ -215,13 +214,8 @@ pub fn poly_gradient(terms: &[Term], p: DVec3) -> DVec3 {
 /// A conservative interval of P over a box.
 pub fn poly_bound(terms: &[Term], b: &Aabb) -> Interval {
     terms.iter().fold(Interval::point(0.0), |s, t| {
-        let m = mul(
-            mul(
-                pow(Interval::new(b.min.x, b.max.x), t.x),
-                pow(Interval::new(b.min.y, b.max.y), t.y),
-            ),
-            pow(Interval::new(b.min.z, b.max.z), t.z),
-        );
+        let p = |lo: f64, hi: f64, n: u32| Interval::new(lo, hi).powi(n as i32);
+        let m = p(b.min.x, b.max.x, t.x) * p(b.min.y, b.max.y, t.y) * p(b.min.z, b.max.z, t.z);
         s + m.scale(t.c)
     })
 }
@@ -284,37 +278,6 @@ fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
         }
     }
     out
-}
-
-fn mul(a: Interval, b: Interval) -> Interval {
-    let p = [a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi];
-    let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    Interval::new(widen_down(lo), widen_up(hi))
-}
-
-fn sq(a: Interval) -> Interval {
-    pow(a, 2)
-}
-
-fn pow(a: Interval, n: u32) -> Interval {
-    if n == 0 {
-        return Interval::point(1.0);
-    }
-    let (l, h) = (a.lo.powi(n as i32), a.hi.powi(n as i32));
-    let (lo, hi) = if n % 2 == 1 {
-        (l, h)
-    } else if a.lo <= 0.0 && a.hi >= 0.0 {
-        (0.0, l.max(h))
-    } else {
-        (l.min(h), l.max(h))
-    };
-    // powi rounds once per multiplication: widen by n ulps' worth.
-    let slack = (n as f64) * 2.0 * f64::EPSILON;
-    Interval::new(
-        widen_down(lo - lo.abs() * slack),
-        widen_up(hi + hi.abs() * slack),
-    )
 }
 
 #[cfg(test)]

@@ -24,6 +24,7 @@ pub use bvh::{outlier_limit, BVH_MIN_ITEMS};
 mod compile;
 mod eval;
 mod fractal;
+mod function;
 mod grid;
 mod interval;
 mod line;
@@ -51,6 +52,9 @@ pub use algebraic::{
 pub use atomic::{temp_path, write_atomic};
 pub use compile::{CompileError, Field};
 pub use fractal::MAX_FRACTAL_ITERATIONS;
+pub use function::{
+    Function, FunctionError, FunctionPart, FunctionTape, BUILTINS, MAX_INSTRUCTIONS, MAX_NESTING,
+};
 pub use grid::Grid;
 pub use interval::Interval;
 pub use line::QuadraticPiece;

@@ -35,7 +35,7 @@ fn prune_node(t: &Tape, id: u32, region: &Aabb, b: &mut Builder, scratch: &mut V
     }
     match &node.op {
         Op::Const(c) => Pruned::Const(*c),
-        Op::Shape(s) => Pruned::Node(b.shape(t.shapes[*s as usize].clone())),
+        Op::Shape(s) => Pruned::Node(b.shape(t.shapes[*s as usize].restricted(region))),
         Op::Transform {
             fwd, inv, child, ..
         } => match prune_node(t, *child, &region.transform(inv), b, scratch) {

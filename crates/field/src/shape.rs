@@ -7,12 +7,13 @@
 
 use crate::algebraic::{poly_bound, poly_gradient, poly_value};
 use crate::fractal::{julia, julia_radius, mandelbulb, BULB_RADIUS};
+use crate::function::FunctionTape;
 use crate::interval::{widen_down, widen_up};
 use crate::superquadric::{
     ratio_ellipsoid, super_gauge, super_hyperboloid, super_hyperboloid_bound, super_toroid,
     super_toroid_bound, widened,
 };
-use crate::{Aabb, Interval, Quadric, Term};
+use crate::{Aabb, Function, Interval, Quadric, Term};
 use glam::{DVec2, DVec3};
 
 /// An analytic solid.
@@ -137,6 +138,8 @@ pub enum Shape {
         #[cfg_attr(feature = "serde", serde(default))]
         clip: Option<Aabb>,
     },
+    /// A user's function `f(x, y, z) ≤ 0` (see [`Function`]).
+    Function(Function),
     /// A polynomial surface `Σ c·xⁱyʲzᵏ ≤ 0` of degree ≤ 8, optionally cut
     /// to a box (then closed by it).
     Polynomial {
@@ -161,7 +164,7 @@ pub struct ShapeLeaf {
 }
 
 /// All shape kinds, for reports and coverage tests.
-pub const SHAPE_KINDS: [&str; 14] = [
+pub const SHAPE_KINDS: [&str; 15] = [
     "sphere",
     "box",
     "cylinder",
@@ -176,6 +179,7 @@ pub const SHAPE_KINDS: [&str; 14] = [
     "julia",
     "quadric",
     "polynomial",
+    "function",
 ];
 
 impl Shape {
@@ -196,6 +200,7 @@ impl Shape {
             Shape::Julia { .. } => "julia",
             Shape::Quadric { .. } => "quadric",
             Shape::Polynomial { .. } => "polynomial",
+            Shape::Function(_) => "function",
         }
     }
 
@@ -228,6 +233,7 @@ impl Shape {
             Shape::Quadric { clip, .. }
             | Shape::Polynomial { clip, .. }
             | Shape::SuperHyperboloid { clip, .. } => clip.unwrap_or(Aabb::INFINITE),
+            Shape::Function(ref f) => f.clip().unwrap_or(Aabb::INFINITE),
         }
     }
 
@@ -286,6 +292,7 @@ impl Shape {
             // Algebraic values, not distances; a clip box cuts by max.
             Shape::Quadric { quadric, clip } => clipped(quadric.value(x), clip, x),
             Shape::Polynomial { ref terms, clip } => clipped(poly_value(terms, x), clip, x),
+            Shape::Function(ref f) => clipped(tape(f).value(x), f.clip(), x),
         }
     }
 
@@ -300,6 +307,10 @@ impl Shape {
             }
             Shape::Polynomial { ref terms, clip } => {
                 clipped_gradient(poly_value(terms, x), poly_gradient(terms, x), clip, x)
+            }
+            Shape::Function(ref f) => {
+                let (v, g) = tape(f).value_and_gradient(x);
+                clipped_gradient(v, g, f.clip(), x)
             }
             Shape::Torus { major, .. } => {
                 let r = DVec2::new(x.x, x.z).length();
@@ -374,6 +385,9 @@ impl Shape {
         if let Shape::Polynomial { terms, clip } = self {
             return clip_bound(poly_bound(terms, b), *clip);
         }
+        if let Shape::Function(f) = self {
+            return clip_bound(tape(f).bound(b), f.clip());
+        }
         if let Shape::Plane { normal, offset } = *self {
             let n = normal / normal.length();
             let c = b.center();
@@ -422,6 +436,55 @@ impl ShapeLeaf {
         )
     }
 
+    /// Bounds of the field over a box and of its slope along `dir`, for the
+    /// shapes that know a slope (function leaves); `None` for the others.
+    pub fn bound_slope(
+        &self,
+        b: &Aabb,
+        dir: &[Interval; 3],
+        iso: f64,
+    ) -> Option<(Interval, Interval)> {
+        let Shape::Function(f) = &self.shape else {
+            return None;
+        };
+        let (mut v, mut slope) = tape(f).bound_slope(b, dir);
+        if let Some(c) = f.clip() {
+            // max(f, box distance): the box's distance is 1-Lipschitz, and
+            // where it may win the slope is either side's.
+            let d = lipschitz_bound(|p| box_distance(c.min, c.max, p), b);
+            if d.hi >= v.lo {
+                let l = DVec3::from_array(dir.map(|d| d.abs().hi)).length();
+                slope = slope.hull(Interval::new(-l, l));
+            }
+            v = v.max(d);
+        }
+        let w = self.clamp_width();
+        let field = Interval::new(
+            widen_down(iso - v.hi.clamp(-w, w)),
+            widen_up(iso - v.lo.clamp(-w, w)),
+        );
+        // iso − clamp(f): the slope is −f's where the clamp is off, 0 where on.
+        let s = -slope;
+        let s = if v.lo > -w && v.hi < w {
+            s
+        } else {
+            s.hull(Interval::point(0.0))
+        };
+        Some((field, s))
+    }
+
+    /// The leaf restricted to a box: equal there, and cheaper where the
+    /// box decides a function's branches.
+    pub fn restricted(&self, b: &Aabb) -> ShapeLeaf {
+        match &self.shape {
+            Shape::Function(f) => ShapeLeaf {
+                shape: Shape::Function(f.restricted(b)),
+                material: self.material.clone(),
+            },
+            _ => self.clone(),
+        }
+    }
+
     /// Outside this box the field is exactly [`ShapeLeaf::outside`].
     pub fn support(&self) -> Aabb {
         let b = self.shape.bounds();
@@ -442,6 +505,21 @@ impl ShapeLeaf {
             // Never used: an unbounded shape has no outside.
             iso - 1.0
         }
+    }
+}
+
+/// A validated function's tape (validation compiles it; an unvalidated
+/// one that does not compile reads as a constant, empty function).
+fn tape(f: &Function) -> &FunctionTape {
+    static EMPTY: std::sync::OnceLock<std::sync::Arc<FunctionTape>> = std::sync::OnceLock::new();
+    match f.compile() {
+        Ok(t) => t,
+        Err(_) => EMPTY.get_or_init(|| {
+            Function::new("1")
+                .compile()
+                .expect("a constant compiles")
+                .clone()
+        }),
     }
 }
 
@@ -602,6 +680,11 @@ mod tests {
                 ],
                 clip: None,
             },
+            Shape::Function({
+                Function::new("max(abs(x) - a, hypot(y, z) - 0.5) + 0.1 * sin(4 * x)")
+                    .with_param("a", 1.2)
+                    .with_clip(Some(Aabb::cube(DVec3::ZERO, 1.0)))
+            }),
         ]
     }
 

@@ -14,20 +14,6 @@ use glam::{DMat3, DVec3};
 
 const ANY: Interval = Interval::new(f64::NEG_INFINITY, f64::INFINITY);
 
-fn mul(a: Interval, b: Interval) -> Interval {
-    let p = [a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi];
-    if p.iter().any(|x| x.is_nan()) {
-        return ANY;
-    }
-    let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    Interval::new(widen_down(lo), widen_up(hi))
-}
-
-fn neg(a: Interval) -> Interval {
-    Interval::new(-a.hi, -a.lo)
-}
-
 /// A direction whose components are known only to lie in intervals (the
 /// image of a ray's direction under a warp's Jacobian over a box).
 type Dir = [Interval; 3];
@@ -43,7 +29,7 @@ fn point_dir(d: DVec3) -> Dir {
 /// `v · d` for `v` in a box of vectors.
 fn dot(v: &Aabb, d: &Dir) -> Interval {
     (0..3)
-        .map(|i| mul(Interval::new(v.min[i], v.max[i]), d[i]))
+        .map(|i| Interval::new(v.min[i], v.max[i]) * d[i])
         .fold(Interval::point(0.0), |s, x| s + x)
 }
 
@@ -51,7 +37,7 @@ fn dot(v: &Aabb, d: &Dir) -> Interval {
 fn mat_dir(m: &DMat3, d: &Dir) -> Dir {
     let row = |r: usize| {
         (0..3)
-            .map(|c| mul(Interval::point(m.col(c)[r]), d[c]))
+            .map(|c| Interval::point(m.col(c)[r]) * d[c])
             .fold(Interval::point(0.0), |s, x| s + x)
     };
     [row(0), row(1), row(2)]
@@ -102,8 +88,8 @@ impl Potential {
                 // −(1 − q)(2 + d + d q) / (1 + d q)², by interval arithmetic.
                 let qi = Interval::new(lo, hi);
                 let s = Interval::new(widen_down(1.0 - hi), widen_up(1.0 - lo));
-                let lin = Interval::point(2.0 + d) + mul(Interval::point(d), qi);
-                let den = Interval::point(1.0) + mul(Interval::point(d), qi);
+                let lin = Interval::point(2.0 + d) + (Interval::point(d) * qi);
+                let den = Interval::point(1.0) + (Interval::point(d) * qi);
                 if den.lo <= 0.0 {
                     return ANY;
                 }
@@ -111,7 +97,7 @@ impl Potential {
                     widen_down(1.0 / (den.hi * den.hi)),
                     widen_up(1.0 / (den.lo * den.lo)),
                 );
-                neg(mul(mul(s, lin), inv2))
+                -((s * lin) * inv2)
             }
         };
         if support_edge {
@@ -150,12 +136,10 @@ impl Primitive {
                 let n = *normal / normal.length_squared();
                 let h = n.dot(b.center() - *point) * normal.length_squared();
                 let w = normal.abs().dot(0.5 * b.size());
-                mul(
-                    Interval::new(widen_down(h - w), widen_up(h + w)),
-                    (0..3)
-                        .map(|i| mul(Interval::point(n[i]), dir[i]))
-                        .fold(Interval::point(0.0), |s, x| s + x),
-                )
+                Interval::new(widen_down(h - w), widen_up(h + w))
+                    * (0..3)
+                        .map(|i| Interval::point(n[i]) * dir[i])
+                        .fold(Interval::point(0.0), |s, x| s + x)
             }
             Skeleton::Box { min, max } => {
                 // x − clamp(x) is non-decreasing per axis.
@@ -177,7 +161,7 @@ impl Primitive {
                 dot(&offset_hull(b, &hull), dir)
             }
         };
-        let slope = mul(mul(dp, grad), Interval::point(2.0 * k * self.strength));
+        let slope = (dp * grad) * Interval::point(2.0 * k * self.strength);
         (value, slope)
     }
 }
@@ -217,7 +201,11 @@ impl Tape {
         let zero = (Interval::point(0.0), Interval::point(0.0));
         match &node.op {
             Op::Const(c) => (Interval::point(*c), Interval::point(0.0)),
-            Op::Shape(s) => (self.shapes[*s as usize].bound(b, self.iso), ANY),
+            Op::Shape(s) => {
+                let s = &self.shapes[*s as usize];
+                s.bound_slope(b, dir, self.iso)
+                    .unwrap_or_else(|| (s.bound(b, self.iso), ANY))
+            }
             Op::Nary {
                 kind: Nary::Blend,
                 start,
@@ -278,7 +266,7 @@ fn combine_slopes(kind: Nary, parts: &[(Interval, Interval)], iso: f64) -> (Inte
             // min of the first child and 2 iso − the others).
             let term = |(k, p): (usize, &(Interval, Interval))| {
                 if kind == Nary::Difference && k > 0 {
-                    (p.0.sub_from(2.0 * iso), neg(p.1))
+                    (p.0.sub_from(2.0 * iso), -(p.1))
                 } else {
                     *p
                 }
@@ -322,7 +310,7 @@ fn combine_slopes(kind: Nary, parts: &[(Interval, Interval)], iso: f64) -> (Inte
                         1.0
                     };
                     let w = Interval::new(widen_down(w_lo.min(w_hi)).max(0.0), widen_up(w_hi));
-                    mul(w, p.1)
+                    w * p.1
                 })
                 .fold(Interval::point(0.0), |s, x| s + x);
             (value, slope)
@@ -335,15 +323,15 @@ fn combine_slopes(kind: Nary, parts: &[(Interval, Interval)], iso: f64) -> (Inte
 fn warp_dir(warp: &Warp, b: &Aabb, inner: &Aabb, d: &Dir) -> Option<Dir> {
     match *warp {
         Warp::Twist { rate } => {
-            let (s, c) = sin_cos_bound(mul(Interval::point(rate), Interval::new(b.min.y, b.max.y)));
+            let (s, c) = sin_cos_bound(Interval::point(rate) * Interval::new(b.min.y, b.max.y));
             let lx = Interval::new(inner.min.x, inner.max.x);
             let lz = Interval::new(inner.min.z, inner.max.z);
             let r = Interval::point(rate);
             // Columns (c, 0, s), (−rate l.z, 1, rate l.x), (−s, 0, c).
             Some([
-                mul(c, d[0]) + mul(neg(mul(r, lz)), d[1]) + mul(neg(s), d[2]),
+                (c * d[0]) + (-(r * lz) * d[1]) + (-(s) * d[2]),
                 d[1],
-                mul(s, d[0]) + mul(mul(r, lx), d[1]) + mul(c, d[2]),
+                (s * d[0]) + ((r * lx) * d[1]) + (c * d[2]),
             ])
         }
         Warp::Taper { y0, y1, s0, s1 } => {
@@ -365,14 +353,14 @@ fn warp_dir(warp: &Warp, b: &Aabb, inner: &Aabb, d: &Dir) -> Option<Dir> {
                 return None;
             }
             let inv = Interval::new(widen_down(1.0 / s.hi), widen_up(1.0 / s.lo));
-            let inv2 = mul(inv, inv);
+            let inv2 = inv * inv;
             let x = Interval::new(b.min.x, b.max.x);
             let z = Interval::new(b.min.z, b.max.z);
             // Columns (1/s, 0, 0), (−x s'/s², 1, −z s'/s²), (0, 0, 1/s).
             Some([
-                mul(inv, d[0]) + mul(neg(mul(mul(x, ds), inv2)), d[1]),
+                (inv * d[0]) + (-((x * ds) * inv2) * d[1]),
                 d[1],
-                mul(neg(mul(mul(z, ds), inv2)), d[1]) + mul(inv, d[2]),
+                (-((z * ds) * inv2) * d[1]) + (inv * d[2]),
             ])
         }
         Warp::Bend { rate: 0.0 } => Some(*d),

@@ -12,6 +12,9 @@ pub struct ModelError {
     pub path: String,
     /// What is wrong and what was expected.
     pub message: String,
+    /// Where the value at `path` is text (a function's expression): the
+    /// byte offset of the mistake inside it.
+    pub at: Option<usize>,
 }
 
 fn err(path: &str, field: &str, message: impl Into<String>) -> ModelError {
@@ -22,6 +25,7 @@ fn err(path: &str, field: &str, message: impl Into<String>) -> ModelError {
             format!("{path}.{field}")
         },
         message: message.into(),
+        at: None,
     }
 }
 
@@ -98,6 +102,7 @@ impl BlobTree {
             return Err(ModelError {
                 path: "iso".into(),
                 message: format!("expected a finite number, got {}", self.iso),
+                at: None,
             });
         }
         validate_node(&self.root, base, 1)
@@ -274,6 +279,18 @@ fn validate_shape(s: &Shape, path: &str) -> Result<(), ModelError> {
             }
             clip_box(path, clip)
         }
+        Shape::Function(ref f) => {
+            f.compile().map_err(|e| function_error(path, e))?;
+            clip_box(path, &f.clip())?;
+            if !f.time().is_finite() {
+                return Err(err(
+                    path,
+                    "time",
+                    format!("expected a finite time, got {}", f.time()),
+                ));
+            }
+            Ok(())
+        }
         Shape::Polynomial {
             ref terms,
             ref clip,
@@ -411,6 +428,19 @@ fn exponents(path: &str, e: f64, n: f64) -> Result<(), ModelError> {
         }
     }
     Ok(())
+}
+
+fn function_error(path: &str, e: &crate::FunctionError) -> ModelError {
+    use crate::FunctionPart;
+    let (field, at) = match &e.part {
+        FunctionPart::Expr => ("expr".to_string(), Some(e.at)),
+        FunctionPart::Function(i) => (format!("functions[{i}]"), Some(e.at)),
+        FunctionPart::Param(name) => (format!("params.{name}"), None),
+    };
+    ModelError {
+        at,
+        ..err(path, &field, e.message.clone())
+    }
 }
 
 fn clip_box(path: &str, clip: &Option<crate::Aabb>) -> Result<(), ModelError> {

@@ -5,10 +5,11 @@
 //! it was; [`Scene::at`] gives the static scene at a time.
 
 use crate::Scene;
-use blobtree_field::ModelError;
+use blobtree_field::{ModelError, Node, Shape, ShapeLeaf};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use std::sync::Arc;
 
 /// The most frames a scene may state (a day at 120 fps is 10 million).
 pub const MAX_FRAMES: u64 = 10_000_000;
@@ -227,6 +228,20 @@ impl Scene {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn at(&self, t: f64) -> Result<Scene, ModelError> {
+        if self.animation.is_none() {
+            return Ok(self.clone());
+        }
+        if !t.is_finite() {
+            return Err(bad("animation", format!("expected a finite time, got {t}")));
+        }
+        let mut s = self.keyed(t)?;
+        // Function leaves read the time as `t`.
+        set_time(&mut s.tree, t);
+        Ok(s)
+    }
+
+    /// The scene with every track's value at `t`.
+    fn keyed(&self, t: f64) -> Result<Scene, ModelError> {
         let Some(anim) = &self.animation else {
             return Ok(self.clone());
         };
@@ -234,9 +249,6 @@ impl Scene {
             let mut s = self.clone();
             s.animation = None;
             return Ok(s);
-        }
-        if !t.is_finite() {
-            return Err(bad("animation", format!("expected a finite time, got {t}")));
         }
         // The snapshot goes through serde, which recurses: a tree built in
         // code deeper than any file allows is refused first.
@@ -274,9 +286,38 @@ impl Scene {
         let s: Scene = serde_json::from_value(v).map_err(|e| bad("animation", e.to_string()))?;
         crate::validate::validate(&s).map_err(|e| ModelError {
             message: format!("{} (at t = {t} s)", e.message),
-            path: e.path,
+            ..e
         })?;
         Ok(s)
+    }
+}
+
+/// Sets `t` on every function leaf; subtrees without one are left shared.
+fn set_time(n: &mut Node, t: f64) {
+    match n {
+        Node::Shape(ShapeLeaf {
+            shape: Shape::Function(f),
+            ..
+        }) => *f = f.clone().at_time(t),
+        Node::Primitive(_) | Node::Shape(_) => {}
+        Node::Blend { children }
+        | Node::Union { children }
+        | Node::Intersection { children }
+        | Node::Difference { children }
+        | Node::SmoothUnion { children, .. } => children.iter_mut().for_each(|c| set_time(c, t)),
+        Node::Complement { child } => set_time(child, t),
+        Node::Transform { child, .. } | Node::Warp { child, .. } => {
+            if has_function(child) {
+                set_time(Arc::make_mut(child), t);
+            }
+        }
+    }
+}
+
+fn has_function(n: &Node) -> bool {
+    match n {
+        Node::Shape(l) => matches!(l.shape, Shape::Function(_)),
+        _ => n.children().into_iter().any(has_function),
     }
 }
 
@@ -284,6 +325,7 @@ fn bad(path: impl Into<String>, message: impl Into<String>) -> ModelError {
     ModelError {
         path: path.into(),
         message: message.into(),
+        at: None,
     }
 }
 

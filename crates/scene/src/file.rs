@@ -107,7 +107,10 @@ pub fn parse(text: &str, format: Format, file: &str) -> Result<Scene, SceneError
         })?,
     };
     validate::validate(&scene).map_err(|e| {
-        let (line, column) = crate::locate::locate(text, &e.path);
+        let (line, column) = match e.at {
+            Some(at) => crate::locate::locate_in_string(text, &e.path, at),
+            None => crate::locate::locate(text, &e.path),
+        };
         SceneError::Invalid {
             file: file.to_string(),
             line,

@@ -191,6 +191,74 @@ impl Scan<'_> {
 /// 1-based line and column of the value at `path`, or of the deepest part
 /// of the path that could be found.
 pub(crate) fn locate(text: &str, path: &str) -> (usize, usize) {
+    line_column(text, find(text, path))
+}
+
+/// Where the value at `path` is a string: the line and column of byte
+/// `at` of its decoded text (escapes and raw strings read as RON and JSON
+/// read them), so that a mistake inside a function's expression is shown
+/// where it is in the file.
+pub(crate) fn locate_in_string(text: &str, path: &str, at: usize) -> (usize, usize) {
+    let start = find(text, path);
+    let b = text.as_bytes();
+    let mut i = start;
+    // A raw string r"…" or r#"…"#: no escapes.
+    let raw = b.get(i) == Some(&b'r');
+    if raw {
+        while i < b.len() && b[i] != b'"' {
+            i += 1;
+        }
+    }
+    if b.get(i) != Some(&b'"') {
+        return line_column(text, start);
+    }
+    i += 1;
+    let mut decoded = 0;
+    while i < b.len() && decoded < at {
+        let c = b[i];
+        if c == b'"' && !raw {
+            break;
+        }
+        if c == b'\\' && !raw {
+            // \n, \", \\, \u{…} or \uXXXX: one char of the decoded text.
+            let (len, out) = escape(&text[i..]);
+            i += len;
+            decoded += out;
+        } else {
+            let ch = text[i..].chars().next().map_or(1, char::len_utf8);
+            i += ch;
+            decoded += ch;
+        }
+    }
+    line_column(text, i)
+}
+
+/// Source length and decoded length of the escape at the start of `s`.
+fn escape(s: &str) -> (usize, usize) {
+    let b = s.as_bytes();
+    match b.get(1) {
+        Some(b'u') if b.get(2) == Some(&b'{') => {
+            let end = s.find('}').map_or(s.len(), |e| e + 1);
+            let ch = u32::from_str_radix(&s[3..end.saturating_sub(1).max(3)], 16)
+                .ok()
+                .and_then(char::from_u32)
+                .map_or(1, char::len_utf8);
+            (end, ch)
+        }
+        Some(b'u') => {
+            let ch = s
+                .get(2..6)
+                .and_then(|h| u32::from_str_radix(h, 16).ok())
+                .and_then(char::from_u32)
+                .map_or(1, char::len_utf8);
+            (6.min(s.len()), ch)
+        }
+        Some(b'x') => (4.min(s.len()), 1),
+        _ => (2.min(s.len()), 1),
+    }
+}
+
+fn find(text: &str, path: &str) -> usize {
     let s = Scan { b: text.as_bytes() };
     let mut at = s.ws(0);
     for seg in segments(path) {
@@ -203,6 +271,10 @@ pub(crate) fn locate(text: &str, path: &str) -> (usize, usize) {
             None => break,
         }
     }
+    at
+}
+
+fn line_column(text: &str, at: usize) -> (usize, usize) {
     let before = &text[..at.min(text.len())];
     let line = before.matches('\n').count() + 1;
     let col = before
@@ -225,5 +297,18 @@ mod tests {
         assert_eq!(locate(json, "tree.children[1].radius"), (3, 27));
         // A path that goes further than the text: the deepest part found.
         assert_eq!(locate(ron, "tree.children[7].radius"), (2, 25));
+    }
+
+    #[test]
+    fn finds_bytes_inside_strings() {
+        use super::locate_in_string as at;
+        let ron = "(\n  tree: Shape(shape: Function(expr: \"x + \\\"q\\\" + y\")),\n)";
+        // Byte 5 of `x + "q" + y` is the q, after one escaped quote.
+        assert_eq!(at(ron, "tree.shape.expr", 5), (2, 44));
+        let raw = "(expr: r#\"a\nb + q\"#)";
+        assert_eq!(at(raw, "expr", 6), (2, 5));
+        let json = "{\"expr\": \"\\u00e9 + q\"}";
+        // é is two bytes of the decoded text and six of the source.
+        assert_eq!(at(json, "expr", 5), (1, 20));
     }
 }

@@ -11,6 +11,7 @@ fn bad(path: impl Into<String>, message: impl Into<String>) -> ModelError {
     ModelError {
         path: path.into(),
         message: message.into(),
+        at: None,
     }
 }
 

@@ -292,9 +292,40 @@ fn every_data_scene_survives_the_snapshot() {
                     }],
                 }],
             });
-            assert_eq!(keyed.at(0.5).unwrap(), still, "{}", p.display());
+            // At t = 0: function leaves read the time, which a still
+            // scene leaves at 0.
+            assert_eq!(keyed.at(0.0).unwrap(), still, "{}", p.display());
             n += 1;
         }
     }
     assert!(n >= 19, "{n}");
+}
+
+/// A function leaf's `t` is the scene's time: a keyed scene at t has its
+/// function leaves at t, and a parameter can be keyed by its path.
+#[test]
+fn function_leaves_read_the_time_and_keyed_parameters() {
+    let text = r#"(
+        camera: (position: (0, 0, 5), look_at: (0, 0, 0), fov: 40),
+        iso: 0.5,
+        tree: Transform(transform: (translate: (1, 0, 0)), child: Shape(shape: Function(
+            expr: "sqrt(x*x + y*y + z*z) - r - 0.1 * t",
+            params: {"r": 1.0},
+            clip: (min: (-3, -3, -3), max: (3, 3, 3)),
+        ))),
+        animation: (fps: 10, duration: 2, tracks: [
+            (target: "tree.child.shape.params.r", interpolation: Linear, keys: [(time: 0, value: 1), (time: 2, value: 2)]),
+        ]),
+    )"#;
+    let scene = parse(text, Format::Ron, "f.ron").unwrap();
+    let value = |t: f64| {
+        let s = scene.at(t).unwrap();
+        let field = blobtree_field::Field::compile(&s.blob_tree()).unwrap();
+        // On the surface F = iso: the radius at time t is r(t) + 0.1 t.
+        let r = 1.0 + 0.5 * t + 0.1 * t;
+        field.value(DVec3::new(1.0 + r, 0.0, 0.0))
+    };
+    for t in [0.0, 0.5, 1.5] {
+        assert!((value(t) - 0.5).abs() < 1e-12, "t = {t}: {}", value(t));
+    }
 }

@@ -454,3 +454,41 @@ fn binary_input_names_the_byte_offset() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A mistake inside a function leaf's expression, or inside one of its
+/// sub-functions, is shown where it is in the file, not where the string
+/// starts.
+#[test]
+fn function_errors_point_into_the_string() {
+    let leaf = r#"Shape(shape: Function(
+            expr: "max(sqrt(x*x + y*y + z*z) - r, gyro(x, y, z) + q)",
+            params: {"r": 1.0},
+            functions: ["gyro(a, b, c) = sin(a) * cos(b) +\n sin(b) * kos(c)"],
+        ))"#;
+    let text = edit(
+        "Primitive(skeleton: Point(center: (0.0, 0.0, 0.0)), potential: Quartic, radius: 1.0)",
+        leaf,
+        0,
+    );
+    // Lowering runs left to right: the call of `gyro` meets `kos` first.
+    // Its string holds an escaped newline, and the column counts from the
+    // start of the file's line, after the two-character escape.
+    let (line, col, path, message) = invalid(&text);
+    assert_eq!(path, "tree.children[0].shape.functions[0]");
+    assert!(message.contains("unknown function `kos`"), "{message}");
+    assert_eq!((line, col), pos(&text, "kos"), "{message}");
+
+    let fixed = text.replace("kos(c)", "cos(c)");
+    let (line, col, path, message) = invalid(&fixed);
+    assert_eq!(path, "tree.children[0].shape.expr");
+    assert_eq!((line, col), pos(&fixed, "q)"), "{message}");
+    assert!(message.contains("unknown name `q`"), "{message}");
+
+    // A parameter that is not a name is refused at the parameter.
+    let bad = text
+        .replace(r#""r": 1.0"#, r#""r": 1.0, "2k": 3.0"#)
+        .replace(" + q)", ")");
+    let (_, _, path, message) = invalid(&bad);
+    assert_eq!(path, "tree.children[0].shape.params.2k");
+    assert!(message.contains("not a name"), "{message}");
+}

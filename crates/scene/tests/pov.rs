@@ -202,11 +202,11 @@ fn syntax_errors_are_located() {
 #[test]
 fn unsupported_constructs_are_named() {
     assert_eq!(
-        err("isosurface { function { x } }"),
+        err("prism { 0, 1, 3, <0, 0>, <1, 0>, <0, 1> }"),
         (
             3,
             1,
-            "the object `isosurface` is not in the supported POV-Ray subset".into()
+            "the object `prism` is not in the supported POV-Ray subset".into()
         )
     );
     assert_eq!(

@@ -8,8 +8,8 @@ pub mod browser;
 pub mod tools;
 
 use blobtree_field::{
-    Aabb, BlobTree, Node, Potential, Primitive, Quadric, Shape, ShapeLeaf, Skeleton, Term,
-    Transform, Warp, ALL_POTENTIALS, SHAPE_KINDS,
+    Aabb, BlobTree, Function, Node, Potential, Primitive, Quadric, Shape, ShapeLeaf, Skeleton,
+    Term, Transform, Warp, ALL_POTENTIALS, SHAPE_KINDS,
 };
 use glam::DVec3;
 use std::sync::Arc;
@@ -303,6 +303,41 @@ pub fn shape(kind: &str, r: &mut Rng) -> Shape {
             });
             let clip = (r.unit() < 0.3).then(|| Aabb::new(-r.vec(0.2) - 0.8, r.vec(0.2) + 0.8));
             Shape::Polynomial { terms, clip }
+        }
+        "function" => {
+            // One of a few users' functions, with the language's corners:
+            // sub-functions, parameters, min/max, abs, branches, trig.
+            let k = r.range(2.0, 4.0);
+            let (expr, functions) = match r.next_u64() % 5 {
+                0 => ("sqrt(x^2 + y^2 + z^2) - a", vec![]),
+                1 => ("max(abs(x) - a, abs(y) - b, abs(z) - a * b)", vec![]),
+                2 => (
+                    "max(hypot(x, z) - a, abs(y) - b) + 0.05 * sin(k * x) * cos(k * z)",
+                    vec![],
+                ),
+                3 => (
+                    "max(ball(x, y, z) - 1, abs(gyroid(k * x, k * y, k * z)) - b)",
+                    vec![
+                        "gyroid(p, q, r) = sin(p) * cos(q) + sin(q) * cos(r) + sin(r) * cos(p)"
+                            .into(),
+                        "ball(p, q, r) = sqrt(p * p + q * q + r * r)".into(),
+                    ],
+                ),
+                _ => (
+                    "if(y > 0, x^2 + y^2 + z^2 - a * a, x * x + z * z - a^2 + 0.5 * y * y)",
+                    vec![],
+                ),
+            };
+            let f = functions
+                .into_iter()
+                .fold(Function::new(expr), |f, d: String| f.with_function(d))
+                .with_param("a", r.range(0.5, 1.0))
+                .with_param("b", r.range(0.3, 0.8))
+                .with_param("k", k)
+                .with_clip(
+                    (r.unit() < 0.5).then(|| Aabb::new(-r.vec(0.2) - 1.1, r.vec(0.2) + 1.1)),
+                );
+            Shape::Function(f)
         }
         _ => unreachable!("unknown shape kind {kind}"),
     }

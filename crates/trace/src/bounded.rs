@@ -105,20 +105,9 @@ impl Quadratic {
         let p = self.potential.bound_q(q);
         let dq = Interval::new(2.0 * a * s0 + b - e, 2.0 * a * s1 + b + e);
         let dp = self.potential.derivative_bound_q(q);
-        let slope = mul(mul(dp, dq), Interval::point(self.strength));
+        let slope = (dp * dq) * Interval::point(self.strength);
         (p.scale(self.strength), slope)
     }
-}
-
-fn mul(a: Interval, b: Interval) -> Interval {
-    let p = [a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi];
-    if p.iter().any(|x| x.is_nan()) {
-        return Interval::new(f64::NEG_INFINITY, f64::INFINITY);
-    }
-    let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let w = 4.0 * f64::EPSILON * lo.abs().max(hi.abs());
-    Interval::new(lo - w, hi + w)
 }
 
 /// The terms of one span and how they combine.

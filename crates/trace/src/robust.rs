@@ -23,13 +23,43 @@ const ANY: Interval = Interval::new(f64::NEG_INFINITY, f64::INFINITY);
 const PRUNE_MIN: usize = 16;
 /// The most pieces a ray is first cut into.
 const MAX_PIECES: f64 = 4096.0;
+/// Octree levels of the search for a robust field's surface box.
+const REGION_DEPTH: u32 = 6;
+/// Pieces in a row with no slope bound before a ray stops asking for one.
+const UNKNOWN_SLOPES: u32 = 4;
 /// Roots are refined to this fraction of the support.
 const ROOT_TOL: f64 = 1e-12;
 
-/// Inside intervals of `field > iso` along the ray in `[t0, t1]`.
-pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> Spans {
-    let mut out = Spans::new();
+/// A box outside of which a field is surely outside: its surface's box
+/// (when the field is outside beyond its support), else the support. Rays
+/// are walked only through it, not through the empty margin a clamped
+/// shape's support adds around it.
+pub(crate) fn walk_region(field: &Field) -> Aabb {
     let support = field.support();
+    if !support.is_finite() || field.outside() > field.iso() {
+        return support;
+    }
+    match field.surface_bounds(&support, REGION_DEPTH) {
+        // A cell grown by its own rounding, so that no edge is lost.
+        Some(b) => b
+            .expand(1e-9 * (1.0 + b.min.abs().max(b.max.abs()).max_element()))
+            .intersection(&support),
+        None => Aabb::EMPTY,
+    }
+}
+
+/// Inside intervals of `field > iso` along the ray in `[t0, t1]`, walked
+/// through `region` (from [`walk_region`]).
+pub(crate) fn spans(
+    field: &Field,
+    region: &Aabb,
+    ray: &Ray,
+    t0: f64,
+    t1: f64,
+    first: bool,
+) -> Spans {
+    let mut out = Spans::new();
+    let support = *region;
     let (t0, t1) = match clip_to_box(ray, &support, t0, t1) {
         Some(r) => r,
         None => {
@@ -62,6 +92,7 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
     let tol = ROOT_TOL * size / dlen;
     let mut w = Walk {
         slopes: true,
+        unknown: 0,
         ray,
         iso: field.iso(),
         min_piece,
@@ -93,9 +124,9 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
         // enough primitives for the bounds to need a BVH).
         if field.primitive_count() >= PRUNE_MIN {
             let local = field.prune(&Aabb::new(ray.at(a), ray.at(b)));
-            w.piece(&local, a, b);
+            w.piece(&local, a, b, [None, None]);
         } else {
-            w.piece(field, a, b);
+            w.piece(field, a, b, [None, None]);
         }
         a = b;
     }
@@ -115,6 +146,8 @@ pub(crate) fn spans(field: &Field, ray: &Ray, t0: f64, t1: f64, first: bool) -> 
 struct Walk<'a> {
     /// Whether slope bounds have been informative on this ray.
     slopes: bool,
+    /// Pieces in a row whose slope bound was unknown.
+    unknown: u32,
     ray: &'a Ray,
     iso: f64,
     min_piece: f64,
@@ -162,20 +195,28 @@ impl Walk<'_> {
         }
     }
 
-    fn piece(&mut self, local: &Field, a: f64, b: f64) {
+    /// Walks the piece `[a, b]`; `ends` holds `h = F − iso` at its ends
+    /// where a parent already computed it.
+    fn piece(&mut self, local: &Field, a: f64, b: f64, ends: [Option<f64>; 2]) {
         if self.done {
             return;
         }
         let bx = Aabb::new(self.ray.at(a), self.ray.at(b));
         // Trees whose slopes are unknown (analytic shapes) take the plain
-        // bound once the first piece has shown it.
+        // bound once a few pieces have shown it.
         let (iv, slope) = if self.slopes {
             local.bound_slope(&bx, self.ray.dir)
         } else {
             (local.bound(&bx), ANY)
         };
+        // A tree that never knows a slope (analytic shapes) shows it on
+        // every piece; a function leaf's slope is unknown only here and
+        // there (where a square root's argument reaches 0).
         if slope == ANY {
-            self.slopes = false;
+            self.unknown += 1;
+            self.slopes = self.unknown < UNKNOWN_SLOPES;
+        } else {
+            self.unknown = 0;
         }
         if iv.lo > self.iso {
             self.set(local, true, a);
@@ -185,12 +226,14 @@ impl Walk<'_> {
             self.set(local, false, a);
             return;
         }
+        let (ray, iso) = (self.ray, self.iso);
+        let g = move |t: f64| local.value(ray.at(t)) - iso;
         // Monotone along the piece: at most one crossing, between the ends.
         if slope.lo > 0.0 || slope.hi < 0.0 || b - a <= self.min_piece {
-            let (ray, iso) = (self.ray, self.iso);
-            let field = local;
-            let g = move |t: f64| field.value(ray.at(t)) - iso;
-            let (ga, gb) = (g(a), g(b));
+            let (ga, gb) = (
+                ends[0].unwrap_or_else(|| g(a)),
+                ends[1].unwrap_or_else(|| g(b)),
+            );
             self.set(local, ga > 0.0, a);
             if (ga > 0.0) != (gb > 0.0) {
                 let r = regula_falsi(g, a, b, self.tol);
@@ -198,9 +241,58 @@ impl Walk<'_> {
             }
             return;
         }
+        if !(slope.lo.is_finite() && slope.hi.is_finite()) {
+            return self.split(local, a, b, b - a, [None, None]);
+        }
+        // The slope bound also says how far from each end the value must
+        // keep its sign: h(t) ≥ h(a) + s.lo (t − a) and h(t) ≤ h(a) +
+        // s.hi (t − a), and likewise back from b. What is left between
+        // those reaches is where a crossing can be.
+        let (ga, gb) = (
+            ends[0].unwrap_or_else(|| g(a)),
+            ends[1].unwrap_or_else(|| g(b)),
+        );
+        // Time for h to reach 0 from `h` at slope bound `toward`, shortened
+        // a little for the values' rounding.
+        let reach = |h: f64, toward: f64| {
+            if h == 0.0 || toward * h >= 0.0 {
+                0.0
+            } else {
+                0.999 * (h / toward).abs()
+            }
+        };
+        let a2 = a + reach(ga, if ga > 0.0 { slope.lo } else { slope.hi });
+        let b2 = b - reach(gb, if gb > 0.0 { -slope.hi } else { -slope.lo });
+        if a2 >= b2 && (ga > 0.0) == (gb > 0.0) {
+            self.set(local, ga > 0.0, a);
+            return;
+        }
+        if a2 < b2 && (a2 > a || b2 < b) {
+            self.set(local, ga > 0.0, a);
+            let ends = [(a2 == a).then_some(ga), (b2 == b).then_some(gb)];
+            self.split(local, a2, b2, b - a, ends);
+            if !self.done {
+                self.set(local, gb > 0.0, b2);
+            }
+            return;
+        }
+        self.split(local, a, b, b - a, [Some(ga), Some(gb)]);
+    }
+
+    /// Walks `[a, b]`, cut in two unless it is already under half of
+    /// `was` (so that every step at least halves a piece). Known end values
+    /// pass down, and the midpoint's is shared by both halves.
+    fn split(&mut self, local: &Field, a: f64, b: f64, was: f64, ends: [Option<f64>; 2]) {
+        if b - a < 0.5 * was {
+            return self.piece(local, a, b, ends);
+        }
         let m = 0.5 * (a + b);
-        self.piece(local, a, m);
-        self.piece(local, m, b);
+        let gm = ends
+            .iter()
+            .any(Option::is_some)
+            .then(|| local.value(self.ray.at(m)) - self.iso);
+        self.piece(local, a, m, [ends[0], gm]);
+        self.piece(local, m, b, [gm, ends[1]]);
     }
 }
 

@@ -20,7 +20,8 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spa
     | Shape::SuperHyperboloid { .. }
     | Shape::RatioEllipsoid { .. }
     | Shape::Mandelbulb { .. }
-    | Shape::Julia { .. } = s
+    | Shape::Julia { .. }
+    | Shape::Function(_) = s
     {
         return None;
     }

@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 enum TNode {
     Exact(ExactBlend),
-    Robust(Field),
+    Robust(Field, Aabb),
     Shape(ShapeLeaf),
     Fractal(ShapeLeaf),
     Union(Vec<TNode>, Option<Tlas>),
@@ -279,7 +279,8 @@ fn build(
             Shape::Superellipsoid { .. }
             | Shape::SuperToroid { .. }
             | Shape::SuperHyperboloid { .. }
-            | Shape::RatioEllipsoid { .. } => robust_node(n, iso)?,
+            | Shape::RatioEllipsoid { .. }
+            | Shape::Function(_) => robust_node(n, iso)?,
             Shape::Mandelbulb { .. } | Shape::Julia { .. } => TNode::Fractal(l.clone()),
             _ => TNode::Shape(l.clone()),
         },
@@ -355,16 +356,18 @@ fn smooth_sweep(children: &[Node]) -> Option<Vec<PolyPrim>> {
 }
 
 fn robust_node(n: &Node, iso: f64) -> Result<TNode, CompileError> {
-    Ok(TNode::Robust(Field::compile(&BlobTree {
+    let field = Field::compile(&BlobTree {
         root: n.clone(),
         iso,
-    })?))
+    })?;
+    let region = robust::walk_region(&field);
+    Ok(TNode::Robust(field, region))
 }
 
 fn support(n: &TNode) -> Aabb {
     match n {
         TNode::Exact(e) => e.support,
-        TNode::Robust(f) => f.support(),
+        TNode::Robust(f, _) => f.support(),
         TNode::Shape(l) | TNode::Fractal(l) => l.support(),
         // Inside everywhere outside its child.
         TNode::Complement(_) => Aabb::INFINITE,
@@ -396,7 +399,7 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
                 v
             }
         },
-        TNode::Robust(f) => robust::spans(f, ray, t0, t1, first),
+        TNode::Robust(f, region) => robust::spans(f, region, ray, t0, t1, first),
         TNode::Shape(l) => crate::shapes::spans(l, ray, t0, t1).unwrap_or_default(),
         TNode::Fractal(l) => crate::fractal::spans(l, ray, t0, t1, first),
         TNode::Complement(c) => {

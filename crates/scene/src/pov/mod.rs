@@ -28,6 +28,7 @@ mod declare;
 mod directive;
 mod expr;
 mod functions;
+mod isosurface;
 mod lexer;
 mod objects;
 mod parser;

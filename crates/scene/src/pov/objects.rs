@@ -3,6 +3,7 @@
 
 use super::blob::blob;
 use super::cursor::{Cursor, Result};
+use super::isosurface::isosurface;
 use super::lexer::{Pos, Tok};
 use super::state::{finish_object, modifier, Mods};
 use super::values::Declared;
@@ -24,6 +25,7 @@ pub(crate) fn is_object(w: &str) -> bool {
             | "quartic"
             | "poly"
             | "disc"
+            | "isosurface"
             | "union"
             | "merge"
             | "intersection"
@@ -46,7 +48,6 @@ pub(crate) fn is_unsupported_object(w: &str) -> bool {
             | "bicubic_patch"
             | "height_field"
             | "julia_fractal"
-            | "isosurface"
             | "parametric"
             | "polygon"
             | "triangle"
@@ -100,6 +101,7 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
     let mut open = false;
     let node = match kind {
         "blob" => blob(c, &mut mods)?,
+        "isosurface" => isosurface(c, &mut mods, pos)?,
         "union" | "merge" | "intersection" | "difference" => {
             let mut children = Vec::new();
             loop {
@@ -191,7 +193,7 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
             leaf
         }
     };
-    if kind != "blob" {
+    if kind != "blob" && kind != "isosurface" {
         while !c.is_punct('}') {
             if matches!(
                 kind,
