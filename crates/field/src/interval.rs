@@ -102,6 +102,7 @@ impl Interval {
 
     /// A NaN bound (from `0 · ∞`, `∞ − ∞`) becomes [`ANY`]: a bound must
     /// hold every value, and NaN says nothing.
+    #[inline]
     fn sane(self) -> Interval {
         if self.lo.is_nan() || self.hi.is_nan() {
             ANY
@@ -110,11 +111,13 @@ impl Interval {
         }
     }
 
+    #[inline]
     fn widened(lo: f64, hi: f64) -> Interval {
         Interval::new(widen_down(lo), widen_up(hi)).sane()
     }
 
     /// `a + b`, with `∞ − ∞` giving [`ANY`].
+    #[inline]
     pub fn sum(self, o: Interval) -> Interval {
         (self + o).sane()
     }
@@ -334,6 +337,7 @@ impl Interval {
 
 impl std::ops::Neg for Interval {
     type Output = Interval;
+    #[inline]
     fn neg(self) -> Interval {
         Interval::new(-self.hi, -self.lo)
     }
@@ -341,6 +345,7 @@ impl std::ops::Neg for Interval {
 
 impl std::ops::Sub for Interval {
     type Output = Interval;
+    #[inline]
     fn sub(self, o: Interval) -> Interval {
         Interval::widened(self.lo - o.hi, self.hi - o.lo)
     }
@@ -349,6 +354,7 @@ impl std::ops::Sub for Interval {
 impl std::ops::Mul for Interval {
     type Output = Interval;
     /// The corners' extremes; `0 · ∞` makes [`ANY`].
+    #[inline]
     fn mul(self, o: Interval) -> Interval {
         let p = [
             self.lo * o.lo,
@@ -356,18 +362,19 @@ impl std::ops::Mul for Interval {
             self.hi * o.lo,
             self.hi * o.hi,
         ];
-        if p[0].is_nan() | p[1].is_nan() | p[2].is_nan() | p[3].is_nan() {
+        if p.iter().any(|x| x.is_nan()) {
             return ANY;
         }
-        let lo = p[0].min(p[1]).min(p[2].min(p[3]));
-        let hi = p[0].max(p[1]).max(p[2].max(p[3]));
-        Interval::widened(lo, hi)
+        let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Interval::new(widen_down(lo), widen_up(hi))
     }
 }
 
 impl std::ops::Div for Interval {
     type Output = Interval;
     /// [`ANY`] where the divisor may be 0.
+    #[inline]
     fn div(self, o: Interval) -> Interval {
         if o.has_zero() {
             return ANY;

@@ -105,7 +105,7 @@ impl Quadratic {
         let p = self.potential.bound_q(q);
         let dq = Interval::new(2.0 * a * s0 + b - e, 2.0 * a * s1 + b + e);
         let dp = self.potential.derivative_bound_q(q);
-        let slope = (dp * dq) * Interval::point(self.strength);
+        let slope = (dp * dq).scale(self.strength);
         (p.scale(self.strength), slope)
     }
 }
