@@ -264,3 +264,37 @@ fn errors_say_where() {
     let f = f.with_param("k", 2.0);
     assert_eq!(f.compile().unwrap().value(DVec3::ZERO), 2.0);
 }
+
+/// Any text is either a function or a located error: never a panic, an
+/// offset inside the text, and a bound that holds the value.
+#[test]
+fn random_text_compiles_or_fails_cleanly() {
+    const ATOMS: [&str; 32] = [
+        "x", "y", "z", "t", "pi", "1", "0", "2.5", "1e308", "1e-320", "+", "-", "*", "/", "%", "^",
+        "(", ")", ",", "<", "<=", "==", "!", "&", "|", "sin(", "max(", "sqrt(", "select(", "pow(",
+        "atan2(", "g(",
+    ];
+    let mut r = rng(99);
+    let b = Aabb::new(DVec3::splat(-1.0), DVec3::splat(1.5));
+    let mut ok = 0;
+    for _ in 0..20_000 {
+        let n = 1 + (r() * 14.0) as usize;
+        let text: String = (0..n)
+            .map(|_| ATOMS[(r() * ATOMS.len() as f64) as usize])
+            .collect::<Vec<_>>()
+            .join(" ");
+        let f = Function::new(text.clone()).with_function("g(a, b) = a * b - 1");
+        match f.compile() {
+            Ok(t) => {
+                ok += 1;
+                let iv = t.bound(&b);
+                for p in [b.min, b.max, b.center(), DVec3::new(0.3, -0.2, 1.1)] {
+                    let v = t.value(p);
+                    assert!(iv.contains(v), "{text}: {v} at {p} outside {iv:?}");
+                }
+            }
+            Err(e) => assert!(e.at <= text.len(), "{text}: {e:?}"),
+        }
+    }
+    assert!(ok > 500, "only {ok} of the texts compiled");
+}
