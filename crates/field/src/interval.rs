@@ -177,51 +177,53 @@ impl Interval {
 
     /// `sin x`: the ends, and ±1 where a peak lies inside.
     pub fn sin(self) -> Interval {
-        self.periodic(self.lo.sin(), self.hi.sin(), std::f64::consts::FRAC_PI_2)
+        self.sin_cos().0
     }
 
     /// `cos x`.
     pub fn cos(self) -> Interval {
-        self.periodic(self.lo.cos(), self.hi.cos(), 0.0)
+        self.sin_cos().1
     }
 
-    /// `sin x` and `cos x` at once (the ends' sines and cosines come from
-    /// one call each).
+    /// `sin x` and `cos x` at once: the ends' values, and ±1 wherever a
+    /// multiple of π/2 (a peak or trough of one of them) lies inside.
     pub fn sin_cos(self) -> (Interval, Interval) {
-        let ((sa, ca), (sb, cb)) = (self.lo.sin_cos(), self.hi.sin_cos());
-        (
-            self.periodic(sa, sb, std::f64::consts::FRAC_PI_2),
-            self.periodic(ca, cb, 0.0),
-        )
-    }
-
-    /// A sine-like function of period 2π with its maximum at `peak` and its
-    /// minimum half a period later, given its values `a`, `b` at the ends.
-    fn periodic(self, a: f64, b: f64, peak: f64) -> Interval {
-        use std::f64::consts::{PI, TAU};
+        use std::f64::consts::{FRAC_PI_2, TAU};
         if !self.lo.is_finite() || !self.hi.is_finite() {
             // sin(±∞) is NaN.
-            return ANY;
+            return (ANY, ANY);
         }
+        let unit = Interval::new(-1.0, 1.0);
         if self.hi - self.lo >= TAU {
-            return Interval::new(-1.0, 1.0);
+            return (unit, unit);
         }
-        let (mut lo, mut hi) = (a.min(b), a.max(b));
-        // Whether `peak + k·2π` lies in [lo, hi] for some integer k; the
-        // comparison is made with a little slack, so a peak at an end counts.
-        let holds = |p: f64| {
-            let k = ((self.lo - p) / TAU).ceil();
-            let x = p + k * TAU;
-            x <= self.hi + 1e-12 * (1.0 + self.hi.abs())
-                || p + (k - 1.0) * TAU >= self.lo - 1e-12 * (1.0 + self.lo.abs())
-        };
-        if holds(peak) {
-            hi = 1.0;
+        let ((sa, ca), (sb, cb)) = (self.lo.sin_cos(), self.hi.sin_cos());
+        let (mut s, mut c) = ([sa.min(sb), sa.max(sb)], [ca.min(cb), ca.max(cb)]);
+        // The multiples n·π/2 inside, with a little slack so that one at an
+        // end counts (counting one too many only widens the bound): n mod 4
+        // is 0 at cos = 1, 1 at sin = 1, 2 at cos = −1, 3 at sin = −1.
+        let slack = 1e-12 * (1.0 + self.lo.abs().max(self.hi.abs()));
+        let first = ((self.lo - slack) / FRAC_PI_2).ceil();
+        let last = ((self.hi + slack) / FRAC_PI_2).floor();
+        if first.abs() > 1e15 || last - first > 5.0 {
+            // Beyond where n + 1 is exact, or an interval the slack made
+            // wide: every value.
+            return (unit, unit);
         }
-        if holds(peak + PI) {
-            lo = -1.0;
+        let mut n = first;
+        while n <= last {
+            match n.rem_euclid(4.0) as u8 {
+                0 => c[1] = 1.0,
+                1 => s[1] = 1.0,
+                2 => c[0] = -1.0,
+                _ => s[0] = -1.0,
+            }
+            n += 1.0;
         }
-        Interval::widened(lo, hi).clamp_to(-1.0, 1.0)
+        (
+            Interval::widened(s[0], s[1]).clamp_to(-1.0, 1.0),
+            Interval::widened(c[0], c[1]).clamp_to(-1.0, 1.0),
+        )
     }
 
     /// `tan x`: [`ANY`] across a pole.
@@ -362,7 +364,7 @@ impl std::ops::Mul for Interval {
             self.hi * o.lo,
             self.hi * o.hi,
         ];
-        if p.iter().any(|x| x.is_nan()) {
+        if p[0].is_nan() | p[1].is_nan() | p[2].is_nan() | p[3].is_nan() {
             return ANY;
         }
         let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
@@ -519,5 +521,7 @@ mod tests {
         assert_eq!(Interval::new(-1.0, 8.0).cos(), Interval::new(-1.0, 1.0));
         // sin(∞) is NaN: no bound but ANY holds it.
         assert_eq!(Interval::new(0.0, f64::INFINITY).sin(), ANY);
+        // Far out, where n·π/2 steps are not exact, the bound is [−1, 1].
+        assert_eq!(Interval::point(1e20).cos(), Interval::new(-1.0, 1.0));
     }
 }

@@ -86,8 +86,9 @@ fn shared_subexpressions_and_constants_fold() {
     // The gyroid written twice is one gyroid; constant arithmetic is gone.
     let once = tape("sin(3*x)*cos(3*y) + 1").len();
     let twice = tape("(sin(3*x)*cos(3*y) + 1) * (sin(3*x)*cos(3*y) + 1) + 2 * 3 - 6").len();
-    // One product, one sum, the folded 6 and one difference.
-    assert_eq!(twice, once + 4, "{once} {twice}");
+    // The shared factor squared (x·x is x²), then + 6 and − 6 as offsets
+    // (2 · 3 folds to 6).
+    assert_eq!(twice, once + 3, "{once} {twice}");
     assert_eq!(tape("2 * 3 + sqrt(16)").len(), 1);
     // x·x is x²: its bound over a box across 0 does not go below 0.
     let b = Aabb::new(DVec3::splat(-1.0), DVec3::splat(2.0));

@@ -23,6 +23,8 @@ const ANY: Interval = Interval::new(f64::NEG_INFINITY, f64::INFINITY);
 const PRUNE_MIN: usize = 16;
 /// The most pieces a ray is first cut into.
 const MAX_PIECES: f64 = 4096.0;
+/// The most first pieces are as long as this fraction of the walk region.
+const REGION_PIECES: f64 = 8.0;
 /// Octree levels of the search for a robust field's surface box.
 const REGION_DEPTH: u32 = 6;
 /// Pieces in a row with no slope bound before a ray stops asking for one.
@@ -109,7 +111,16 @@ pub(crate) fn spans(
     // At most MAX_PIECES first pieces: a support far larger than its
     // features (one primitive 1e51 away) would otherwise take ~1e51 of
     // them; bigger pieces are split where their bounds need it.
-    let mut step = (2.0 * field.feature_size() / dlen).max((t1 - t0) / MAX_PIECES);
+    // A lone leaf's feature is its whole support: start it at an eighth
+    // of the region, so the first bounds are not spent on the whole ray.
+    let region_piece = if support.is_finite() {
+        support.size().max_element() / (REGION_PIECES * dlen)
+    } else {
+        f64::INFINITY
+    };
+    let mut step = (2.0 * field.feature_size() / dlen)
+        .min(region_piece)
+        .max((t1 - t0) / MAX_PIECES);
     let grow = if support.is_finite() { 1.0 } else { 2.0 };
     let mut a = t0;
     while a < t1 && !w.done {

@@ -15,6 +15,8 @@ use crate::Interval;
 pub trait Scalar: Copy {
     fn k(c: f64) -> Self;
     fn add(self, o: Self) -> Self;
+    /// `self · k`.
+    fn scale(self, k: f64) -> Self;
     fn sub(self, o: Self) -> Self;
     fn mul(self, o: Self) -> Self;
     fn div(self, o: Self) -> Self;
@@ -64,6 +66,9 @@ pub trait Scalar: Copy {
 impl Scalar for f64 {
     fn k(c: f64) -> Self {
         c
+    }
+    fn scale(self, k: f64) -> Self {
+        self * k
     }
     fn add(self, o: Self) -> Self {
         self + o
@@ -173,6 +178,9 @@ impl Scalar for f64 {
 impl Scalar for Interval {
     fn k(c: f64) -> Self {
         Interval::point(c)
+    }
+    fn scale(self, k: f64) -> Self {
+        Interval::scale(self, k)
     }
     fn add(self, o: Self) -> Self {
         self.sum(o)
@@ -353,6 +361,18 @@ impl<T: Scalar, const N: usize> Jet<T, N> {
         Jet {
             v,
             d: std::array::from_fn(|i| self.d[i].sub(v.mul(o.d[i])).div(o.v)),
+        }
+    }
+    pub fn scale(self, k: f64) -> Self {
+        Jet {
+            v: self.v.scale(k),
+            d: self.d.map(|d| d.scale(k)),
+        }
+    }
+    pub fn offset(self, k: f64) -> Self {
+        Jet {
+            v: self.v.add(T::k(k)),
+            d: self.d,
         }
     }
     pub fn neg(self) -> Self {

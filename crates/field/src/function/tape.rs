@@ -66,13 +66,19 @@ pub enum Inst {
     Bin(Bin, u32, u32),
     /// `a` where `c ≠ 0`, else `b`.
     Select(u32, u32, u32),
+    /// `a · k` for a constant k (cheaper than a product of two jets).
+    Scale(u32, f64),
+    /// `a + k` for a constant k.
+    Offset(u32, f64),
 }
 
 impl Inst {
     fn operands(&self) -> impl Iterator<Item = u32> {
         let (n, a) = match *self {
             Inst::Const(_) | Inst::Var(_) => (0, [0; 3]),
-            Inst::Un(_, a) | Inst::Powi(a, _) => (1, [a, 0, 0]),
+            Inst::Un(_, a) | Inst::Powi(a, _) | Inst::Scale(a, _) | Inst::Offset(a, _) => {
+                (1, [a, 0, 0])
+            }
             Inst::Bin(_, a, b) => (2, [a, b, 0]),
             Inst::Select(c, a, b) => (3, [c, a, b]),
         };
@@ -84,6 +90,8 @@ impl Inst {
             Inst::Const(_) | Inst::Var(_) => self,
             Inst::Un(o, a) => Inst::Un(o, f(a)),
             Inst::Powi(a, n) => Inst::Powi(f(a), n),
+            Inst::Scale(a, k) => Inst::Scale(f(a), k),
+            Inst::Offset(a, k) => Inst::Offset(f(a), k),
             Inst::Bin(o, a, b) => Inst::Bin(o, f(a), f(b)),
             Inst::Select(c, a, b) => Inst::Select(f(c), f(a), f(b)),
         }
@@ -98,6 +106,8 @@ impl Inst {
             Inst::Powi(a, n) => (3, n as u64, a, 0, 0),
             Inst::Bin(o, a, b) => (4, o as u64, a, b, 0),
             Inst::Select(c, a, b) => (5, 0, c, a, b),
+            Inst::Scale(a, k) => (6, k.to_bits(), a, 0, 0),
+            Inst::Offset(a, k) => (7, k.to_bits(), a, 0, 0),
         }
     }
 }
@@ -134,6 +144,8 @@ pub fn apply<T: Scalar, const N: usize>(
             }
         }
         Inst::Powi(a, n) => r(a).powi(n),
+        Inst::Scale(a, k) => r(a).scale(k),
+        Inst::Offset(a, k) => r(a).offset(k),
         Inst::Bin(op, a, b) => {
             let (a, b) = (r(a), r(b));
             match op {
@@ -211,6 +223,22 @@ impl Builder {
                 return self.fold(Inst::Un(Un::Square, a));
             }
         }
+        // A constant operand of a product or a sum (not both constant:
+        // those fold below) becomes a scale or an offset.
+        if let Inst::Bin(op @ (Bin::Mul | Bin::Add | Bin::Sub), a, b) = inst {
+            // Finite constants only: ∞ · 0 must stay the product's NaN.
+            let finite = |k: Option<f64>| k.filter(|k| k.is_finite());
+            let (ka, kb) = (finite(self.constant(a)), finite(self.constant(b)));
+            match (op, ka, kb) {
+                (Bin::Mul, None, Some(k)) => return Inst::Scale(a, k),
+                (Bin::Mul, Some(k), None) => return Inst::Scale(b, k),
+                (Bin::Add, None, Some(k)) => return Inst::Offset(a, k),
+                (Bin::Add, Some(k), None) => return Inst::Offset(b, k),
+                // a − k is a + (−k) exactly (negation does not round).
+                (Bin::Sub, None, Some(k)) => return Inst::Offset(a, -k),
+                _ => {}
+            }
+        }
         if let Inst::Select(c, a, b) = inst {
             // A constant condition picks its side, whatever the sides are.
             if let Some(c) = self.constant(c) {
@@ -239,7 +267,7 @@ pub struct Tape {
 }
 
 /// Slots a run keeps on the stack; longer tapes use the heap.
-const STACK_SLOTS: usize = 24;
+const STACK_SLOTS: usize = 32;
 
 impl Tape {
     /// The tape that ends in `out`, keeping only what `out` needs.
@@ -262,11 +290,29 @@ impl Tape {
         let zero = Jet::constant(0.0);
         if self.slots <= STACK_SLOTS {
             let mut s = [zero; STACK_SLOTS];
-            self.run_in(vars, &mut s)
+            self.run_fixed(vars, &mut s)
         } else {
             let mut s = vec![zero; self.slots];
             self.run_in(vars, &mut s)
         }
+    }
+
+    /// [`Tape::run_in`] on a power-of-two array: slots are masked into
+    /// it, so no read or write needs a bounds check.
+    fn run_fixed<T: Scalar, const N: usize>(
+        &self,
+        vars: &[Jet<T, N>; 3],
+        s: &mut [Jet<T, N>; STACK_SLOTS],
+    ) -> (Jet<T, N>, bool) {
+        let mut last = 0;
+        let mut lost = false;
+        for (inst, slot) in &self.regs {
+            let v = apply(inst, vars, |o| s[o as usize % STACK_SLOTS]);
+            lost |= v.v.lost();
+            s[*slot as usize % STACK_SLOTS] = v;
+            last = *slot;
+        }
+        (s[last as usize % STACK_SLOTS], lost)
     }
 
     fn run_in<T: Scalar, const N: usize>(
