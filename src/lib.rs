@@ -89,8 +89,9 @@ pub use blobtree_scene as scene;
 pub use blobtree_trace as trace;
 
 pub use blobtree_field::{
-    glam, Aabb, BlobTree, CompileError, Field, Function, Grid, Hit, Interval, ModelError, Node,
-    Potential, Primitive, Ray, RaySurface, Shape, ShapeLeaf, Skeleton, Transform, Warp,
+    glam, Aabb, BlobTree, CompileError, CustomLeaf, Field, Function, Grid, Hit, Interval, Leaf,
+    ModelError, Node, Potential, Primitive, Ray, RaySurface, Shape, ShapeLeaf, Skeleton, Transform,
+    Warp,
 };
 pub use blobtree_mesh::{
     polygonize, polygonize_as, polygonize_with, CheckReport, Extraction, Mesh, MeshError,

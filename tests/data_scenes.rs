@@ -96,7 +96,12 @@ fn data_scenes_load_compile_and_cover_every_kind() {
         ])
     );
     assert_eq!(got(&warps), want(&["bend", "taper", "twist"]));
-    assert_eq!(got(&shapes), want(&blobtree::field::SHAPE_KINDS));
+    // Every kind a file can hold: a user's `custom` leaf is code.
+    let kinds: Vec<&str> = blobtree::field::SHAPE_KINDS
+        .into_iter()
+        .filter(|k| *k != "custom")
+        .collect();
+    assert_eq!(got(&shapes), want(&kinds));
 }
 
 /// The gallery scenes render (mostly covered) and mesh closed.

@@ -22,6 +22,7 @@ mod bins;
 mod bvh;
 pub use bvh::{outlier_limit, BVH_MIN_ITEMS};
 mod compile;
+mod custom;
 mod eval;
 mod fractal;
 mod function;
@@ -51,6 +52,7 @@ pub use algebraic::{
 };
 pub use atomic::{temp_path, write_atomic};
 pub use compile::{CompileError, Field};
+pub use custom::{CustomLeaf, Leaf};
 pub use fractal::MAX_FRACTAL_ITERATIONS;
 pub use function::{
     Function, FunctionError, FunctionPart, FunctionTape, BUILTINS, MAX_INSTRUCTIONS, MAX_NESTING,

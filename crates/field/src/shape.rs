@@ -13,7 +13,7 @@ use crate::superquadric::{
     ratio_ellipsoid, super_gauge, super_hyperboloid, super_hyperboloid_bound, super_toroid,
     super_toroid_bound, widened,
 };
-use crate::{Aabb, Function, Interval, Quadric, Term};
+use crate::{Aabb, CustomLeaf, Function, Interval, Quadric, Term};
 use glam::{DVec2, DVec3};
 
 /// An analytic solid.
@@ -140,6 +140,10 @@ pub enum Shape {
     },
     /// A user's function `f(x, y, z) ≤ 0` (see [`Function`]).
     Function(Function),
+    /// A library user's own leaf (see [`crate::Leaf`]); code, not data, so
+    /// scene files cannot hold it.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    Custom(CustomLeaf),
     /// A polynomial surface `Σ c·xⁱyʲzᵏ ≤ 0` of degree ≤ 8, optionally cut
     /// to a box (then closed by it).
     Polynomial {
@@ -164,7 +168,7 @@ pub struct ShapeLeaf {
 }
 
 /// All shape kinds, for reports and coverage tests.
-pub const SHAPE_KINDS: [&str; 15] = [
+pub const SHAPE_KINDS: [&str; 16] = [
     "sphere",
     "box",
     "cylinder",
@@ -180,6 +184,7 @@ pub const SHAPE_KINDS: [&str; 15] = [
     "quadric",
     "polynomial",
     "function",
+    "custom",
 ];
 
 impl Shape {
@@ -201,6 +206,7 @@ impl Shape {
             Shape::Quadric { .. } => "quadric",
             Shape::Polynomial { .. } => "polynomial",
             Shape::Function(_) => "function",
+            Shape::Custom(_) => "custom",
         }
     }
 
@@ -234,6 +240,7 @@ impl Shape {
             | Shape::Polynomial { clip, .. }
             | Shape::SuperHyperboloid { clip, .. } => clip.unwrap_or(Aabb::INFINITE),
             Shape::Function(ref f) => f.clip().unwrap_or(Aabb::INFINITE),
+            Shape::Custom(ref c) => c.bounds(),
         }
     }
 
@@ -293,6 +300,7 @@ impl Shape {
             Shape::Quadric { quadric, clip } => clipped(quadric.value(x), clip, x),
             Shape::Polynomial { ref terms, clip } => clipped(poly_value(terms, x), clip, x),
             Shape::Function(ref f) => clipped(tape(f).value(x), f.clip(), x),
+            Shape::Custom(ref c) => c.value(x),
         }
     }
 
@@ -312,6 +320,7 @@ impl Shape {
                 let (v, g) = tape(f).value_and_gradient(x);
                 clipped_gradient(v, g, f.clip(), x)
             }
+            Shape::Custom(ref c) => c.gradient(x),
             Shape::Torus { major, .. } => {
                 let r = DVec2::new(x.x, x.z).length();
                 if r == 0.0 {
@@ -388,6 +397,9 @@ impl Shape {
         if let Shape::Function(f) = self {
             return clip_bound(tape(f).bound(b), f.clip());
         }
+        if let Shape::Custom(c) = self {
+            return c.bound(b);
+        }
         if let Shape::Plane { normal, offset } = *self {
             let n = normal / normal.length();
             let c = b.center();
@@ -437,18 +449,26 @@ impl ShapeLeaf {
     }
 
     /// Bounds of the field over a box and of its slope along `dir`, for the
-    /// shapes that know a slope (function leaves); `None` for the others.
+    /// shapes that know a slope (function leaves, and users' leaves that
+    /// give one); `None` for the others.
     pub fn bound_slope(
         &self,
         b: &Aabb,
         dir: &[Interval; 3],
         iso: f64,
     ) -> Option<(Interval, Interval)> {
-        let Shape::Function(f) = &self.shape else {
-            return None;
+        let (mut v, mut slope, clip) = match &self.shape {
+            Shape::Function(f) => {
+                let (v, s) = tape(f).bound_slope(b, dir);
+                (v, s, f.clip())
+            }
+            Shape::Custom(c) => {
+                let (v, s) = c.bound_slope(b, dir)?;
+                (v, s, None)
+            }
+            _ => return None,
         };
-        let (mut v, mut slope) = tape(f).bound_slope(b, dir);
-        if let Some(c) = f.clip() {
+        if let Some(c) = clip {
             // max(f, box distance): the box's distance is 1-Lipschitz, and
             // where it may win the slope is either side's.
             let d = lipschitz_bound(|p| box_distance(c.min, c.max, p), b);
@@ -685,6 +705,11 @@ mod tests {
                     .with_param("a", 1.2)
                     .with_clip(Some(Aabb::cube(DVec3::ZERO, 1.0)))
             }),
+            Shape::Custom(CustomLeaf::new(crate::custom::tests::Capsule {
+                a: DVec3::new(-0.8, 0.1, 0.0),
+                b: DVec3::new(0.7, -0.3, 0.4),
+                r: 0.45,
+            })),
         ]
     }
 

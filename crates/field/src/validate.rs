@@ -279,6 +279,17 @@ fn validate_shape(s: &Shape, path: &str) -> Result<(), ModelError> {
             }
             clip_box(path, clip)
         }
+        Shape::Custom(ref c) => {
+            let b = c.bounds();
+            if b.min.is_nan() || b.max.is_nan() {
+                return Err(err(
+                    path,
+                    "",
+                    format!("the leaf `{}` gives bounds with NaN: {b:?}", c.name()),
+                ));
+            }
+            Ok(())
+        }
         Shape::Function(ref f) => {
             f.compile().map_err(|e| function_error(path, e))?;
             clip_box(path, &f.clip())?;

@@ -8,8 +8,8 @@ pub mod browser;
 pub mod tools;
 
 use blobtree_field::{
-    Aabb, BlobTree, Function, Node, Potential, Primitive, Quadric, Shape, ShapeLeaf, Skeleton,
-    Term, Transform, Warp, ALL_POTENTIALS, SHAPE_KINDS,
+    Aabb, BlobTree, CustomLeaf, Function, Interval, Leaf, Node, Potential, Primitive, Quadric,
+    Shape, ShapeLeaf, Skeleton, Term, Transform, Warp, ALL_POTENTIALS, SHAPE_KINDS,
 };
 use glam::DVec3;
 use std::sync::Arc;
@@ -339,7 +339,45 @@ pub fn shape(kind: &str, r: &mut Rng) -> Shape {
                 );
             Shape::Function(f)
         }
+        "custom" => Shape::Custom(CustomLeaf::new(RoundedBox {
+            half: DVec3::new(r.range(0.3, 0.9), r.range(0.3, 0.9), r.range(0.3, 0.9)),
+            radius: r.range(0.05, 0.3),
+        })),
         _ => unreachable!("unknown shape kind {kind}"),
+    }
+}
+
+/// A library user's leaf, as the conformance suites see one: a box with
+/// rounded edges about the origin, an exact distance (1-Lipschitz, which
+/// gives both its bound and its slope bound).
+#[derive(Debug)]
+pub struct RoundedBox {
+    /// Half-size of the box before rounding.
+    pub half: DVec3,
+    /// Radius of the rounding.
+    pub radius: f64,
+}
+
+impl Leaf for RoundedBox {
+    fn value(&self, p: DVec3) -> f64 {
+        let q = p.abs() - self.half;
+        q.max(DVec3::ZERO).length() + q.max_element().min(0.0) - self.radius
+    }
+    fn bound(&self, b: &Aabb) -> Interval {
+        let (v, h) = (self.value(b.center()), b.half_diagonal());
+        let e = 1e-12 * (1.0 + v.abs() + h);
+        Interval::new(v - h - e, v + h + e)
+    }
+    fn bounds(&self) -> Aabb {
+        let e = self.half + self.radius;
+        Aabb::new(-e, e)
+    }
+    fn bound_slope(&self, b: &Aabb, dir: &[Interval; 3]) -> Option<(Interval, Interval)> {
+        let l = DVec3::from_array(dir.map(|d| d.abs().hi)).length();
+        Some((self.bound(b), Interval::new(-l, l)))
+    }
+    fn name(&self) -> &str {
+        "rounded box"
     }
 }
 

@@ -21,7 +21,8 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spa
     | Shape::RatioEllipsoid { .. }
     | Shape::Mandelbulb { .. }
     | Shape::Julia { .. }
-    | Shape::Function(_) = s
+    | Shape::Function(_)
+    | Shape::Custom(_) = s
     {
         return None;
     }

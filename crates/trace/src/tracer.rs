@@ -280,7 +280,8 @@ fn build(
             | Shape::SuperToroid { .. }
             | Shape::SuperHyperboloid { .. }
             | Shape::RatioEllipsoid { .. }
-            | Shape::Function(_) => robust_node(n, iso)?,
+            | Shape::Function(_)
+            | Shape::Custom(_) => robust_node(n, iso)?,
             Shape::Mandelbulb { .. } | Shape::Julia { .. } => TNode::Fractal(l.clone()),
             _ => TNode::Shape(l.clone()),
         },

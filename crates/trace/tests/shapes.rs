@@ -366,8 +366,19 @@ fn normals_match_central_differences_and_spawned_rays_do_not_rehit() {
                         f.value(p + DVec3::Z * h) - f.value(p - DVec3::Z * h),
                     ) / (2.0 * h)
                 };
-                // Edges of boxes and caps have no normal: two steps disagree.
-                if (g.normalize() - g2.normalize()).length() < 1e-3 {
+                let g0 = {
+                    let h = 1e-7;
+                    DVec3::new(
+                        f.value(p + DVec3::X * h) - f.value(p - DVec3::X * h),
+                        f.value(p + DVec3::Y * h) - f.value(p - DVec3::Y * h),
+                        f.value(p + DVec3::Z * h) - f.value(p - DVec3::Z * h),
+                    ) / (2.0 * h)
+                };
+                // Edges of boxes and caps have no normal: the steps disagree
+                // (three steps, so that a kink within 1e-6 shows too).
+                let smooth = (g.normalize() - g2.normalize()).length() < 1e-3
+                    && (g.normalize() - g0.normalize()).length() < 1e-3;
+                if smooth {
                     let want = -g.normalize();
                     assert!(
                         (hit.normal - want).length() < 1e-4,
