@@ -352,28 +352,15 @@ fn normals_match_central_differences_and_spawned_rays_do_not_rehit() {
                     continue;
                 };
                 let p = ray.at(hit.t);
-                let h = 1e-6;
-                let g = DVec3::new(
-                    f.value(p + DVec3::X * h) - f.value(p - DVec3::X * h),
-                    f.value(p + DVec3::Y * h) - f.value(p - DVec3::Y * h),
-                    f.value(p + DVec3::Z * h) - f.value(p - DVec3::Z * h),
-                ) / (2.0 * h);
-                let g2 = {
-                    let h = 1e-4;
+                // Central differences of the field at step h.
+                let fd = |h: f64| {
                     DVec3::new(
                         f.value(p + DVec3::X * h) - f.value(p - DVec3::X * h),
                         f.value(p + DVec3::Y * h) - f.value(p - DVec3::Y * h),
                         f.value(p + DVec3::Z * h) - f.value(p - DVec3::Z * h),
                     ) / (2.0 * h)
                 };
-                let g0 = {
-                    let h = 1e-7;
-                    DVec3::new(
-                        f.value(p + DVec3::X * h) - f.value(p - DVec3::X * h),
-                        f.value(p + DVec3::Y * h) - f.value(p - DVec3::Y * h),
-                        f.value(p + DVec3::Z * h) - f.value(p - DVec3::Z * h),
-                    ) / (2.0 * h)
-                };
+                let (g0, g, g2) = (fd(1e-7), fd(1e-6), fd(1e-4));
                 // Edges of boxes and caps have no normal: the steps disagree
                 // (three steps, so that a kink within 1e-6 shows too).
                 let smooth = (g.normalize() - g2.normalize()).length() < 1e-3
