@@ -100,7 +100,7 @@ impl Interval {
         self.lo <= 0.0 && self.hi >= 0.0
     }
 
-    /// A NaN bound (from `0 · ∞`, `∞ − ∞`) becomes [`ANY`]: a bound must
+    /// A NaN bound (from `0 · ∞`, `∞ − ∞`) becomes [`Interval::ANY`]: a bound must
     /// hold every value, and NaN says nothing.
     #[inline]
     fn sane(self) -> Interval {
@@ -116,7 +116,7 @@ impl Interval {
         Interval::new(widen_down(lo), widen_up(hi)).sane()
     }
 
-    /// `a + b`, with `∞ − ∞` giving [`ANY`].
+    /// `a + b`, with `∞ − ∞` giving [`Interval::ANY`].
     #[inline]
     pub fn sum(self, o: Interval) -> Interval {
         (self + o).sane()
@@ -226,7 +226,7 @@ impl Interval {
         )
     }
 
-    /// `tan x`: [`ANY`] across a pole.
+    /// `tan x`: [`Interval::ANY`] across a pole.
     pub fn tan(self) -> Interval {
         use std::f64::consts::PI;
         if !self.lo.is_finite() || !self.hi.is_finite() || self.hi - self.lo >= PI {
@@ -355,7 +355,7 @@ impl std::ops::Sub for Interval {
 
 impl std::ops::Mul for Interval {
     type Output = Interval;
-    /// The corners' extremes; `0 · ∞` makes [`ANY`].
+    /// The corners' extremes; `0 · ∞` makes [`Interval::ANY`].
     #[inline]
     fn mul(self, o: Interval) -> Interval {
         let p = [
@@ -375,7 +375,7 @@ impl std::ops::Mul for Interval {
 
 impl std::ops::Div for Interval {
     type Output = Interval;
-    /// [`ANY`] where the divisor may be 0.
+    /// [`Interval::ANY`] where the divisor may be 0.
     #[inline]
     fn div(self, o: Interval) -> Interval {
         if o.has_zero() {
