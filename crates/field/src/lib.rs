@@ -23,6 +23,7 @@ mod bvh;
 pub use bvh::{outlier_limit, BVH_MIN_ITEMS};
 mod compile;
 mod custom;
+mod distance;
 mod eval;
 mod fractal;
 mod function;
