@@ -54,6 +54,16 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
             "expected a direction not parallel to the view direction",
         ));
     }
+    if let Some(a) = c.aspect {
+        // A ratio beyond this makes rays whose directions underflow
+        // (a .pov `right` of length 1e-320, say).
+        if !(a.is_finite() && (1e-6..=1e6).contains(&a)) {
+            return Err(bad(
+                "camera.aspect",
+                format!("expected a width : height ratio in [1e-6, 1e6], got {a}"),
+            ));
+        }
+    }
     if !(c.fov.is_finite() && c.fov > 0.0 && c.fov < 180.0) {
         return Err(bad(
             "camera.fov",

@@ -386,3 +386,15 @@ fn deep_nesting_is_a_located_error() {
         );
     }
 }
+
+/// A `right` so short that the view's width underflows is refused at the
+/// camera (a fuzzer's find: the rays' directions came out NaN).
+#[test]
+fn a_degenerate_view_is_refused_at_the_camera() {
+    let text = "#version 3.7;\ncamera { location <0, 0, -5> look_at <0, 0, 0> right -x*1.3e-320 }\nsphere { 0, 1 }\n";
+    let e = parse(text, Format::Pov, "t.pov").unwrap_err().to_string();
+    assert!(
+        e.starts_with("t.pov:2:1: camera.aspect: expected a width : height ratio"),
+        "{e}"
+    );
+}
