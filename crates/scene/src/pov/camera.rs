@@ -107,8 +107,10 @@ impl CameraSpec {
         let right = self.right.unwrap_or(DVec3::new(4.0 / 3.0, 0.0, 0.0));
         let up = self.up.unwrap_or(DVec3::Y);
         let direction = self.direction.unwrap_or(DVec3::Z);
-        // POV-Ray: left-handed unless right points against up × direction.
-        let left_handed = up.cross(direction).dot(right) >= 0.0;
+        // POV-Ray: left-handed only where right points along up × direction;
+        // where that is 0 (an `up` along the default direction, as a camera
+        // looking down with `up z` has), POV-Ray turns right round.
+        let left_handed = up.cross(direction).dot(right) > 0.0;
         let fov = match self.angle {
             Some(a) => a,
             None => {
