@@ -112,7 +112,7 @@ fn shape_galleries_render_and_mesh() {
     // so pinned. The feature fans add triangles, never change topology.
     gallery("shapes", 5184, (19126, 22790, 8, -4));
     gallery("superquadrics", 1398, (9604, 11786, 15, 26));
-    gallery("fractals", 3137, (716, 918, 4, 8));
+    gallery("fractals", 3291, (880, 1132, 5, 10));
     gallery("villarceau", 2182, (2472, 3852, 135, 268));
 }
 

@@ -161,6 +161,15 @@ fn pov_prisms_match_povray() {
     check_pov("prisms");
 }
 
+/// Julia fractals of the three kinds POV-Ray draws the same way
+/// (quaternion q² + c off the k = 0 slice, quaternion q³ + c, hypercomplex
+/// q² + c), traced through their interval bounds: POV-Ray 3.7's picture at
+/// 240x180.
+#[test]
+fn pov_julia_fractals_match_povray() {
+    check_pov("julia");
+}
+
 /// Every construct of the subset in one scene: a left-handed camera,
 /// declared values, textures, pigments, finishes and objects, all the
 /// shapes, CSG with inverse, merge, matrix / rotate / scale / translate,

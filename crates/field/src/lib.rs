@@ -61,7 +61,7 @@ pub use function::{
 };
 pub use grid::Grid;
 pub use interval::Interval;
-pub use leaf::{MeshError, MeshHit, MeshSource, TriangleMesh};
+pub use leaf::{Algebra, JuliaFractal, JuliaMap, MeshError, MeshHit, MeshSource, TriangleMesh};
 pub use line::QuadraticPiece;
 pub use local::{BlockField, CellField, Cells};
 pub use potential::{Potential, ALL_POTENTIALS, GAUSSIAN_CUT, INVERSE_SQUARE_Q_MIN};

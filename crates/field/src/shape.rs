@@ -17,7 +17,9 @@ use crate::superquadric::{
     ratio_ellipsoid, super_gauge, super_hyperboloid, super_hyperboloid_bound, super_toroid,
     super_toroid_bound, widened,
 };
-use crate::{Aabb, CustomLeaf, Function, Interval, Quadric, Term, TriangleMesh};
+use crate::{
+    Aabb, CustomLeaf, Function, Interval, JuliaFractal, Leaf, Quadric, Term, TriangleMesh,
+};
 use glam::{DVec2, DVec3};
 
 /// An analytic solid.
@@ -147,6 +149,9 @@ pub enum Shape {
     /// A triangle mesh: a closed one as a solid, an open one as a shell
     /// (see [`TriangleMesh`]).
     Mesh(TriangleMesh),
+    /// POV-Ray's `julia_fractal`: the points whose orbit passes its first
+    /// n escape tests (see [`JuliaFractal`]).
+    JuliaFractal(JuliaFractal),
     /// A library user's own leaf (see [`crate::Leaf`]); code, not data, so
     /// scene files cannot hold it.
     #[cfg_attr(feature = "serde", serde(skip))]
@@ -175,7 +180,7 @@ pub struct ShapeLeaf {
 }
 
 /// All shape kinds, for reports and coverage tests.
-pub const SHAPE_KINDS: [&str; 17] = [
+pub const SHAPE_KINDS: [&str; 18] = [
     "sphere",
     "box",
     "cylinder",
@@ -192,6 +197,7 @@ pub const SHAPE_KINDS: [&str; 17] = [
     "polynomial",
     "function",
     "mesh",
+    "julia_fractal",
     "custom",
 ];
 
@@ -215,6 +221,7 @@ impl Shape {
             Shape::Polynomial { .. } => "polynomial",
             Shape::Function(_) => "function",
             Shape::Mesh(_) => "mesh",
+            Shape::JuliaFractal(_) => "julia_fractal",
             Shape::Custom(_) => "custom",
         }
     }
@@ -250,6 +257,7 @@ impl Shape {
             | Shape::SuperHyperboloid { clip, .. } => clip.unwrap_or(Aabb::INFINITE),
             Shape::Function(ref f) => f.clip().unwrap_or(Aabb::INFINITE),
             Shape::Mesh(ref m) => m.bounds(),
+            Shape::JuliaFractal(ref j) => j.bounds(),
             Shape::Custom(ref c) => c.bounds(),
         }
     }
@@ -311,6 +319,7 @@ impl Shape {
             Shape::Polynomial { ref terms, clip } => clipped(poly_value(terms, x), clip, x),
             Shape::Function(ref f) => clipped(tape(f).value(x), f.clip(), x),
             Shape::Mesh(ref m) => m.distance(x),
+            Shape::JuliaFractal(ref j) => j.value(x),
             Shape::Custom(ref c) => c.value(x),
         }
     }
@@ -343,6 +352,7 @@ impl Shape {
                 clipped_gradient(v, g, f.clip(), x)
             }
             Shape::Mesh(ref m) => m.gradient(x),
+            Shape::JuliaFractal(ref j) => j.gradient(x),
             Shape::Custom(ref c) => c.gradient(x),
             Shape::Torus { major, .. } => {
                 let r = DVec2::new(x.x, x.z).length();
@@ -423,6 +433,9 @@ impl Shape {
         if let Shape::Custom(c) = self {
             return c.bound(b);
         }
+        if let Shape::JuliaFractal(j) = self {
+            return j.bound(b);
+        }
         if let Shape::Plane { normal, offset } = *self {
             let n = normal / normal.length();
             let c = b.center();
@@ -487,6 +500,10 @@ impl ShapeLeaf {
             }
             Shape::Custom(c) => {
                 let (v, s) = c.bound_slope(b, dir)?;
+                (v, s, None)
+            }
+            Shape::JuliaFractal(j) => {
+                let (v, s) = j.bound_slope(b, dir)?;
                 (v, s, None)
             }
             // A distance: 1-Lipschitz.
@@ -644,6 +661,7 @@ mod tests {
                     .with_clip(Some(Aabb::cube(DVec3::ZERO, 1.0)))
             }),
             Shape::Mesh(crate::leaf::tests::sphere(10)),
+            Shape::JuliaFractal(JuliaFractal::new([-0.083, 0.0, -0.83, -0.025], 8)),
             Shape::Custom(CustomLeaf::new(crate::custom::tests::Capsule {
                 a: DVec3::new(-0.8, 0.1, 0.0),
                 b: DVec3::new(0.7, -0.3, 0.4),

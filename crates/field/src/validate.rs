@@ -280,6 +280,10 @@ fn validate_shape(s: &Shape, path: &str) -> Result<(), ModelError> {
             clip_box(path, clip)
         }
         Shape::Mesh(ref m) => m.check().map_err(|e| err(path, e.field, e.message)),
+        Shape::JuliaFractal(ref j) => match j.parameter_error() {
+            Some((field, message)) => Err(err(path, field, message)),
+            None => Ok(()),
+        },
         Shape::Custom(ref c) => {
             let b = c.bounds();
             if b.min.is_nan() || b.max.is_nan() {

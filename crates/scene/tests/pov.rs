@@ -247,6 +247,29 @@ fn unsupported_constructs_are_named() {
             "the object `sor` is not in the supported POV-Ray subset".into()
         )
     );
+    // POV-Ray's hypercomplex functions beyond sqr, where they are written.
+    assert_eq!(
+        err("julia_fractal { <0.1, 0.2, 0.3, 0.4> hypercomplex exp max_iteration 5 }"),
+        (
+            3,
+            51,
+            "the julia_fractal map `exp` is not in the supported subset: expected sqr or cube"
+                .into()
+        )
+    );
+    assert_eq!(
+        err("julia_fractal { <0.1, 0.2, 0.3, 0.4> hypercomplex cube }"),
+        (
+            3,
+            51,
+            "julia_fractal map: the cube map is for quaternions only".into()
+        )
+    );
+    assert_eq!(
+        err("julia_fractal { <0.1, 0.2, 0.3, 0.4> slice <1, 0, 0, 0>, 0 }").2,
+        "julia_fractal slice: the slice's normal [1.0, 0.0, 0.0, 0.0] has no k component: the slice is solved for k"
+    );
+
     // Sub-prisms whose outlines cross have no nesting to fill.
     assert_eq!(
         err("prism { 0, 1, 10, <0, 0>, <2, 0>, <2, 2>, <0, 2>, <0, 0>, <1, 1>, <3, 1>, <3, 3>, <1, 3>, <1, 1> }"),

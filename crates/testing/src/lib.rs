@@ -8,8 +8,9 @@ pub mod browser;
 pub mod tools;
 
 use blobtree_field::{
-    Aabb, BlobTree, CustomLeaf, Function, Interval, Leaf, Node, Potential, Primitive, Quadric,
-    Shape, ShapeLeaf, Skeleton, Term, Transform, TriangleMesh, Warp, ALL_POTENTIALS, SHAPE_KINDS,
+    Aabb, Algebra, BlobTree, CustomLeaf, Function, Interval, JuliaFractal, JuliaMap, Leaf, Node,
+    Potential, Primitive, Quadric, Shape, ShapeLeaf, Skeleton, Term, Transform, TriangleMesh, Warp,
+    ALL_POTENTIALS, SHAPE_KINDS,
 };
 use glam::DVec3;
 use std::sync::Arc;
@@ -343,6 +344,23 @@ pub fn shape(kind: &str, r: &mut Rng) -> Shape {
             DVec3::new(r.range(0.4, 1.0), r.range(0.4, 1.0), r.range(0.4, 1.0)),
             4 + (r.next_u64() % 10) as u32,
         )),
+        "julia_fractal" => {
+            let mut j = JuliaFractal::new(
+                [
+                    r.range(-0.3, 0.1),
+                    r.range(-0.6, 0.6),
+                    r.range(-0.8, 0.0),
+                    r.range(-0.2, 0.2),
+                ],
+                6 + (r.next_u64() % 4) as u32,
+            );
+            if r.unit() < 0.3 {
+                j.map = JuliaMap::Cube;
+            } else if r.unit() < 0.4 {
+                j.algebra = Algebra::Hypercomplex;
+            }
+            Shape::JuliaFractal(j)
+        }
         "custom" => Shape::Custom(CustomLeaf::new(RoundedBox {
             half: DVec3::new(r.range(0.3, 0.9), r.range(0.3, 0.9), r.range(0.3, 0.9)),
             radius: r.range(0.05, 0.3),

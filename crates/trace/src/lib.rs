@@ -14,6 +14,7 @@
 
 mod bounded;
 mod camera;
+mod cells;
 mod exact;
 mod fractal;
 pub mod intervals;

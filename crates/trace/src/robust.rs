@@ -9,6 +9,7 @@
 //! bound is needed, and a feature thinner than a piece is still caught
 //! because its bounds straddle iso and zero.
 
+use crate::cells::{Cells, Class};
 use crate::intervals::{End, Span, Spans};
 use crate::roots::regula_falsi;
 use blobtree_field::Ray;
@@ -55,6 +56,7 @@ pub(crate) fn walk_region(field: &Field) -> Aabb {
 pub(crate) fn spans(
     field: &Field,
     region: &Aabb,
+    cells: Option<&Cells>,
     ray: &Ray,
     t0: f64,
     t1: f64,
@@ -123,6 +125,18 @@ pub(crate) fn spans(
         .max((t1 - t0) / MAX_PIECES);
     let grow = if support.is_finite() { 1.0 } else { 2.0 };
     let mut a = t0;
+    if let Some(cells) = cells {
+        // Settled cells set the state at once; only surface cells walk.
+        cells.walk(ray, t0, t1, |k, a, b| {
+            match k {
+                Class::Inside => w.set(field, true, a),
+                Class::Outside => w.set(field, false, a),
+                Class::Surface => w.piece(field, a, b, [None, None]),
+            }
+            !w.done
+        });
+        a = t1;
+    }
     while a < t1 && !w.done {
         let b = if step.is_finite() && step > 0.0 && a + step < t1 {
             a + step

@@ -22,6 +22,7 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64) -> Option<Spa
     | Shape::Mandelbulb { .. }
     | Shape::Julia { .. }
     | Shape::Function(_)
+    | Shape::JuliaFractal(_)
     | Shape::Custom(_) = s
     {
         return None;

@@ -3,6 +3,7 @@
 //! transforms that move the ray (shared subtrees stay shared: instancing).
 
 use crate::bounded::MAX_GROUPS;
+use crate::cells::Cells;
 use crate::exact::{ExactBlend, PolyPrim, Scratch};
 use crate::intervals::{self, Span, Spans};
 use crate::robust;
@@ -16,7 +17,7 @@ use std::sync::Arc;
 
 enum TNode {
     Exact(ExactBlend),
-    Robust(Field, Aabb),
+    Robust(Field, Aabb, Option<Cells>),
     Shape(ShapeLeaf),
     Fractal(ShapeLeaf),
     Union(Vec<TNode>, Option<Tlas>),
@@ -281,6 +282,7 @@ fn build(
             | Shape::SuperHyperboloid { .. }
             | Shape::RatioEllipsoid { .. }
             | Shape::Function(_)
+            | Shape::JuliaFractal(_)
             | Shape::Custom(_) => robust_node(n, iso)?,
             Shape::Mandelbulb { .. } | Shape::Julia { .. } => TNode::Fractal(l.clone()),
             _ => TNode::Shape(l.clone()),
@@ -362,13 +364,14 @@ fn robust_node(n: &Node, iso: f64) -> Result<TNode, CompileError> {
         iso,
     })?;
     let region = robust::walk_region(&field);
-    Ok(TNode::Robust(field, region))
+    let cells = Cells::build(&field, &region);
+    Ok(TNode::Robust(field, region, cells))
 }
 
 fn support(n: &TNode) -> Aabb {
     match n {
         TNode::Exact(e) => e.support,
-        TNode::Robust(f, _) => f.support(),
+        TNode::Robust(f, ..) => f.support(),
         TNode::Shape(l) | TNode::Fractal(l) => l.support(),
         // Inside everywhere outside its child.
         TNode::Complement(_) => Aabb::INFINITE,
@@ -400,7 +403,9 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
                 v
             }
         },
-        TNode::Robust(f, region) => robust::spans(f, region, ray, t0, t1, first),
+        TNode::Robust(f, region, cells) => {
+            robust::spans(f, region, cells.as_ref(), ray, t0, t1, first)
+        }
         TNode::Shape(l) => crate::shapes::spans(l, ray, t0, t1).unwrap_or_default(),
         TNode::Fractal(l) => crate::fractal::spans(l, ray, t0, t1, first),
         TNode::Complement(c) => {

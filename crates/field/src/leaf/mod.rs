@@ -2,8 +2,10 @@
 //! moving to: a leaf's geometry, its value, bounds and ray hits in one
 //! place, and one line in [`crate::Shape`] to register it.
 
+mod julia;
 mod mesh;
 
+pub use julia::{Algebra, JuliaFractal, JuliaMap};
 pub use mesh::{MeshError, MeshHit, MeshSource, TriangleMesh};
 
 #[cfg(test)]

@@ -29,6 +29,7 @@ mod directive;
 mod expr;
 mod functions;
 mod isosurface;
+mod julia;
 mod lathe;
 mod lexer;
 mod mesh;

@@ -4,6 +4,7 @@
 use super::blob::blob;
 use super::cursor::{Cursor, Result};
 use super::isosurface::isosurface;
+use super::julia::julia_fractal;
 use super::lathe::lathe;
 use super::lexer::{Pos, Tok};
 use super::mesh::{mesh, mesh2, polygon, triangle};
@@ -36,6 +37,7 @@ pub(crate) fn is_object(w: &str) -> bool {
             | "mesh2"
             | "prism"
             | "lathe"
+            | "julia_fractal"
             | "union"
             | "merge"
             | "intersection"
@@ -53,7 +55,6 @@ pub(crate) fn is_unsupported_object(w: &str) -> bool {
             | "text"
             | "bicubic_patch"
             | "height_field"
-            | "julia_fractal"
             | "parametric"
             | "sphere_sweep"
             | "ovus"
@@ -111,6 +112,7 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
         "mesh2" => mesh2(c, &mut mods, pos)?,
         "prism" => prism(c, pos)?,
         "lathe" => lathe(c, pos)?,
+        "julia_fractal" => julia_fractal(c, &mut mods, pos)?,
         "union" | "merge" | "intersection" | "difference" => {
             let mut children = Vec::new();
             loop {
@@ -202,7 +204,10 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
             leaf
         }
     };
-    if !matches!(kind, "blob" | "isosurface" | "mesh" | "mesh2") {
+    if !matches!(
+        kind,
+        "blob" | "isosurface" | "mesh" | "mesh2" | "julia_fractal"
+    ) {
         while !c.is_punct('}') {
             if matches!(
                 kind,

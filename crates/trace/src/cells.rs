@@ -1,0 +1,283 @@
+//! A robust field's space sorted once, before any ray: a grid over its
+//! walk region whose cells are surely outside, surely inside, or may hold
+//! surface, by the field's own interval bounds. Without it every ray
+//! splits the same big pieces again until their bounds settle (for a
+//! julia fractal most bound evaluations were spent there); with it a ray
+//! steps through the grid and walks only the cells that may hold surface.
+//!
+//! The cells are classified coarse to fine, an octree over the grid: a
+//! block whose bound settles fills all its cells at once, so only the
+//! blocks along the surface are split. The build stops refining when the
+//! next level would cost more than [`BUDGET`] bounds, so a field that is
+//! surface everywhere (a dense gyroid) keeps a coarse grid, not a slow
+//! start.
+
+use blobtree_field::{Aabb, Field, Ray};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// The finest grid: cells per axis.
+const MAX_CELLS: usize = 64;
+/// The most bounds spent refining one level.
+const BUDGET: usize = 300_000;
+/// Fields with at least this many primitives keep the plain walk: their
+/// bounds cost more, and the walk prunes them per piece instead.
+pub(crate) const MAX_PRIMITIVES: usize = 16;
+
+/// What a cell holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Class {
+    Outside,
+    Inside,
+    /// The bound straddles iso: the surface may pass here.
+    Surface,
+}
+
+/// A uniform grid of classified cells over a box.
+#[derive(Clone, Debug)]
+pub(crate) struct Cells {
+    bounds: Aabb,
+    /// Cells per axis (a power of 2).
+    n: usize,
+    class: Vec<Class>,
+}
+
+impl Cells {
+    /// The grid for `field` over `region`, or `None` where none helps (an
+    /// unbounded or empty region, a big field).
+    pub(crate) fn build(field: &Field, region: &Aabb) -> Option<Cells> {
+        if !region.is_finite()
+            || region.is_empty()
+            || field.primitive_count() >= MAX_PRIMITIVES
+            || region.size().min_element() <= 0.0
+        {
+            return None;
+        }
+        let iso = field.iso();
+        // Blocks still open at the current level, as (corner, size) in
+        // cells of the finest grid.
+        let n = MAX_CELLS;
+        let mut class = vec![Class::Surface; n * n * n];
+        let mut open: Vec<[usize; 3]> = vec![[0, 0, 0]];
+        let mut size = n;
+        let cell = region.size() / n as f64;
+        let block_box = |c: [usize; 3], s: usize| {
+            let lo = region.min + DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64) * cell;
+            let b = Aabb::new(lo, lo + cell * s as f64);
+            // Grown for the rays' own rounding at the cell walls.
+            b.expand(1e-7 * cell.max_element() + 1e-12 * (1.0 + lo.abs().max_element()))
+        };
+        let mut finest = n;
+        while !open.is_empty() {
+            // Classify the open blocks at this size.
+            let classes: Vec<Class> = open
+                .par_iter()
+                .map(|&c| {
+                    let v = field.bound(&block_box(c, size));
+                    if v.lo > iso {
+                        Class::Inside
+                    } else if v.hi <= iso {
+                        Class::Outside
+                    } else {
+                        Class::Surface
+                    }
+                })
+                .collect();
+            let mut next = Vec::new();
+            for (&c, &k) in open.iter().zip(&classes) {
+                if k != Class::Surface {
+                    fill(&mut class, n, c, size, k);
+                } else if size > 1 {
+                    let h = size / 2;
+                    for i in 0..8 {
+                        next.push([
+                            c[0] + h * (i & 1),
+                            c[1] + h * ((i >> 1) & 1),
+                            c[2] + h * (i >> 2),
+                        ]);
+                    }
+                }
+            }
+            if size == 1 || next.len() > BUDGET {
+                finest = size;
+                break;
+            }
+            size /= 2;
+            open = next;
+        }
+        // Coarser than the grid where the budget stopped it: keep the grid
+        // at that size (its cells are whole blocks).
+        let m = n / finest;
+        let class = if m == n {
+            class
+        } else {
+            let mut c = vec![Class::Surface; m * m * m];
+            for z in 0..m {
+                for y in 0..m {
+                    for x in 0..m {
+                        c[(z * m + y) * m + x] =
+                            class[((z * finest) * n + y * finest) * n + x * finest];
+                    }
+                }
+            }
+            c
+        };
+        // A grid with surface everywhere sorts nothing.
+        if class.iter().all(|&k| k == Class::Surface) {
+            return None;
+        }
+        Some(Cells {
+            bounds: *region,
+            n: m,
+            class,
+        })
+    }
+
+    /// Calls `f(class, a, b)` for the runs of cells of one class along the
+    /// ray within `[t0, t1]`, in order (3-D DDA, Amanatides & Woo).
+    pub(crate) fn walk(
+        &self,
+        ray: &Ray,
+        t0: f64,
+        t1: f64,
+        mut f: impl FnMut(Class, f64, f64) -> bool,
+    ) {
+        let Some((t0, t1)) = self.bounds.clip_ray(ray, t0, t1) else {
+            return;
+        };
+        let n = self.n as i64;
+        let cell = self.bounds.size() / self.n as f64;
+        let start = ray.at(t0);
+        let rel = (start - self.bounds.min) / cell;
+        let mut idx = [0i64; 3];
+        let mut step = [0i64; 3];
+        let mut t_max = [f64::INFINITY; 3];
+        let mut t_delta = [f64::INFINITY; 3];
+        let d = ray.dir.to_array();
+        for k in 0..3 {
+            idx[k] = (rel[k].floor() as i64).clamp(0, n - 1);
+            if d[k] > 0.0 {
+                step[k] = 1;
+                let wall = self.bounds.min[k] + (idx[k] + 1) as f64 * cell[k];
+                t_max[k] = (wall - ray.origin[k]) / d[k];
+                t_delta[k] = cell[k] / d[k];
+            } else if d[k] < 0.0 {
+                step[k] = -1;
+                let wall = self.bounds.min[k] + idx[k] as f64 * cell[k];
+                t_max[k] = (wall - ray.origin[k]) / d[k];
+                t_delta[k] = -cell[k] / d[k];
+            }
+        }
+        let mut a = t0;
+        let mut run: Option<(Class, f64)> = None;
+        loop {
+            let i = ((idx[2] * n + idx[1]) * n + idx[0]) as usize;
+            let k = self.class[i];
+            let axis = if t_max[0] <= t_max[1] && t_max[0] <= t_max[2] {
+                0
+            } else if t_max[1] <= t_max[2] {
+                1
+            } else {
+                2
+            };
+            let b = t_max[axis].min(t1).max(a);
+            match run {
+                Some((c, _)) if c == k && k != Class::Surface => {}
+                Some((c, s)) => {
+                    if !f(c, s, a) {
+                        return;
+                    }
+                    run = Some((k, a));
+                }
+                None => run = Some((k, a)),
+            }
+            a = b;
+            if b >= t1 {
+                break;
+            }
+            idx[axis] += step[axis];
+            if idx[axis] < 0 || idx[axis] >= n {
+                break;
+            }
+            t_max[axis] += t_delta[axis];
+        }
+        if let Some((c, s)) = run {
+            f(c, s, t1);
+        }
+    }
+}
+
+/// Sets the cells of the block at `c` of `s` cells a side to `k`.
+fn fill(class: &mut [Class], n: usize, c: [usize; 3], s: usize, k: Class) {
+    for z in c[2]..c[2] + s {
+        for y in c[1]..c[1] + s {
+            let row = (z * n + y) * n;
+            class[row + c[0]..row + c[0] + s].fill(k);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use blobtree_field::{BlobTree, Node, Shape, ShapeLeaf};
+
+    fn ball() -> Field {
+        Field::compile(&BlobTree {
+            root: Node::Shape(ShapeLeaf {
+                shape: Shape::Superellipsoid { e: 0.5, n: 0.5 },
+                material: None,
+            }),
+            iso: 0.5,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn cells_agree_with_the_field_where_settled() {
+        let f = ball();
+        let region = Aabb::cube(DVec3::ZERO, 1.0);
+        let cells = Cells::build(&f, &region).unwrap();
+        let m = cells.n;
+        assert!(m >= 32, "grid of {m}");
+        let cell = region.size() / m as f64;
+        let mut surface = 0;
+        for (i, &k) in cells.class.iter().enumerate() {
+            let (x, y, z) = (i % m, (i / m) % m, i / (m * m));
+            let c = region.min + (DVec3::new(x as f64, y as f64, z as f64) + 0.5) * cell;
+            let inside = f.value(c) > f.iso();
+            match k {
+                Class::Inside => assert!(inside),
+                Class::Outside => assert!(!inside),
+                Class::Surface => surface += 1,
+            }
+        }
+        assert!(surface < m * m * m / 4, "{surface} surface cells");
+    }
+
+    #[test]
+    fn the_walk_covers_the_ray_in_order() {
+        let f = ball();
+        let region = Aabb::cube(DVec3::ZERO, 1.0);
+        let cells = Cells::build(&f, &region).unwrap();
+        for (o, d) in [
+            (DVec3::new(-3.0, 0.1, 0.2), DVec3::X),
+            (DVec3::new(2.0, 2.5, -1.5), DVec3::new(-1.0, -1.2, 0.7)),
+            (DVec3::new(0.3, -4.0, 0.0), DVec3::Y * 2.0),
+            (DVec3::ZERO, DVec3::new(0.0, 0.0, -1.0)),
+        ] {
+            let ray = Ray { origin: o, dir: d };
+            let (a0, b0) = region.clip_ray(&ray, 0.0, 100.0).unwrap();
+            let mut t = a0;
+            let mut saw_inside = false;
+            cells.walk(&ray, 0.0, 100.0, |k, a, b| {
+                assert!((a - t).abs() < 1e-12 && b >= a, "{a} after {t}");
+                t = b;
+                saw_inside |= k == Class::Inside;
+                true
+            });
+            assert!((t - b0).abs() < 1e-12, "ended at {t}, not {b0}");
+            assert!(saw_inside);
+        }
+    }
+}
