@@ -170,6 +170,25 @@ fn pov_julia_fractals_match_povray() {
     check_pov("julia");
 }
 
+/// Surfaces of revolution (a capped sor, an open one) and a bicubic patch,
+/// as mesh leaves with the surfaces' own normals.
+#[test]
+fn pov_sors_and_patches_match_povray() {
+    check_pov("sweeps");
+}
+
+/// TrueType text in two of POV-Ray's fonts, laid out and kerned as POV-Ray
+/// lays it out, and centred through min_extent/max_extent. The fonts come
+/// from povray-includes, so the scene lives apart from data/pov.
+#[test]
+fn pov_text_matches_povray() {
+    let font = Path::new("/usr/share/povray-3.7/include/timrom.ttf");
+    if !blobtree_testing::tools::file(font, "POV-Ray's fonts", "povray-includes") {
+        return;
+    }
+    check_file("data/pov/text/text.pov", "text");
+}
+
 /// Every construct of the subset in one scene: a left-handed camera,
 /// declared values, textures, pigments, finishes and objects, all the
 /// shapes, CSG with inverse, merge, matrix / rotate / scale / translate,

@@ -237,14 +237,56 @@ fn a_lathe_turns_its_profile_about_y() {
     assert!(g.value(glam::DVec3::new(1.1, 0.0, 0.0)) < g.iso());
 }
 
+/// The julia fractal keeps POV-Ray's parameters; sor and bicubic_patch
+/// become mesh leaves: a capped sor is a solid, an open one and a patch
+/// are surfaces.
+#[test]
+fn julia_fractals_sors_and_patches() {
+    let s = ok("julia_fractal { <-0.083, 0.0, -0.83, -0.025> quaternion cube max_iteration 7 precision 50 slice <0, 0, 0.5, 1>, 0.2 }");
+    let Node::Shape(l) = first_leaf(&s.tree) else {
+        panic!()
+    };
+    let Shape::JuliaFractal(j) = &l.shape else {
+        panic!("{:?}", l.shape)
+    };
+    assert_eq!(j.iterations, 7);
+    assert_eq!(j.map, blobtree_field::JuliaMap::Cube);
+    assert_eq!((j.slice, j.distance), ([0.0, 0.0, 0.5, 1.0], 0.2));
+    let solid = |body: &str| {
+        let s = ok(body);
+        let Node::Shape(l) = first_leaf(&s.tree) else {
+            panic!()
+        };
+        let Shape::Mesh(m) = &l.shape else {
+            panic!("{:?}", l.shape)
+        };
+        m.shell()
+    };
+    assert_eq!(solid("sor { 4, <0, 0>, <1, 0>, <1, 1>, <0, 2> }"), None);
+    assert!(solid("sor { 4, <0, 0>, <1, 0>, <1, 1>, <0, 2> open }").is_some());
+    let patch = "bicubic_patch { type 1 u_steps 3 v_steps 3 <0,0,0> <1,0,1> <2,0,1> <3,0,0> <0,1,0> <1,1,1> <2,1,1> <3,1,0> <0,2,0> <1,2,1> <2,2,1> <3,2,0> <0,3,0> <1,3,1> <2,3,1> <3,3,0> }";
+    assert!(solid(patch).is_some());
+}
+
+/// The first leaf under the importer's root transforms.
+fn first_leaf(n: &Node) -> &Node {
+    match n {
+        Node::Transform { child, .. } => first_leaf(child),
+        Node::Union { children } | Node::Blend { children } if children.len() == 1 => {
+            first_leaf(&children[0])
+        }
+        n => n,
+    }
+}
+
 #[test]
 fn unsupported_constructs_are_named() {
     assert_eq!(
-        err("sor { 4, <0, 0>, <1, 0>, <1, 1>, <0, 1> }"),
+        err("sphere_sweep { linear_spline 2, <0, 0, 0>, 1, <1, 0, 0>, 1 }"),
         (
             3,
             1,
-            "the object `sor` is not in the supported POV-Ray subset".into()
+            "the object `sphere_sweep` is not in the supported POV-Ray subset".into()
         )
     );
     // POV-Ray's hypercomplex functions beyond sqr, where they are written.
@@ -269,7 +311,11 @@ fn unsupported_constructs_are_named() {
         err("julia_fractal { <0.1, 0.2, 0.3, 0.4> slice <1, 0, 0, 0>, 0 }").2,
         "julia_fractal slice: the slice's normal [1.0, 0.0, 0.0, 0.0] has no k component: the slice is solved for k"
     );
-
+    // A sor's points rise in y (the first two may share one).
+    assert_eq!(
+        err("sor { 5, <0, 0>, <1, 0>, <1, 1>, <1, 0.5>, <0, 2> }").2,
+        "a sor's points must rise in y: point 4 (y = 0.5) is not above point 3 (y = 1)"
+    );
     // Sub-prisms whose outlines cross have no nesting to fill.
     assert_eq!(
         err("prism { 0, 1, 10, <0, 0>, <2, 0>, <2, 2>, <0, 2>, <0, 0>, <1, 1>, <3, 1>, <3, 3>, <1, 3>, <1, 1> }"),

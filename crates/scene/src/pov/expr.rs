@@ -756,6 +756,25 @@ impl Cursor {
             }
             return Ok(Val::Float(dims[k - 1] as f64));
         }
+        if name == "min_extent" || name == "max_extent" {
+            self.punct('(')?;
+            let (o, opos) = self.raw_name("a declared object's name")?;
+            let b = match self.lookup(&o) {
+                Some(Declared::Object(n)) => super::extent::extent(n),
+                _ => return self.err(opos, format!("`{o}` is not a declared object")),
+            };
+            self.punct(')')?;
+            // POV-Ray's answer for an empty or unbounded box is its huge
+            // bound, ±1e10 a side.
+            let clamp =
+                |v: glam::DVec3| v.clamp(glam::DVec3::splat(-1e10), glam::DVec3::splat(1e10));
+            let v = if name == "min_extent" {
+                clamp(b.min)
+            } else {
+                clamp(b.max)
+            };
+            return Ok(Val::Vector(v.to_array().to_vec()));
+        }
         let args = self.arguments()?;
         if name == "seed" || name == "rand" {
             return self.random(name, &args, pos);

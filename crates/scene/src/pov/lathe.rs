@@ -46,7 +46,20 @@ pub(crate) fn lathe(c: &mut Cursor, pos: Pos) -> Result<Node> {
     let profile = curve(&pts, spline);
     let (first, last) = (profile[0].p, profile[profile.len() - 1].p);
     let closed = first == last || (first.x == 0.0 && last.x == 0.0);
-    let smooth = spline != Spline::Linear;
+    turn(c, &profile, spline != Spline::Linear, closed, "lathe", pos)
+}
+
+/// The mesh leaf of a profile in the (r, y) plane turned about y in
+/// [`TURNS`] steps: a solid where `closed`, else a surface; shaded with
+/// the profile's normals where `smooth`.
+pub(crate) fn turn(
+    c: &mut Cursor,
+    profile: &[OutlinePoint],
+    smooth: bool,
+    closed: bool,
+    kind: &str,
+    pos: Pos,
+) -> Result<Node> {
     let at = |q: DVec2, k: usize| {
         let a = std::f64::consts::TAU * (k % TURNS) as f64 / TURNS as f64;
         DVec3::new(q.x * a.cos(), q.y, q.x * a.sin())
@@ -70,7 +83,7 @@ pub(crate) fn lathe(c: &mut Cursor, pos: Pos) -> Result<Node> {
             }
         }
     }
-    soup.leaf(c, "lathe", closed, pos)
+    soup.leaf(c, kind, closed, pos)
 }
 
 /// The profile's points along the curve, its end included, with the

@@ -20,6 +20,7 @@
 //! `transform`, `texture`, `camera`, `state` (the scene so far, object
 //! modifiers), `blob`, `objects`, `parser` (statements).
 
+mod bicubic;
 mod blob;
 mod camera;
 mod control;
@@ -27,6 +28,7 @@ mod cursor;
 mod declare;
 mod directive;
 mod expr;
+mod extent;
 mod functions;
 mod isosurface;
 mod julia;
@@ -38,8 +40,10 @@ mod parser;
 mod polygon;
 mod prism;
 mod runaway;
+mod sor;
 mod source;
 mod state;
+mod text;
 mod texture;
 mod transform;
 mod values;

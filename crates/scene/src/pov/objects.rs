@@ -1,6 +1,7 @@
 //! Objects: blobs, the finite shapes, CSG and declared objects, each with
 //! its modifiers.
 
+use super::bicubic::bicubic_patch;
 use super::blob::blob;
 use super::cursor::{Cursor, Result};
 use super::isosurface::isosurface;
@@ -9,7 +10,9 @@ use super::lathe::lathe;
 use super::lexer::{Pos, Tok};
 use super::mesh::{mesh, mesh2, polygon, triangle};
 use super::prism::prism;
+use super::sor::sor;
 use super::state::{finish_object, modifier, Mods};
+use super::text::text;
 use super::values::Declared;
 use blobtree_field::{BlobTree, Node, Shape, ShapeLeaf, Term, Transform, MAX_DEPTH};
 
@@ -38,6 +41,9 @@ pub(crate) fn is_object(w: &str) -> bool {
             | "prism"
             | "lathe"
             | "julia_fractal"
+            | "bicubic_patch"
+            | "sor"
+            | "text"
             | "union"
             | "merge"
             | "intersection"
@@ -51,15 +57,7 @@ pub(crate) fn is_object(w: &str) -> bool {
 pub(crate) fn is_unsupported_object(w: &str) -> bool {
     matches!(
         w,
-        "sor"
-            | "text"
-            | "bicubic_patch"
-            | "height_field"
-            | "parametric"
-            | "sphere_sweep"
-            | "ovus"
-            | "lemon"
-            | "polynomial"
+        "height_field" | "parametric" | "sphere_sweep" | "ovus" | "lemon" | "polynomial"
     )
 }
 
@@ -113,6 +111,9 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
         "prism" => prism(c, pos)?,
         "lathe" => lathe(c, pos)?,
         "julia_fractal" => julia_fractal(c, &mut mods, pos)?,
+        "bicubic_patch" => bicubic_patch(c, pos)?,
+        "sor" => sor(c, pos)?,
+        "text" => text(c, pos)?,
         "union" | "merge" | "intersection" | "difference" => {
             let mut children = Vec::new();
             loop {
@@ -211,7 +212,14 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
         while !c.is_punct('}') {
             if matches!(
                 kind,
-                "torus" | "quartic" | "cubic" | "poly" | "superellipsoid" | "prism" | "lathe"
+                "torus"
+                    | "quartic"
+                    | "cubic"
+                    | "poly"
+                    | "superellipsoid"
+                    | "prism"
+                    | "lathe"
+                    | "sor"
             ) && c.eat_ident("sturm")
             {
                 c.optional_bool()?;

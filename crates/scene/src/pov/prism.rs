@@ -72,8 +72,37 @@ pub(crate) fn prism(c: &mut Cursor, pos: Pos) -> Result<Node> {
         Ok(r) => r,
         Err(m) => return c.err(pos, m),
     };
-    let mut soup = Soup::default();
     let (lo, hi) = (h1.min(h2), h1.max(h2));
+    sweep(
+        c,
+        &rings,
+        lo,
+        hi,
+        conic,
+        open,
+        spline != Spline::Linear,
+        "prism",
+        pos,
+    )
+}
+
+/// The mesh leaf of outline rings (nested as holes and islands) swept in
+/// (x, z) from y = `lo` to `hi`, linearly or (`conic`) from the origin;
+/// capped at both ends (a solid) unless `open`; shaded with the outline's
+/// normals where `smooth`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn sweep(
+    c: &mut Cursor,
+    rings: &[Vec<OutlinePoint>],
+    lo: f64,
+    hi: f64,
+    conic: bool,
+    open: bool,
+    smooth: bool,
+    kind: &str,
+    pos: Pos,
+) -> Result<Node> {
+    let mut soup = Soup::default();
     let at = |q: DVec2, y: f64| {
         if conic {
             DVec3::new(q.x * y, y, q.y * y)
@@ -127,7 +156,6 @@ pub(crate) fn prism(c: &mut Cursor, pos: Pos) -> Result<Node> {
                     n
                 }
             };
-            let smooth = spline != Spline::Linear;
             for tri in [[0, 1, 2], [0, 2, 3]] {
                 let p = tri.map(|k| quad[k]);
                 let face = (p[1] - p[0]).cross(p[2] - p[0]);
@@ -172,7 +200,7 @@ pub(crate) fn prism(c: &mut Cursor, pos: Pos) -> Result<Node> {
             }
         }
     }
-    soup.leaf(c, "prism", !open, pos)
+    soup.leaf(c, kind, !open, pos)
 }
 
 /// The sub-prisms' outlines, each a closed ring of points (the repeated
