@@ -29,7 +29,7 @@ INCLUDE = "/usr/share/povray-3.7/include"
 SIZE = (320, 240)
 NEEDS_FILES = re.compile(
     r'\b(image_map|bump_map|material_map|image_pattern|media|density_file)\b'
-    r'|"[^"]*\.(png|tga|gif|jpe?g|ppm|pgm|exr|hdr|tiff?|iff|sys|df3|ttf)"',
+    r'|"[^"]*\.(png|tga|gif|jpe?g|ppm|pgm|exr|hdr|tiff?|iff|sys|df3)"',
     re.IGNORECASE,
 )
 MASK_LIMIT = 0.01

@@ -514,3 +514,17 @@ fn a_degenerate_view_is_refused_at_the_camera() {
         "{e}"
     );
 }
+
+/// A box flat on an axis is POV-Ray's sheet: a thin solid, not an error.
+#[test]
+fn a_flat_box_is_a_sheet() {
+    let s = ok("box { <-5, -1, 0>, <5, -1, 0.9> }");
+    let Node::Shape(l) = first_leaf(&s.tree) else {
+        panic!()
+    };
+    let Shape::Box { min, max } = l.shape else {
+        panic!("{:?}", l.shape)
+    };
+    assert!(min.y < -1.0 && max.y > -1.0 && max.y - min.y < 0.01);
+    assert_eq!((min.x, max.x, min.z, max.z), (-5.0, 5.0, 0.0, 0.9));
+}

@@ -193,6 +193,11 @@ impl JuliaFractal {
                 return best.up_to_one();
             }
             best = best.max(s.phi(e));
+            // A box all of whose points have escaped is outside, whatever
+            // the later steps give: its bound stops here.
+            if let Some(outside) = best.escaped() {
+                return outside;
+            }
             let [x, y, z, w] = q;
             q = match (self.algebra, self.map) {
                 (Algebra::Quaternion, JuliaMap::Sqr) => {
@@ -294,6 +299,12 @@ trait Num: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
     fn phi(self, e: f64) -> Self;
     /// From what it is to 1 (used only where `hi` passed [`HUGE`]).
     fn up_to_one(self) -> Self;
+    /// For bounds: where every point is surely outside (`lo > 0`), the
+    /// bound from here to 1, so the orbit can stop; `None` for values,
+    /// which run every step.
+    fn escaped(self) -> Option<Self> {
+        None
+    }
 }
 
 impl Num for f64 {
@@ -351,6 +362,9 @@ impl Num for Interval {
     }
     fn up_to_one(self) -> Interval {
         Interval::new(self.lo, 1.0)
+    }
+    fn escaped(self) -> Option<Interval> {
+        (self.lo > 0.0).then(|| self.up_to_one())
     }
 }
 
@@ -448,6 +462,9 @@ impl Num for Slope {
             v: self.v.up_to_one(),
             d: Interval::ANY,
         }
+    }
+    fn escaped(self) -> Option<Slope> {
+        (self.v.lo > 0.0).then(|| self.up_to_one())
     }
 }
 

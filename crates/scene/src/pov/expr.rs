@@ -761,7 +761,23 @@ impl Cursor {
             let (o, opos) = self.raw_name("a declared object's name")?;
             let b = match self.lookup(&o) {
                 Some(Declared::Object(n)) => super::extent::extent(n),
-                _ => return self.err(opos, format!("`{o}` is not a declared object")),
+                Some(d @ Declared::Unsupported { .. }) => {
+                    let d = d.clone();
+                    return self.err(opos, super::objects::unsupported_use(self, &o, &d));
+                }
+                Some(d) => {
+                    let kind = d.kind();
+                    return self.err(
+                        opos,
+                        format!("`{o}` is a declared {kind}, expected an object"),
+                    );
+                }
+                None => {
+                    return self.err(
+                        opos,
+                        format!("`{o}` is not declared: expected a declared object"),
+                    )
+                }
             };
             self.punct(')')?;
             // POV-Ray's answer for an empty or unbounded box is its huge

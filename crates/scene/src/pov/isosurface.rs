@@ -21,8 +21,10 @@ use glam::DVec3;
 use std::rc::Rc;
 
 /// functions.inc's functions written out, after the formulas in POV-Ray's
-/// documentation (x, y, z first, then the parameters P0, P1, ...).
-const INCLUDED: [(&str, &str); 3] = [
+/// documentation and its internal functions (x, y, z first, then the
+/// parameters P0, P1, ...). The algebraic surfaces scale their polynomial
+/// by P0 and clamp it to [-10, 10], as POV-Ray does.
+const INCLUDED: [(&str, &str); 14] = [
     (
         "f_sphere",
         "f_sphere(x, y, z, P0) = sqrt(x*x + y*y + z*z) - P0",
@@ -32,6 +34,47 @@ const INCLUDED: [(&str, &str); 3] = [
         "f_torus(x, y, z, P0, P1) = sqrt((sqrt(x*x + z*z) - P0)^2 + y*y) - P1",
     ),
     ("f_r", "f_r(x, y, z) = sqrt(x*x + y*y + z*z)"),
+    ("f_th", "f_th(x, y, z) = atan2(x, z)"),
+    (
+        "f_rounded_box",
+        "f_rounded_box(x, y, z, P0, P1, P2, P3) = sqrt(max(abs(x) - (P1 - P0), 0)^2 + max(abs(y) - (P2 - P0), 0)^2 + max(abs(z) - (P3 - P0), 0)^2) - P0 - 0.000001",
+    ),
+    (
+        "f_superellipsoid",
+        "f_superellipsoid(x, y, z, P0, P1) = 1 - ((abs(x)^(2 / P0) + abs(y)^(2 / P0))^(P0 / P1) + abs(z)^(2 / P1))^(P1 * 0.5)",
+    ),
+    (
+        "f_torus2",
+        "f_torus2(x, y, z, P0, P1, P2) = min(10, max(-P0 * ((x*x + y*y + z*z)^2 - 2 * (P1*P1 + P2*P2) * x*x + 2 * (P1*P1 - P2*P2) * y*y - 2 * (P1*P1 + P2*P2) * z*z + (P1*P1 - P2*P2)^2), -10))",
+    ),
+    (
+        "f_torus_gumdrop",
+        "f_torus_gumdrop(x, y, z, P0) = min(10, max(-P0 * (4 * (x^4 + (y*y + z*z)^2) + 17 * x*x * (y*y + z*z) - 20 * (x*x + y*y + z*z) + 17), -10))",
+    ),
+    (
+        "f_umbrella",
+        "f_umbrella(x, y, z, P0) = min(10, max(-P0 * (x*x - y*z*z), -10))",
+    ),
+    (
+        "f_witch_of_agnesi",
+        "f_witch_of_agnesi(x, y, z, P0, P1) = min(10, max(-P0 * (P1 * (y - 1) + (x*x + z*z) * y), -10))",
+    ),
+    (
+        "f_steiners_roman",
+        "f_steiners_roman(x, y, z, P0) = min(10, max(-P0 * (x*x*y*y + x*x*z*z + y*y*z*z + x*y*z), -10))",
+    ),
+    (
+        "f_strophoid",
+        "f_strophoid(x, y, z, P0, P1, P2, P3) = min(10, max(-P0 * ((P2 - x) * (y*y + z*z) - P3*P3 * P1 * x*x - P3*P3 * x*x*x), -10))",
+    ),
+    (
+        "f_spikes",
+        "f_spikes(x, y, z, P0, P1, P2, P3, P4) = P2 * (exp(-(x*x*P0 + y*y*P0 + z*z) * P1) + exp(-(x*x*P0 + y*y + z*z*P0) * P1) + exp(-(x*x + y*y*P0 + z*z*P0) * P1) - exp(-(x*x + y*y + z*z) * P3) * P4)",
+    ),
+    (
+        "f_spikes_2d",
+        "f_spikes_2d(x, y, z, P0, P1, P2, P3) = y - P0 * cos(P1 * x) * cos(P2 * z) * exp(-P3 * (x*x + z*z))",
+    ),
 ];
 
 /// Text in the leaves' language, with the .pov position of each piece.
@@ -356,4 +399,57 @@ fn steepest(tape: &blobtree_field::FunctionTape, b: &Aabb) -> f64 {
         }
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The value of functions.inc's `call` (a call in the leaves' language)
+    /// at `p`, through its written-out definition.
+    fn at(call: &str, p: DVec3) -> f64 {
+        let name = &call[..call.find('(').unwrap()];
+        let def = INCLUDED.iter().find(|(n, _)| *n == name).unwrap().1;
+        Function::new(call)
+            .with_function(def)
+            .compile()
+            .unwrap()
+            .value(p)
+    }
+
+    #[test]
+    fn every_included_function_compiles() {
+        for (name, def) in INCLUDED {
+            let arity = def[..def.find('=').unwrap()].matches(',').count() + 1;
+            let args: Vec<String> = (0..arity)
+                .map(|i| {
+                    ["x", "y", "z"]
+                        .get(i)
+                        .map_or("0.7".to_string(), |s| s.to_string())
+                })
+                .collect();
+            let f = Function::new(format!("{name}({})", args.join(", "))).with_function(def);
+            assert!(f.compile().is_ok(), "{name}: {:?}", f.compile().err());
+            let v = f.compile().unwrap().value(DVec3::new(0.3, -0.2, 0.5));
+            assert!(v.is_finite(), "{name}");
+        }
+    }
+
+    /// Known values: the rounded box is a distance outside its core box;
+    /// torus2 vanishes on its torus; the superellipsoid with 1, 1 is the
+    /// unit ball's 1 − r.
+    #[test]
+    fn included_functions_give_their_known_values() {
+        let b = "f_rounded_box(x, y, z, 0.2, 1, 1, 1)";
+        assert!((at(b, DVec3::new(2.0, 0.0, 0.0)) - 1.0).abs() < 1e-5);
+        assert!((at(b, DVec3::new(1.0, 1.0, 0.0)) - (0.2 * 2f64.sqrt() - 0.2)).abs() < 1e-5);
+        assert!(at(b, DVec3::ZERO) < 0.0);
+        // x² + y² + z²: (R ± r, 0, 0) with P1 = R = 1, P2 = r = 0.25.
+        let t = "f_torus2(x, y, z, 1, 1, 0.25)";
+        assert!(at(t, DVec3::new(1.25, 0.0, 0.0)).abs() < 1e-12);
+        assert!(at(t, DVec3::new(0.0, 0.0, 0.75)).abs() < 1e-12);
+        assert!(at(t, DVec3::new(1.0, 0.0, 0.0)) > 0.0);
+        let s = "f_superellipsoid(x, y, z, 1, 1)";
+        assert!((at(s, DVec3::new(0.3, 0.4, 0.0)) - 0.5).abs() < 1e-12);
+    }
 }

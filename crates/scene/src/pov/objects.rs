@@ -381,10 +381,19 @@ fn shape(c: &mut Cursor, kind: &str) -> Result<Shape> {
             let a = c.vector()?;
             c.comma();
             let b = c.vector()?;
-            Shape::Box {
-                min: a.min(b),
-                max: a.max(b),
+            let (mut min, mut max) = (a.min(b), a.max(b));
+            // POV-Ray draws a box flat on an axis as the sheet it is: a
+            // thin solid here, as a disc is.
+            let h = SHEET * (max - min).max_element();
+            if h > 0.0 {
+                for k in 0..3 {
+                    if max[k] == min[k] {
+                        min[k] -= h;
+                        max[k] += h;
+                    }
+                }
             }
+            Shape::Box { min, max }
         }
         "cylinder" => {
             let base = c.vector()?;

@@ -29,8 +29,11 @@ pub(crate) fn text(c: &mut Cursor, pos: Pos) -> Result<Node> {
         return c.expected("`ttf`");
     }
     let font_at = c.pos();
+    // POV-Ray takes commas between the items or none.
     let font = c.string()?;
+    c.comma();
     let string = c.string()?;
+    c.comma();
     let thickness = c.float()?;
     c.comma();
     let offset = c.vector()?;
