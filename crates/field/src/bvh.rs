@@ -125,6 +125,68 @@ impl Bvh {
         best
     }
 
+    /// The nearest hit along the segment `origin + t·dir`, `t ∈ [t0, t1]`:
+    /// `hit(item, t1)` gives the item's hit `t` (or `None`), and every hit
+    /// found shortens the segment, so nodes are entered nearest first and
+    /// skipped once they begin past the best hit. Returns the best `t` and
+    /// its item.
+    pub fn first(
+        &self,
+        ray: &crate::Ray,
+        t0: f64,
+        t1: f64,
+        mut hit: impl FnMut(u32, f64) -> Option<f64>,
+    ) -> Option<(f64, u32)> {
+        let nodes = &self.bvh.nodes;
+        if nodes.is_empty() {
+            return None;
+        }
+        let (o, inv) = (ray.origin, reciprocal(ray.dir));
+        let mut best: Option<(f64, u32)> = None;
+        let mut end = t1;
+        let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
+        if let Some(t) = entry(&nodes[0], o, inv, t0, end) {
+            stack.push((0, t));
+        }
+        while let Some((i, enter)) = stack.pop() {
+            if enter > end {
+                continue;
+            }
+            let n = &nodes[i as usize];
+            if n.prim_count > 0 {
+                let first = n.first_index as usize;
+                for k in first..first + n.prim_count as usize {
+                    let item = self.bvh.primitive_indices[k];
+                    if let Some(t) = hit(item, end).filter(|t| *t >= t0 && *t <= end) {
+                        if best.is_none_or(|(b, _)| t < b) {
+                            best = Some((t, item));
+                            end = t;
+                        }
+                    }
+                }
+                continue;
+            }
+            let (a, b) = (n.first_index, n.first_index + 1);
+            let ea = entry(&nodes[a as usize], o, inv, t0, end);
+            let eb = entry(&nodes[b as usize], o, inv, t0, end);
+            // The nearer child goes on top.
+            match (ea, eb) {
+                (Some(x), Some(y)) if x <= y => {
+                    stack.push((b, y));
+                    stack.push((a, x));
+                }
+                (Some(x), Some(y)) => {
+                    stack.push((a, x));
+                    stack.push((b, y));
+                }
+                (Some(x), None) => stack.push((a, x)),
+                (None, Some(y)) => stack.push((b, y)),
+                (None, None) => {}
+            }
+        }
+        best
+    }
+
     /// Calls `visit` with every item whose box may meet the segment
     /// `origin + t·dir`, `t ∈ [t0, t1]`.
     pub fn along(&self, ray: &crate::Ray, t0: f64, t1: f64, mut visit: impl FnMut(u32)) {
@@ -132,23 +194,8 @@ impl Bvh {
         if nodes.is_empty() {
             return;
         }
-        let o = ray.origin;
-        // The slab test, with the reciprocal computed once. A zero
-        // direction component is taken as 1e-300: the reciprocal stays
-        // finite, so an origin on a slab's plane gives 0, not the NaN of
-        // 0 × inf, and is kept.
-        let tiny = |d: f64| if d == 0.0 { 1e-300 } else { d };
-        let inv = DVec3::ONE / DVec3::new(tiny(ray.dir.x), tiny(ray.dir.y), tiny(ray.dir.z));
-        let meets = |n: &obvhs::bvh2::node::Bvh2Node| {
-            let v = |a: glam::Vec3A| DVec3::new(f64::from(a.x), f64::from(a.y), f64::from(a.z));
-            let a = (v(n.aabb.min) - o) * inv;
-            let b = (v(n.aabb.max) - o) * inv;
-            let lo = a.min(b);
-            let hi = a.max(b);
-            let enter = t0.max(lo.x).max(lo.y).max(lo.z);
-            let exit = t1.min(hi.x).min(hi.y).min(hi.z);
-            enter <= exit
-        };
+        let (o, inv) = (ray.origin, reciprocal(ray.dir));
+        let meets = |n: &obvhs::bvh2::node::Bvh2Node| entry(n, o, inv, t0, t1).is_some();
         let mut stack: Vec<u32> = Vec::with_capacity(64);
         stack.push(0);
         while let Some(i) = stack.pop() {
@@ -167,6 +214,27 @@ impl Bvh {
             }
         }
     }
+}
+
+/// The reciprocal of a ray direction for the slab test. A zero component
+/// is taken as 1e-300: the reciprocal stays finite, so an origin on a
+/// slab's plane gives 0, not the NaN of 0 × inf, and is kept.
+#[inline]
+fn reciprocal(d: DVec3) -> DVec3 {
+    let tiny = |d: f64| if d == 0.0 { 1e-300 } else { d };
+    DVec3::ONE / DVec3::new(tiny(d.x), tiny(d.y), tiny(d.z))
+}
+
+/// Where the segment `o + t·d`, `t ∈ [t0, t1]`, enters the node's box
+/// (`inv` the direction's reciprocal), or `None` if it misses it.
+#[inline]
+fn entry(n: &obvhs::bvh2::node::Bvh2Node, o: DVec3, inv: DVec3, t0: f64, t1: f64) -> Option<f64> {
+    let v = |a: glam::Vec3A| DVec3::new(f64::from(a.x), f64::from(a.y), f64::from(a.z));
+    let (a, c) = ((v(n.aabb.min) - o) * inv, (v(n.aabb.max) - o) * inv);
+    let (lo, hi) = (a.min(c), a.max(c));
+    let enter = t0.max(lo.x).max(lo.y).max(lo.z);
+    let exit = t1.min(hi.x).min(hi.y).min(hi.z);
+    (enter <= exit).then_some(enter)
 }
 
 /// A BVH over some of a node's items (by their offset in the node).
@@ -213,6 +281,56 @@ impl ItemBvh {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The nearest hit through the tree is the brute-force nearest, for
+    /// balls whose hit is the segment's entry into them, over rays from
+    /// inside and outside the cloud.
+    #[test]
+    fn the_first_hit_is_the_nearest() {
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let balls: Vec<(DVec3, f64)> = (0..300)
+            .map(|_| {
+                (
+                    DVec3::new(next(), next(), next()) * 5.0,
+                    0.1 + 0.2 * next().abs(),
+                )
+            })
+            .collect();
+        let boxes: Vec<Aabb> = balls.iter().map(|&(c, r)| Aabb::cube(c, r)).collect();
+        let bvh = Bvh::build(&boxes);
+        let hit = |ray: &crate::Ray, i: u32| {
+            let (c, r) = balls[i as usize];
+            let (o, d) = (ray.origin - c, ray.dir);
+            let (a, b, k) = (d.dot(d), o.dot(d), o.dot(o) - r * r);
+            let disc = b * b - a * k;
+            (disc >= 0.0)
+                .then(|| (-b - disc.sqrt()) / a)
+                .filter(|t| *t >= 0.0)
+        };
+        let mut hits = 0;
+        for _ in 0..500 {
+            // Aimed at a ball's centre, so that most rays hit something.
+            let origin = DVec3::new(next(), next(), next()) * 7.0;
+            let aim = balls[((next().abs() * 299.0) as usize).min(299)].0;
+            let ray = crate::Ray {
+                origin,
+                dir: aim - origin,
+            };
+            let want = (0..balls.len() as u32)
+                .filter_map(|i| hit(&ray, i).map(|t| (t, i)))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            let got = bvh.first(&ray, 0.0, f64::INFINITY, |i, _| hit(&ray, i));
+            assert_eq!(got, want);
+            hits += usize::from(got.is_some());
+        }
+        assert!(hits > 400, "only {hits} rays hit");
+    }
 
     #[test]
     fn huge_outliers_are_left_out_of_the_tree() {

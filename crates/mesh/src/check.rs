@@ -1,13 +1,12 @@
-//! The mesh against the traced surface: an obvhs BVH over the triangles,
+//! The mesh against the traced surface: field's BVH over the triangles,
 //! the same rays cast at both, and the deviation measured along the
 //! surface normal in units of the cell size. The reference surface is any
 //! [`RaySurface`] (the tracer implements it), so this crate does not depend
 //! on the tracer.
 
 use crate::{Mesh, MeshError, Topology};
-use blobtree_field::{Aabb, Grid, Hit, Ray, RaySurface};
+use blobtree_field::{Aabb, Bvh, Grid, Hit, Ray, RaySurface};
 use glam::DVec3;
-use obvhs::bvh2::{builder::build_bvh2, Bvh2};
 use rayon::prelude::*;
 
 /// What the comparison found.
@@ -63,16 +62,20 @@ pub const GRAZING_COS: f64 = 0.1;
 /// keeps it across many queries, such as the live preview).
 pub struct MeshBvh<'a> {
     mesh: std::borrow::Cow<'a, Mesh>,
-    pub(crate) bvh: Bvh2,
+    bvh: Bvh,
+    /// The triangle of each BVH item, where some were left out (else the
+    /// item is the triangle).
+    ids: Option<Vec<u32>>,
 }
 
 impl MeshBvh<'static> {
     /// Builds the BVH over a mesh it keeps.
     pub fn owning(mesh: Mesh) -> Self {
-        let bvh = Self::build(&mesh);
+        let (bvh, ids) = Self::build(&mesh);
         MeshBvh {
             mesh: std::borrow::Cow::Owned(mesh),
             bvh,
+            ids,
         }
     }
 }
@@ -80,8 +83,10 @@ impl MeshBvh<'static> {
 impl<'a> MeshBvh<'a> {
     /// Builds the BVH.
     pub fn new(mesh: &'a Mesh) -> Self {
+        let (bvh, ids) = Self::build(mesh);
         MeshBvh {
-            bvh: Self::build(mesh),
+            bvh,
+            ids,
             mesh: std::borrow::Cow::Borrowed(mesh),
         }
     }
@@ -91,24 +96,31 @@ impl<'a> MeshBvh<'a> {
         &self.mesh
     }
 
-    fn build(mesh: &Mesh) -> Bvh2 {
+    fn build(mesh: &Mesh) -> (Bvh, Option<Vec<u32>>) {
         // Triangles too far out for f32 boxes (a damaged file) are left
         // out: rays then miss them, and the check says so.
-        let (boxes, ids): (Vec<_>, Vec<u32>) = mesh
+        let (boxes, ids): (Vec<Aabb>, Vec<u32>) = mesh
             .triangles
             .iter()
             .enumerate()
             .filter_map(|(k, t)| {
                 let b = Aabb::from_points(t.map(|i| mesh.positions[i as usize])).expand(1e-9);
-                b.fits_f32().then(|| (b.to_f32_outward(), k as u32))
+                b.fits_f32().then_some((b, k as u32))
             })
             .unzip();
-        let mut d = std::time::Duration::ZERO;
-        let mut bvh = build_bvh2(&boxes, obvhs::BvhBuildParams::fast_build(), &mut d);
-        for p in bvh.primitive_indices.iter_mut() {
-            *p = ids[*p as usize];
-        }
-        bvh
+        let all = ids.len() == mesh.triangles.len();
+        (Bvh::build(&boxes), (!all).then_some(ids))
+    }
+
+    /// The triangle of BVH item `i`.
+    #[inline]
+    fn triangle(&self, i: u32) -> u32 {
+        self.ids.as_ref().map_or(i, |ids| ids[i as usize])
+    }
+
+    /// Calls `visit` with every triangle whose box may meet `region`.
+    pub(crate) fn triangles_in(&self, region: &Aabb, mut visit: impl FnMut(u32)) {
+        self.bvh.query(region, |item| visit(self.triangle(item)));
     }
 
     /// The nearest hit `t > 0` of the ray (f64 Möller–Trumbore per triangle).
@@ -119,26 +131,14 @@ impl<'a> MeshBvh<'a> {
     /// The nearest hit `t > 0` of the ray and the index of the triangle hit.
     pub fn first_hit_triangle(&self, ray: &Ray) -> Option<(f64, u32)> {
         let (origin, dir) = (ray.origin, ray.dir);
-        if self.bvh.primitive_indices.is_empty() {
-            return None;
-        }
-        let mut best = (f64::INFINITY, 0);
-        let ray = obvhs::ray::Ray::new_inf(origin.as_vec3a(), dir.as_vec3a());
-        let mut hit = obvhs::ray::RayHit::none();
-        self.bvh.ray_traverse(ray, &mut hit, |_, id| {
-            let k = self.bvh.primitive_indices[id];
-            let [a, b, c] =
-                self.mesh.triangles[k as usize].map(|i| self.mesh.positions[i as usize]);
-            match intersect(origin, dir, a, b, c) {
-                Some(t) if t < best.0 => {
-                    best = (t, k);
-                    // Round up so that the traversal never culls a nearer one.
-                    (t as f32).next_up()
-                }
-                _ => f32::INFINITY,
-            }
-        });
-        best.0.is_finite().then_some(best)
+        self.bvh
+            .first(ray, 0.0, f64::INFINITY, |item, _| {
+                let k = self.triangle(item);
+                let [a, b, c] =
+                    self.mesh.triangles[k as usize].map(|i| self.mesh.positions[i as usize]);
+                intersect(origin, dir, a, b, c)
+            })
+            .map(|(t, item)| (t, self.triangle(item)))
     }
 }
 

@@ -28,18 +28,12 @@ impl Mesh {
             return false;
         }
         let mut found = false;
-        bvh.bvh.aabb_traverse(b.to_f32_outward(), |bvh, node| {
-            let node = &bvh.nodes[node as usize];
-            let first = node.first_index as usize;
-            for &s in &bvh.primitive_indices[first..first + node.prim_count as usize] {
-                let s = s as usize;
+        bvh.triangles_in(&b, |s| {
+            let s = s as usize;
+            if !found && s != t {
                 let other = self.triangles[s];
-                if s != t && cross(tri, p, other, other.map(|i| self.positions[i as usize])) {
-                    found = true;
-                    return false;
-                }
+                found = cross(tri, p, other, other.map(|i| self.positions[i as usize]));
             }
-            true
         });
         found
     }
