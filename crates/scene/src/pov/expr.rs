@@ -757,39 +757,7 @@ impl Cursor {
             return Ok(Val::Float(dims[k - 1] as f64));
         }
         if name == "min_extent" || name == "max_extent" {
-            self.punct('(')?;
-            let (o, opos) = self.raw_name("a declared object's name")?;
-            let b = match self.lookup(&o) {
-                Some(Declared::Object(n)) => super::extent::extent(n),
-                Some(d @ Declared::Unsupported { .. }) => {
-                    let d = d.clone();
-                    return self.err(opos, super::objects::unsupported_use(self, &o, &d));
-                }
-                Some(d) => {
-                    let kind = d.kind();
-                    return self.err(
-                        opos,
-                        format!("`{o}` is a declared {kind}, expected an object"),
-                    );
-                }
-                None => {
-                    return self.err(
-                        opos,
-                        format!("`{o}` is not declared: expected a declared object"),
-                    )
-                }
-            };
-            self.punct(')')?;
-            // POV-Ray's answer for an empty or unbounded box is its huge
-            // bound, ±1e10 a side.
-            let clamp =
-                |v: glam::DVec3| v.clamp(glam::DVec3::splat(-1e10), glam::DVec3::splat(1e10));
-            let v = if name == "min_extent" {
-                clamp(b.min)
-            } else {
-                clamp(b.max)
-            };
-            return Ok(Val::Vector(v.to_array().to_vec()));
+            return self.extent_call(name == "min_extent");
         }
         let args = self.arguments()?;
         if name == "seed" || name == "rand" {

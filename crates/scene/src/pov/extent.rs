@@ -2,7 +2,10 @@
 //! object's bounding box, as POV-Ray gives them (its bounding box, not the
 //! tightest one: a blob's components' reach, a difference's first part).
 
+use super::cursor::{Cursor, Result};
+use super::values::{Declared, Val};
 use blobtree_field::{Aabb, Node};
+use glam::DVec3;
 
 /// The box that holds the object's solid.
 pub(crate) fn extent(n: &Node) -> Aabb {
@@ -28,5 +31,39 @@ pub(crate) fn extent(n: &Node) -> Aabb {
         }
         // POV-Ray scenes make no warps; a RON one's child box is a guess.
         Node::Warp { child, .. } => extent(child),
+    }
+}
+
+impl Cursor {
+    /// `min_extent(name)` (`min`) or `max_extent(name)`, after the name.
+    pub(crate) fn extent_call(&mut self, min: bool) -> Result<Val> {
+        self.punct('(')?;
+        let (o, opos) = self.raw_name("a declared object's name")?;
+        let b = match self.lookup(&o) {
+            Some(Declared::Object(n)) => extent(n),
+            Some(d @ Declared::Unsupported { .. }) => {
+                let d = d.clone();
+                return self.err(opos, super::objects::unsupported_use(self, &o, &d));
+            }
+            Some(d) => {
+                let kind = d.kind();
+                return self.err(
+                    opos,
+                    format!("`{o}` is a declared {kind}, expected an object"),
+                );
+            }
+            None => {
+                return self.err(
+                    opos,
+                    format!("`{o}` is not declared: expected a declared object"),
+                )
+            }
+        };
+        self.punct(')')?;
+        // POV-Ray's answer for an empty or unbounded box is its huge bound,
+        // ±1e10 a side.
+        let v = if min { b.min } else { b.max };
+        let v = v.clamp(DVec3::splat(-1e10), DVec3::splat(1e10));
+        Ok(Val::Vector(v.to_array().to_vec()))
     }
 }
