@@ -5,7 +5,7 @@
 
 use super::cursor::{Cursor, Result};
 use super::lexer::Pos;
-use super::values::Val;
+use super::values::{Declared, Val};
 
 fn truth(b: bool) -> Val {
     Val::Float(f64::from(u8::from(b)))
@@ -298,4 +298,79 @@ fn format_float(c: &Cursor, v: f64, w: f64, p: f64, pos: Pos) -> Result<String> 
     } else {
         format!("{}{s}", " ".repeat(width - s.len()))
     })
+}
+
+impl Cursor {
+    /// `name(args)`: a built-in float, vector or string function.
+    pub(crate) fn call(&mut self, name: &str, pos: Pos) -> Result<Val> {
+        if name == "defined" {
+            self.punct('(')?;
+            let d = self.defined()?;
+            self.punct(')')?;
+            return Ok(truth(d));
+        }
+        if name == "dimensions" || name == "dimension_size" {
+            self.punct('(')?;
+            let (a, apos) = self.raw_name("an array's name")?;
+            let dims = match self.lookup(&a) {
+                Some(Declared::Array(arr)) => arr.dims.clone(),
+                _ => return self.err(apos, format!("`{a}` is not an array")),
+            };
+            if name == "dimensions" {
+                self.punct(')')?;
+                return Ok(Val::Float(dims.len() as f64));
+            }
+            self.punct(',')?;
+            let k = self.float()?;
+            self.punct(')')?;
+            let k = k as usize;
+            if !(1..=dims.len()).contains(&k) {
+                return self.err(pos, format!("`{a}` has no dimension {k}"));
+            }
+            return Ok(Val::Float(dims[k - 1] as f64));
+        }
+        if name == "min_extent" || name == "max_extent" {
+            return self.extent_call(name == "min_extent");
+        }
+        let args = self.arguments()?;
+        if name == "seed" || name == "rand" {
+            return self.random(name, &args, pos);
+        }
+        builtin(self, name, &args, pos)
+    }
+
+    /// `seed(S)` starts a stream of random numbers and gives its number;
+    /// `rand(I)` is the stream's next number in [0, 1]. POV-Ray's
+    /// generator: the 32-bit congruential `s ← 1812433253·s + 12345`,
+    /// giving `s / (2³² − 1)`, so that scenes place their random things
+    /// where POV-Ray does.
+    fn random(&mut self, name: &str, args: &[Val], pos: Pos) -> Result<Val> {
+        let [Val::Float(v)] = args else {
+            return self.err(pos, format!("`{name}` takes one number"));
+        };
+        if !v.is_finite() {
+            return self.err(pos, format!("`{name}` takes a finite number, got {v}"));
+        }
+        self.changes += 1;
+        if name == "seed" {
+            if self.random_streams.len() >= 1 << 20 {
+                return self.err(pos, "more than 1048576 random streams");
+            }
+            // POV-Ray converts the seed to an int, then to unsigned.
+            self.random_streams.push(*v as i64 as i32 as u32);
+            return Ok(Val::Float((self.random_streams.len() - 1) as f64));
+        }
+        let i = *v as i64;
+        let Some(state) = usize::try_from(i)
+            .ok()
+            .and_then(|i| self.random_streams.get_mut(i))
+        else {
+            return self.err(
+                pos,
+                format!("`rand({i})`: no such random stream (seed() gives them)"),
+            );
+        };
+        *state = state.wrapping_mul(1_812_433_253).wrapping_add(12_345);
+        Ok(Val::Float(f64::from(*state) / f64::from(u32::MAX)))
+    }
 }
