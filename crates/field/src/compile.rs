@@ -3,6 +3,7 @@
 //! costs memory per distinct model, not per instance.
 
 use crate::bvh::ItemBvh;
+use crate::view::NodeId;
 use crate::{ops, Aabb, BlobTree, ModelError, Node, Primitive, ShapeLeaf, Warp};
 use glam::{DAffine3, DMat3};
 use std::collections::HashMap;
@@ -90,23 +91,26 @@ impl Tape {
     /// Sets the root and the feature size once the tape is complete.
     pub fn finish(&mut self, root: u32) {
         self.root = root;
-        let mut ext: Vec<f64> = self
-            .prim_support
-            .iter()
-            .filter(|b| b.is_finite() && !b.is_empty())
-            .map(|b| b.size().max_element())
-            .collect();
-        self.feature = if ext.is_empty() {
-            let s = self.nodes[root as usize].support;
-            if s.is_finite() && !s.is_empty() {
-                s.size().max_element()
-            } else {
-                f64::INFINITY
-            }
+        self.feature = feature_size(self.prim_support.iter(), self.nodes[root as usize].support);
+    }
+}
+
+/// The median extent of the finite primitive supports; the extent of the
+/// node's `support` when there are none (infinite when that is unbounded).
+fn feature_size<'a>(prims: impl Iterator<Item = &'a Aabb>, support: Aabb) -> f64 {
+    let mut ext: Vec<f64> = prims
+        .filter(|b| b.is_finite() && !b.is_empty())
+        .map(|b| b.size().max_element())
+        .collect();
+    if ext.is_empty() {
+        if support.is_finite() && !support.is_empty() {
+            support.size().max_element()
         } else {
-            let mid = ext.len() / 2;
-            *ext.select_nth_unstable_by(mid, f64::total_cmp).1
-        };
+            f64::INFINITY
+        }
+    } else {
+        let mid = ext.len() / 2;
+        *ext.select_nth_unstable_by(mid, f64::total_cmp).1
     }
 }
 
@@ -132,13 +136,20 @@ impl Tape {
 #[derive(Clone)]
 pub struct Field {
     pub(crate) tape: Arc<Tape>,
+    /// The node this field is: the tape's root, or a subtree's node
+    /// ([`Field::at`]), whose field shares the tape.
+    pub(crate) root: u32,
+    /// See [`Field::feature_size`]: the tape's, or the subtree's.
+    feature: f64,
+    /// The primitives and nodes reachable from `root`.
+    counts: (usize, usize),
 }
 
 impl std::fmt::Debug for Field {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Field")
-            .field("nodes", &self.tape.nodes.len())
-            .field("primitives", &self.tape.prims.len())
+            .field("nodes", &self.counts.1)
+            .field("primitives", &self.counts.0)
             .field("iso", &self.tape.iso)
             .finish()
     }
@@ -151,9 +162,67 @@ impl Field {
         let mut b = Builder::new(tree.iso);
         let root = b.node(&tree.root);
         b.tape.finish(root);
-        Ok(Field {
-            tape: Arc::new(b.tape),
-        })
+        Ok(Field::whole(b.tape))
+    }
+
+    /// The field of a finished tape's root.
+    pub(crate) fn whole(tape: Tape) -> Field {
+        Field {
+            root: tape.root,
+            feature: tape.feature,
+            counts: (tape.prims.len(), tape.nodes.len()),
+            tape: Arc::new(tape),
+        }
+    }
+
+    /// The field of one of this field's nodes: the same tape (nothing is
+    /// compiled again), evaluated from `id`. The tracer's robust pieces
+    /// are such subfields.
+    pub fn at(&self, id: NodeId) -> Field {
+        let mut ext = Vec::new();
+        let mut nodes = 0;
+        self.reachable(id.0, &mut |n| {
+            nodes += 1;
+            if let Op::Nary { start, end, .. } = n.op {
+                for it in &self.tape.items[start as usize..end as usize] {
+                    if let Item::Prim(i) = it {
+                        ext.push(self.tape.prim_support[*i as usize]);
+                    }
+                }
+            }
+        });
+        Field {
+            tape: self.tape.clone(),
+            root: id.0,
+            feature: feature_size(ext.iter(), self.tape.nodes[id.0 as usize].support),
+            counts: (ext.len(), nodes),
+        }
+    }
+
+    /// Calls `f` once with every node reachable from `id`.
+    pub(crate) fn reachable(&self, id: u32, f: &mut dyn FnMut(&CNode)) {
+        let t = &self.tape;
+        let mut seen = vec![false; t.nodes.len()];
+        let mut stack = vec![id];
+        while let Some(i) = stack.pop() {
+            if std::mem::replace(&mut seen[i as usize], true) {
+                continue;
+            }
+            let n = &t.nodes[i as usize];
+            f(n);
+            match n.op {
+                Op::Const(_) | Op::Shape(_) => {}
+                Op::Nary { start, end, .. } => stack.extend(
+                    t.items[start as usize..end as usize]
+                        .iter()
+                        .filter_map(|it| match it {
+                            Item::Node(c) => Some(*c),
+                            Item::Prim(_) => None,
+                        }),
+                ),
+                Op::Transform { child, .. } | Op::Warp { child, .. } => stack.push(child),
+            }
+        }
     }
 
     /// Whether the surface may have sharp creases or corners: the tree
@@ -161,16 +230,20 @@ impl Field {
     /// a union, intersection or difference of several children. Sums,
     /// smooth unions and warps of smooth fields stay smooth.
     pub fn has_creases(&self) -> bool {
-        self.tape.nodes.iter().any(|n| match n.op {
-            Op::Shape(_) => true,
-            Op::Nary {
-                kind: Nary::Union | Nary::Intersection | Nary::Difference,
-                start,
-                end,
-                ..
-            } => end - start >= 2,
-            _ => false,
-        })
+        let mut any = false;
+        self.reachable(self.root, &mut |n| {
+            any |= match n.op {
+                Op::Shape(_) => true,
+                Op::Nary {
+                    kind: Nary::Union | Nary::Intersection | Nary::Difference,
+                    start,
+                    end,
+                    ..
+                } => end - start >= 2,
+                _ => false,
+            }
+        });
+        any
     }
 
     /// The iso value of the surface.
@@ -180,34 +253,34 @@ impl Field {
 
     /// Number of distinct compiled primitives.
     pub fn primitive_count(&self) -> usize {
-        self.tape.prims.len()
+        self.counts.0
     }
 
     /// Number of compiled nodes.
     pub fn node_count(&self) -> usize {
-        self.tape.nodes.len()
+        self.counts.1
     }
 
     /// A box outside of which the field is the constant [`Field::outside`].
     pub fn support(&self) -> Aabb {
-        self.tape.nodes[self.tape.root as usize].support
+        self.tape.nodes[self.root as usize].support
     }
 
     /// The size of the model's features: the median extent of its
     /// primitives' supports (the whole support when it has none; infinite
     /// when that is unbounded). Robust ray walks start from pieces this long.
     pub fn feature_size(&self) -> f64 {
-        self.tape.feature
+        self.feature
     }
 
     /// The field's value outside [`Field::support`].
     pub fn outside(&self) -> f64 {
-        self.tape.nodes[self.tape.root as usize].outside
+        self.tape.nodes[self.root as usize].outside
     }
 
     /// `Some(c)` when the field is the constant `c` everywhere.
     pub fn as_constant(&self) -> Option<f64> {
-        match self.tape.nodes[self.tape.root as usize].op {
+        match self.tape.nodes[self.root as usize].op {
             Op::Const(c) => Some(c),
             _ => None,
         }

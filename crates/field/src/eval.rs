@@ -9,17 +9,17 @@ impl Field {
     /// Field value at `x`.
     #[inline]
     pub fn value(&self, x: DVec3) -> f64 {
-        self.tape.value(self.tape.root, x)
+        self.tape.value(self.root, x)
     }
 
     /// Analytic gradient at `x`.
     pub fn gradient(&self, x: DVec3) -> DVec3 {
-        self.tape.value_and_gradient(self.tape.root, x).1
+        self.tape.value_and_gradient(self.root, x).1
     }
 
     /// Value and analytic gradient at `x`.
     pub fn value_and_gradient(&self, x: DVec3) -> (f64, DVec3) {
-        self.tape.value_and_gradient(self.tape.root, x)
+        self.tape.value_and_gradient(self.root, x)
     }
 
     /// Values at many points: `out[i] = value(points[i])`, bit for bit.
@@ -28,13 +28,13 @@ impl Field {
     /// data error).
     pub fn values(&self, points: &[DVec3], out: &mut [f64]) {
         assert_eq!(points.len(), out.len(), "points and out differ in length");
-        self.tape.values(self.tape.root, points, out);
+        self.tape.values(self.root, points, out);
     }
 
     /// A conservative bound of the field over a box: every value at a point
     /// of the box lies in it.
     pub fn bound(&self, b: &Aabb) -> Interval {
-        self.tape.bound(self.tape.root, b)
+        self.tape.bound(self.root, b)
     }
 }
 
@@ -301,7 +301,7 @@ impl Field {
     /// of their children.
     pub fn contributions(&self, x: DVec3, f: &mut dyn FnMut(Option<&str>, f64)) {
         let tol = 1e-6 * (1.0 + x.abs().max_element());
-        self.tape.leaves(self.tape.root, x, tol, &mut |n| match n {
+        self.tape.leaves(self.root, x, tol, &mut |n| match n {
             Near::Prim(m, v) => f(m, v),
             Near::Shape(m, _) => f(m, 1.0),
         });
@@ -314,7 +314,7 @@ impl Field {
     pub fn material_near(&self, x: DVec3, tol: f64) -> Option<&str> {
         let mut shape: Option<(f64, Option<&str>)> = None;
         let mut prim: Option<(f64, Option<&str>)> = None;
-        self.tape.leaves(self.tape.root, x, tol, &mut |n| match n {
+        self.tape.leaves(self.root, x, tol, &mut |n| match n {
             Near::Shape(m, d) if shape.is_none_or(|(best, _)| d < best) => shape = Some((d, m)),
             Near::Prim(m, v) if v > 0.0 && prim.is_none_or(|(best, _)| v > best) => {
                 prim = Some((v, m))

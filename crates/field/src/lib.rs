@@ -47,6 +47,7 @@ mod surface;
 mod terms;
 mod tree;
 mod validate;
+mod view;
 mod warp;
 
 pub use aabb::Aabb;
@@ -73,6 +74,7 @@ pub use shape_leaf::ShapeLeaf;
 pub use skeleton::{closest_on_triangle, Skeleton};
 pub use tree::{BlobTree, Node, Primitive, Transform, TreeStats, MAX_DEPTH};
 pub use validate::ModelError;
+pub use view::{Child, NodeId, NodeView, Rule};
 pub use warp::Warp;
 
 // The facade and downstream crates name glam types in this API.

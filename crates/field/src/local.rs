@@ -100,7 +100,7 @@ impl BlockField {
     pub(crate) fn of_view(view: Field, grid: &Grid, lo: UVec3, hi: UVec3) -> BlockField {
         let t = &view.tape;
         let mut wraps = Vec::new();
-        let mut id = t.root;
+        let mut id = view.root;
         // Peel wrappers down to the core.
         let found = loop {
             match &t.nodes[id as usize].op {

@@ -4,7 +4,6 @@
 
 use crate::compile::{combine, Builder, Item, Nary, Op, Tape};
 use crate::{Aabb, Field};
-use std::sync::Arc;
 
 enum Pruned {
     Const(f64),
@@ -17,14 +16,12 @@ impl Field {
     pub fn prune(&self, region: &Aabb) -> Field {
         let mut b = Builder::new(self.tape.iso);
         let mut scratch = Vec::new();
-        let root = match prune_node(&self.tape, self.tape.root, region, &mut b, &mut scratch) {
+        let root = match prune_node(&self.tape, self.root, region, &mut b, &mut scratch) {
             Pruned::Const(c) => b.constant(c),
             Pruned::Node(id) => id,
         };
         b.tape.finish(root);
-        Field {
-            tape: Arc::new(b.tape),
-        }
+        Field::whole(b.tape)
     }
 }
 

@@ -46,7 +46,7 @@ fn mat_dir(m: &DMat3, d: &Dir) -> Dir {
 impl Field {
     /// Bounds of the value and of the slope `∇F · dir` over a box.
     pub fn bound_slope(&self, b: &Aabb, dir: DVec3) -> (Interval, Interval) {
-        self.tape.slope(self.tape.root, b, &point_dir(dir))
+        self.tape.slope(self.root, b, &point_dir(dir))
     }
 }
 

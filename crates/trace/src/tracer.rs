@@ -8,8 +8,8 @@ use crate::exact::{ExactBlend, PolyPrim, Scratch};
 use crate::intervals::{self, Span, Spans};
 use crate::robust;
 use blobtree_field::{
-    split_outliers, Aabb, BlobTree, Bvh, CompileError, Field, Hit, Node, Ray, RaySurface, Shape,
-    ShapeLeaf, Split,
+    split_outliers, Aabb, BlobTree, Bvh, Child, CompileError, Field, Hit, Node, NodeId, NodeView,
+    Ray, RaySurface, Rule, Shape, ShapeLeaf, Split,
 };
 use glam::{DAffine3, DMat3};
 use std::collections::HashMap;
@@ -23,7 +23,9 @@ enum TNode {
     Union(Vec<TNode>, Option<Tlas>),
     Intersection(Vec<TNode>),
     Difference(Vec<TNode>),
-    Complement(Box<TNode>),
+    /// A constant field: inside everywhere, or nowhere. A complement is
+    /// the difference of its child from everywhere.
+    Everywhere(bool),
     Transform {
         inv: DAffine3,
         /// Maps child-space normals to parent space: (M⁻¹)ᵀ.
@@ -116,9 +118,15 @@ impl Tracer {
     /// # Ok::<(), blobtree_field::CompileError>(())
     /// ```
     pub fn new(tree: &BlobTree) -> Result<Tracer, CompileError> {
-        let field = Field::compile(tree)?;
+        Tracer::of_field(Field::compile(tree)?)
+    }
+
+    /// The tracer of a compiled field, built over its nodes: per node the
+    /// fastest exact way to meet a ray; robust pieces are subfields of the
+    /// same tape.
+    pub fn of_field(field: Field) -> Result<Tracer, CompileError> {
         let mut memo = HashMap::new();
-        let root = build(&tree.root, tree.iso, &mut memo)?;
+        let root = build(&field, field.root(), &mut memo)?;
         let s = field.support();
         let size = if s.is_finite() {
             s.size().max_element().max(1e-9)
@@ -126,13 +134,13 @@ impl Tracer {
             1.0
         };
         let mut materials = std::collections::BTreeSet::new();
-        tree.for_each_material("tree", &mut |_, m| {
+        field.for_each_material(&mut |m| {
             materials.insert(m.map(str::to_string));
         });
         Ok(Tracer {
             root,
             materials: materials.into_iter().collect(),
-            iso: tree.iso,
+            iso: field.iso(),
             field,
             size,
         })
@@ -231,69 +239,80 @@ impl RaySurface for Tracer {
     }
 }
 
+/// The traceable form of node `id` of the compiled field: one compiler
+/// (the field's), with robust pieces as subfields of its tape.
 fn build(
-    n: &Node,
-    iso: f64,
-    memo: &mut HashMap<*const Node, Arc<TNode>>,
+    f: &Field,
+    id: NodeId,
+    memo: &mut HashMap<NodeId, Arc<TNode>>,
 ) -> Result<TNode, CompileError> {
-    let kids = |c: &Vec<Node>, memo: &mut HashMap<_, _>| -> Result<Vec<TNode>, CompileError> {
-        c.iter().map(|k| build(k, iso, memo)).collect()
+    let kids = |c: &[Child], memo: &mut HashMap<_, _>| -> Result<Vec<TNode>, CompileError> {
+        c.iter()
+            .map(|k| match *k {
+                Child::Node(n) => build(f, n, memo),
+                Child::Primitive(p) => Ok(match PolyPrim::new(p) {
+                    Some(pp) => TNode::Exact(ExactBlend::new(vec![pp])),
+                    // The field holds a lone child primitive of a union
+                    // inline, with no node of its own: one that is not
+                    // polynomial gets the field of itself alone.
+                    None => robust(Field::compile(&BlobTree {
+                        root: Node::Primitive(p.clone()),
+                        iso: f.iso(),
+                    })?),
+                }),
+            })
+            .collect()
     };
-    Ok(match n {
-        Node::Primitive(p) => match PolyPrim::new(p) {
-            Some(pp) => TNode::Exact(ExactBlend::new(vec![pp])),
-            None => robust_node(n, iso)?,
-        },
-        Node::Shape(l) => match l.shape {
+    Ok(match f.node(id) {
+        NodeView::Constant(c) => TNode::Everywhere(c > f.iso()),
+        NodeView::Shape(l) => match l.shape {
             // Traced through their monotone bounds.
             Shape::Superellipsoid { .. }
             | Shape::SuperToroid { .. }
             | Shape::SuperHyperboloid { .. }
             | Shape::RatioEllipsoid { .. }
-            | Shape::Function(_) => robust_node(n, iso)?,
+            | Shape::Function(_) => robust_node(f, id),
             // Every `Leaf`: through its bounds.
-            ref s if s.leaf().is_some() => robust_node(n, iso)?,
+            ref s if s.leaf().is_some() => robust_node(f, id),
             Shape::Mandelbulb { .. } | Shape::Julia { .. } => TNode::Fractal(l.clone()),
             _ => TNode::Shape(l.clone()),
         },
-        Node::Blend { children } => {
-            let exact: Option<Vec<PolyPrim>> = children
-                .iter()
-                .map(|c| match c {
-                    Node::Primitive(p) => PolyPrim::new(p),
-                    _ => None,
-                })
-                .collect();
-            match exact {
-                Some(prims) => TNode::Exact(ExactBlend::new(prims)),
-                None => robust_node(n, iso)?,
+        NodeView::Combine { rule, children } => match rule {
+            Rule::Blend => {
+                let exact: Option<Vec<PolyPrim>> = children
+                    .iter()
+                    .map(|c| match c {
+                        Child::Primitive(p) => PolyPrim::new(p),
+                        Child::Node(_) => None,
+                    })
+                    .collect();
+                match exact {
+                    Some(prims) => TNode::Exact(ExactBlend::new(prims)),
+                    None => robust_node(f, id),
+                }
             }
-        }
-        Node::Union { children } => {
-            let c = kids(children, memo)?;
-            let tlas = Tlas::new(&c);
-            TNode::Union(c, tlas)
-        }
-        Node::Intersection { children } => TNode::Intersection(kids(children, memo)?),
-        Node::Difference { children } => TNode::Difference(kids(children, memo)?),
-        Node::Complement { child } => TNode::Complement(Box::new(build(child, iso, memo)?)),
-        Node::SmoothUnion { n: e, children } => match smooth_sweep(children) {
-            Some(prims) => TNode::Exact(ExactBlend::smooth(prims, *e)),
-            None => robust_node(n, iso)?,
+            Rule::Union => {
+                let c = kids(&children, memo)?;
+                let tlas = Tlas::new(&c);
+                TNode::Union(c, tlas)
+            }
+            Rule::Intersection => TNode::Intersection(kids(&children, memo)?),
+            Rule::Difference => TNode::Difference(kids(&children, memo)?),
+            Rule::SmoothUnion(e) => match smooth_sweep(f, &children) {
+                Some(prims) => TNode::Exact(ExactBlend::smooth(prims, e)),
+                None => robust_node(f, id),
+            },
         },
-        Node::Warp { .. } => robust_node(n, iso)?,
-        Node::Transform { transform, child } => {
-            let key = Arc::as_ptr(child);
-            let c = match memo.get(&key) {
+        NodeView::Warp { .. } => robust_node(f, id),
+        NodeView::Transform { fwd, inv, child } => {
+            let c = match memo.get(&child) {
                 Some(c) => c.clone(),
                 None => {
-                    let c = Arc::new(build(child, iso, memo)?);
-                    memo.insert(key, c.clone());
+                    let c = Arc::new(build(f, child, memo)?);
+                    memo.insert(child, c.clone());
                     c
                 }
             };
-            let fwd = transform.to_affine();
-            let inv = fwd.inverse();
             let support = support(&c).transform(&fwd);
             TNode::Transform {
                 inv,
@@ -307,34 +326,38 @@ fn build(
 
 /// The primitives of a smooth union of plain blends (or single primitives)
 /// that sweeps take, each in its child's group.
-fn smooth_sweep(children: &[Node]) -> Option<Vec<PolyPrim>> {
+fn smooth_sweep(f: &Field, children: &[Child]) -> Option<Vec<PolyPrim>> {
     if children.len() > MAX_GROUPS {
         return None;
     }
     let mut out = Vec::new();
     for (g, c) in children.iter().enumerate() {
-        let one = std::slice::from_ref(c);
-        let prims = match c {
-            Node::Primitive(_) => one,
-            Node::Blend { children } => children,
-            _ => return None,
+        let prims = match *c {
+            Child::Primitive(_) => vec![*c],
+            Child::Node(n) => match f.node(n) {
+                NodeView::Combine {
+                    rule: Rule::Blend,
+                    children,
+                } => children,
+                _ => return None,
+            },
         };
         for p in prims {
-            let Node::Primitive(p) = p else { return None };
+            let Child::Primitive(p) = p else { return None };
             out.push(PolyPrim::new(p)?.in_group(g as u32));
         }
     }
     Some(out)
 }
 
-fn robust_node(n: &Node, iso: f64) -> Result<TNode, CompileError> {
-    let field = Field::compile(&BlobTree {
-        root: n.clone(),
-        iso,
-    })?;
+fn robust_node(f: &Field, id: NodeId) -> TNode {
+    robust(f.at(id))
+}
+
+fn robust(field: Field) -> TNode {
     let region = robust::walk_region(&field);
     let cells = Cells::build(&field, &region);
-    Ok(TNode::Robust(field, region, cells))
+    TNode::Robust(field, region, cells)
 }
 
 fn support(n: &TNode) -> Aabb {
@@ -342,8 +365,8 @@ fn support(n: &TNode) -> Aabb {
         TNode::Exact(e) => e.support,
         TNode::Robust(f, ..) => f.support(),
         TNode::Shape(l) | TNode::Fractal(l) => l.support(),
-        // Inside everywhere outside its child.
-        TNode::Complement(_) => Aabb::INFINITE,
+        TNode::Everywhere(true) => Aabb::INFINITE,
+        TNode::Everywhere(false) => Aabb::EMPTY,
         TNode::Union(c, _) | TNode::Intersection(c) | TNode::Difference(c) => {
             c.iter().fold(Aabb::EMPTY, |a, k| a.union(&support(k)))
         }
@@ -377,8 +400,8 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
         }
         TNode::Shape(l) => crate::shapes::spans(l, ray, t0, t1).unwrap_or_default(),
         TNode::Fractal(l) => crate::fractal::spans(l, ray, t0, t1, first),
-        TNode::Complement(c) => {
-            let all = [Span {
+        TNode::Everywhere(inside) => match inside {
+            true => vec![Span {
                 enter: intervals::End {
                     t: t0,
                     normal: glam::DVec3::ZERO,
@@ -387,9 +410,9 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
                     t: t1,
                     normal: glam::DVec3::ZERO,
                 },
-            }];
-            intervals::difference(&all, &spans(c, ray, t0, t1, iso, false, s))
-        }
+            }],
+            false => vec![],
+        },
         TNode::Union(c, None) => c.iter().fold(Spans::new(), |acc, k| {
             intervals::union(&acc, &spans(k, ray, t0, t1, iso, first, s))
         }),
