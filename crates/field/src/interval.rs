@@ -186,7 +186,10 @@ impl Interval {
     }
 
     /// `sin x` and `cos x` at once: the ends' values, and ±1 wherever a
-    /// multiple of π/2 (a peak or trough of one of them) lies inside.
+    /// multiple of π/2 (a peak or trough of one of them) lies inside. On
+    /// an interval narrower than [`NARROW_TRIG`] (under π) each holds at
+    /// most one peak, where the other changes sign between the ends: no
+    /// division, no search.
     pub fn sin_cos(self) -> (Interval, Interval) {
         use std::f64::consts::{FRAC_PI_2, TAU};
         if !self.lo.is_finite() || !self.hi.is_finite() {
@@ -194,6 +197,27 @@ impl Interval {
             return (ANY, ANY);
         }
         let unit = Interval::new(-1.0, 1.0);
+        if self.hi - self.lo <= NARROW_TRIG && self.lo.abs().max(self.hi.abs()) <= 1e15 {
+            let ((sa, ca), (sb, cb)) = (self.lo.sin_cos(), self.hi.sin_cos());
+            let (mut s, mut c) = ([sa.min(sb), sa.max(sb)], [ca.min(cb), ca.max(cb)]);
+            // A sign change of cos is a peak of sin (+1 when cos falls
+            // through 0, −1 when it rises), and one of sin a peak of cos.
+            // A zero at an end counts: its peak's value is that end's.
+            match (ca > 0.0, cb > 0.0) {
+                (true, false) => s[1] = 1.0,
+                (false, true) => s[0] = -1.0,
+                _ => {}
+            }
+            match (sa > 0.0, sb > 0.0) {
+                (true, false) => c[0] = -1.0,
+                (false, true) => c[1] = 1.0,
+                _ => {}
+            }
+            return (
+                Interval::widened(s[0], s[1]).clamp_to(-1.0, 1.0),
+                Interval::widened(c[0], c[1]).clamp_to(-1.0, 1.0),
+            );
+        }
         if self.hi - self.lo >= TAU {
             return (unit, unit);
         }
@@ -398,6 +422,10 @@ impl std::ops::Div for Interval {
 
 /// One relative ulp-ish step toward -inf; keeps bounds conservative under
 /// the evaluator's own rounding.
+/// The widths up to which [`Interval::sin_cos`] finds peaks by the signs
+/// at the ends: well under π, so that rounding cannot hide a second one.
+const NARROW_TRIG: f64 = 1.5;
+
 pub(crate) fn widen_down(x: f64) -> f64 {
     if x.is_finite() {
         x - (x.abs() * 4.0 * f64::EPSILON + f64::MIN_POSITIVE)
@@ -431,6 +459,44 @@ mod tests {
         assert!(d.lo <= 0.25 && d.hi >= 0.5);
         assert_eq!(a.max(b), Interval::new(0.5, 2.0));
         assert_eq!(a.min(b), Interval::new(-1.0, 0.75));
+    }
+
+    /// Narrow intervals find their peaks by the signs at the ends: they
+    /// hold dense samples, far from 0 and across peaks and troughs, and
+    /// are the range the samples span (to rounding).
+    #[test]
+    fn narrow_sin_cos_holds_its_samples_and_is_tight() {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        let centres = [0.0, 0.3, FRAC_PI_2, PI, -FRAC_PI_2, 2.0, -7.1, 1e3, 1e6];
+        for &centre in &centres {
+            for &r in &[0.0, 1e-9, 1e-4, 0.01, 0.1, 0.5, 0.5 * NARROW_TRIG] {
+                for shift in [-r, 0.0, 0.7 * r] {
+                    let a = Interval::new(centre + shift - r, centre + shift + r);
+                    let (s, c) = a.sin_cos();
+                    let (mut sr, mut cr) = ([f64::MAX, f64::MIN], [f64::MAX, f64::MIN]);
+                    for k in 0..=4000 {
+                        let x = (a.lo + (a.hi - a.lo) * k as f64 / 4000.0).min(a.hi);
+                        let (sx, cx) = x.sin_cos();
+                        assert!(
+                            s.contains(sx) && c.contains(cx),
+                            "{a:?} at {x}: {s:?} {c:?}"
+                        );
+                        sr = [sr[0].min(sx), sr[1].max(sx)];
+                        cr = [cr[0].min(cx), cr[1].max(cx)];
+                    }
+                    // Samples 4000 apart miss at most (w/4000)²/2 of a peak.
+                    let slack = 1e-12 + (2.0 * r / 4000.0).powi(2);
+                    assert!(
+                        s.hi - s.lo <= sr[1] - sr[0] + slack,
+                        "sin {a:?}: {s:?} {sr:?}"
+                    );
+                    assert!(
+                        c.hi - c.lo <= cr[1] - cr[0] + slack,
+                        "cos {a:?}: {c:?} {cr:?}"
+                    );
+                }
+            }
+        }
     }
 
     /// Every operator holds the values at sampled points of its inputs,

@@ -48,6 +48,22 @@ impl Field {
     pub fn bound_slope(&self, b: &Aabb, dir: DVec3) -> (Interval, Interval) {
         self.tape.slope(self.root, b, &point_dir(dir))
     }
+
+    /// A box of vectors holding the gradient (one-sided where F has a
+    /// kink) at every point of `b`, from the slopes along the three axes;
+    /// `None` where one of them is unknown. The slope along any `d` is then
+    /// within `Σ G_i d_i`: a tracer that sorts space into cells once asks
+    /// each cell once instead of every ray through it.
+    pub fn bound_gradient(&self, b: &Aabb) -> Option<[Interval; 3]> {
+        let mut g = [ANY; 3];
+        for (i, e) in [DVec3::X, DVec3::Y, DVec3::Z].into_iter().enumerate() {
+            g[i] = self.bound_slope(b, e).1;
+            if !(g[i].lo.is_finite() && g[i].hi.is_finite()) {
+                return None;
+            }
+        }
+        Some(g)
+    }
 }
 
 impl Potential {

@@ -12,7 +12,7 @@
 //! every group that can be positive is.
 
 use crate::roots::bernstein::{bernstein, split};
-use crate::roots::{eval, regula_falsi};
+use crate::roots::{eval, regula_falsi_from};
 use blobtree_field::{ops, Aabb, Interval, Potential, Primitive};
 use glam::DVec3;
 
@@ -186,7 +186,7 @@ fn settle(
         return true;
     }
     if (g0 > 0.0) != (g1 > 0.0) {
-        let r = regula_falsi(g, s0, s1, ROOT_TOL);
+        let r = regula_falsi_from(g, (s0, g0), (s1, g1), ROOT_TOL);
         return set(g1 > 0.0, r);
     }
     false

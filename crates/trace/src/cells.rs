@@ -12,9 +12,10 @@
 //! surface everywhere (a dense gyroid) keeps a coarse grid, not a slow
 //! start.
 
-use blobtree_field::{Aabb, Field, Ray};
+use blobtree_field::{Aabb, Field, Interval, Ray};
 use glam::DVec3;
 use rayon::prelude::*;
+use std::sync::OnceLock;
 
 /// The finest grid: cells per axis.
 const MAX_CELLS: usize = 64;
@@ -33,13 +34,28 @@ pub(crate) enum Class {
     Surface,
 }
 
+/// Surface cells sampled at build for whether the field knows slopes.
+const PROBES: usize = 8;
+
 /// A uniform grid of classified cells over a box.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub(crate) struct Cells {
     bounds: Aabb,
     /// Cells per axis (a power of 2).
     n: usize,
     class: Vec<Class>,
+    /// Per row of cells along x: the surface cells in the rows before it,
+    /// and the row's surface cells as bits. A surface cell's slot in
+    /// `grads` is their rank, without a slot per cell.
+    row_base: Vec<u32>,
+    row_bits: Vec<u64>,
+    /// Per surface cell, its gradient bound ([`Field::bound_gradient`]),
+    /// computed at the first ray's visit: every ray through the cell then
+    /// has its slope for a few multiplications instead of a bound of its
+    /// own. The value does not depend on which thread asks first, so
+    /// images are the same on any thread count. Empty for a field that
+    /// knows no slopes (analytic shapes).
+    grads: Vec<OnceLock<Option<[Interval; 3]>>>,
 }
 
 impl Cells {
@@ -126,21 +142,82 @@ impl Cells {
         if class.iter().all(|&k| k == Class::Surface) {
             return None;
         }
-        Some(Cells {
+        let mut row_base = Vec::with_capacity(m * m);
+        let mut row_bits = Vec::with_capacity(m * m);
+        let mut count = 0u32;
+        for row in class.chunks(m) {
+            let bits = row
+                .iter()
+                .enumerate()
+                .fold(0u64, |b, (x, &k)| b | (u64::from(k == Class::Surface) << x));
+            row_base.push(count);
+            row_bits.push(bits);
+            count += bits.count_ones();
+        }
+        let mut cells = Cells {
             bounds: *region,
             n: m,
             class,
-        })
+            row_base,
+            row_bits,
+            grads: Vec::new(),
+        };
+        // Cache gradients only where they tell: probe a few surface cells
+        // spread through the grid. A gradient box that holds the zero
+        // vector makes no ray through its cell monotone (a fractal's cells,
+        // analytic shapes that know no slope): then rays keep their own
+        // bounds, and the cache is not built.
+        let surface: Vec<usize> = (0..cells.class.len())
+            .filter(|&i| cells.class[i] == Class::Surface)
+            .collect();
+        let probes = PROBES.min(surface.len());
+        let telling = (0..probes)
+            .map(|k| surface[k * surface.len() / probes])
+            .filter(|&i| {
+                field
+                    .bound_gradient(&cells.cell_box(i))
+                    .is_some_and(|g| g.iter().any(|c| c.lo > 0.0 || c.hi < 0.0))
+            })
+            .count();
+        if 2 * telling >= probes && probes > 0 {
+            cells.grads = (0..count).map(|_| OnceLock::new()).collect();
+        }
+        Some(cells)
     }
 
-    /// Calls `f(class, a, b)` for the runs of cells of one class along the
-    /// ray within `[t0, t1]`, in order (3-D DDA, Amanatides & Woo).
+    /// The box of cell `i`, grown for the rays' rounding at its walls (as
+    /// the build's blocks are).
+    fn cell_box(&self, i: usize) -> Aabb {
+        let n = self.n;
+        let cell = self.bounds.size() / n as f64;
+        let c = DVec3::new((i % n) as f64, ((i / n) % n) as f64, (i / (n * n)) as f64);
+        let lo = self.bounds.min + c * cell;
+        Aabb::new(lo, lo + cell)
+            .expand(1e-7 * cell.max_element() + 1e-12 * (1.0 + lo.abs().max_element()))
+    }
+
+    /// The gradient bound over surface cell `i` (from [`Cells::walk`]),
+    /// computed once; `None` where the field knows no slope there.
+    pub(crate) fn gradient(&self, field: &Field, i: usize) -> Option<[Interval; 3]> {
+        if self.grads.is_empty() {
+            return None;
+        }
+        let (row, x) = (i / self.n, i % self.n);
+        let below = self.row_bits[row] & ((1u64 << x) - 1);
+        let slot = self.row_base[row] as usize + below.count_ones() as usize;
+        *self.grads[slot].get_or_init(|| field.bound_gradient(&self.cell_box(i)))
+    }
+
+    /// Calls `f(class, a, b, cell)` for the runs of cells of one class
+    /// along the ray within `[t0, t1]`, in order (3-D DDA, Amanatides &
+    /// Woo). Each surface cell is a run of its own, and `cell` is its
+    /// index (for [`Cells::gradient`]).
     pub(crate) fn walk(
         &self,
         ray: &Ray,
         t0: f64,
         t1: f64,
-        mut f: impl FnMut(Class, f64, f64) -> bool,
+        mut f: impl FnMut(Class, f64, f64, usize) -> bool,
     ) {
         let Some((t0, t1)) = self.bounds.clip_ray(ray, t0, t1) else {
             return;
@@ -169,7 +246,7 @@ impl Cells {
             }
         }
         let mut a = t0;
-        let mut run: Option<(Class, f64)> = None;
+        let mut run: Option<(Class, f64, usize)> = None;
         loop {
             let i = ((idx[2] * n + idx[1]) * n + idx[0]) as usize;
             let k = self.class[i];
@@ -182,14 +259,14 @@ impl Cells {
             };
             let b = t_max[axis].min(t1).max(a);
             match run {
-                Some((c, _)) if c == k && k != Class::Surface => {}
-                Some((c, s)) => {
-                    if !f(c, s, a) {
+                Some((c, ..)) if c == k && k != Class::Surface => {}
+                Some((c, s, j)) => {
+                    if !f(c, s, a, j) {
                         return;
                     }
-                    run = Some((k, a));
+                    run = Some((k, a, i));
                 }
-                None => run = Some((k, a)),
+                None => run = Some((k, a, i)),
             }
             a = b;
             if b >= t1 {
@@ -201,8 +278,8 @@ impl Cells {
             }
             t_max[axis] += t_delta[axis];
         }
-        if let Some((c, s)) = run {
-            f(c, s, t1);
+        if let Some((c, s, j)) = run {
+            f(c, s, t1, j);
         }
     }
 }
@@ -255,6 +332,67 @@ mod tests {
         assert!(surface < m * m * m / 4, "{surface} surface cells");
     }
 
+    /// iso.pov's gyroid shell in a ball, as a function leaf.
+    fn gyroid() -> Field {
+        // Inside where the function is below 0 (as a shape's distance).
+        let f = blobtree_field::Function::new(
+            "max(sqrt(x*x + y*y + z*z) - 1.8, abs(sin(3*x)*cos(3*y) + sin(3*y)*cos(3*z) \
+             + sin(3*z)*cos(3*x)) - 0.35)",
+        )
+        .with_clip(Some(Aabb::cube(DVec3::ZERO, 2.0)));
+        Field::compile(&BlobTree {
+            root: Node::Shape(ShapeLeaf {
+                shape: Shape::Function(f),
+                material: None,
+            }),
+            iso: 0.5,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn cell_gradients_hold_the_field_gradient_and_only_where_they_tell() {
+        let f = gyroid();
+        let region = crate::robust::walk_region(&f);
+        let cells = Cells::build(&f, &region).unwrap();
+        assert!(
+            !cells.grads.is_empty(),
+            "a smooth function caches its gradients"
+        );
+        let m = cells.n;
+        let cell = region.size() / m as f64;
+        let (mut checked, mut telling) = (0, 0);
+        let surface = (0..m * m * m).filter(|&i| cells.class[i] == Class::Surface);
+        for i in surface.step_by(97) {
+            let Some(g) = cells.gradient(&f, i) else {
+                continue;
+            };
+            telling += usize::from(g.iter().any(|c| c.lo > 0.0 || c.hi < 0.0));
+            let lo = region.min
+                + DVec3::new((i % m) as f64, ((i / m) % m) as f64, (i / (m * m)) as f64) * cell;
+            for k in 0..27 {
+                let u = DVec3::new((k % 3) as f64, ((k / 3) % 3) as f64, (k / 9) as f64) * 0.5;
+                let p = lo + u * cell;
+                let (_, grad) = f.value_and_gradient(p);
+                for a in 0..3 {
+                    assert!(g[a].contains(grad[a]), "cell {i} at {p}: {g:?} vs {grad}");
+                }
+                checked += 1;
+            }
+            // Asked again, the same box (computed once).
+            assert_eq!(cells.gradient(&f, i), Some(g));
+        }
+        assert!(
+            checked > 1000 && 2 * telling > checked / 27,
+            "{checked} {telling}"
+        );
+        // A shape that knows no slope keeps no cache.
+        let b = ball();
+        let cells = Cells::build(&b, &Aabb::cube(DVec3::ZERO, 1.0)).unwrap();
+        assert!(cells.grads.is_empty());
+        assert_eq!(cells.gradient(&b, 0), None);
+    }
+
     #[test]
     fn the_walk_covers_the_ray_in_order() {
         let f = ball();
@@ -270,7 +408,7 @@ mod tests {
             let (a0, b0) = region.clip_ray(&ray, 0.0, 100.0).unwrap();
             let mut t = a0;
             let mut saw_inside = false;
-            cells.walk(&ray, 0.0, 100.0, |k, a, b| {
+            cells.walk(&ray, 0.0, 100.0, |k, a, b, _| {
                 assert!((a - t).abs() < 1e-12 && b >= a, "{a} after {t}");
                 t = b;
                 saw_inside |= k == Class::Inside;

@@ -11,7 +11,7 @@
 
 use crate::cells::{Cells, Class};
 use crate::intervals::{End, Span, Spans};
-use crate::roots::regula_falsi;
+use crate::roots::regula_falsi_from;
 use blobtree_field::Ray;
 use blobtree_field::{Aabb, Field, Interval};
 use glam::DVec3;
@@ -105,6 +105,7 @@ pub(crate) fn spans(
         out: &mut out,
         first,
         done: false,
+        last: None,
     };
     // Pieces a couple of features long keep the boxes (and the bounds'
     // candidate lists) small from the start. Along an unbounded support
@@ -127,11 +128,25 @@ pub(crate) fn spans(
     let mut a = t0;
     if let Some(cells) = cells {
         // Settled cells set the state at once; only surface cells walk.
-        cells.walk(ray, t0, t1, |k, a, b| {
+        // A surface cell's gradient bound, asked once per cell, gives each
+        // ray its slope there: most cells are then monotone along the ray
+        // without a bound of their own. The value at a cell's far wall is
+        // the next cell's near one.
+        cells.walk(ray, t0, t1, |k, a, b, i| {
             match k {
                 Class::Inside => w.set(field, true, a),
                 Class::Outside => w.set(field, false, a),
-                Class::Surface => w.piece(field, a, b, [None, None]),
+                Class::Surface => {
+                    let along = cells.gradient(field, i).map(|g| {
+                        (0..3).fold(Interval::point(0.0), |s, k| s + g[k].scale(ray.dir[k]))
+                    });
+                    let ends = [w.known(a), None];
+                    match along {
+                        Some(s) if s.lo > 0.0 || s.hi < 0.0 => w.monotone(field, a, b, ends),
+                        Some(s) => w.reach(field, a, b, ends, s),
+                        None => w.piece(field, a, b, ends),
+                    }
+                }
             }
             !w.done
         });
@@ -181,6 +196,8 @@ struct Walk<'a> {
     out: &'a mut Spans,
     first: bool,
     done: bool,
+    /// The last piece's far end and `h = F − iso` there.
+    last: Option<(f64, f64)>,
 }
 
 impl Walk<'_> {
@@ -220,6 +237,54 @@ impl Walk<'_> {
         }
     }
 
+    /// `h` at `t` when the last piece ended there.
+    fn known(&self, t: f64) -> Option<f64> {
+        self.last.and_then(|(lt, h)| (lt == t).then_some(h))
+    }
+
+    /// A piece known to be monotone along the ray (or at the resolution):
+    /// at most one crossing, between the ends.
+    fn monotone(&mut self, local: &Field, a: f64, b: f64, ends: [Option<f64>; 2]) {
+        if self.done {
+            return;
+        }
+        let (ray, iso) = (self.ray, self.iso);
+        let g = move |t: f64| local.value(ray.at(t)) - iso;
+        let (ga, gb) = (
+            ends[0].unwrap_or_else(|| g(a)),
+            ends[1].unwrap_or_else(|| g(b)),
+        );
+        self.last = Some((b, gb));
+        self.set(local, ga > 0.0, a);
+        if (ga > 0.0) != (gb > 0.0) {
+            let r = regula_falsi_from(g, (a, ga), (b, gb), self.tol);
+            self.set(local, gb > 0.0, r);
+        }
+    }
+
+    /// A piece whose slope bound `slope` (a cell's) holds zero: the values
+    /// at the ends and the slope may still show that h keeps its sign (a
+    /// cell the surface passes near, not through), for one value instead
+    /// of a bound. Otherwise the piece is walked with both ends known.
+    fn reach(&mut self, local: &Field, a: f64, b: f64, ends: [Option<f64>; 2], slope: Interval) {
+        if self.done {
+            return;
+        }
+        let (ray, iso) = (self.ray, self.iso);
+        let g = move |t: f64| local.value(ray.at(t)) - iso;
+        let (ga, gb) = (
+            ends[0].unwrap_or_else(|| g(a)),
+            ends[1].unwrap_or_else(|| g(b)),
+        );
+        self.last = Some((b, gb));
+        let (a2, b2) = reaches(a, b, ga, gb, slope);
+        if a2 >= b2 && (ga > 0.0) == (gb > 0.0) {
+            self.set(local, ga > 0.0, a);
+            return;
+        }
+        self.piece(local, a, b, [Some(ga), Some(gb)]);
+    }
+
     /// Walks the piece `[a, b]`; `ends` holds `h = F − iso` at its ends
     /// where a parent already computed it.
     fn piece(&mut self, local: &Field, a: f64, b: f64, ends: [Option<f64>; 2]) {
@@ -253,41 +318,20 @@ impl Walk<'_> {
         }
         let (ray, iso) = (self.ray, self.iso);
         let g = move |t: f64| local.value(ray.at(t)) - iso;
-        // Monotone along the piece: at most one crossing, between the ends.
         if slope.lo > 0.0 || slope.hi < 0.0 || b - a <= self.min_piece {
-            let (ga, gb) = (
-                ends[0].unwrap_or_else(|| g(a)),
-                ends[1].unwrap_or_else(|| g(b)),
-            );
-            self.set(local, ga > 0.0, a);
-            if (ga > 0.0) != (gb > 0.0) {
-                let r = regula_falsi(g, a, b, self.tol);
-                self.set(local, gb > 0.0, r);
-            }
-            return;
+            return self.monotone(local, a, b, ends);
         }
         if !(slope.lo.is_finite() && slope.hi.is_finite()) {
             return self.split(local, a, b, b - a, [None, None]);
         }
         // The slope bound also says how far from each end the value must
-        // keep its sign: h(t) ≥ h(a) + s.lo (t − a) and h(t) ≤ h(a) +
-        // s.hi (t − a), and likewise back from b. What is left between
-        // those reaches is where a crossing can be.
+        // keep its sign ([`reaches`]).
         let (ga, gb) = (
             ends[0].unwrap_or_else(|| g(a)),
             ends[1].unwrap_or_else(|| g(b)),
         );
-        // Time for h to reach 0 from `h` at slope bound `toward`, shortened
-        // a little for the values' rounding.
-        let reach = |h: f64, toward: f64| {
-            if h == 0.0 || toward * h >= 0.0 {
-                0.0
-            } else {
-                0.999 * (h / toward).abs()
-            }
-        };
-        let a2 = a + reach(ga, if ga > 0.0 { slope.lo } else { slope.hi });
-        let b2 = b - reach(gb, if gb > 0.0 { -slope.hi } else { -slope.lo });
+        self.last = Some((b, gb));
+        let (a2, b2) = reaches(a, b, ga, gb, slope);
         if a2 >= b2 && (ga > 0.0) == (gb > 0.0) {
             self.set(local, ga > 0.0, a);
             return;
@@ -319,6 +363,26 @@ impl Walk<'_> {
         self.piece(local, a, m, [ends[0], gm]);
         self.piece(local, m, b, [gm, ends[1]]);
     }
+}
+
+/// How far into `[a, b]` from each end `h` must keep the sign it has
+/// there, by the slope bound: h(t) ≥ h(a) + s.lo (t − a) and
+/// h(t) ≤ h(a) + s.hi (t − a), and likewise back from b. Between the two
+/// reaches is where a crossing can be; none when they meet.
+fn reaches(a: f64, b: f64, ga: f64, gb: f64, slope: Interval) -> (f64, f64) {
+    // Time for h to reach 0 from `h` at slope bound `toward`, shortened a
+    // little for the values' rounding.
+    let reach = |h: f64, toward: f64| {
+        if h == 0.0 || toward * h >= 0.0 {
+            0.0
+        } else {
+            0.999 * (h / toward).abs()
+        }
+    };
+    (
+        a + reach(ga, if ga > 0.0 { slope.lo } else { slope.hi }),
+        b - reach(gb, if gb > 0.0 { -slope.hi } else { -slope.lo }),
+    )
 }
 
 /// The part of `[t0, t1]` where the ray is inside the box (slab test).

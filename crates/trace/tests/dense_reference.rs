@@ -120,3 +120,38 @@ fn every_node_type() {
     println!("node types: {hits} hits compared, worst |Δt| {worst:e}");
     assert_eq!(hits, 266);
 }
+
+/// Function leaves, whose small fields are walked through a grid of cells
+/// that caches each cell's gradient bound: iso.pov's gyroid shell in a
+/// ball (a smooth function whose cells tell), and the testing crate's
+/// users' functions (kinks, branches, clips).
+#[test]
+fn function_leaves() {
+    use blobtree_field::{Aabb, Function, Node, Shape, ShapeLeaf};
+    let leaf = |shape: Shape| BlobTree {
+        root: Node::Shape(ShapeLeaf {
+            shape,
+            material: None,
+        }),
+        iso: 0.5,
+    };
+    let gyroid = Function::new(
+        "max(sqrt(x*x + y*y + z*z) - 1.8, abs(sin(3*x)*cos(3*y) + sin(3*y)*cos(3*z) \
+         + sin(3*z)*cos(3*x)) - 0.35)",
+    )
+    .with_clip(Some(Aabb::cube(DVec3::ZERO, 2.0)));
+    let mut r = Rng(0xf00d);
+    let (mut hits, mut worst) = check(&leaf(Shape::Function(gyroid)), "gyroid", 60, &mut r);
+    for k in 0..10 {
+        let (h, w) = check(
+            &leaf(blobtree_testing::shape("function", &mut r)),
+            &format!("function {k}"),
+            8,
+            &mut r,
+        );
+        hits += h;
+        worst = worst.max(w);
+    }
+    println!("function leaves: {hits} hits compared, worst |Δt| {worst:e}");
+    assert_eq!(hits, 71);
+}

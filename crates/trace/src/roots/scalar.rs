@@ -48,8 +48,20 @@ pub fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> f64 {
 /// Regula falsi with the Illinois modification on a sign change of `f` on
 /// `[a, b]`, falling back to bisection steps when it stalls. Returns the
 /// root to within `tol`.
-pub fn regula_falsi(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> f64 {
-    let (mut fa, mut fb) = (f(a), f(b));
+pub fn regula_falsi(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
+    let (fa, fb) = (f(a), f(b));
+    regula_falsi_from(f, (a, fa), (b, fb), tol)
+}
+
+/// [`regula_falsi`] from ends whose values the caller already has (a walk
+/// that found the sign change by evaluating them): the same root, two
+/// evaluations fewer.
+pub fn regula_falsi_from(
+    f: impl Fn(f64) -> f64,
+    (mut a, mut fa): (f64, f64),
+    (mut b, mut fb): (f64, f64),
+    tol: f64,
+) -> f64 {
     if fa == 0.0 {
         return a;
     }
