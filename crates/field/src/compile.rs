@@ -256,6 +256,25 @@ impl Field {
         self.counts.0
     }
 
+    /// The work of one point evaluation, in steps: the nodes and
+    /// primitives reachable from the root and the instructions of their
+    /// function leaves' tapes. A pruned view ([`Field::prune`]) whose box
+    /// decides a function's branches takes fewer: callers compare the two
+    /// to tell whether a view pays.
+    pub fn work(&self) -> usize {
+        let t = &self.tape;
+        let mut steps = self.counts.0;
+        self.reachable(self.root, &mut |n| {
+            steps += 1;
+            if let Op::Shape(s) = n.op {
+                if let crate::Shape::Function(f) = &t.shapes[s as usize].shape {
+                    steps += crate::shape::tape(f).len();
+                }
+            }
+        });
+        steps
+    }
+
     /// Number of compiled nodes.
     pub fn node_count(&self) -> usize {
         self.counts.1

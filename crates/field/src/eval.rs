@@ -121,12 +121,7 @@ impl Tape {
     pub(crate) fn values(&self, id: u32, pts: &[DVec3], out: &mut [f64]) {
         match &self.nodes[id as usize].op {
             Op::Const(c) => out.fill(*c),
-            Op::Shape(s) => {
-                let s = &self.shapes[*s as usize];
-                out.iter_mut()
-                    .zip(pts)
-                    .for_each(|(o, x)| *o = s.value(*x, self.iso));
-            }
+            Op::Shape(s) => self.shapes[*s as usize].values(pts, self.iso, out),
             Op::Nary {
                 kind, start, end, ..
             } => {

@@ -33,6 +33,25 @@ impl ShapeLeaf {
         iso - self.shape.distance(x).clamp(-w, w)
     }
 
+    /// [`ShapeLeaf::value`] at many points: a function leaf runs its tape
+    /// over chunks of them at once (the same numbers).
+    pub fn values(&self, pts: &[DVec3], iso: f64, out: &mut [f64]) {
+        let w = self.clamp_width();
+        match &self.shape {
+            Shape::Function(f) => {
+                tape(f).values(pts, out);
+                let clip = f.clip();
+                for (o, x) in out.iter_mut().zip(pts) {
+                    *o = iso - crate::distance::clipped(*o, clip, *x).clamp(-w, w);
+                }
+            }
+            s => out
+                .iter_mut()
+                .zip(pts)
+                .for_each(|(o, x)| *o = iso - s.distance(*x).clamp(-w, w)),
+        }
+    }
+
     /// Value and gradient of the field.
     pub fn value_and_gradient(&self, x: DVec3, iso: f64) -> (f64, DVec3) {
         let w = self.clamp_width();

@@ -127,6 +127,31 @@ fn gradients_match_central_differences() {
     }
 }
 
+/// The batch evaluator (each step over a chunk of points at once) gives
+/// the one-point values, bit for bit, over runs of every length around
+/// its chunk of 64, NaNs (read as +∞) and infinities included.
+#[test]
+fn batch_values_are_the_point_values() {
+    let mut r = rng(11);
+    for e in EXPRESSIONS {
+        let t = tape(e);
+        for n in [1, 3, 63, 64, 65, 200] {
+            let mut pts: Vec<DVec3> = (0..n)
+                .map(|_| DVec3::new(r() * 6.0 - 3.0, r() * 6.0 - 3.0, r() * 6.0 - 3.0))
+                .collect();
+            pts[0] = DVec3::new(0.0, 0.25, 0.0);
+            if n > 2 {
+                pts[n - 1] = DVec3::new(f64::INFINITY, -1e308, f64::NAN);
+            }
+            let mut out = vec![0.0; n];
+            t.values(&pts, &mut out);
+            for (p, v) in pts.iter().zip(&out) {
+                assert_eq!(v.to_bits(), t.value(*p).to_bits(), "{e} at {p}: {v}");
+            }
+        }
+    }
+}
+
 /// Boxes of every size around random points, with samples on a 5³ lattice.
 fn boxes(seed: u64) -> Vec<(Aabb, Vec<DVec3>)> {
     let mut r = rng(seed);

@@ -34,8 +34,14 @@ pub(crate) enum Class {
     Surface,
 }
 
-/// Surface cells sampled at build for whether the field knows slopes.
+/// Surface cells sampled at build for whether the field knows slopes,
+/// and whether pruned views pay.
 const PROBES: usize = 8;
+/// Cells per side of a block that shares one pruned view of the field.
+const BLOCK: usize = 4;
+/// Cells per side of a block that a ray crosses in one step when all its
+/// cells are of one class (empty space is most of many grids).
+const SKIP: usize = 4;
 
 /// A uniform grid of classified cells over a box.
 #[derive(Debug)]
@@ -56,6 +62,16 @@ pub(crate) struct Cells {
     /// images are the same on any thread count. Empty for a field that
     /// knows no slopes (analytic shapes).
     grads: Vec<OnceLock<Option<[Interval; 3]>>>,
+    /// Blocks per axis, and per block the field pruned to it
+    /// ([`Field::prune`]: the same values there, with the branches of a
+    /// function that the block decides dropped; fidget's simplification),
+    /// made at the first ray's visit. Empty where the probes showed that
+    /// views do not pay (nothing to drop).
+    blocks_per_axis: usize,
+    views: Vec<OnceLock<Field>>,
+    /// Per block of [`SKIP`]³ cells: the class all its cells share, if
+    /// they share one (never `Surface`). Empty for a grid under 2 blocks.
+    uniform: Vec<Option<Class>>,
 }
 
 impl Cells {
@@ -161,7 +177,28 @@ impl Cells {
             row_base,
             row_bits,
             grads: Vec::new(),
+            blocks_per_axis: (m / BLOCK).max(1),
+            views: Vec::new(),
+            uniform: Vec::new(),
         };
+        if m >= 2 * SKIP {
+            let b = m / SKIP;
+            cells.uniform = (0..b * b * b)
+                .map(|k| {
+                    let c = [k % b, (k / b) % b, k / (b * b)].map(|c| c * SKIP);
+                    let first = cells.class[(c[2] * m + c[1]) * m + c[0]];
+                    let same = (0..SKIP * SKIP * SKIP).all(|j| {
+                        let (x, y, z) = (
+                            c[0] + j % SKIP,
+                            c[1] + (j / SKIP) % SKIP,
+                            c[2] + j / (SKIP * SKIP),
+                        );
+                        cells.class[(z * m + y) * m + x] == first
+                    });
+                    (same && first != Class::Surface).then_some(first)
+                })
+                .collect();
+        }
         // Cache gradients only where they tell: probe a few surface cells
         // spread through the grid. A gradient box that holds the zero
         // vector makes no ray through its cell monotone (a fractal's cells,
@@ -171,10 +208,25 @@ impl Cells {
             .filter(|&i| cells.class[i] == Class::Surface)
             .collect();
         let probes = PROBES.min(surface.len());
-        let telling = (0..probes)
+        let probed: Vec<usize> = (0..probes)
             .map(|k| surface[k * surface.len() / probes])
-            .filter(|&i| {
-                field
+            .collect();
+        // Views pay where one of the probes' blocks drops a quarter of the
+        // work.
+        let work = field.work();
+        if probed
+            .iter()
+            .any(|&i| 4 * field.prune(&cells.block_box(cells.block(i))).work() <= 3 * work)
+        {
+            cells.views = (0..cells.blocks_per_axis.pow(3))
+                .map(|_| OnceLock::new())
+                .collect();
+        }
+        let telling = probed
+            .iter()
+            .filter(|&&i| {
+                cells
+                    .view(field, i)
                     .bound_gradient(&cells.cell_box(i))
                     .is_some_and(|g| g.iter().any(|c| c.lo > 0.0 || c.hi < 0.0))
             })
@@ -196,8 +248,44 @@ impl Cells {
             .expand(1e-7 * cell.max_element() + 1e-12 * (1.0 + lo.abs().max_element()))
     }
 
+    /// The block that holds cell `i`.
+    fn block(&self, i: usize) -> usize {
+        let (n, b) = (self.n, self.blocks_per_axis);
+        let side = n / b;
+        let (x, y, z) = (i % n / side, (i / n) % n / side, i / (n * n) / side);
+        (z * b + y) * b + x
+    }
+
+    /// The box of block `k`, grown further than its cells' boxes (so that
+    /// each lies inside its block's).
+    fn block_box(&self, k: usize) -> Aabb {
+        let b = self.blocks_per_axis;
+        let side = self.bounds.size() / b as f64;
+        let c = DVec3::new((k % b) as f64, ((k / b) % b) as f64, (k / (b * b)) as f64);
+        let lo = self.bounds.min + c * side;
+        let scale = self
+            .bounds
+            .min
+            .abs()
+            .max(self.bounds.max.abs())
+            .max_element();
+        let cell = self.bounds.size().max_element() / self.n as f64;
+        Aabb::new(lo, lo + side).expand(1e-6 * cell + 1e-11 * (1.0 + scale))
+    }
+
+    /// The field as cell `i` sees it: pruned to the cell's block where
+    /// views pay (equal values there), else `field` itself.
+    pub(crate) fn view<'a>(&'a self, field: &'a Field, i: usize) -> &'a Field {
+        if self.views.is_empty() {
+            return field;
+        }
+        let k = self.block(i);
+        self.views[k].get_or_init(|| field.prune(&self.block_box(k)))
+    }
+
     /// The gradient bound over surface cell `i` (from [`Cells::walk`]),
-    /// computed once; `None` where the field knows no slope there.
+    /// computed once from the cell's view; `None` where the field knows no
+    /// slope there.
     pub(crate) fn gradient(&self, field: &Field, i: usize) -> Option<[Interval; 3]> {
         if self.grads.is_empty() {
             return None;
@@ -205,7 +293,7 @@ impl Cells {
         let (row, x) = (i / self.n, i % self.n);
         let below = self.row_bits[row] & ((1u64 << x) - 1);
         let slot = self.row_base[row] as usize + below.count_ones() as usize;
-        *self.grads[slot].get_or_init(|| field.bound_gradient(&self.cell_box(i)))
+        *self.grads[slot].get_or_init(|| self.view(field, i).bound_gradient(&self.cell_box(i)))
     }
 
     /// Calls `f(class, a, b, cell)` for the runs of cells of one class
@@ -232,7 +320,7 @@ impl Cells {
         let mut t_delta = [f64::INFINITY; 3];
         let d = ray.dir.to_array();
         for k in 0..3 {
-            idx[k] = (rel[k].floor() as i64).clamp(0, n - 1);
+            idx[k] = floor(rel[k]).clamp(0, n - 1);
             if d[k] > 0.0 {
                 step[k] = 1;
                 let wall = self.bounds.min[k] + (idx[k] + 1) as f64 * cell[k];
@@ -247,17 +335,44 @@ impl Cells {
         }
         let mut a = t0;
         let mut run: Option<(Class, f64, usize)> = None;
+        let (nb, sk) = (n / SKIP as i64, SKIP as i64);
         loop {
             let i = ((idx[2] * n + idx[1]) * n + idx[0]) as usize;
-            let k = self.class[i];
-            let axis = if t_max[0] <= t_max[1] && t_max[0] <= t_max[2] {
-                0
-            } else if t_max[1] <= t_max[2] {
-                1
-            } else {
-                2
+            // In a block of one class the ray leaves by the block's walls.
+            let block = (!self.uniform.is_empty())
+                .then(|| {
+                    let bi = ((idx[2] / sk * nb + idx[1] / sk) * nb + idx[0] / sk) as usize;
+                    self.uniform[bi]
+                })
+                .flatten();
+            let (k, axis, wall) = match block {
+                Some(k) => {
+                    let (mut axis, mut tw) = (0, f64::INFINITY);
+                    for j in 0..3 {
+                        if step[j] != 0 {
+                            let lo = idx[j] / sk * sk;
+                            let edge = if step[j] > 0 { lo + sk } else { lo };
+                            let w =
+                                (self.bounds.min[j] + edge as f64 * cell[j] - ray.origin[j]) / d[j];
+                            if w < tw {
+                                (axis, tw) = (j, w);
+                            }
+                        }
+                    }
+                    (k, axis, tw)
+                }
+                None => {
+                    let axis = if t_max[0] <= t_max[1] && t_max[0] <= t_max[2] {
+                        0
+                    } else if t_max[1] <= t_max[2] {
+                        1
+                    } else {
+                        2
+                    };
+                    (self.class[i], axis, t_max[axis])
+                }
             };
-            let b = t_max[axis].min(t1).max(a);
+            let b = wall.min(t1).max(a);
             match run {
                 Some((c, ..)) if c == k && k != Class::Surface => {}
                 Some((c, s, j)) => {
@@ -272,15 +387,54 @@ impl Cells {
             if b >= t1 {
                 break;
             }
-            idx[axis] += step[axis];
+            if block.is_none() {
+                idx[axis] += step[axis];
+                if idx[axis] < 0 || idx[axis] >= n {
+                    break;
+                }
+                t_max[axis] += t_delta[axis];
+                continue;
+            }
+            // Past the block: the next cell along the exit axis, and on the
+            // others the cell that holds the exit point (within the block).
+            let p = ray.at(b);
+            for j in 0..3 {
+                let lo = idx[j] / sk * sk;
+                idx[j] = if j == axis {
+                    if step[j] > 0 {
+                        lo + sk
+                    } else {
+                        lo - 1
+                    }
+                } else {
+                    floor((p[j] - self.bounds.min[j]) / cell[j]).clamp(lo, lo + sk - 1)
+                };
+            }
             if idx[axis] < 0 || idx[axis] >= n {
                 break;
             }
-            t_max[axis] += t_delta[axis];
+            for j in 0..3 {
+                if step[j] != 0 {
+                    let edge = if step[j] > 0 { idx[j] + 1 } else { idx[j] };
+                    t_max[j] = (self.bounds.min[j] + edge as f64 * cell[j] - ray.origin[j]) / d[j];
+                }
+            }
         }
         if let Some((c, s, j)) = run {
             f(c, s, t1, j);
         }
+    }
+}
+
+/// `⌊x⌋` as an integer, saturating, without a call into libm (x86-64's
+/// baseline has no rounding instruction): the walk takes one per block.
+#[inline]
+fn floor(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t - 1
+    } else {
+        t
     }
 }
 
@@ -391,6 +545,61 @@ mod tests {
         let cells = Cells::build(&b, &Aabb::cube(DVec3::ZERO, 1.0)).unwrap();
         assert!(cells.grads.is_empty());
         assert_eq!(cells.gradient(&b, 0), None);
+    }
+
+    /// A sum of six blobs written out: each block drops the terms it is
+    /// out of reach of (fidget's simplification), and its view gives the
+    /// field's values bit for bit there.
+    #[test]
+    fn block_views_drop_far_terms_and_keep_the_values() {
+        let centres = [
+            (-1.0, 0.0, 0.0),
+            (1.0, 0.2, 0.0),
+            (0.0, 1.1, 0.3),
+            (0.2, -1.0, -0.4),
+            (0.0, 0.0, 1.2),
+            (-0.3, 0.1, -1.1),
+        ];
+        let terms: Vec<String> = centres
+            .iter()
+            .map(|(x, y, z)| format!("b(x - {x:?}, y - {y:?}, z - {z:?})"))
+            .collect();
+        let f = blobtree_field::Function::new(format!("0.5 - ({})", terms.join(" + ")))
+            .with_param("R", 0.9)
+            .with_function("b(p, q, s) = max(1 - (p*p + q*q + s*s) / (R*R), 0)^2")
+            .with_clip(Some(Aabb::cube(DVec3::ZERO, 2.2)));
+        let field = Field::compile(&BlobTree {
+            root: Node::Shape(ShapeLeaf {
+                shape: Shape::Function(f),
+                material: None,
+            }),
+            iso: 0.5,
+        })
+        .unwrap();
+        let region = crate::robust::walk_region(&field);
+        let cells = Cells::build(&field, &region).unwrap();
+        assert!(!cells.views.is_empty(), "views pay for a sum of far terms");
+        let m = cells.n;
+        let cell = region.size() / m as f64;
+        let mut shorter = 0;
+        let surface = (0..m * m * m).filter(|&i| cells.class[i] == Class::Surface);
+        for i in surface.step_by(53) {
+            let view = cells.view(&field, i);
+            shorter += usize::from(view.work() < field.work());
+            let lo = region.min
+                + DVec3::new((i % m) as f64, ((i / m) % m) as f64, (i / (m * m)) as f64) * cell;
+            for k in 0..27 {
+                let u = DVec3::new((k % 3) as f64, ((k / 3) % 3) as f64, (k / 9) as f64) * 0.5;
+                let p = lo + u * cell;
+                assert_eq!(
+                    view.value(p).to_bits(),
+                    field.value(p).to_bits(),
+                    "cell {i} at {p}"
+                );
+                assert_eq!(view.gradient(p), field.gradient(p), "cell {i} at {p}");
+            }
+        }
+        assert!(shorter > 10, "{shorter} shorter views");
     }
 
     #[test]

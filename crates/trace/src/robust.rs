@@ -11,7 +11,7 @@
 
 use crate::cells::{Cells, Class};
 use crate::intervals::{End, Span, Spans};
-use crate::roots::regula_falsi_from;
+use crate::roots::secant_root;
 use blobtree_field::Ray;
 use blobtree_field::{Aabb, Field, Interval};
 use glam::DVec3;
@@ -137,14 +137,16 @@ pub(crate) fn spans(
                 Class::Inside => w.set(field, true, a),
                 Class::Outside => w.set(field, false, a),
                 Class::Surface => {
+                    // The cell's view: the same values, maybe a shorter tape.
+                    let local = cells.view(field, i);
                     let along = cells.gradient(field, i).map(|g| {
                         (0..3).fold(Interval::point(0.0), |s, k| s + g[k].scale(ray.dir[k]))
                     });
                     let ends = [w.known(a), None];
                     match along {
-                        Some(s) if s.lo > 0.0 || s.hi < 0.0 => w.monotone(field, a, b, ends),
-                        Some(s) => w.reach(field, a, b, ends, s),
-                        None => w.piece(field, a, b, ends),
+                        Some(s) if s.lo > 0.0 || s.hi < 0.0 => w.monotone(local, a, b, ends),
+                        Some(s) => w.reach(local, a, b, ends, s),
+                        None => w.piece(local, a, b, ends),
                     }
                 }
             }
@@ -257,7 +259,7 @@ impl Walk<'_> {
         self.last = Some((b, gb));
         self.set(local, ga > 0.0, a);
         if (ga > 0.0) != (gb > 0.0) {
-            let r = regula_falsi_from(g, (a, ga), (b, gb), self.tol);
+            let r = secant_root(g, (a, ga), (b, gb), self.tol);
             self.set(local, gb > 0.0, r);
         }
     }

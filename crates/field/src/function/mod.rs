@@ -272,16 +272,21 @@ impl FunctionTape {
     /// `f(p)`; NaN (0/0, ∞ − ∞) reads as +∞, outside.
     #[inline]
     pub fn value(&self, p: DVec3) -> f64 {
-        let v = self
-            .tape
-            .run(&[0, 1, 2].map(|i| Jet::<f64, 0> { v: p[i], d: [] }))
-            .0
-            .v;
+        let v = self.tape.value(p.to_array());
         if v.is_nan() {
             f64::INFINITY
         } else {
             v
         }
+    }
+
+    /// [`FunctionTape::value`] at many points, the tape run over chunks of
+    /// them at once.
+    pub fn values(&self, pts: &[DVec3], out: &mut [f64]) {
+        self.tape.values(pts, out);
+        out.iter_mut()
+            .filter(|v| v.is_nan())
+            .for_each(|v| *v = f64::INFINITY);
     }
 
     /// `f(p)` and its gradient, by forward-mode derivatives.

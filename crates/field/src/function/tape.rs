@@ -264,6 +264,64 @@ pub struct Tape {
     /// Register form: the instruction (operands are slots) and its slot.
     regs: Vec<(Inst, u32)>,
     slots: usize,
+    /// The register form for point values ([`Tape::value`]), where it fits
+    /// the stack's slots: one flat match, no jets.
+    steps: Vec<(Step, u8)>,
+}
+
+/// One instruction of [`Tape::value`]: operands and results are slots.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Step {
+    Const(f64),
+    Var(u8),
+    Add(u8, u8),
+    Sub(u8, u8),
+    Mul(u8, u8),
+    Div(u8, u8),
+    Powi(u8, i32),
+    Abs(u8),
+    Sqrt(u8),
+    Scale(u8, f64),
+    Offset(u8, f64),
+    Square(u8),
+    Neg(u8),
+    Min(u8, u8),
+    Max(u8, u8),
+    /// Any other instruction (`regs[i]`), run as a jet of no derivatives.
+    Other(u32),
+}
+
+/// The point-value steps of a register form; empty when it needs more
+/// slots than the stack holds.
+fn steps(regs: &[(Inst, u32)], slots: usize) -> Vec<(Step, u8)> {
+    if slots > STACK_SLOTS {
+        return Vec::new();
+    }
+    let s = |o: u32| o as u8;
+    regs.iter()
+        .enumerate()
+        .map(|(i, &(inst, out))| {
+            let step = match inst {
+                Inst::Const(c) => Step::Const(c),
+                Inst::Var(v) => Step::Var(v),
+                Inst::Bin(Bin::Add, a, b) => Step::Add(s(a), s(b)),
+                Inst::Bin(Bin::Sub, a, b) => Step::Sub(s(a), s(b)),
+                Inst::Bin(Bin::Mul, a, b) => Step::Mul(s(a), s(b)),
+                Inst::Bin(Bin::Div, a, b) => Step::Div(s(a), s(b)),
+                Inst::Powi(a, n) => Step::Powi(s(a), n),
+                Inst::Un(Un::Abs, a) => Step::Abs(s(a)),
+                Inst::Un(Un::Sqrt, a) => Step::Sqrt(s(a)),
+                Inst::Bin(Bin::Min, a, b) => Step::Min(s(a), s(b)),
+                Inst::Bin(Bin::Max, a, b) => Step::Max(s(a), s(b)),
+                Inst::Scale(a, k) => Step::Scale(s(a), k),
+                Inst::Offset(a, k) => Step::Offset(s(a), k),
+                Inst::Un(Un::Square, a) => Step::Square(s(a)),
+                Inst::Un(Un::Neg, a) => Step::Neg(s(a)),
+                _ => Step::Other(i as u32),
+            };
+            (step, out as u8)
+        })
+        .collect()
 }
 
 /// Slots a run keeps on the stack; longer tapes use the heap.
@@ -274,7 +332,198 @@ impl Tape {
     pub fn new(ssa: &[Inst], out: u32) -> Tape {
         let ssa = live(ssa, out, &|_| None);
         let (regs, slots) = allocate(&ssa);
-        Tape { ssa, regs, slots }
+        let steps = steps(&regs, slots);
+        Tape {
+            ssa,
+            regs,
+            slots,
+            steps,
+        }
+    }
+
+    /// One step at point `p`, `r` reading a slot.
+    #[inline]
+    fn step(&self, step: Step, p: [f64; 3], r: impl Fn(u8) -> f64) -> f64 {
+        match step {
+            Step::Const(c) => c,
+            Step::Var(v) => p[v as usize % 3],
+            Step::Add(a, b) => r(a) + r(b),
+            Step::Sub(a, b) => r(a) - r(b),
+            Step::Mul(a, b) => r(a) * r(b),
+            Step::Div(a, b) => r(a) / r(b),
+            Step::Powi(a, n) => r(a).powi(n),
+            Step::Abs(a) => {
+                let x = r(a);
+                if x < 0.0 {
+                    -x
+                } else {
+                    x.abs()
+                }
+            }
+            // Jet::sqrt: flat 0 below 0, and NaN clamps to 0.
+            Step::Sqrt(a) => {
+                let x = r(a);
+                if x < 0.0 {
+                    0.0
+                } else {
+                    x.max(0.0).sqrt()
+                }
+            }
+            Step::Scale(a, k) => r(a) * k,
+            Step::Offset(a, k) => r(a) + k,
+            Step::Square(a) => r(a) * r(a),
+            Step::Neg(a) => -r(a),
+            Step::Min(a, b) => {
+                let (x, y) = (r(a), r(b));
+                if x < y {
+                    x
+                } else {
+                    y
+                }
+            }
+            Step::Max(a, b) => {
+                let (x, y) = (r(a), r(b));
+                if y < x {
+                    x
+                } else {
+                    y
+                }
+            }
+            Step::Other(i) => {
+                let vars = p.map(|v| Jet::<f64, 0> { v, d: [] });
+                apply(&self.regs[i as usize].0, &vars, |o| Jet {
+                    v: r(o as u8),
+                    d: [],
+                })
+                .v
+            }
+        }
+    }
+
+    /// [`Tape::value`] at many points: each step runs over a chunk of
+    /// points at once, so the dispatch is paid once per chunk and the
+    /// arithmetic is plain loops (what a block of a mesh grid asks). The
+    /// same numbers, point by point.
+    // A step's result slot may be one of its operands' slots: lanes are
+    // read and written by index, not through iterators over both.
+    #[allow(clippy::needless_range_loop)]
+    pub fn values(&self, pts: &[glam::DVec3], out: &mut [f64]) {
+        const LANES: usize = 64;
+        if self.steps.is_empty() {
+            out.iter_mut()
+                .zip(pts)
+                .for_each(|(o, p)| *o = self.value(p.to_array()));
+            return;
+        }
+        let mut s = [[0.0f64; LANES]; STACK_SLOTS];
+        for (ps, os) in pts.chunks(LANES).zip(out.chunks_mut(LANES)) {
+            let n = ps.len();
+            let mut last = 0;
+            for &(step, out) in &self.steps {
+                let o = out as usize % STACK_SLOTS;
+                let slot = |a: u8| a as usize % STACK_SLOTS;
+                match step {
+                    Step::Const(c) => s[o][..n].fill(c),
+                    Step::Var(v) => {
+                        for i in 0..n {
+                            s[o][i] = ps[i][v as usize % 3];
+                        }
+                    }
+                    Step::Add(a, b) => {
+                        let (a, b) = (slot(a), slot(b));
+                        for i in 0..n {
+                            s[o][i] = s[a][i] + s[b][i];
+                        }
+                    }
+                    Step::Sub(a, b) => {
+                        let (a, b) = (slot(a), slot(b));
+                        for i in 0..n {
+                            s[o][i] = s[a][i] - s[b][i];
+                        }
+                    }
+                    Step::Mul(a, b) => {
+                        let (a, b) = (slot(a), slot(b));
+                        for i in 0..n {
+                            s[o][i] = s[a][i] * s[b][i];
+                        }
+                    }
+                    Step::Scale(a, k) => {
+                        let a = slot(a);
+                        for i in 0..n {
+                            s[o][i] = s[a][i] * k;
+                        }
+                    }
+                    Step::Offset(a, k) => {
+                        let a = slot(a);
+                        for i in 0..n {
+                            s[o][i] = s[a][i] + k;
+                        }
+                    }
+                    Step::Square(a) => {
+                        let a = slot(a);
+                        for i in 0..n {
+                            s[o][i] = s[a][i] * s[a][i];
+                        }
+                    }
+                    Step::Div(a, b) => {
+                        let (a, b) = (slot(a), slot(b));
+                        for i in 0..n {
+                            s[o][i] = s[a][i] / s[b][i];
+                        }
+                    }
+                    Step::Powi(a, k) => {
+                        let a = slot(a);
+                        for i in 0..n {
+                            s[o][i] = s[a][i].powi(k);
+                        }
+                    }
+                    Step::Min(a, b) => {
+                        let (a, b) = (slot(a), slot(b));
+                        for i in 0..n {
+                            let (x, y) = (s[a][i], s[b][i]);
+                            s[o][i] = if x < y { x } else { y };
+                        }
+                    }
+                    Step::Max(a, b) => {
+                        let (a, b) = (slot(a), slot(b));
+                        for i in 0..n {
+                            let (x, y) = (s[a][i], s[b][i]);
+                            s[o][i] = if y < x { x } else { y };
+                        }
+                    }
+                    // The rest point by point, by the one-point rules.
+                    _ => {
+                        for (i, p) in ps.iter().enumerate() {
+                            let v =
+                                self.step(step, p.to_array(), |a| s[a as usize % STACK_SLOTS][i]);
+                            s[o][i] = v;
+                        }
+                    }
+                }
+                last = o;
+            }
+            os.copy_from_slice(&s[last][..n]);
+        }
+    }
+
+    /// The value at a point: the same numbers as [`Tape::run`] on jets of
+    /// no derivatives (each step below is that jet operation on plain
+    /// numbers: `max` keeps its first operand unless the second is
+    /// greater, NaN included), with the common steps in one flat match.
+    #[inline]
+    pub fn value(&self, p: [f64; 3]) -> f64 {
+        if self.steps.is_empty() {
+            let vars = p.map(|v| Jet::<f64, 0> { v, d: [] });
+            return self.run(&vars).0.v;
+        }
+        let mut s = [0.0f64; STACK_SLOTS];
+        let mut last = 0;
+        for &(step, out) in &self.steps {
+            let v = self.step(step, p, |o| s[o as usize % STACK_SLOTS]);
+            s[out as usize % STACK_SLOTS] = v;
+            last = out;
+        }
+        s[last as usize % STACK_SLOTS]
     }
 
     /// Instructions in the tape.
@@ -363,7 +612,13 @@ impl Tape {
         let out = self.ssa.len() as u32 - 1;
         let ssa = live(&self.ssa, out, &|i| choice[i as usize]);
         let (regs, slots) = allocate(&ssa);
-        Some(Tape { ssa, regs, slots })
+        let steps = steps(&regs, slots);
+        Some(Tape {
+            ssa,
+            regs,
+            slots,
+            steps,
+        })
     }
 }
 

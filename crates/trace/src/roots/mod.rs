@@ -22,7 +22,7 @@ mod sturm;
 pub use closed::{cubic, quadratic, quartic};
 pub use complex::Complex;
 pub use laguerre::laguerre_all;
-pub use scalar::{bisect, newton_polish, regula_falsi, regula_falsi_from};
+pub use scalar::{bisect, newton_polish, regula_falsi, regula_falsi_from, secant_root};
 pub use sturm::{sturm_count, sturm_roots, SturmChain};
 
 /// Threshold of [`is_ill_conditioned`]: κ · ε above this cannot promise

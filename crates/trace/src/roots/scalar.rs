@@ -108,3 +108,65 @@ pub fn regula_falsi_from(
         b
     }
 }
+
+/// The root of a sign change of `f` on `[a, b]` whose ends' values the
+/// caller has, bracketed to within `tol`, in few evaluations: regula falsi
+/// with the Illinois weighting, guarded as Brent guards his method (a step
+/// that does not halve the one before it, or leaves the bracket, becomes a
+/// bisection) and closed as Dekker closes his: once the steps are under
+/// `tol / 2`, a probe that far past the newest point toward the other end
+/// lands across the root, and the bracket is done. A smooth crossing takes
+/// about four evaluations where [`regula_falsi_from`], which keeps one end
+/// until its halvings move it and bisects every fourth step, takes eight.
+pub fn secant_root(
+    f: impl Fn(f64) -> f64,
+    (mut a, mut fa): (f64, f64),
+    (mut b, mut fb): (f64, f64),
+    tol: f64,
+) -> f64 {
+    if fa == 0.0 {
+        return a;
+    }
+    if fb == 0.0 {
+        return b;
+    }
+    // `b` is the newest point, `a` the other end; `wa` is `fa` as weighted
+    // by the Illinois halvings.
+    let mut wa = fa;
+    let h = 0.5 * tol;
+    let mut last_step = f64::INFINITY;
+    for _ in 0..200 {
+        if (b - a).abs() <= tol {
+            break;
+        }
+        let (lo, hi) = (a.min(b), a.max(b));
+        let mut x = (a * fb - b * wa) / (fb - wa);
+        if !(x > lo && x < hi) || (x - b).abs() > 0.5 * last_step {
+            x = 0.5 * (a + b);
+        }
+        if (x - b).abs() < h {
+            x = b + h.copysign(a - b);
+        }
+        last_step = (x - b).abs();
+        let fx = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx < 0.0) == (fb < 0.0) {
+            // The bracket is [a, x]: `a` stays, and weighs half as much.
+            wa *= 0.5;
+        } else {
+            // The bracket is [b, x].
+            (a, fa, wa) = (b, fb, fb);
+        }
+        (b, fb) = (x, fx);
+        if x == a {
+            break;
+        }
+    }
+    if fa.abs() < fb.abs() {
+        a
+    } else {
+        b
+    }
+}

@@ -66,6 +66,73 @@ fn general_refiners_find_sign_changes() {
     assert!((regula_falsi(g, 0.0, 5.0, 1e-13) - 2.0).abs() < 1e-9);
 }
 
+/// The guarded secant brackets every root to its tolerance, on smooth,
+/// flat, steep, kinked and stepped crossings, in no more evaluations than
+/// it took when written (regula_falsi_from took 9, 6, 124, 11, 92, 14 and
+/// 11 at 1e-12): a few on smooth ones, bisection's count on a step.
+#[test]
+fn secant_root_brackets_to_its_tolerance_in_few_evaluations() {
+    use std::cell::Cell;
+    type F = fn(f64) -> f64;
+    let cases: [(&str, F, f64, f64, f64, usize); 7] = [
+        (
+            "cos x - x",
+            |x| x.cos() - x,
+            0.0,
+            1.0,
+            0.739_085_133_215_160_6,
+            7,
+        ),
+        (
+            "near-linear",
+            |x| 2.0 * x - 0.3 + 1e-3 * x * x,
+            -1.0,
+            1.0,
+            0.149_988_751_687_183_65,
+            5,
+        ),
+        ("cubic flat", |x| (x - 2.0).powi(3), 0.0, 5.0, 2.0, 60),
+        ("steep", |x| (50.0 * (x - 0.3)).tanh(), 0.0, 1.0, 0.3, 11),
+        (
+            "kink",
+            |x| if x < 0.7 { x - 0.7 } else { 10.0 * (x - 0.7) },
+            0.0,
+            1.0,
+            0.7,
+            50,
+        ),
+        (
+            "step",
+            |x| if x < 0.25 { -1.0 } else { 1.0 },
+            0.0,
+            1.0,
+            0.25,
+            42,
+        ),
+        ("sqrt", |x| x.sqrt() - 0.5, 0.0, 1.0, 0.25, 9),
+    ];
+    for (name, f, a, b, root, most) in cases {
+        for tol in [1e-6, 1e-12] {
+            let n = Cell::new(0usize);
+            let g = |x: f64| {
+                n.set(n.get() + 1);
+                f(x)
+            };
+            let r = secant_root(g, (a, f(a)), (b, f(b)), tol);
+            // Within tol of the root, or (flat cubic) where f is zero.
+            assert!(
+                (r - root).abs() <= tol || f(r) == 0.0,
+                "{name}, tol {tol}: {r} vs {root}"
+            );
+            assert!(
+                n.get() <= most,
+                "{name}, tol {tol}: {} evaluations",
+                n.get()
+            );
+        }
+    }
+}
+
 /// A set of real roots with the structures the issue names.
 fn root_set() -> impl Strategy<Value = (Vec<f64>, usize)> {
     let mag = prop_oneof![
