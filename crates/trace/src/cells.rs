@@ -250,10 +250,12 @@ impl Cells {
 
     /// The block that holds cell `i`.
     fn block(&self, i: usize) -> usize {
-        let (n, b) = (self.n, self.blocks_per_axis);
-        let side = n / b;
-        let (x, y, z) = (i % n / side, (i / n) % n / side, i / (n * n) / side);
-        (z * b + y) * b + x
+        // Powers of two: shifts and masks, not divisions, on the hot path.
+        let (shift, b) = (self.n.trailing_zeros(), self.blocks_per_axis);
+        let side = (self.n / b).trailing_zeros();
+        let mask = self.n - 1;
+        let (x, y, z) = (i & mask, (i >> shift) & mask, i >> (2 * shift));
+        (((z >> side) * b + (y >> side)) * b) + (x >> side)
     }
 
     /// The box of block `k`, grown further than its cells' boxes (so that
@@ -290,7 +292,7 @@ impl Cells {
         if self.grads.is_empty() {
             return None;
         }
-        let (row, x) = (i / self.n, i % self.n);
+        let (row, x) = (i >> self.n.trailing_zeros(), i & (self.n - 1));
         let below = self.row_bits[row] & ((1u64 << x) - 1);
         let slot = self.row_base[row] as usize + below.count_ones() as usize;
         *self.grads[slot].get_or_init(|| self.view(field, i).bound_gradient(&self.cell_box(i)))
@@ -299,7 +301,8 @@ impl Cells {
     /// Calls `f(class, a, b, cell)` for the runs of cells of one class
     /// along the ray within `[t0, t1]`, in order (3-D DDA, Amanatides &
     /// Woo). Each surface cell is a run of its own, and `cell` is its
-    /// index (for [`Cells::gradient`]).
+    /// index (for [`Cells::gradient`]). `[t0, t1]` is already clipped to
+    /// the grid's box (the robust walk clips to it first).
     pub(crate) fn walk(
         &self,
         ray: &Ray,
@@ -307,9 +310,9 @@ impl Cells {
         t1: f64,
         mut f: impl FnMut(Class, f64, f64, usize) -> bool,
     ) {
-        let Some((t0, t1)) = self.bounds.clip_ray(ray, t0, t1) else {
+        if t0 > t1 || t0.is_nan() || t1.is_nan() {
             return;
-        };
+        }
         let n = self.n as i64;
         let cell = self.bounds.size() / self.n as f64;
         let start = ray.at(t0);
@@ -617,7 +620,7 @@ mod tests {
             let (a0, b0) = region.clip_ray(&ray, 0.0, 100.0).unwrap();
             let mut t = a0;
             let mut saw_inside = false;
-            cells.walk(&ray, 0.0, 100.0, |k, a, b, _| {
+            cells.walk(&ray, a0, b0, |k, a, b, _| {
                 assert!((a - t).abs() < 1e-12 && b >= a, "{a} after {t}");
                 t = b;
                 saw_inside |= k == Class::Inside;

@@ -291,6 +291,44 @@ enum Step {
     Other(u32),
 }
 
+/// Points per chunk of [`Tape::values`].
+const LANES: usize = 64;
+
+/// Lane `i` of slot `o` becomes `f` of lane `i` of slot `a`, for the first
+/// `n` lanes. `o` may be `a`: the operand's lanes are copied first, which
+/// also leaves loops the compiler can vectorize.
+#[inline]
+fn lanes1(
+    s: &mut [[f64; LANES]; STACK_SLOTS],
+    o: usize,
+    a: usize,
+    n: usize,
+    f: impl Fn(f64) -> f64,
+) {
+    let x = s[a];
+    s[o][..n]
+        .iter_mut()
+        .zip(&x[..n])
+        .for_each(|(z, x)| *z = f(*x));
+}
+
+/// As [`lanes1`], of two operands.
+#[inline]
+fn lanes2(
+    s: &mut [[f64; LANES]; STACK_SLOTS],
+    o: usize,
+    a: usize,
+    b: usize,
+    n: usize,
+    f: impl Fn(f64, f64) -> f64,
+) {
+    let (x, y) = (s[a], s[b]);
+    s[o][..n]
+        .iter_mut()
+        .zip(x[..n].iter().zip(&y[..n]))
+        .for_each(|(z, (x, y))| *z = f(*x, *y));
+}
+
 /// The point-value steps of a register form; empty when it needs more
 /// slots than the stack holds.
 fn steps(regs: &[(Inst, u32)], slots: usize) -> Vec<(Step, u8)> {
@@ -404,11 +442,7 @@ impl Tape {
     /// points at once, so the dispatch is paid once per chunk and the
     /// arithmetic is plain loops (what a block of a mesh grid asks). The
     /// same numbers, point by point.
-    // A step's result slot may be one of its operands' slots: lanes are
-    // read and written by index, not through iterators over both.
-    #[allow(clippy::needless_range_loop)]
     pub fn values(&self, pts: &[glam::DVec3], out: &mut [f64]) {
-        const LANES: usize = 64;
         if self.steps.is_empty() {
             out.iter_mut()
                 .zip(pts)
@@ -416,86 +450,50 @@ impl Tape {
             return;
         }
         let mut s = [[0.0f64; LANES]; STACK_SLOTS];
+        let slot = |a: u8| a as usize % STACK_SLOTS;
         for (ps, os) in pts.chunks(LANES).zip(out.chunks_mut(LANES)) {
             let n = ps.len();
             let mut last = 0;
             for &(step, out) in &self.steps {
-                let o = out as usize % STACK_SLOTS;
-                let slot = |a: u8| a as usize % STACK_SLOTS;
+                let o = slot(out);
                 match step {
                     Step::Const(c) => s[o][..n].fill(c),
-                    Step::Var(v) => {
-                        for i in 0..n {
-                            s[o][i] = ps[i][v as usize % 3];
-                        }
-                    }
-                    Step::Add(a, b) => {
-                        let (a, b) = (slot(a), slot(b));
-                        for i in 0..n {
-                            s[o][i] = s[a][i] + s[b][i];
-                        }
-                    }
-                    Step::Sub(a, b) => {
-                        let (a, b) = (slot(a), slot(b));
-                        for i in 0..n {
-                            s[o][i] = s[a][i] - s[b][i];
-                        }
-                    }
-                    Step::Mul(a, b) => {
-                        let (a, b) = (slot(a), slot(b));
-                        for i in 0..n {
-                            s[o][i] = s[a][i] * s[b][i];
-                        }
-                    }
-                    Step::Scale(a, k) => {
-                        let a = slot(a);
-                        for i in 0..n {
-                            s[o][i] = s[a][i] * k;
-                        }
-                    }
-                    Step::Offset(a, k) => {
-                        let a = slot(a);
-                        for i in 0..n {
-                            s[o][i] = s[a][i] + k;
-                        }
-                    }
-                    Step::Square(a) => {
-                        let a = slot(a);
-                        for i in 0..n {
-                            s[o][i] = s[a][i] * s[a][i];
-                        }
-                    }
-                    Step::Div(a, b) => {
-                        let (a, b) = (slot(a), slot(b));
-                        for i in 0..n {
-                            s[o][i] = s[a][i] / s[b][i];
-                        }
-                    }
-                    Step::Powi(a, k) => {
-                        let a = slot(a);
-                        for i in 0..n {
-                            s[o][i] = s[a][i].powi(k);
-                        }
-                    }
+                    Step::Var(v) => s[o]
+                        .iter_mut()
+                        .zip(ps)
+                        .for_each(|(z, p)| *z = p[v as usize % 3]),
+                    Step::Add(a, b) => lanes2(&mut s, o, slot(a), slot(b), n, |x, y| x + y),
+                    Step::Sub(a, b) => lanes2(&mut s, o, slot(a), slot(b), n, |x, y| x - y),
+                    Step::Mul(a, b) => lanes2(&mut s, o, slot(a), slot(b), n, |x, y| x * y),
+                    Step::Div(a, b) => lanes2(&mut s, o, slot(a), slot(b), n, |x, y| x / y),
                     Step::Min(a, b) => {
-                        let (a, b) = (slot(a), slot(b));
-                        for i in 0..n {
-                            let (x, y) = (s[a][i], s[b][i]);
-                            s[o][i] = if x < y { x } else { y };
-                        }
+                        lanes2(
+                            &mut s,
+                            o,
+                            slot(a),
+                            slot(b),
+                            n,
+                            |x, y| if x < y { x } else { y },
+                        )
                     }
                     Step::Max(a, b) => {
-                        let (a, b) = (slot(a), slot(b));
-                        for i in 0..n {
-                            let (x, y) = (s[a][i], s[b][i]);
-                            s[o][i] = if y < x { x } else { y };
-                        }
+                        lanes2(
+                            &mut s,
+                            o,
+                            slot(a),
+                            slot(b),
+                            n,
+                            |x, y| if y < x { x } else { y },
+                        )
                     }
+                    Step::Scale(a, k) => lanes1(&mut s, o, slot(a), n, |x| x * k),
+                    Step::Offset(a, k) => lanes1(&mut s, o, slot(a), n, |x| x + k),
+                    Step::Square(a) => lanes1(&mut s, o, slot(a), n, |x| x * x),
+                    Step::Powi(a, k) => lanes1(&mut s, o, slot(a), n, |x| x.powi(k)),
                     // The rest point by point, by the one-point rules.
                     _ => {
                         for (i, p) in ps.iter().enumerate() {
-                            let v =
-                                self.step(step, p.to_array(), |a| s[a as usize % STACK_SLOTS][i]);
+                            let v = self.step(step, p.to_array(), |a| s[slot(a)][i]);
                             s[o][i] = v;
                         }
                     }
