@@ -287,6 +287,15 @@ enum Step {
     Neg(u8),
     Min(u8, u8),
     Max(u8, u8),
+    /// `sin a` (or `cos a` when `cos`), leaving the other in slot `stash`
+    /// for a later [`Step::Stashed`]: one sincos for the pair.
+    SinCos {
+        a: u8,
+        cos: bool,
+        stash: u8,
+    },
+    /// The other half of an earlier [`Step::SinCos`].
+    Stashed(u8),
     /// Any other instruction (`regs[i]`), run as a jet of no derivatives.
     Other(u32),
 }
@@ -331,31 +340,62 @@ fn lanes2(
 
 /// The point-value steps of a register form; empty when it needs more
 /// slots than the stack holds.
-fn steps(regs: &[(Inst, u32)], slots: usize) -> Vec<(Step, u8)> {
+fn steps(ssa: &[Inst], regs: &[(Inst, u32)], slots: usize) -> Vec<(Step, u8)> {
     if slots > STACK_SLOTS {
         return Vec::new();
+    }
+    // Pair each sin with a cos of the same operand (a gyroid's sin(3x) and
+    // cos(3x)), while slots the allocator never hands out are left to
+    // stash the second half in.
+    let mut pair: Vec<Option<(bool, u8)>> = vec![None; ssa.len()];
+    let mut open: HashMap<u32, usize> = HashMap::new();
+    let mut stash = slots;
+    for (i, inst) in ssa.iter().enumerate() {
+        let Inst::Un(Un::Sin | Un::Cos, x) = *inst else {
+            continue;
+        };
+        match open.get(&x) {
+            Some(&k) if ssa[k] != *inst && stash < STACK_SLOTS => {
+                pair[k] = Some((true, stash as u8));
+                pair[i] = Some((false, stash as u8));
+                stash += 1;
+                open.remove(&x);
+            }
+            Some(_) => {}
+            None => {
+                open.insert(x, i);
+            }
+        }
     }
     let s = |o: u32| o as u8;
     regs.iter()
         .enumerate()
         .map(|(i, &(inst, out))| {
-            let step = match inst {
-                Inst::Const(c) => Step::Const(c),
-                Inst::Var(v) => Step::Var(v),
-                Inst::Bin(Bin::Add, a, b) => Step::Add(s(a), s(b)),
-                Inst::Bin(Bin::Sub, a, b) => Step::Sub(s(a), s(b)),
-                Inst::Bin(Bin::Mul, a, b) => Step::Mul(s(a), s(b)),
-                Inst::Bin(Bin::Div, a, b) => Step::Div(s(a), s(b)),
-                Inst::Powi(a, n) => Step::Powi(s(a), n),
-                Inst::Un(Un::Abs, a) => Step::Abs(s(a)),
-                Inst::Un(Un::Sqrt, a) => Step::Sqrt(s(a)),
-                Inst::Bin(Bin::Min, a, b) => Step::Min(s(a), s(b)),
-                Inst::Bin(Bin::Max, a, b) => Step::Max(s(a), s(b)),
-                Inst::Scale(a, k) => Step::Scale(s(a), k),
-                Inst::Offset(a, k) => Step::Offset(s(a), k),
-                Inst::Un(Un::Square, a) => Step::Square(s(a)),
-                Inst::Un(Un::Neg, a) => Step::Neg(s(a)),
-                _ => Step::Other(i as u32),
+            let step = match (inst, pair[i]) {
+                (Inst::Un(op, a), Some((true, stash))) => Step::SinCos {
+                    a: s(a),
+                    cos: op == Un::Cos,
+                    stash,
+                },
+                (_, Some((false, stash))) => Step::Stashed(stash),
+                _ => match inst {
+                    Inst::Const(c) => Step::Const(c),
+                    Inst::Var(v) => Step::Var(v),
+                    Inst::Bin(Bin::Add, a, b) => Step::Add(s(a), s(b)),
+                    Inst::Bin(Bin::Sub, a, b) => Step::Sub(s(a), s(b)),
+                    Inst::Bin(Bin::Mul, a, b) => Step::Mul(s(a), s(b)),
+                    Inst::Bin(Bin::Div, a, b) => Step::Div(s(a), s(b)),
+                    Inst::Powi(a, n) => Step::Powi(s(a), n),
+                    Inst::Un(Un::Abs, a) => Step::Abs(s(a)),
+                    Inst::Un(Un::Sqrt, a) => Step::Sqrt(s(a)),
+                    Inst::Bin(Bin::Min, a, b) => Step::Min(s(a), s(b)),
+                    Inst::Bin(Bin::Max, a, b) => Step::Max(s(a), s(b)),
+                    Inst::Scale(a, k) => Step::Scale(s(a), k),
+                    Inst::Offset(a, k) => Step::Offset(s(a), k),
+                    Inst::Un(Un::Square, a) => Step::Square(s(a)),
+                    Inst::Un(Un::Neg, a) => Step::Neg(s(a)),
+                    _ => Step::Other(i as u32),
+                },
             };
             (step, out as u8)
         })
@@ -370,7 +410,7 @@ impl Tape {
     pub fn new(ssa: &[Inst], out: u32) -> Tape {
         let ssa = live(ssa, out, &|_| None);
         let (regs, slots) = allocate(&ssa);
-        let steps = steps(&regs, slots);
+        let steps = steps(&ssa, &regs, slots);
         Tape {
             ssa,
             regs,
@@ -427,6 +467,15 @@ impl Tape {
                     y
                 }
             }
+            Step::Stashed(k) => r(k),
+            // Run by the loops, which also fill the stash.
+            Step::SinCos { a, cos, .. } => {
+                if cos {
+                    r(a).cos()
+                } else {
+                    r(a).sin()
+                }
+            }
             Step::Other(i) => {
                 let vars = p.map(|v| Jet::<f64, 0> { v, d: [] });
                 apply(&self.regs[i as usize].0, &vars, |o| Jet {
@@ -442,6 +491,8 @@ impl Tape {
     /// points at once, so the dispatch is paid once per chunk and the
     /// arithmetic is plain loops (what a block of a mesh grid asks). The
     /// same numbers, point by point.
+    // A sincos writes two slots per lane: lanes are indexed, not iterated.
+    #[allow(clippy::needless_range_loop)]
     pub fn values(&self, pts: &[glam::DVec3], out: &mut [f64]) {
         if self.steps.is_empty() {
             out.iter_mut()
@@ -490,6 +541,15 @@ impl Tape {
                     Step::Offset(a, k) => lanes1(&mut s, o, slot(a), n, |x| x + k),
                     Step::Square(a) => lanes1(&mut s, o, slot(a), n, |x| x * x),
                     Step::Powi(a, k) => lanes1(&mut s, o, slot(a), n, |x| x.powi(k)),
+                    Step::SinCos { a, cos, stash } => {
+                        let (a, st) = (slot(a), slot(stash));
+                        for i in 0..n {
+                            let (sn, cs) = s[a][i].sin_cos();
+                            let (v, other) = if cos { (cs, sn) } else { (sn, cs) };
+                            s[st][i] = other;
+                            s[o][i] = v;
+                        }
+                    }
                     // The rest point by point, by the one-point rules.
                     _ => {
                         for (i, p) in ps.iter().enumerate() {
@@ -517,7 +577,15 @@ impl Tape {
         let mut s = [0.0f64; STACK_SLOTS];
         let mut last = 0;
         for &(step, out) in &self.steps {
-            let v = self.step(step, p, |o| s[o as usize % STACK_SLOTS]);
+            let v = match step {
+                Step::SinCos { a, cos, stash } => {
+                    let (sn, cs) = s[a as usize % STACK_SLOTS].sin_cos();
+                    let (v, other) = if cos { (cs, sn) } else { (sn, cs) };
+                    s[stash as usize % STACK_SLOTS] = other;
+                    v
+                }
+                _ => self.step(step, p, |o| s[o as usize % STACK_SLOTS]),
+            };
             s[out as usize % STACK_SLOTS] = v;
             last = out;
         }
@@ -610,7 +678,7 @@ impl Tape {
         let out = self.ssa.len() as u32 - 1;
         let ssa = live(&self.ssa, out, &|i| choice[i as usize]);
         let (regs, slots) = allocate(&ssa);
-        let steps = steps(&regs, slots);
+        let steps = steps(&ssa, &regs, slots);
         Some(Tape {
             ssa,
             regs,
