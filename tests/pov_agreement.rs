@@ -161,6 +161,14 @@ fn pov_prisms_match_povray() {
     check_pov("prisms");
 }
 
+/// Prisms whose sub-prisms cross one another, read by the even-odd rule:
+/// overlapping squares, prism3a's trapezoid and crossing squares, and two
+/// crossing Bezier ovals swept conically.
+#[test]
+fn pov_crossing_prisms_match_povray() {
+    check_pov("crossing_prisms");
+}
+
 /// Julia fractals of the three kinds POV-Ray draws the same way
 /// (quaternion q² + c off the k = 0 slice, quaternion q³ + c, hypercomplex
 /// q² + c), traced through their interval bounds: POV-Ray 3.7's picture at

@@ -27,6 +27,7 @@ mod control;
 mod cursor;
 mod declare;
 mod directive;
+mod even_odd;
 mod expr;
 mod extent;
 mod functions;

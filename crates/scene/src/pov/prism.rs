@@ -113,16 +113,26 @@ pub(crate) fn sweep(
     // Sides: each ring oriented so that the solid is on its left (outer
     // rings counter-clockwise in (x, z), holes clockwise), outward is then
     // to the right of every edge.
-    let flat: Vec<Vec<DVec2>> = rings
-        .iter()
-        .map(|r| r.iter().map(|k| k.p).collect())
-        .collect();
-    if rings_cross(&flat, 20_000) {
-        return c.err(
-            pos,
-            "sub-prisms whose outlines cross one another are outside the supported subset (nested ones, holes and islands, are in)",
-        );
-    }
+    let flat_of = |rings: &[Vec<OutlinePoint>]| -> Vec<Vec<DVec2>> {
+        rings
+            .iter()
+            .map(|r| r.iter().map(|k| k.p).collect())
+            .collect()
+    };
+    let mut flat = flat_of(rings);
+    // Sub-prisms that cross one another: the even-odd region, as rings
+    // that do not cross.
+    let resolved;
+    let rings = if rings_cross(&flat, 20_000) {
+        resolved = match super::even_odd::even_odd(rings) {
+            Ok(r) => r,
+            Err(m) => return c.err(pos, m),
+        };
+        flat = flat_of(&resolved);
+        &resolved[..]
+    } else {
+        rings
+    };
     let depth = depths(&flat);
     for (ring, d) in rings.iter().zip(&depth) {
         let area: f64 = (0..ring.len())
