@@ -316,13 +316,18 @@ fn unsupported_constructs_are_named() {
         err("sor { 5, <0, 0>, <1, 0>, <1, 1>, <1, 0.5>, <0, 2> }").2,
         "a sor's points must rise in y: point 4 (y = 0.5) is not above point 3 (y = 1)"
     );
-    // Sub-prisms whose outlines cross have no nesting to fill.
+    // Sub-prisms whose outlines cross are read by the even-odd rule; ones
+    // that run along one another share a stretch that rule cannot split.
+    let crossing = ok(
+        "prism { 0, 1, 10, <0, 0>, <2, 0>, <2, 2>, <0, 2>, <0, 0>, <1, 1>, <3, 1>, <3, 3>, <1, 3>, <1, 1> }",
+    );
+    assert!(blobtree_field::Field::compile(&crossing.blob_tree()).is_ok());
     assert_eq!(
-        err("prism { 0, 1, 10, <0, 0>, <2, 0>, <2, 2>, <0, 2>, <0, 0>, <1, 1>, <3, 1>, <3, 3>, <1, 3>, <1, 1> }"),
+        err("prism { 0, 1, 10, <0, 0>, <2, 0>, <2, 2>, <0, 2>, <0, 0>, <1, 0>, <3, 0>, <3, 1>, <1, 1>, <1, 0> }"),
         (
             3,
             1,
-            "sub-prisms whose outlines cross one another are outside the supported subset (nested ones, holes and islands, are in)".into()
+            "sub-prisms whose outlines run along one another are outside the supported subset".into()
         )
     );
     assert_eq!(
