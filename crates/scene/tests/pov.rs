@@ -608,3 +608,56 @@ fn a_poly_order_needs_no_comma() {
     ));
     assert_eq!(format!("{:?}", a.tree), format!("{:?}", b.tree));
 }
+
+/// A text's box holds a glyph with no outline (a space) as the point where
+/// it stands, as POV-Ray 3.7 boxes it: a lone space has a box, leading and
+/// trailing spaces widen it (the figures POV-Ray prints with #debug for
+/// these texts in Times Roman). circletext.pov's Text_Width measures such
+/// texts.
+#[test]
+fn text_boxes_hold_their_spaces() {
+    let font = std::path::Path::new("/usr/share/povray-3.7/include/timrom.ttf");
+    if !blobtree_testing::tools::file(font, "POV-Ray's fonts", "povray-includes") {
+        return;
+    }
+    // text, thickness, offset, POV-Ray's min_extent, max_extent
+    let cases = [
+        ("\" \"", "1", "0", [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        ("\"  -\"", "0.5", "0", [0.0, 0.0, 0.0], [0.778, 0.275, 0.5]),
+        ("\"- \"", "0.5", "0", [0.0, 0.0, 0.0], [0.270, 0.275, 0.5]),
+        (
+            "\"   \"",
+            "0.5",
+            "0.1*x",
+            [0.0, 0.0, 0.0],
+            [0.708, 0.0, 0.5],
+        ),
+        ("\" A\"", "1", "0", [0.0, 0.0, 0.0], [0.996, 0.696, 1.0]),
+        ("\"-\"", "1", "0", [0.0, 0.215, 0.0], [0.250, 0.275, 1.0]),
+    ];
+    for (string, thickness, offset, lo, hi) in cases {
+        let s = ok(&format!(
+            "#declare T = text {{ ttf \"{}\" {string} {thickness}, {offset} }}\n\
+             sphere {{ min_extent(T), 0.01 }} sphere {{ max_extent(T), 0.01 }}",
+            font.display()
+        ));
+        let Node::Union { children } = &s.tree else {
+            panic!("two spheres: {:?}", s.tree)
+        };
+        let centre = |n: &Node| match n {
+            Node::Shape(l) => match l.shape {
+                Shape::Sphere { center, .. } => center,
+                _ => panic!("{l:?}"),
+            },
+            _ => panic!("{n:?}"),
+        };
+        for (got, want) in [(centre(&children[0]), lo), (centre(&children[1]), hi)] {
+            for k in 0..3 {
+                assert!(
+                    (got[k] - want[k]).abs() < 2e-3,
+                    "{string}: {got} vs {want:?}"
+                );
+            }
+        }
+    }
+}

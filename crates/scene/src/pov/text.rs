@@ -11,7 +11,7 @@
 use super::cursor::{Cursor, Result};
 use super::lexer::Pos;
 use super::prism::{sweep, OutlinePoint};
-use blobtree_field::{Node, Transform};
+use blobtree_field::{Node, Shape, ShapeLeaf, Transform};
 use glam::{DVec2, DVec3};
 
 /// Chords per quadratic or cubic piece of an outline.
@@ -68,17 +68,41 @@ pub(crate) fn text(c: &mut Cursor, pos: Pos) -> Result<Node> {
             )
         }
     };
-    let placed = match layout(&face, &string, offset) {
+    let (placed, pens) = match layout(&face, &string, offset) {
         Ok(r) => r,
         Err(m) => return c.err(pos, m),
     };
-    if placed.is_empty() {
-        return c.err(
-            pos,
-            format!("the text {string:?} has no glyph with an outline"),
-        );
+    if placed.is_empty() && pens.is_empty() {
+        return c.err(pos, "an empty text string draws nothing");
     }
     let (lo, hi) = (0.0f64.min(thickness), 0.0f64.max(thickness));
+    // POV-Ray's box of a text holds a glyph with no outline (a space) as
+    // the point where it stands: a lone space has a box, and a leading or
+    // trailing one widens it. Where such points reach beyond the
+    // outlines, the text carries an empty part with that box, which
+    // min_extent and max_extent see.
+    let outlines = placed
+        .iter()
+        .flat_map(|(_, r)| r.iter().flatten())
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), q| {
+            (a.min(q.p), b.max(q.p))
+        });
+    let beyond = pens
+        .iter()
+        .any(|p| p.truncate().cmplt(outlines.0).any() || p.truncate().cmpgt(outlines.1).any());
+    let marker = beyond.then(|| {
+        let (a, b) = pens.iter().fold((outlines.0, outlines.1), |(a, b), p| {
+            (a.min(p.truncate()), b.max(p.truncate()))
+        });
+        let z = pens
+            .iter()
+            .fold((0.0f64, 0.0f64), |(a, b), p| (a.min(p.z), b.max(p.z)));
+        let min = DVec3::new(a.x, a.y, lo + z.0);
+        let max = DVec3::new(b.x, b.y, hi + z.1);
+        // A point stays a box: its flat sides are grown a hair.
+        let grow = DVec3::select(max.cmpgt(min), DVec3::ZERO, DVec3::splat(1e-6));
+        empty_with_box(min - grow, max + grow)
+    });
     let mut parts = Vec::new();
     for (z, rings) in &placed {
         // The prism sweeps along y in (x, z): turn it onto text's (x, y)
@@ -92,11 +116,27 @@ pub(crate) fn text(c: &mut Cursor, pos: Pos) -> Result<Node> {
             child: std::sync::Arc::new(prism),
         });
     }
+    parts.extend(marker);
     Ok(if parts.len() == 1 {
         parts.pop().expect("one part")
     } else {
         Node::Union { children: parts }
     })
+}
+
+/// Nothing, with the box `[min, max]` as its extent: the box less a box
+/// that holds it (a difference's extent is its first part's).
+fn empty_with_box(min: DVec3, max: DVec3) -> Node {
+    let shape = |min: DVec3, max: DVec3| {
+        Node::Shape(ShapeLeaf {
+            shape: Shape::Box { min, max },
+            material: None,
+        })
+    };
+    let pad = DVec3::splat(1.0) + 0.5 * (max - min);
+    Node::Difference {
+        children: vec![shape(min, max), shape(min - pad, max + pad)],
+    }
 }
 
 /// The rings of the string's glyphs, in ems, placed as POV-Ray places
@@ -109,10 +149,16 @@ pub(crate) fn text(c: &mut Cursor, pos: Pos) -> Result<Node> {
 /// plus the kerning; after each glyph the pen moves by `offset`.
 type Placed = Vec<(f64, Vec<Vec<OutlinePoint>>)>;
 
-fn layout(face: &ttf_parser::Face, s: &str, offset: DVec3) -> std::result::Result<Placed, String> {
+/// The placed rings, and where each glyph with no outline stands.
+fn layout(
+    face: &ttf_parser::Face,
+    s: &str,
+    offset: DVec3,
+) -> std::result::Result<(Placed, Vec<DVec3>), String> {
     let scale = 1.0 / f64::from(face.units_per_em());
     let mut pen = DVec3::ZERO;
     let mut out: Placed = Vec::new();
+    let mut pens = Vec::new();
     let mut last: Option<ttf_parser::GlyphId> = None;
     for (i, ch) in s.chars().enumerate() {
         // A character the font lacks is its glyph 0, as in POV-Ray.
@@ -145,6 +191,9 @@ fn layout(face: &ttf_parser::Face, s: &str, offset: DVec3) -> std::result::Resul
         if b.rings.iter().flatten().any(|p| !p.p.is_finite()) {
             return Err("the font's outlines give points that are not finite".into());
         }
+        if b.rings.is_empty() {
+            pens.push(at);
+        }
         match out.iter_mut().find(|(z, _)| *z == at.z) {
             Some((_, r)) => r.extend(b.rings),
             None => out.push((at.z, b.rings)),
@@ -152,7 +201,7 @@ fn layout(face: &ttf_parser::Face, s: &str, offset: DVec3) -> std::result::Resul
         last = Some(g);
     }
     out.retain(|(_, r)| !r.is_empty());
-    Ok(out)
+    Ok((out, pens))
 }
 
 /// The horizontal kerning of a glyph pair, in font units, read from the
@@ -296,7 +345,7 @@ mod tests {
             face.glyph_index('r').unwrap(),
         );
         assert_eq!(kerning(&face, t, r), -30.0);
-        let with = layout(&face, "Tr", DVec3::ZERO).unwrap();
+        let with = layout(&face, "Tr", DVec3::ZERO).unwrap().0;
         let x = |p: &Placed| {
             p[0].1
                 .iter()
@@ -304,7 +353,7 @@ mod tests {
                 .map(|q| q.p.x)
                 .fold(f64::MIN, f64::max)
         };
-        let plain = layout(&face, "T r", DVec3::ZERO).unwrap();
+        let plain = layout(&face, "T r", DVec3::ZERO).unwrap().0;
         assert!(x(&with) < x(&plain));
     }
 }
