@@ -661,3 +661,31 @@ fn text_boxes_hold_their_spaces() {
         }
     }
 }
+
+/// `inside(object, point)` answers from the object's compiled field: 1
+/// inside, 0 outside, through transforms and CSG, and in a loop (each
+/// object compiled once). A name that is not an object is refused where
+/// it stands.
+#[test]
+fn inside_asks_the_object() {
+    let s = ok(
+        "#declare O = difference { sphere { 0, 1 } box { <0, -2, -2>, <2, 2, 2> } translate x }\n\
+         #declare N = 0;\n\
+         #declare I = 0;\n\
+         #while (I < 200)\n\
+           #declare N = N + inside(O, <-0.2 + I / 100, 0.1, 0>);\n\
+           #declare I = I + 1;\n\
+         #end\n\
+         sphere { <N, inside(O, <0.5, 0, 0>), inside(O, <1.5, 0, 0>)>, 0.1 }",
+    );
+    let Node::Shape(l) = &s.tree else {
+        panic!("{:?}", s.tree)
+    };
+    let Shape::Sphere { center, .. } = l.shape else {
+        panic!("{l:?}")
+    };
+    // x in (0, 1) is inside: the samples at -0.2 + i/100 for i in 21..=119.
+    assert_eq!(center.to_array(), [99.0, 1.0, 0.0]);
+    let e = err("#declare V = 3; #declare K = inside(V, <0, 0, 0>); sphere { 0, 1 }");
+    assert_eq!(e.2, "`V` is a declared number, expected an object");
+}

@@ -7,6 +7,7 @@ use super::lexer::{Pos, Tok};
 use super::source::{Files, Frame, FrameKind, Tokens};
 use super::state::State;
 use super::values::{Declared, Val};
+use blobtree_field::{Field, Node};
 use std::collections::{HashMap, HashSet};
 use std::hash::BuildHasherDefault;
 
@@ -140,6 +141,9 @@ pub(crate) struct Cursor {
     /// An operand already read, which the expression being read starts
     /// with (an array element read before it was known to be a number).
     pub pending: Option<Val>,
+    /// The fields `inside(object, point)` compiled, by the object's
+    /// address (the entry holds the object, so the address stays its).
+    pub fields: HashMap<usize, (std::sync::Arc<Node>, Field)>,
 }
 
 impl Cursor {
@@ -183,6 +187,7 @@ impl Cursor {
             depth: 0,
             in_vector: 0,
             pending: None,
+            fields: HashMap::new(),
         }
     }
 

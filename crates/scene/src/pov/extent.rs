@@ -1,11 +1,14 @@
-//! `min_extent(object)` and `max_extent(object)`: the corners of a declared
-//! object's bounding box, as POV-Ray gives them (its bounding box, not the
-//! tightest one: a blob's components' reach, a difference's first part).
+//! Questions about a declared object: `min_extent(object)` and
+//! `max_extent(object)`, the corners of its bounding box as POV-Ray gives
+//! them (its bounding box, not the tightest one: a blob's components'
+//! reach, a difference's first part); and `inside(object, point)`, which
+//! the compiled field answers.
 
 use super::cursor::{Cursor, Result};
 use super::values::{Declared, Val};
-use blobtree_field::{Aabb, Node};
+use blobtree_field::{Aabb, BlobTree, Field, Node};
 use glam::DVec3;
+use std::sync::Arc;
 
 /// The box that holds the object's solid.
 pub(crate) fn extent(n: &Node) -> Aabb {
@@ -35,30 +38,66 @@ pub(crate) fn extent(n: &Node) -> Aabb {
 }
 
 impl Cursor {
-    /// `min_extent(name)` (`min`) or `max_extent(name)`, after the name.
-    pub(crate) fn extent_call(&mut self, min: bool) -> Result<Val> {
+    /// `inside(name, point)`, after the name: 1 where the point is inside
+    /// the declared object, else 0. Each object's field is compiled once
+    /// (scenes ask in loops: biscuit.pov scatters 5000 points in a logo).
+    pub(crate) fn inside_call(&mut self) -> Result<Val> {
         self.punct('(')?;
+        let node = self.declared_object()?;
+        self.punct(',')?;
+        let at = self.pos();
+        let p = self.vector()?;
+        self.punct(')')?;
+        let key = Arc::as_ptr(&node) as usize;
+        let field = match self.fields.get(&key) {
+            Some((_, f)) => f.clone(),
+            None => {
+                let tree = BlobTree {
+                    root: node.as_ref().clone(),
+                    iso: self.s.iso.unwrap_or(0.5),
+                };
+                let f = match Field::compile(&tree) {
+                    Ok(f) => f,
+                    Err(e) => return self.err(at, format!("`inside` cannot ask the object: {e}")),
+                };
+                // The entry keeps the object alive, so its address names it.
+                self.fields.insert(key, (node, f.clone()));
+                f
+            }
+        };
+        let p = DVec3::new(p[0], p[1], p[2]);
+        Ok(Val::Float(f64::from(u8::from(
+            field.value(p) > field.iso(),
+        ))))
+    }
+
+    /// A declared object's name (after `(`), resolved.
+    fn declared_object(&mut self) -> Result<Arc<Node>> {
         let (o, opos) = self.raw_name("a declared object's name")?;
-        let b = match self.lookup(&o) {
-            Some(Declared::Object(n)) => extent(n),
+        match self.lookup(&o) {
+            Some(Declared::Object(n)) => Ok(n.clone()),
             Some(d @ Declared::Unsupported { .. }) => {
                 let d = d.clone();
-                return self.err(opos, super::objects::unsupported_use(self, &o, &d));
+                self.err(opos, super::objects::unsupported_use(self, &o, &d))
             }
             Some(d) => {
                 let kind = d.kind();
-                return self.err(
+                self.err(
                     opos,
                     format!("`{o}` is a declared {kind}, expected an object"),
-                );
-            }
-            None => {
-                return self.err(
-                    opos,
-                    format!("`{o}` is not declared: expected a declared object"),
                 )
             }
-        };
+            None => self.err(
+                opos,
+                format!("`{o}` is not declared: expected a declared object"),
+            ),
+        }
+    }
+
+    /// `min_extent(name)` (`min`) or `max_extent(name)`, after the name.
+    pub(crate) fn extent_call(&mut self, min: bool) -> Result<Val> {
+        self.punct('(')?;
+        let b = extent(&*self.declared_object()?);
         self.punct(')')?;
         // POV-Ray's answer for an empty or unbounded box is its huge bound,
         // ±1e10 a side.

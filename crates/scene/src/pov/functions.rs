@@ -340,6 +340,9 @@ impl Cursor {
         if name == "min_extent" || name == "max_extent" {
             return self.extent_call(name == "min_extent");
         }
+        if name == "inside" {
+            return self.inside_call();
+        }
         let args = self.arguments()?;
         if name == "seed" || name == "rand" {
             return self.random(name, &args, pos);
