@@ -169,6 +169,13 @@ fn pov_crossing_prisms_match_povray() {
     check_pov("crossing_prisms");
 }
 
+/// Sphere sweeps of the three splines (linear, b_spline, cubic_spline)
+/// with changing radii: spheres and the cones tangent to each two.
+#[test]
+fn pov_sphere_sweeps_match_povray() {
+    check_pov("sphere_sweeps");
+}
+
 /// Julia fractals of the three kinds POV-Ray draws the same way
 /// (quaternion q² + c off the k = 0 slice, quaternion q³ + c, hypercomplex
 /// q² + c), traced through their interval bounds: POV-Ray 3.7's picture at

@@ -282,11 +282,11 @@ fn first_leaf(n: &Node) -> &Node {
 #[test]
 fn unsupported_constructs_are_named() {
     assert_eq!(
-        err("sphere_sweep { linear_spline 2, <0, 0, 0>, 1, <1, 0, 0>, 1 }"),
+        err("ovus { 1, 0.5 }"),
         (
             3,
             1,
-            "the object `sphere_sweep` is not in the supported POV-Ray subset".into()
+            "the object `ovus` is not in the supported POV-Ray subset".into()
         )
     );
     // POV-Ray's hypercomplex functions beyond sqr, where they are written.
@@ -688,4 +688,39 @@ fn inside_asks_the_object() {
     assert_eq!(center.to_array(), [99.0, 1.0, 0.0]);
     let e = err("#declare V = 3; #declare K = inside(V, <0, 0, 0>); sphere { 0, 1 }");
     assert_eq!(e.2, "`V` is a declared number, expected an object");
+}
+
+/// A sphere_sweep is its spheres and the cones tangent to each two: a
+/// linear one exactly (two spheres of radius 1 and 0.5, 3 apart, and the
+/// cone between), a curved one through its pieces. Bad counts and radii
+/// are refused where they stand.
+#[test]
+fn sphere_sweeps_are_spheres_and_tangent_cones() {
+    let s = ok("sphere_sweep { linear_spline 2, <0, 0, 0>, 1, <3, 0, 0>, 0.5 }");
+    let Node::Union { children } = &s.tree else {
+        panic!("{:?}", s.tree)
+    };
+    assert_eq!(children.len(), 3);
+    let f = blobtree_field::Field::compile(&s.blob_tree()).unwrap();
+    let inside = |p: [f64; 3]| f.value(blobtree_field::glam::DVec3::from_array(p)) > f.iso();
+    // On the axis, the envelope reaches each sphere's far side; off it,
+    // the tangent cone's side at x = 1.5 lies at radius (1 + 0.5)/2 / cos a
+    // with sin a = 0.5/3.
+    let r = 0.75 / (1.0f64 - (0.5f64 / 3.0).powi(2)).sqrt();
+    assert!(inside([-0.99, 0.0, 0.0]) && inside([3.49, 0.0, 0.0]) && !inside([3.51, 0.0, 0.0]));
+    assert!(inside([1.5, r - 1e-3, 0.0]) && !inside([1.5, r + 1e-3, 0.0]));
+    let curved = ok("sphere_sweep { b_spline 5, <0,0,0>, 0.2, <1,0,0>, 0.3, <1,1,0>, 0.2, <0,1,0>, 0.3, <0,2,0>, 0.2 tolerance 0.01 }");
+    let Node::Union { children } = &curved.tree else {
+        panic!("{:?}", curved.tree)
+    };
+    // Two segments of 24 pieces: 49 spheres and 48 cones.
+    assert_eq!(children.len(), 97);
+    assert_eq!(
+        err("sphere_sweep { cubic_spline 3, <0, 0, 0>, 1, <1, 0, 0>, 1, <2, 0, 0>, 1 }").2,
+        "a sphere_sweep of this spline needs a whole number of spheres, at least 4 (at most 100000), got 3"
+    );
+    assert_eq!(
+        err("sphere_sweep { linear_spline 2, <0, 0, 0>, -1, <1, 0, 0>, 1 }").2,
+        "sphere 1 of the sweep needs a finite centre and a radius >= 0, got [0, 0, 0] and -1"
+    );
 }

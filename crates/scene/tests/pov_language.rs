@@ -368,9 +368,9 @@ fn modifiers_that_only_change_looks_warn() {
         .collect();
     assert_eq!(w, vec![(3, 15), (3, 25), (4, 1)]);
     // Geometry outside the subset is an error, not a warning.
-    let e = err("sphere_sweep { linear_spline 2, <0, 0, 0>, 1, <1, 0, 0>, 1 }");
+    let e = err("ovus { 1, 0.5 }");
     assert!(
-        e.contains("t.pov:3:1: the object `sphere_sweep` is not in the supported POV-Ray subset"),
+        e.contains("t.pov:3:1: the object `ovus` is not in the supported POV-Ray subset"),
         "{e}"
     );
 }

@@ -44,6 +44,7 @@ mod prism;
 mod runaway;
 mod sor;
 mod source;
+mod sphere_sweep;
 mod state;
 mod text;
 mod texture;

@@ -45,6 +45,7 @@ pub(crate) fn is_object(w: &str) -> bool {
             | "sor"
             | "text"
             | "height_field"
+            | "sphere_sweep"
             | "union"
             | "merge"
             | "intersection"
@@ -56,10 +57,7 @@ pub(crate) fn is_object(w: &str) -> bool {
 /// POV-Ray objects outside the subset: a located error where they are
 /// used (they change the geometry).
 pub(crate) fn is_unsupported_object(w: &str) -> bool {
-    matches!(
-        w,
-        "parametric" | "sphere_sweep" | "ovus" | "lemon" | "polynomial"
-    )
+    matches!(w, "parametric" | "ovus" | "lemon" | "polynomial")
 }
 
 /// Thickness given to POV-Ray's surface-only objects (discs, open
@@ -116,6 +114,7 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
         "sor" => sor(c, pos)?,
         "text" => text(c, pos)?,
         "height_field" => super::height_field::height_field(c, pos)?,
+        "sphere_sweep" => super::sphere_sweep::sphere_sweep(c, pos)?,
         "union" | "merge" | "intersection" | "difference" => {
             let mut children = Vec::new();
             loop {
