@@ -47,6 +47,9 @@ struct Tlas {
     bvh: Bvh,
     /// Children with unbounded support: tested on every ray.
     always: Vec<u32>,
+    /// Each child's support, computed once (a shape's is derived from its
+    /// parameters: a cone's from its discs).
+    supports: Vec<Aabb>,
 }
 
 impl Tlas {
@@ -68,15 +71,18 @@ impl Tlas {
             })
             .collect();
         let bvh = Bvh::for_rays(&boxes, &held, 3)?;
-        Some(Tlas { bvh, always })
+        Some(Tlas {
+            bvh,
+            always,
+            supports,
+        })
     }
 
     /// Children whose boxes the ray meets in `[t0, t1]`, by entry.
-    fn candidates(&self, children: &[TNode], ray: &Ray, t0: f64, t1: f64) -> Vec<(f64, u32)> {
+    fn candidates(&self, ray: &Ray, t0: f64, t1: f64) -> Vec<(f64, u32)> {
         let mut out: Vec<(f64, u32)> = self.always.iter().map(|&i| (t0, i)).collect();
         self.bvh.along(ray, t0, t1, |i| {
-            if let Some((a, _)) = robust::clip_to_box(ray, &support(&children[i as usize]), t0, t1)
-            {
+            if let Some((a, _)) = robust::clip_to_box(ray, &self.supports[i as usize], t0, t1) {
                 out.push((a, i));
             }
         });
@@ -418,7 +424,7 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
         }),
         TNode::Union(c, Some(tlas)) => {
             let mut acc = Spans::new();
-            for (enter, i) in tlas.candidates(c, ray, t0, t1) {
+            for (enter, i) in tlas.candidates(ray, t0, t1) {
                 // A child entered later cannot enter first.
                 if first && acc.first().is_some_and(|f| f.enter.t <= enter) {
                     break;
