@@ -176,6 +176,14 @@ fn pov_sphere_sweeps_match_povray() {
     check_pov("sphere_sweeps");
 }
 
+/// Parametric surfaces (a torus, a wavy sheet) as thin shells cut to
+/// their containers: POV-Ray traces them in 16.5 s, we mesh and trace them
+/// in a fraction of a second.
+#[test]
+fn pov_parametric_surfaces_match_povray() {
+    check_pov("parametric");
+}
+
 /// Julia fractals of the three kinds POV-Ray draws the same way
 /// (quaternion q² + c off the k = 0 slice, quaternion q³ + c, hypercomplex
 /// q² + c), traced through their interval bounds: POV-Ray 3.7's picture at

@@ -724,3 +724,26 @@ fn sphere_sweeps_are_spheres_and_tangent_cones() {
         "sphere 1 of the sweep needs a finite centre and a radius >= 0, got [0, 0, 0] and -1"
     );
 }
+
+/// A parametric is the (u, v) rectangle mapped by its three functions (u
+/// and v read as x and y), a thin shell cut to its container: the plane
+/// sheet y = 0.5 u, over u, v in [-1, 1], holds its own points and not
+/// points off it. Bad rectangles and bodies are refused where they stand.
+#[test]
+fn parametrics_map_their_rectangle() {
+    let s = ok(
+        "parametric { function { u }, function { 0.5*u }, function { v } <-1, -1>, <1, 1> \
+         contained_by { box { <-2, -2, -2>, <2, 2, 2> } } precompute 10 x, y, z accuracy 0.001 }",
+    );
+    let f = blobtree_field::Field::compile(&s.blob_tree()).unwrap();
+    let inside = |p: [f64; 3]| f.value(blobtree_field::glam::DVec3::from_array(p)) > f.iso();
+    assert!(inside([0.3, 0.15, -0.2]) && inside([-0.9, -0.45, 0.9]));
+    assert!(!inside([0.3, 0.25, -0.2]) && !inside([1.2, 0.6, 0.0]));
+    assert_eq!(
+        err("parametric { function { u }, function { v }, function { 0 } <0, 0>, <0, 1> }").2,
+        "a parametric needs a finite (u, v) rectangle of some size, got <0, 0> to <0, 1>"
+    );
+    let e = err("parametric { function { u + q }, function { v }, function { 0 } <0, 0>, <1, 1> }");
+    assert_eq!((e.0, e.1), (3, 29));
+    assert!(e.2.contains("`q` is not declared"), "{}", e.2);
+}

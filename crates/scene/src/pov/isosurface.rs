@@ -228,8 +228,54 @@ fn declared(c: &Cursor, name: &str, f: &Rc<FunctionDef>, pos: Pos, defs: &mut De
     Ok(())
 }
 
+/// A function body (the tokens of its `{ ... }`, opened at `open`) as a
+/// compiled function of x, y and z, errors placed in the .pov file. `u`
+/// and `v` read as x and y where `uv` (a parametric's bodies, as in
+/// POV-Ray).
+pub(crate) fn body_function(
+    c: &Cursor,
+    toks: &[(Tok, Pos)],
+    open: Pos,
+    uv: bool,
+) -> Result<(Function, blobtree_field::FunctionTape)> {
+    if toks.is_empty() {
+        return c.err(open, "an empty function body");
+    }
+    let toks: Vec<(Tok, Pos)> = toks
+        .iter()
+        .map(|(t, p)| match t {
+            Tok::Ident(w) if uv && (&**w == "u" || &**w == "v") => {
+                (Tok::Ident(if &**w == "u" { "x" } else { "y" }.into()), *p)
+            }
+            _ => (t.clone(), *p),
+        })
+        .collect();
+    let mut defs = Defs::default();
+    let main = translate(c, &toks, &[], &mut defs)?;
+    let f = defs
+        .texts
+        .iter()
+        .fold(Function::new(main.s.clone()), |f, d| {
+            f.with_function(d.s.clone())
+        });
+    match f.compile() {
+        Ok(t) => {
+            let t = (**t).clone();
+            Ok((f, t))
+        }
+        Err(e) => {
+            let at = match e.part {
+                FunctionPart::Expr => main.pos(e.at),
+                FunctionPart::Function(i) => defs.texts[i].pos(e.at),
+                FunctionPart::Param(_) => None,
+            };
+            c.err(at.unwrap_or(open), e.message.clone())
+        }
+    }
+}
+
 /// The tokens of a `{ ... }` block after its `{`, up to its `}`.
-fn block(c: &mut Cursor, open: Pos) -> Result<Vec<(Tok, Pos)>> {
+pub(crate) fn block(c: &mut Cursor, open: Pos) -> Result<Vec<(Tok, Pos)>> {
     let mut out = Vec::new();
     let mut depth = 0usize;
     loop {

@@ -38,6 +38,7 @@ mod lathe;
 mod lexer;
 mod mesh;
 mod objects;
+mod parametric;
 mod parser;
 mod polygon;
 mod prism;

@@ -46,6 +46,7 @@ pub(crate) fn is_object(w: &str) -> bool {
             | "text"
             | "height_field"
             | "sphere_sweep"
+            | "parametric"
             | "union"
             | "merge"
             | "intersection"
@@ -57,7 +58,7 @@ pub(crate) fn is_object(w: &str) -> bool {
 /// POV-Ray objects outside the subset: a located error where they are
 /// used (they change the geometry).
 pub(crate) fn is_unsupported_object(w: &str) -> bool {
-    matches!(w, "parametric" | "ovus" | "lemon" | "polynomial")
+    matches!(w, "ovus" | "lemon" | "polynomial")
 }
 
 /// Thickness given to POV-Ray's surface-only objects (discs, open
@@ -115,6 +116,7 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
         "text" => text(c, pos)?,
         "height_field" => super::height_field::height_field(c, pos)?,
         "sphere_sweep" => super::sphere_sweep::sphere_sweep(c, pos)?,
+        "parametric" => super::parametric::parametric(c, pos)?,
         "union" | "merge" | "intersection" | "difference" => {
             let mut children = Vec::new();
             loop {
