@@ -239,6 +239,18 @@ impl Walk<'_> {
         }
     }
 
+    /// `h = F − iso` at both ends, from `ends` where a parent or the last
+    /// piece computed it; the far end's is kept for the next piece.
+    fn ends(&mut self, local: &Field, a: f64, b: f64, ends: [Option<f64>; 2]) -> (f64, f64) {
+        let g = |t: f64| local.value(self.ray.at(t)) - self.iso;
+        let (ga, gb) = (
+            ends[0].unwrap_or_else(|| g(a)),
+            ends[1].unwrap_or_else(|| g(b)),
+        );
+        self.last = Some((b, gb));
+        (ga, gb)
+    }
+
     /// `h` at `t` when the last piece ended there.
     fn known(&self, t: f64) -> Option<f64> {
         self.last.and_then(|(lt, h)| (lt == t).then_some(h))
@@ -250,15 +262,11 @@ impl Walk<'_> {
         if self.done {
             return;
         }
-        let (ray, iso) = (self.ray, self.iso);
-        let g = move |t: f64| local.value(ray.at(t)) - iso;
-        let (ga, gb) = (
-            ends[0].unwrap_or_else(|| g(a)),
-            ends[1].unwrap_or_else(|| g(b)),
-        );
-        self.last = Some((b, gb));
+        let (ga, gb) = self.ends(local, a, b, ends);
         self.set(local, ga > 0.0, a);
         if (ga > 0.0) != (gb > 0.0) {
+            let (ray, iso) = (self.ray, self.iso);
+            let g = move |t: f64| local.value(ray.at(t)) - iso;
             let r = secant_root(g, (a, ga), (b, gb), self.tol);
             self.set(local, gb > 0.0, r);
         }
@@ -272,13 +280,7 @@ impl Walk<'_> {
         if self.done {
             return;
         }
-        let (ray, iso) = (self.ray, self.iso);
-        let g = move |t: f64| local.value(ray.at(t)) - iso;
-        let (ga, gb) = (
-            ends[0].unwrap_or_else(|| g(a)),
-            ends[1].unwrap_or_else(|| g(b)),
-        );
-        self.last = Some((b, gb));
+        let (ga, gb) = self.ends(local, a, b, ends);
         let (a2, b2) = reaches(a, b, ga, gb, slope);
         if a2 >= b2 && (ga > 0.0) == (gb > 0.0) {
             self.set(local, ga > 0.0, a);
@@ -318,8 +320,6 @@ impl Walk<'_> {
             self.set(local, false, a);
             return;
         }
-        let (ray, iso) = (self.ray, self.iso);
-        let g = move |t: f64| local.value(ray.at(t)) - iso;
         if slope.lo > 0.0 || slope.hi < 0.0 || b - a <= self.min_piece {
             return self.monotone(local, a, b, ends);
         }
@@ -328,11 +328,7 @@ impl Walk<'_> {
         }
         // The slope bound also says how far from each end the value must
         // keep its sign ([`reaches`]).
-        let (ga, gb) = (
-            ends[0].unwrap_or_else(|| g(a)),
-            ends[1].unwrap_or_else(|| g(b)),
-        );
-        self.last = Some((b, gb));
+        let (ga, gb) = self.ends(local, a, b, ends);
         let (a2, b2) = reaches(a, b, ga, gb, slope);
         if a2 >= b2 && (ga > 0.0) == (gb > 0.0) {
             self.set(local, ga > 0.0, a);

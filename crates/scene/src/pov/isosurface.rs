@@ -308,27 +308,7 @@ pub(crate) fn isosurface(c: &mut Cursor, mods: &mut Mods, pos: Pos) -> Result<No
             }
             Some("contained_by") => {
                 c.next();
-                c.punct('{')?;
-                container = match c.word().as_deref() {
-                    Some("box") => {
-                        c.next();
-                        c.punct('{')?;
-                        let a = c.vector()?;
-                        c.comma();
-                        let b = c.vector()?;
-                        Container::Box(Aabb::new(a.min(b), a.max(b)))
-                    }
-                    Some("sphere") => {
-                        c.next();
-                        c.punct('{')?;
-                        let center = c.vector()?;
-                        c.comma();
-                        Container::Sphere(center, c.float()?)
-                    }
-                    _ => return c.expected("`box` or `sphere` in `contained_by`"),
-                };
-                c.punct('}')?;
-                c.punct('}')?;
+                container = contained_by(c)?;
             }
             Some("threshold") => {
                 c.next();
@@ -426,9 +406,35 @@ pub(crate) fn isosurface(c: &mut Cursor, mods: &mut Mods, pos: Pos) -> Result<No
     }))
 }
 
-enum Container {
+pub(crate) enum Container {
     Box(Aabb),
     Sphere(DVec3, f64),
+}
+
+/// `{ box { a, b } }` or `{ sphere { centre, r } }` after `contained_by`.
+pub(crate) fn contained_by(c: &mut Cursor) -> Result<Container> {
+    c.punct('{')?;
+    let container = match c.word().as_deref() {
+        Some("box") => {
+            c.next();
+            c.punct('{')?;
+            let a = c.vector()?;
+            c.comma();
+            let b = c.vector()?;
+            Container::Box(Aabb::new(a.min(b), a.max(b)))
+        }
+        Some("sphere") => {
+            c.next();
+            c.punct('{')?;
+            let center = c.vector()?;
+            c.comma();
+            Container::Sphere(center, c.float()?)
+        }
+        _ => return c.expected("`box` or `sphere` in `contained_by`"),
+    };
+    c.punct('}')?;
+    c.punct('}')?;
+    Ok(container)
 }
 
 /// The largest gradient length at the points of a 24³ lattice over the box

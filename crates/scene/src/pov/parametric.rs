@@ -9,7 +9,7 @@
 //! and are read.
 
 use super::cursor::{Cursor, Result};
-use super::isosurface::{block, body_function};
+use super::isosurface::{block, body_function, contained_by, Container};
 use super::lexer::Pos;
 use super::mesh::Soup;
 use blobtree_field::{Aabb, Node, Shape, ShapeLeaf};
@@ -50,34 +50,17 @@ pub(crate) fn parametric(c: &mut Cursor, pos: Pos) -> Result<Node> {
         match c.ident() {
             Some("contained_by") => {
                 c.next();
-                c.punct('{')?;
-                let w = c.word();
                 let at = c.pos();
-                container = match w.as_deref() {
-                    Some("box") => {
-                        c.next();
-                        c.punct('{')?;
-                        let a = c.vector()?;
-                        c.comma();
-                        let b = c.vector()?;
-                        Aabb::new(a.min(b), a.max(b))
-                    }
-                    Some("sphere") => {
-                        c.next();
-                        c.punct('{')?;
-                        let centre = c.vector()?;
-                        c.comma();
-                        let r = c.float()?;
+                container = match contained_by(c)? {
+                    Container::Box(b) => b,
+                    Container::Sphere(centre, r) => {
                         c.warn(
                             at,
                             "a parametric's `contained_by { sphere }` cuts by the sphere's box",
                         );
                         Aabb::cube(centre, r.abs())
                     }
-                    _ => return c.expected("`box` or `sphere` in `contained_by`"),
                 };
-                c.punct('}')?;
-                c.punct('}')?;
             }
             Some("max_gradient" | "accuracy") => {
                 c.next();
