@@ -187,7 +187,7 @@ impl Interval {
 
     /// `sin x` and `cos x` at once: the ends' values, and ±1 wherever a
     /// multiple of π/2 (a peak or trough of one of them) lies inside. On
-    /// an interval narrower than [`NARROW_TRIG`] (under π) each holds at
+    /// an interval narrower than 1.5 (well under π) each holds at
     /// most one peak, where the other changes sign between the ends: no
     /// division, no search.
     pub fn sin_cos(self) -> (Interval, Interval) {
