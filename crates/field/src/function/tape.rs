@@ -303,9 +303,26 @@ enum Step {
 /// Points per chunk of [`Tape::values`].
 const LANES: usize = 64;
 
+/// Slot `o` for writing, and a reader of the other slots: the result's
+/// lanes and its operands' without copying them (a step's operands are
+/// other slots unless its result reuses one).
+#[inline]
+fn split<'a>(
+    s: &'a mut [[f64; LANES]; STACK_SLOTS],
+    o: usize,
+) -> (&'a mut [f64; LANES], impl Fn(usize) -> &'a [f64; LANES]) {
+    let (lo, hi) = s.split_at_mut(o);
+    let (z, rest) = hi.split_first_mut().expect("o is a slot");
+    let (lo, rest) = (&*lo, &*rest);
+    (
+        z,
+        move |k: usize| if k < o { &lo[k] } else { &rest[k - o - 1] },
+    )
+}
+
 /// Lane `i` of slot `o` becomes `f` of lane `i` of slot `a`, for the first
-/// `n` lanes. `o` may be `a`: the operand's lanes are copied first, which
-/// also leaves loops the compiler can vectorize.
+/// `n` lanes; loops the compiler can vectorize. `o` may be `a` (the
+/// operand's lanes are then copied first).
 #[inline]
 fn lanes1(
     s: &mut [[f64; LANES]; STACK_SLOTS],
@@ -314,11 +331,17 @@ fn lanes1(
     n: usize,
     f: impl Fn(f64) -> f64,
 ) {
-    let x = s[a];
-    s[o][..n]
-        .iter_mut()
-        .zip(&x[..n])
-        .for_each(|(z, x)| *z = f(*x));
+    if o == a {
+        let x = s[a];
+        s[o][..n]
+            .iter_mut()
+            .zip(&x[..n])
+            .for_each(|(z, x)| *z = f(*x));
+        return;
+    }
+    let (z, read) = split(s, o);
+    let x = read(a);
+    z[..n].iter_mut().zip(&x[..n]).for_each(|(z, x)| *z = f(*x));
 }
 
 /// As [`lanes1`], of two operands.
@@ -331,8 +354,17 @@ fn lanes2(
     n: usize,
     f: impl Fn(f64, f64) -> f64,
 ) {
-    let (x, y) = (s[a], s[b]);
-    s[o][..n]
+    if o == a || o == b {
+        let (x, y) = (s[a], s[b]);
+        s[o][..n]
+            .iter_mut()
+            .zip(x[..n].iter().zip(&y[..n]))
+            .for_each(|(z, (x, y))| *z = f(*x, *y));
+        return;
+    }
+    let (z, read) = split(s, o);
+    let (x, y) = (read(a), read(b));
+    z[..n]
         .iter_mut()
         .zip(x[..n].iter().zip(&y[..n]))
         .for_each(|(z, (x, y))| *z = f(*x, *y));
