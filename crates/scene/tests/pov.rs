@@ -335,7 +335,7 @@ fn unsupported_constructs_are_named() {
         (
             3,
             25,
-            "the pigment `image_map` is not in the supported POV-Ray subset (a colour or the patterns checker, gradient, onion, wood, marble, leopard)".into()
+            "the pigment `image_map` is not in the supported POV-Ray subset (a colour or the patterns checker, gradient, onion, wood, marble, leopard, function)".into()
         )
     );
     assert_eq!(
@@ -745,5 +745,32 @@ fn parametrics_map_their_rectangle() {
     );
     let e = err("parametric { function { u + q }, function { v }, function { 0 } <0, 0>, <1, 1> }");
     assert_eq!((e.0, e.1), (3, 29));
+    assert!(e.2.contains("`q` is not declared"), "{}", e.2);
+}
+
+/// A `function` pigment: the body (a declared function here) gives the
+/// pattern's value, which wraps into [0, 1) as POV-Ray wraps it (POV-Ray
+/// 3.7 draws `function { x }` over x in [-2, 2] with these greys at the
+/// pixel centres). An undeclared name in the body is refused where it is.
+#[test]
+fn function_pigments_wrap_their_values() {
+    let s = ok("#declare F = function { x }\n\
+         plane { z, 0 pigment { function { F(x, y, z) } color_map { [0 rgb 0] [1 rgb 1] } } }");
+    let m = s
+        .materials
+        .values()
+        .find_map(|m| m.pigment.as_ref())
+        .expect("a pigment");
+    for (x, grey) in [
+        (-1.875, 0.125),
+        (-1.625, 0.375),
+        (0.375, 0.375),
+        (1.875, 0.875),
+    ] {
+        let c = m.colour_at(blobtree_field::glam::DVec3::new(x, 0.1, 0.0));
+        assert!((c.x - grey).abs() < 1e-12, "at {x}: {c}");
+    }
+    let e = err("sphere { 0, 1 pigment { function { x + q } } }");
+    assert_eq!((e.0, e.1), (3, 40));
     assert!(e.2.contains("`q` is not declared"), "{}", e.2);
 }

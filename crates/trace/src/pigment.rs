@@ -23,6 +23,9 @@ pub enum Pattern {
     Marble,
     /// Regular spots: `((sin x + sin y + sin z) / 3)²`.
     Leopard,
+    /// A user's function of the point (a function leaf's language); like
+    /// POV-Ray's `function` pattern, its value wraps into [0, 1).
+    Function(blobtree_field::Function),
 }
 
 /// How a pattern's value in [0, 1) is shaped before the colour map.
@@ -83,6 +86,18 @@ impl Pigment {
                 let s = (q.x.sin() + q.y.sin() + q.z.sin()) / 3.0;
                 s * s
             }
+            Pattern::Function(f) => match f.compile() {
+                Ok(t) => {
+                    let v = t.value(q);
+                    if v.is_finite() {
+                        v - v.floor()
+                    } else {
+                        0.0
+                    }
+                }
+                // Checked where the pigment was made: unreachable there.
+                Err(_) => 0.0,
+            },
         };
         self.lookup(self.shape(v))
     }

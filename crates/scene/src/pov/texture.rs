@@ -140,6 +140,16 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
                     direction: d.normalize(),
                 });
             }
+            Some("function") => {
+                // A function pattern: the body in x, y and z, as an
+                // isosurface's (declared functions and functions.inc's).
+                c.next();
+                let open = c.pos();
+                c.punct('{')?;
+                let toks = super::isosurface::block(c, open)?;
+                let (f, _) = super::isosurface::body_function(c, &toks, open, false)?;
+                pattern = Some(Pattern::Function(f));
+            }
             Some(k @ ("onion" | "wood" | "marble" | "leopard")) => {
                 pattern = Some(match k {
                     "onion" => Pattern::Onion,
@@ -185,7 +195,7 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
                 return match c.word() {
                     Some(w) => c.err(
                         pos,
-                        format!("the pigment `{w}` is not in the supported POV-Ray subset (a colour or the patterns checker, gradient, onion, wood, marble, leopard)"),
+                        format!("the pigment `{w}` is not in the supported POV-Ray subset (a colour or the patterns checker, gradient, onion, wood, marble, leopard, function)"),
                     ),
                     None => c.expected("a colour or a pattern"),
                 };
