@@ -79,6 +79,9 @@ pub(crate) struct Tape {
     pub prims: Vec<Primitive>,
     pub prim_support: Vec<Aabb>,
     pub shapes: Vec<ShapeLeaf>,
+    /// Each shape's clamp width ([`ShapeLeaf::clamp_width`]), derived once
+    /// from its bounds instead of at every point.
+    pub shape_w: Vec<f64>,
     pub bvhs: Vec<ItemBvh>,
     pub root: u32,
     pub iso: f64,
@@ -402,6 +405,7 @@ impl Builder {
     pub fn shape(&mut self, s: ShapeLeaf) -> u32 {
         let support = s.support();
         let outside = s.outside(self.tape.iso);
+        self.tape.shape_w.push(s.clamp_width());
         self.tape.shapes.push(s);
         self.push(CNode {
             op: Op::Shape(self.tape.shapes.len() as u32 - 1),

@@ -50,7 +50,9 @@ impl Tape {
     pub(crate) fn value(&self, id: u32, x: DVec3) -> f64 {
         match &self.nodes[id as usize].op {
             Op::Const(c) => *c,
-            Op::Shape(s) => self.shapes[*s as usize].value(x, self.iso),
+            Op::Shape(s) => {
+                self.shapes[*s as usize].value_with(x, self.iso, self.shape_w[*s as usize])
+            }
             Op::Nary {
                 kind, start, end, ..
             } => {

@@ -29,7 +29,13 @@ impl ShapeLeaf {
     /// The field value `iso − clamp(sd, −w, w)`.
     #[inline]
     pub fn value(&self, x: DVec3, iso: f64) -> f64 {
-        let w = self.clamp_width();
+        self.value_with(x, iso, self.clamp_width())
+    }
+
+    /// [`ShapeLeaf::value`] with the clamp width `w` already known (the
+    /// compiled field keeps each shape's).
+    #[inline]
+    pub(crate) fn value_with(&self, x: DVec3, iso: f64, w: f64) -> f64 {
         iso - self.shape.distance(x).clamp(-w, w)
     }
 
