@@ -774,3 +774,24 @@ fn function_pigments_wrap_their_values() {
     assert_eq!((e.0, e.1), (3, 40));
     assert!(e.2.contains("`q` is not declared"), "{}", e.2);
 }
+
+/// prism3a's crossing sub-prisms make rings that touch at corners inside
+/// a hole; they nest by a point on no other ring, so the prism is a closed
+/// solid (it was a surface, which a mesh of it lost): inside where an odd
+/// number of outlines hold the point, outside where an even number do.
+#[test]
+fn crossing_sub_prisms_are_a_solid() {
+    let s = ok("prism { linear_spline 0, 1, 25,\n\
+         <-1, -1>, <1, -1>, <0.228311, 0.228311>, <-0.228311, 0.228311>, <-1, -1>\n\
+         <-0.228311, -0.456621>, <0.228311, -0.456621>, <0.228311, 0>, <-0.228311, 0>, <-0.228311, -0.456621>\n\
+         <-0.479452, -0.730594>, <-0.022831, -0.730594>, <-0.022831, -0.273973>, <-0.479452, -0.273973>, <-0.479452, -0.730594>\n\
+         <0.027397, -0.730594>, <0.484018, -0.730594>, <0.484018, -0.273973>, <0.027397, -0.273973>, <0.027397, -0.730594>\n\
+         <-0.228311, -0.958904>, <0.228311, -0.958904>, <0.228311, -0.502283>, <-0.228311, -0.502283>, <-0.228311, -0.958904> }");
+    let f = blobtree_field::Field::compile(&s.blob_tree()).unwrap();
+    let inside = |x: f64, z: f64| f.value(blobtree_field::glam::DVec3::new(x, 0.5, z)) > f.iso();
+    // Held by the trapezoid alone, by three outlines, by two.
+    assert!(inside(0.7, -0.9));
+    assert!(inside(-0.1, -0.35));
+    assert!(!inside(0.0, -0.85));
+    assert!(!inside(0.0, 0.5));
+}

@@ -70,8 +70,11 @@ pub(crate) fn rings_cross(rings: &[Vec<DVec2>], limit: usize) -> bool {
     false
 }
 
-/// How many of the other rings hold each ring's first point: even for an
-/// outer ring, odd for a hole.
+/// How many of the other rings hold each ring's first edge's midpoint:
+/// even for an outer ring, odd for a hole. Rings may share a corner (the
+/// even-odd rings of crossing sub-prisms touch there), where a test of
+/// the corner itself could go either way; an edge's midpoint lies on no
+/// other ring.
 pub(crate) fn depths(rings: &[Vec<DVec2>]) -> Vec<usize> {
     let flat: Vec<DVec2> = rings.iter().flatten().copied().collect();
     let mut k = 0;
@@ -87,11 +90,18 @@ pub(crate) fn depths(rings: &[Vec<DVec2>]) -> Vec<usize> {
         .map(|i| {
             (0..idx.len())
                 .filter(|&j| {
-                    j != i && !idx[i].is_empty() && inside(flat[idx[i][0]], &idx[j], &flat)
+                    let r = &idx[i];
+                    j != i && !r.is_empty() && inside(probe(r, &flat), &idx[j], &flat)
                 })
                 .count()
         })
         .collect()
+}
+
+/// The point that stands for a ring in nesting tests: its first edge's
+/// midpoint, which lies on no other ring even where rings share corners.
+fn probe(ring: &[usize], p: &[DVec2]) -> DVec2 {
+    0.5 * (p[ring[0]] + p[ring[1 % ring.len()]])
 }
 
 /// The triangles of the even-odd region of these rings (each at least 3
@@ -124,11 +134,11 @@ pub(crate) fn triangulate(rings: &[Vec<DVec3>]) -> Vec<[DVec3; 3]> {
             v
         })
         .collect();
-    // Depth: how many other rings hold a ring's first point.
+    // Depth: how many other rings hold a ring's probe point.
     let depth: Vec<usize> = (0..idx.len())
         .map(|i| {
             (0..idx.len())
-                .filter(|&j| j != i && inside(flat[idx[i][0]], &idx[j], &flat))
+                .filter(|&j| j != i && inside(probe(&idx[i], &flat), &idx[j], &flat))
                 .count()
         })
         .collect();
@@ -142,7 +152,7 @@ pub(crate) fn triangulate(rings: &[Vec<DVec3>]) -> Vec<[DVec3; 3]> {
     for o in (0..idx.len()).filter(|&i| depth[i] % 2 == 0) {
         // Its holes: one level deeper, inside it.
         let mut holes: Vec<usize> = (0..idx.len())
-            .filter(|&h| depth[h] == depth[o] + 1 && inside(flat[idx[h][0]], &idx[o], &flat))
+            .filter(|&h| depth[h] == depth[o] + 1 && inside(probe(&idx[h], &flat), &idx[o], &flat))
             .collect();
         // Rightmost first, as Eberly bridges them.
         let right = |h: usize| idx[h].iter().map(|&i| flat[i].x).fold(f64::MIN, f64::max);
