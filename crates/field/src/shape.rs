@@ -188,6 +188,51 @@ pub const SHAPE_KINDS: [&str; 18] = [
     "custom",
 ];
 
+/// Registers the shapes that are [`Leaf`]s: built-ins written against the
+/// users' trait, and the users' own. Everything else asks them through it
+/// (kind, bounds, value, gradient, interval and slope bounds, parameter
+/// checks, and the tracer's robust walk), so that such a leaf costs its own
+/// file, its variant in [`Shape`], and its name in this one line.
+macro_rules! register_leaves {
+    ($($variant:ident),+ $(,)?) => {
+        impl Shape {
+            /// This shape as a [`Leaf`], when it is one.
+            pub fn leaf(&self) -> Option<&dyn Leaf> {
+                match self {
+                    $(Shape::$variant(l) => Some(AsLeaf::as_leaf(l)),)+
+                    _ => None,
+                }
+            }
+        }
+
+        /// The or-pattern of the registered leaves' variants, for the
+        /// matches that hand them to [`Shape::leaf`].
+        macro_rules! leaf_variants {
+            () => { $(Shape::$variant(_))|+ };
+        }
+        pub(crate) use leaf_variants;
+    };
+}
+
+register_leaves!(JuliaFractal, Custom);
+
+/// A registered leaf's variant payload seen as the trait object.
+trait AsLeaf {
+    fn as_leaf(&self) -> &dyn Leaf;
+}
+
+impl<T: Leaf> AsLeaf for T {
+    fn as_leaf(&self) -> &dyn Leaf {
+        self
+    }
+}
+
+impl AsLeaf for CustomLeaf {
+    fn as_leaf(&self) -> &dyn Leaf {
+        &*self.0
+    }
+}
+
 impl Shape {
     /// A short name of the kind.
     pub fn kind(&self) -> &'static str {
@@ -208,20 +253,7 @@ impl Shape {
             Shape::Polynomial { .. } => "polynomial",
             Shape::Function(_) => "function",
             Shape::Mesh(_) => "mesh",
-            Shape::JuliaFractal(_) | Shape::Custom(_) => self.leaf().expect("a leaf").kind(),
-        }
-    }
-
-    /// The shapes that are [`Leaf`]s: built-ins written against the users'
-    /// trait, and the users' own. Everything else asks them through it
-    /// (bounds, value, gradient, interval and slope bounds, parameter
-    /// checks, and the tracer's robust walk), so that such a leaf is its
-    /// own file, its variant above, and one line here.
-    pub fn leaf(&self) -> Option<&dyn Leaf> {
-        match self {
-            Shape::JuliaFractal(j) => Some(j),
-            Shape::Custom(c) => Some(&*c.0),
-            _ => None,
+            leaf_variants!() => self.leaf().expect("a leaf").kind(),
         }
     }
 
@@ -256,7 +288,7 @@ impl Shape {
             | Shape::SuperHyperboloid { clip, .. } => clip.unwrap_or(Aabb::INFINITE),
             Shape::Function(ref f) => f.clip().unwrap_or(Aabb::INFINITE),
             Shape::Mesh(ref m) => m.bounds(),
-            Shape::JuliaFractal(_) | Shape::Custom(_) => self.leaf().expect("a leaf").bounds(),
+            leaf_variants!() => self.leaf().expect("a leaf").bounds(),
         }
     }
 
@@ -321,7 +353,7 @@ impl Shape {
             // box outside it, so that there they are at least its distance
             // away, as every leaf's support promises (the sign is theirs:
             // their surface lies inside the box).
-            Shape::JuliaFractal(_) | Shape::Custom(_) => {
+            leaf_variants!() => {
                 let l = self.leaf().expect("a leaf");
                 clipped(l.value(x), own_box_about(l.bounds(), &Aabb::new(x, x)), x)
             }
@@ -356,7 +388,7 @@ impl Shape {
                 clipped_gradient(v, g, f.clip(), x)
             }
             Shape::Mesh(ref m) => m.gradient(x),
-            Shape::JuliaFractal(_) | Shape::Custom(_) => {
+            leaf_variants!() => {
                 let l = self.leaf().expect("a leaf");
                 let (v, g) = l.value_and_gradient(x);
                 clipped_gradient(v, g, own_box_about(l.bounds(), &Aabb::new(x, x)), x)

@@ -280,7 +280,7 @@ fn validate_shape(s: &Shape, path: &str) -> Result<(), ModelError> {
             clip_box(path, clip)
         }
         Shape::Mesh(ref m) => m.check().map_err(|e| err(path, e.field, e.message)),
-        Shape::JuliaFractal(_) | Shape::Custom(_) => {
+        crate::shape::leaf_variants!() => {
             let l = s.leaf().expect("a leaf");
             let b = l.bounds();
             if b.min.is_nan() || b.max.is_nan() {
