@@ -39,9 +39,10 @@ pub(crate) enum Class {
 const PROBES: usize = 8;
 /// Cells per side of a block that shares one pruned view of the field.
 const BLOCK: usize = 4;
-/// Cells per side of a block that a ray crosses in one step when all its
-/// cells are of one class (empty space is most of many grids).
-const SKIP: usize = 4;
+/// The biggest blocks a ray crosses in one step when all their cells are
+/// of one class: 2^MAX_SKIP cells a side (empty space is most of many
+/// grids, and a ray there takes a step per block, not per cell).
+const MAX_SKIP: u32 = 4;
 
 /// A uniform grid of classified cells over a box.
 #[derive(Debug)]
@@ -69,9 +70,10 @@ pub(crate) struct Cells {
     /// views do not pay (nothing to drop).
     blocks_per_axis: usize,
     views: Vec<OnceLock<Field>>,
-    /// Per block of [`SKIP`]³ cells: the class all its cells share, if
-    /// they share one (never `Surface`). Empty for a grid under 2 blocks.
-    uniform: Vec<Option<Class>>,
+    /// Per cell, the level `l` of the biggest aligned block of `2^l`
+    /// cells a side around it (up to [`MAX_SKIP`]) whose cells all share
+    /// its class; 0 for a surface cell. An octree's leaves, stored flat.
+    skip: Vec<u8>,
 }
 
 impl Cells {
@@ -179,26 +181,9 @@ impl Cells {
             grads: Vec::new(),
             blocks_per_axis: (m / BLOCK).max(1),
             views: Vec::new(),
-            uniform: Vec::new(),
+            skip: Vec::new(),
         };
-        if m >= 2 * SKIP {
-            let b = m / SKIP;
-            cells.uniform = (0..b * b * b)
-                .map(|k| {
-                    let c = [k % b, (k / b) % b, k / (b * b)].map(|c| c * SKIP);
-                    let first = cells.class[(c[2] * m + c[1]) * m + c[0]];
-                    let same = (0..SKIP * SKIP * SKIP).all(|j| {
-                        let (x, y, z) = (
-                            c[0] + j % SKIP,
-                            c[1] + (j / SKIP) % SKIP,
-                            c[2] + j / (SKIP * SKIP),
-                        );
-                        cells.class[(z * m + y) * m + x] == first
-                    });
-                    (same && first != Class::Surface).then_some(first)
-                })
-                .collect();
-        }
+        cells.skip = skip_levels(&cells.class, m);
         // Cache gradients only where they tell: probe a few surface cells
         // spread through the grid. A gradient box that holds the zero
         // vector makes no ray through its cell monotone (a fractal's cells,
@@ -322,49 +307,33 @@ impl Cells {
         let mut t_max = [f64::INFINITY; 3];
         let mut t_delta = [f64::INFINITY; 3];
         let d = ray.dir.to_array();
+        // The ray meets the walls `min + e·cell` of axis k at
+        // `base[k] + e·per[k]`: one multiply-add per wall, no division on
+        // the walk (and `1/per` maps a time back to a cell).
+        let mut base = [0.0; 3];
+        let mut per = [0.0; 3];
+        let mut inv_per = [0.0; 3];
         for k in 0..3 {
             idx[k] = floor(rel[k]).clamp(0, n - 1);
-            if d[k] > 0.0 {
-                step[k] = 1;
-                let wall = self.bounds.min[k] + (idx[k] + 1) as f64 * cell[k];
-                t_max[k] = (wall - ray.origin[k]) / d[k];
-                t_delta[k] = cell[k] / d[k];
-            } else if d[k] < 0.0 {
-                step[k] = -1;
-                let wall = self.bounds.min[k] + idx[k] as f64 * cell[k];
-                t_max[k] = (wall - ray.origin[k]) / d[k];
-                t_delta[k] = -cell[k] / d[k];
+            if d[k] != 0.0 {
+                base[k] = (self.bounds.min[k] - ray.origin[k]) / d[k];
+                per[k] = cell[k] / d[k];
+                inv_per[k] = d[k] / cell[k];
+                step[k] = if d[k] > 0.0 { 1 } else { -1 };
+                let edge = if d[k] > 0.0 { idx[k] + 1 } else { idx[k] };
+                t_max[k] = base[k] + edge as f64 * per[k];
+                t_delta[k] = per[k].abs();
             }
         }
         let mut a = t0;
         let mut run: Option<(Class, f64, usize)> = None;
-        let (nb, sk) = (n / SKIP as i64, SKIP as i64);
         loop {
             let i = ((idx[2] * n + idx[1]) * n + idx[0]) as usize;
             // In a block of one class the ray leaves by the block's walls.
-            let block = (!self.uniform.is_empty())
-                .then(|| {
-                    let bi = ((idx[2] / sk * nb + idx[1] / sk) * nb + idx[0] / sk) as usize;
-                    self.uniform[bi]
-                })
-                .flatten();
-            let (k, axis, wall) = match block {
-                Some(k) => {
-                    let (mut axis, mut tw) = (0, f64::INFINITY);
-                    for j in 0..3 {
-                        if step[j] != 0 {
-                            let lo = idx[j] / sk * sk;
-                            let edge = if step[j] > 0 { lo + sk } else { lo };
-                            let w =
-                                (self.bounds.min[j] + edge as f64 * cell[j] - ray.origin[j]) / d[j];
-                            if w < tw {
-                                (axis, tw) = (j, w);
-                            }
-                        }
-                    }
-                    (k, axis, tw)
-                }
-                None => {
+            let level = self.skip[i];
+            let k = self.class[i];
+            let (axis, wall) = match level {
+                0 => {
                     let axis = if t_max[0] <= t_max[1] && t_max[0] <= t_max[2] {
                         0
                     } else if t_max[1] <= t_max[2] {
@@ -372,7 +341,22 @@ impl Cells {
                     } else {
                         2
                     };
-                    (self.class[i], axis, t_max[axis])
+                    (axis, t_max[axis])
+                }
+                _ => {
+                    let sk = 1i64 << level;
+                    let (mut axis, mut tw) = (0, f64::INFINITY);
+                    for j in 0..3 {
+                        if step[j] != 0 {
+                            let lo = idx[j] & !(sk - 1);
+                            let edge = if step[j] > 0 { lo + sk } else { lo };
+                            let w = base[j] + edge as f64 * per[j];
+                            if w < tw {
+                                (axis, tw) = (j, w);
+                            }
+                        }
+                    }
+                    (axis, tw)
                 }
             };
             let b = wall.min(t1).max(a);
@@ -390,7 +374,7 @@ impl Cells {
             if b >= t1 {
                 break;
             }
-            if block.is_none() {
+            if level == 0 {
                 idx[axis] += step[axis];
                 if idx[axis] < 0 || idx[axis] >= n {
                     break;
@@ -400,9 +384,9 @@ impl Cells {
             }
             // Past the block: the next cell along the exit axis, and on the
             // others the cell that holds the exit point (within the block).
-            let p = ray.at(b);
+            let sk = 1i64 << level;
             for j in 0..3 {
-                let lo = idx[j] / sk * sk;
+                let lo = idx[j] & !(sk - 1);
                 idx[j] = if j == axis {
                     if step[j] > 0 {
                         lo + sk
@@ -410,7 +394,11 @@ impl Cells {
                         lo - 1
                     }
                 } else {
-                    floor((p[j] - self.bounds.min[j]) / cell[j]).clamp(lo, lo + sk - 1)
+                    // The cell that holds the exit point (a still axis keeps its).
+                    match step[j] {
+                        0 => idx[j],
+                        _ => floor((b - base[j]) * inv_per[j]).clamp(lo, lo + sk - 1),
+                    }
                 };
             }
             if idx[axis] < 0 || idx[axis] >= n {
@@ -419,7 +407,7 @@ impl Cells {
             for j in 0..3 {
                 if step[j] != 0 {
                     let edge = if step[j] > 0 { idx[j] + 1 } else { idx[j] };
-                    t_max[j] = (self.bounds.min[j] + edge as f64 * cell[j] - ray.origin[j]) / d[j];
+                    t_max[j] = base[j] + edge as f64 * per[j];
                 }
             }
         }
@@ -441,8 +429,54 @@ fn floor(x: f64) -> i64 {
     }
 }
 
+/// Per cell of an `m`³ grid, the level of the biggest aligned block
+/// around it (`2^l` cells a side, `l ≤ MAX_SKIP`) whose cells all share
+/// its class, surface cells excepted (level 0): built bottom up, a block
+/// uniform when its eight halves are and agree.
+fn skip_levels(class: &[Class], m: usize) -> Vec<u8> {
+    let mut skip = vec![0u8; class.len()];
+    // `same[b]`: the class all cells of block b share at this level.
+    let mut same: Vec<Option<Class>> = class
+        .iter()
+        .map(|&k| (k != Class::Surface).then_some(k))
+        .collect();
+    let mut side = m;
+    for level in 1..=MAX_SKIP {
+        if side < 2 {
+            break;
+        }
+        let half = side / 2;
+        let next: Vec<Option<Class>> = (0..half * half * half)
+            .map(|b| {
+                let (x, y, z) = (
+                    2 * (b % half),
+                    2 * ((b / half) % half),
+                    2 * (b / (half * half)),
+                );
+                let first = same[(z * side + y) * side + x]?;
+                (0..8)
+                    .all(|c| {
+                        let (dx, dy, dz) = (c & 1, (c >> 1) & 1, c >> 2);
+                        same[((z + dz) * side + y + dy) * side + x + dx] == Some(first)
+                    })
+                    .then_some(first)
+            })
+            .collect();
+        let s = 1usize << level;
+        for (b, k) in next.iter().enumerate() {
+            if k.is_some() {
+                let (x, y, z) = (b % half, (b / half) % half, b / (half * half));
+                fill(&mut skip, m, [x * s, y * s, z * s], s, level as u8);
+            }
+        }
+        same = next;
+        side = half;
+    }
+    skip
+}
+
 /// Sets the cells of the block at `c` of `s` cells a side to `k`.
-fn fill(class: &mut [Class], n: usize, c: [usize; 3], s: usize, k: Class) {
+fn fill<T: Copy>(class: &mut [T], n: usize, c: [usize; 3], s: usize, k: T) {
     for z in c[2]..c[2] + s {
         for y in c[1]..c[1] + s {
             let row = (z * n + y) * n;
@@ -628,6 +662,61 @@ mod tests {
             });
             assert!((t - b0).abs() < 1e-12, "ended at {t}, not {b0}");
             assert!(saw_inside);
+        }
+    }
+
+    /// Skipped blocks hold one class, and every run the walk reports has
+    /// the class of the cells it crosses (sampled along it), on rays in
+    /// all directions through a grid with big empty blocks.
+    #[test]
+    fn skipped_blocks_hold_one_class_and_runs_match_their_cells() {
+        let f = ball();
+        let region = Aabb::cube(DVec3::new(0.4, 0.0, 0.0), 1.6);
+        let cells = Cells::build(&f, &region).unwrap();
+        let n = cells.n;
+        assert!(cells.skip.iter().any(|&l| l >= 3), "no big blocks");
+        for (i, &l) in cells.skip.iter().enumerate() {
+            let s = 1usize << l;
+            let c = [i % n, (i / n) % n, i / (n * n)].map(|c| c & !(s - 1));
+            for j in 0..s * s * s {
+                let (x, y, z) = (c[0] + j % s, c[1] + (j / s) % s, c[2] + j / (s * s));
+                assert_eq!(cells.class[(z * n + y) * n + x], cells.class[i]);
+            }
+        }
+        let class_at = |p: DVec3| {
+            let r = (p - region.min) / (region.size() / n as f64);
+            let [x, y, z] = r.to_array().map(|v| (v.floor() as usize).min(n - 1));
+            cells.class[(z * n + y) * n + x]
+        };
+        let mut seed = 12345u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..300 {
+            let o = DVec3::new(next(), next(), next()) * 4.0;
+            let d = DVec3::new(next(), next(), next());
+            let ray = Ray { origin: o, dir: d };
+            let Some((a0, b0)) = region.clip_ray(&ray, 0.0, 100.0) else {
+                continue;
+            };
+            let mut t = a0;
+            cells.walk(&ray, a0, b0, |k, a, b, _| {
+                assert!((a - t).abs() < 1e-9 && b >= a);
+                t = b;
+                // Away from the walls, where rounding picks either cell.
+                let margin = 1e-6 * (b0 - a0);
+                for q in 1..8 {
+                    let u = a + (b - a) * q as f64 / 8.0;
+                    if u - a > margin && b - u > margin {
+                        assert_eq!(class_at(ray.at(u)), k, "at t = {u} in [{a}, {b}]");
+                    }
+                }
+                true
+            });
+            assert!((t - b0).abs() < 1e-9);
         }
     }
 }
