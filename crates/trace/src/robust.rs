@@ -132,10 +132,17 @@ pub(crate) fn spans(
         // ray its slope there: most cells are then monotone along the ray
         // without a bound of their own. The value at a cell's far wall is
         // the next cell's near one.
+        // The class of the run before a surface cell gives the sign of h at
+        // the cell's near wall (its box holds that wall), so a monotone
+        // cell whose far end keeps that sign needs no value at the near one.
+        let mut before: Option<bool> = None;
         cells.walk(ray, t0, t1, |k, a, b, i| {
             match k {
-                Class::Inside => w.set(field, true, a),
-                Class::Outside => w.set(field, false, a),
+                Class::Inside | Class::Outside => {
+                    let inside = k == Class::Inside;
+                    w.set(field, inside, a);
+                    before = Some(inside);
+                }
                 Class::Surface => {
                     // The cell's view: the same values, maybe a shorter tape.
                     let local = cells.view(field, i);
@@ -144,10 +151,13 @@ pub(crate) fn spans(
                     });
                     let ends = [w.known(a), None];
                     match along {
-                        Some(s) if s.lo > 0.0 || s.hi < 0.0 => w.monotone(local, a, b, ends),
+                        Some(s) if s.lo > 0.0 || s.hi < 0.0 => {
+                            w.monotone_after(local, a, b, ends, before.take())
+                        }
                         Some(s) => w.reach(local, a, b, ends, s),
                         None => w.piece(local, a, b, ends),
                     }
+                    before = None;
                 }
             }
             !w.done
@@ -270,6 +280,29 @@ impl Walk<'_> {
             let r = secant_root(g, (a, ga), (b, gb), self.tol);
             self.set(local, gb > 0.0, r);
         }
+    }
+
+    /// [`Walk::monotone`] for a cell whose near end's sign is known from
+    /// the cell before it (`inside`): the far end is asked first, and
+    /// when it has that sign too there is no crossing and no value is
+    /// needed at the near end.
+    fn monotone_after(
+        &mut self,
+        local: &Field,
+        a: f64,
+        b: f64,
+        ends: [Option<f64>; 2],
+        inside: Option<bool>,
+    ) {
+        if let (None, Some(inside), false) = (ends[0], inside, self.done) {
+            let gb = local.value(self.ray.at(b)) - self.iso;
+            if (gb > 0.0) == inside {
+                self.last = Some((b, gb));
+                return self.set(local, inside, a);
+            }
+            return self.monotone(local, a, b, [None, Some(gb)]);
+        }
+        self.monotone(local, a, b, ends)
     }
 
     /// A piece whose slope bound `slope` (a cell's) holds zero: the values
