@@ -399,13 +399,39 @@ fn steps(ssa: &[Inst], regs: &[(Inst, u32)], slots: usize) -> Vec<(Step, u8)> {
             }
         }
     }
-    let s = |o: u32| o as u8;
+    // x, y and z live in the last three slots when they are free: steps
+    // read them there, and the Var steps go (a sphere's tape loses three
+    // of its ten). A generic step (`Other`) reads its operands from their
+    // registers, so a variable it uses keeps its step.
+    let fused = stash + 3 <= STACK_SLOTS;
+    let mut kept = vec![!fused; ssa.len()];
+    if let Some(last) = kept.last_mut() {
+        *last = true;
+    }
+    for (i, inst) in ssa.iter().enumerate() {
+        if step_kind_is_other(inst, pair[i].is_some()) {
+            inst.operands().for_each(|o| kept[o as usize] = true);
+        }
+    }
+    let var = |o: u32| match ssa[o as usize] {
+        Inst::Var(v) if fused => Some(VAR_SLOTS + v as usize % 3),
+        _ => None,
+    };
+    let s = |i: usize, k: usize, o: u32| -> u8 {
+        // Operand k of instruction i: the variable's slot when it is one.
+        let sa = ssa[i].operands().nth(k).expect("operand");
+        match var(sa) {
+            Some(slot) if !kept[sa as usize] => slot as u8,
+            _ => o as u8,
+        }
+    };
     regs.iter()
         .enumerate()
+        .filter(|&(i, _)| !matches!(ssa[i], Inst::Var(_)) || kept[i])
         .map(|(i, &(inst, out))| {
             let step = match (inst, pair[i]) {
                 (Inst::Un(op, a), Some((true, stash))) => Step::SinCos {
-                    a: s(a),
+                    a: s(i, 0, a),
                     cos: op == Un::Cos,
                     stash,
                 },
@@ -413,19 +439,19 @@ fn steps(ssa: &[Inst], regs: &[(Inst, u32)], slots: usize) -> Vec<(Step, u8)> {
                 _ => match inst {
                     Inst::Const(c) => Step::Const(c),
                     Inst::Var(v) => Step::Var(v),
-                    Inst::Bin(Bin::Add, a, b) => Step::Add(s(a), s(b)),
-                    Inst::Bin(Bin::Sub, a, b) => Step::Sub(s(a), s(b)),
-                    Inst::Bin(Bin::Mul, a, b) => Step::Mul(s(a), s(b)),
-                    Inst::Bin(Bin::Div, a, b) => Step::Div(s(a), s(b)),
-                    Inst::Powi(a, n) => Step::Powi(s(a), n),
-                    Inst::Un(Un::Abs, a) => Step::Abs(s(a)),
-                    Inst::Un(Un::Sqrt, a) => Step::Sqrt(s(a)),
-                    Inst::Bin(Bin::Min, a, b) => Step::Min(s(a), s(b)),
-                    Inst::Bin(Bin::Max, a, b) => Step::Max(s(a), s(b)),
-                    Inst::Scale(a, k) => Step::Scale(s(a), k),
-                    Inst::Offset(a, k) => Step::Offset(s(a), k),
-                    Inst::Un(Un::Square, a) => Step::Square(s(a)),
-                    Inst::Un(Un::Neg, a) => Step::Neg(s(a)),
+                    Inst::Bin(Bin::Add, a, b) => Step::Add(s(i, 0, a), s(i, 1, b)),
+                    Inst::Bin(Bin::Sub, a, b) => Step::Sub(s(i, 0, a), s(i, 1, b)),
+                    Inst::Bin(Bin::Mul, a, b) => Step::Mul(s(i, 0, a), s(i, 1, b)),
+                    Inst::Bin(Bin::Div, a, b) => Step::Div(s(i, 0, a), s(i, 1, b)),
+                    Inst::Powi(a, n) => Step::Powi(s(i, 0, a), n),
+                    Inst::Un(Un::Abs, a) => Step::Abs(s(i, 0, a)),
+                    Inst::Un(Un::Sqrt, a) => Step::Sqrt(s(i, 0, a)),
+                    Inst::Bin(Bin::Min, a, b) => Step::Min(s(i, 0, a), s(i, 1, b)),
+                    Inst::Bin(Bin::Max, a, b) => Step::Max(s(i, 0, a), s(i, 1, b)),
+                    Inst::Scale(a, k) => Step::Scale(s(i, 0, a), k),
+                    Inst::Offset(a, k) => Step::Offset(s(i, 0, a), k),
+                    Inst::Un(Un::Square, a) => Step::Square(s(i, 0, a)),
+                    Inst::Un(Un::Neg, a) => Step::Neg(s(i, 0, a)),
                     _ => Step::Other(i as u32),
                 },
             };
@@ -434,8 +460,31 @@ fn steps(ssa: &[Inst], regs: &[(Inst, u32)], slots: usize) -> Vec<(Step, u8)> {
         .collect()
 }
 
+/// Whether `inst` runs as [`Step::Other`] (reading its operands from their
+/// registers); `paired` when it is half of a sincos.
+fn step_kind_is_other(inst: &Inst, paired: bool) -> bool {
+    !paired
+        && !matches!(
+            inst,
+            Inst::Const(_)
+                | Inst::Var(_)
+                | Inst::Bin(
+                    Bin::Add | Bin::Sub | Bin::Mul | Bin::Div | Bin::Min | Bin::Max,
+                    _,
+                    _
+                )
+                | Inst::Powi(..)
+                | Inst::Un(Un::Abs | Un::Sqrt | Un::Square | Un::Neg, _)
+                | Inst::Scale(..)
+                | Inst::Offset(..)
+        )
+}
+
 /// Slots a run keeps on the stack; longer tapes use the heap.
 const STACK_SLOTS: usize = 32;
+/// The slots of x, y and z in [`Tape::value`] and [`Tape::values`] (the
+/// last three), filled before the steps run.
+const VAR_SLOTS: usize = STACK_SLOTS - 3;
 
 impl Tape {
     /// The tape that ends in `out`, keeping only what `out` needs.
@@ -536,6 +585,11 @@ impl Tape {
         let slot = |a: u8| a as usize % STACK_SLOTS;
         for (ps, os) in pts.chunks(LANES).zip(out.chunks_mut(LANES)) {
             let n = ps.len();
+            for (k, p) in ps.iter().enumerate() {
+                for v in 0..3 {
+                    s[VAR_SLOTS + v][k] = p[v];
+                }
+            }
             let mut last = 0;
             for &(step, out) in &self.steps {
                 let o = slot(out);
@@ -607,6 +661,7 @@ impl Tape {
             return self.run(&vars).0.v;
         }
         let mut s = [0.0f64; STACK_SLOTS];
+        s[VAR_SLOTS..].copy_from_slice(&p);
         let mut last = 0;
         for &(step, out) in &self.steps {
             let v = match step {
