@@ -152,6 +152,42 @@ fn batch_values_are_the_point_values() {
     }
 }
 
+/// Constants on either side of a difference, a quotient, a min and a max,
+/// which the point steps hold inline, and quotients by powers of two,
+/// which fold into scales; NaN operands (∞ − ∞) included.
+const CONSTANT_OPERANDS: [&str; 5] = [
+    "1 - x + (2 - y) * (0.5 - z)",
+    "x / 4 + y / 3 + 3 / z - 1 / (x - x) + (y + z) / 1 + x / 0.125 + y / -2",
+    "min(x, 0.5) + min(0.5, y) + max(z, 0) + max(0, x) + min(x - x, 1) + max(2, y - y)",
+    "max(1 - (x*x + y*y + z*z) / (1*1), 0)^2 - 0.5",
+    "0.5 - x + max(0.25, x) - min(1, max(0, z)) / 2",
+];
+
+/// The point steps (fused variables and constants, inline sin/cos pairs)
+/// give the jets' values bit for bit, and the batch gives the points'.
+#[test]
+fn point_steps_are_the_jets_values() {
+    let mut r = rng(5);
+    for e in CONSTANT_OPERANDS.iter().chain(&EXPRESSIONS) {
+        let t = tape(e);
+        let mut pts: Vec<DVec3> = (0..100)
+            .map(|_| DVec3::new(r() * 6.0 - 3.0, r() * 6.0 - 3.0, r() * 6.0 - 3.0))
+            .collect();
+        pts.push(DVec3::new(f64::INFINITY, -1e308, f64::NAN));
+        pts.push(DVec3::new(0.0, f64::NEG_INFINITY, 0.25));
+        let mut out = vec![0.0; pts.len()];
+        t.values(&pts, &mut out);
+        for (p, v) in pts.iter().zip(&out) {
+            let (jet, _) = t.value_and_gradient(*p);
+            assert_eq!(t.value(*p).to_bits(), jet.to_bits(), "{e} at {p}");
+            assert_eq!(v.to_bits(), jet.to_bits(), "{e} at {p}, batch");
+        }
+    }
+    // The blob's `/ (1*1)` and the `/ 4` fold away: fewer instructions
+    // than the text has operators.
+    assert!(tape("x / 1").len() == 1 && tape("x / 4").len() == 2);
+}
+
 /// Boxes of every size around random points, with samples on a 5³ lattice.
 fn boxes(seed: u64) -> Vec<(Aabb, Vec<DVec3>)> {
     let mut r = rng(seed);

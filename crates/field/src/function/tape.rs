@@ -239,6 +239,20 @@ impl Builder {
                 _ => {}
             }
         }
+        // A quotient by a power of two is the product by its inverse, bit
+        // for bit (both round the same real number); by 1 it is the
+        // dividend itself (a blob's `/ (R*R)` with R = 1).
+        if let Inst::Bin(Bin::Div, a, b) = inst {
+            if let (None, Some(k)) = (self.constant(a), self.constant(b)) {
+                let (mantissa, exp) = (k.to_bits() & ((1 << 52) - 1), k.abs().log2());
+                if k.is_normal() && mantissa == 0 && exp.abs() < 1000.0 {
+                    if k == 1.0 {
+                        return self.ssa[a as usize];
+                    }
+                    return Inst::Scale(a, 1.0 / k);
+                }
+            }
+        }
         if let Inst::Select(c, a, b) = inst {
             // A constant condition picks its side, whatever the sides are.
             if let Some(c) = self.constant(c) {
@@ -287,6 +301,18 @@ enum Step {
     Neg(u8),
     Min(u8, u8),
     Max(u8, u8),
+    /// `a / k`.
+    DivBy(u8, f64),
+    /// `k / a`.
+    DivInto(u8, f64),
+    /// `k − a`.
+    SubFrom(u8, f64),
+    /// `min(a, k)`, `min(k, a)`, `max(a, k)`, `max(k, a)`: the order
+    /// matters where a is NaN, as in [`Step::Min`].
+    MinK(u8, f64),
+    KMin(u8, f64),
+    MaxK(u8, f64),
+    KMax(u8, f64),
     /// `sin a` (or `cos a` when `cos`), leaving the other in slot `stash`
     /// for a later [`Step::Stashed`]: one sincos for the pair.
     SinCos {
@@ -298,6 +324,27 @@ enum Step {
     Stashed(u8),
     /// Any other instruction (`regs[i]`), run as a jet of no derivatives.
     Other(u32),
+}
+
+/// `min(x, y)` as [`Step::Min`] takes it: `y` unless `x` is less (so a
+/// NaN `x` gives `y`, a NaN `y` gives `y`).
+#[inline]
+fn min2(x: f64, y: f64) -> f64 {
+    if x < y {
+        x
+    } else {
+        y
+    }
+}
+
+/// `max(x, y)` as [`Step::Max`] takes it: `y` unless `x` is greater.
+#[inline]
+fn max2(x: f64, y: f64) -> f64 {
+    if y < x {
+        x
+    } else {
+        y
+    }
 }
 
 /// Points per chunk of [`Tape::values`].
@@ -401,41 +448,85 @@ fn steps(ssa: &[Inst], regs: &[(Inst, u32)], slots: usize) -> Vec<(Step, u8)> {
     }
     // x, y and z live in the last three slots when they are free: steps
     // read them there, and the Var steps go (a sphere's tape loses three
-    // of its ten). A generic step (`Other`) reads its operands from their
-    // registers, so a variable it uses keeps its step.
+    // of its ten). A constant operand of a difference, a quotient, a min
+    // or a max is held in the step (`1 − a`, `max(a, 0)`: a blob's
+    // falloff), and its Const step goes. What a generic step (`Other`)
+    // reads stays in its register.
     let fused = stash + 3 <= STACK_SLOTS;
-    let mut kept = vec![!fused; ssa.len()];
-    if let Some(last) = kept.last_mut() {
+    let constant = |o: u32| match ssa[o as usize] {
+        Inst::Const(c) => Some(c),
+        _ => None,
+    };
+    let plan: Vec<Plan> = ssa
+        .iter()
+        .enumerate()
+        .map(|(i, inst)| match (pair[i], *inst) {
+            (Some(_), _) => Plan::Regs,
+            (None, Inst::Bin(Bin::Sub | Bin::Div | Bin::Min | Bin::Max, a, b)) => {
+                match (constant(a), constant(b)) {
+                    (None, Some(k)) => Plan::ConstRight(k),
+                    (Some(k), None) => Plan::ConstLeft(k),
+                    _ => Plan::Regs,
+                }
+            }
+            (None, inst) if step_kind_is_other(&inst) => Plan::Other,
+            _ => Plan::Regs,
+        })
+        .collect();
+    // Which results some step reads from their registers.
+    let mut read = vec![false; ssa.len()];
+    if let Some(last) = read.last_mut() {
         *last = true;
     }
     for (i, inst) in ssa.iter().enumerate() {
-        if step_kind_is_other(inst, pair[i].is_some()) {
-            inst.operands().for_each(|o| kept[o as usize] = true);
+        for (k, o) in inst.operands().enumerate() {
+            let held = match plan[i] {
+                Plan::Other => false,
+                Plan::ConstRight(..) => k == 1,
+                Plan::ConstLeft(..) => k == 0,
+                Plan::Regs => fused && matches!(ssa[o as usize], Inst::Var(_)),
+            };
+            read[o as usize] |= !held;
         }
     }
-    let var = |o: u32| match ssa[o as usize] {
-        Inst::Var(v) if fused => Some(VAR_SLOTS + v as usize % 3),
-        _ => None,
-    };
+    // Operand k of instruction i, whose register is `o`: the variable's
+    // own slot when it has one.
     let s = |i: usize, k: usize, o: u32| -> u8 {
-        // Operand k of instruction i: the variable's slot when it is one.
         let sa = ssa[i].operands().nth(k).expect("operand");
-        match var(sa) {
-            Some(slot) if !kept[sa as usize] => slot as u8,
+        match ssa[sa as usize] {
+            Inst::Var(v) if fused && !read[sa as usize] => (VAR_SLOTS + v as usize % 3) as u8,
             _ => o as u8,
         }
     };
     regs.iter()
         .enumerate()
-        .filter(|&(i, _)| !matches!(ssa[i], Inst::Var(_)) || kept[i])
+        .filter(|&(i, _)| !matches!(ssa[i], Inst::Var(_) | Inst::Const(_)) || read[i])
         .map(|(i, &(inst, out))| {
-            let step = match (inst, pair[i]) {
-                (Inst::Un(op, a), Some((true, stash))) => Step::SinCos {
+            let step = match (inst, pair[i], plan[i]) {
+                (Inst::Un(op, a), Some((true, stash)), _) => Step::SinCos {
                     a: s(i, 0, a),
                     cos: op == Un::Cos,
                     stash,
                 },
-                (_, Some((false, stash))) => Step::Stashed(stash),
+                (_, Some((false, stash)), _) => Step::Stashed(stash),
+                (Inst::Bin(op, a, _), _, Plan::ConstRight(k)) => {
+                    let a = s(i, 0, a);
+                    match op {
+                        Bin::Sub => Step::Offset(a, -k),
+                        Bin::Div => Step::DivBy(a, k),
+                        Bin::Min => Step::MinK(a, k),
+                        _ => Step::MaxK(a, k),
+                    }
+                }
+                (Inst::Bin(op, _, b), _, Plan::ConstLeft(k)) => {
+                    let b = s(i, 1, b);
+                    match op {
+                        Bin::Sub => Step::SubFrom(b, k),
+                        Bin::Div => Step::DivInto(b, k),
+                        Bin::Min => Step::KMin(b, k),
+                        _ => Step::KMax(b, k),
+                    }
+                }
                 _ => match inst {
                     Inst::Const(c) => Step::Const(c),
                     Inst::Var(v) => Step::Var(v),
@@ -460,24 +551,34 @@ fn steps(ssa: &[Inst], regs: &[(Inst, u32)], slots: usize) -> Vec<(Step, u8)> {
         .collect()
 }
 
+/// How [`steps`] runs an instruction: from registers, with a constant
+/// operand held in the step (right or left of a non-commutative op), or
+/// as a generic step.
+#[derive(Clone, Copy)]
+enum Plan {
+    Regs,
+    ConstRight(f64),
+    ConstLeft(f64),
+    Other,
+}
+
 /// Whether `inst` runs as [`Step::Other`] (reading its operands from their
-/// registers); `paired` when it is half of a sincos.
-fn step_kind_is_other(inst: &Inst, paired: bool) -> bool {
-    !paired
-        && !matches!(
-            inst,
-            Inst::Const(_)
-                | Inst::Var(_)
-                | Inst::Bin(
-                    Bin::Add | Bin::Sub | Bin::Mul | Bin::Div | Bin::Min | Bin::Max,
-                    _,
-                    _
-                )
-                | Inst::Powi(..)
-                | Inst::Un(Un::Abs | Un::Sqrt | Un::Square | Un::Neg, _)
-                | Inst::Scale(..)
-                | Inst::Offset(..)
-        )
+/// registers) when it is not half of a sincos.
+fn step_kind_is_other(inst: &Inst) -> bool {
+    !matches!(
+        inst,
+        Inst::Const(_)
+            | Inst::Var(_)
+            | Inst::Bin(
+                Bin::Add | Bin::Sub | Bin::Mul | Bin::Div | Bin::Min | Bin::Max,
+                _,
+                _
+            )
+            | Inst::Powi(..)
+            | Inst::Un(Un::Abs | Un::Sqrt | Un::Square | Un::Neg, _)
+            | Inst::Scale(..)
+            | Inst::Offset(..)
+    )
 }
 
 /// Slots a run keeps on the stack; longer tapes use the heap.
@@ -548,6 +649,13 @@ impl Tape {
                     y
                 }
             }
+            Step::DivBy(a, k) => r(a) / k,
+            Step::DivInto(a, k) => k / r(a),
+            Step::SubFrom(a, k) => k - r(a),
+            Step::MinK(a, k) => min2(r(a), k),
+            Step::KMin(a, k) => min2(k, r(a)),
+            Step::MaxK(a, k) => max2(r(a), k),
+            Step::KMax(a, k) => max2(k, r(a)),
             Step::Stashed(k) => r(k),
             // Run by the loops, which also fill the stash.
             Step::SinCos { a, cos, .. } => {
@@ -626,6 +734,13 @@ impl Tape {
                     Step::Scale(a, k) => lanes1(&mut s, o, slot(a), n, |x| x * k),
                     Step::Offset(a, k) => lanes1(&mut s, o, slot(a), n, |x| x + k),
                     Step::Square(a) => lanes1(&mut s, o, slot(a), n, |x| x * x),
+                    Step::DivBy(a, k) => lanes1(&mut s, o, slot(a), n, |x| x / k),
+                    Step::DivInto(a, k) => lanes1(&mut s, o, slot(a), n, |x| k / x),
+                    Step::SubFrom(a, k) => lanes1(&mut s, o, slot(a), n, |x| k - x),
+                    Step::MinK(a, k) => lanes1(&mut s, o, slot(a), n, |x| min2(x, k)),
+                    Step::KMin(a, k) => lanes1(&mut s, o, slot(a), n, |x| min2(k, x)),
+                    Step::MaxK(a, k) => lanes1(&mut s, o, slot(a), n, |x| max2(x, k)),
+                    Step::KMax(a, k) => lanes1(&mut s, o, slot(a), n, |x| max2(k, x)),
                     Step::Powi(a, k) => lanes1(&mut s, o, slot(a), n, |x| x.powi(k)),
                     Step::SinCos { a, cos, stash } => {
                         let (a, st) = (slot(a), slot(stash));
