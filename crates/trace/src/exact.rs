@@ -213,6 +213,7 @@ impl ExactBlend {
             pieces,
             cut,
             terms,
+            ..
         } = scratch;
         entries.clear();
         active.clear();
@@ -613,6 +614,10 @@ impl ExactBlend {
 /// Per-ray working memory, reused between rays.
 #[derive(Default)]
 pub(crate) struct Scratch {
+    /// The query needs no surface normals (a shadow ray asks only whether
+    /// something is in the way): walks that find them by extra
+    /// evaluations (robust fields, fractals) leave them zero.
+    pub(crate) skip_normals: bool,
     /// (t_in clamped to t0, primitive, t_out, peak contribution) of the
     /// supports the ray meets.
     entries: Vec<(f64, u32, f64, f64)>,

@@ -20,7 +20,16 @@ const TOL: f64 = 1e-10;
 /// Sphere-tracing steps per ray before giving up (grazing rays).
 const MAX_STEPS: usize = 4096;
 
-pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64, first: bool) -> Spans {
+/// Inside intervals along the ray in `[t0, t1]`; their ends carry
+/// normals when `normals` (six estimates each), else zero.
+pub(crate) fn spans(
+    leaf: &ShapeLeaf,
+    ray: &Ray,
+    t0: f64,
+    t1: f64,
+    first: bool,
+    normals: bool,
+) -> Spans {
     let s = &leaf.shape;
     let b = s.bounds();
     let mut out = Spans::new();
@@ -51,6 +60,9 @@ pub(crate) fn spans(leaf: &ShapeLeaf, ray: &Ray, t0: f64, t1: f64, first: bool) 
     // Outward normal at a crossing: the estimate's gradient just outside
     // it, before an entry (side -1) or past an exit (side +1).
     let normal = |t: f64, side: f64| {
+        if !normals {
+            return DVec3::ZERO;
+        }
         let p = ray.at(t) + ray.dir / dlen * (side * 1e-5 * size);
         let h = 1e-5 * size;
         let d = |e: DVec3| s.distance(p + e * h) - s.distance(p - e * h);

@@ -437,7 +437,7 @@ impl<'a> Shader<'a> {
                 origin: start,
                 dir: l,
             };
-            if self.tracer.first_hit(&shadow, 0.0, dist).is_some() {
+            if self.tracer.blocked(&shadow, 0.0, dist) {
                 continue;
             }
             let mut add = m.color * (m.diffuse * ndl);

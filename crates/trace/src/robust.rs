@@ -52,7 +52,9 @@ pub(crate) fn walk_region(field: &Field) -> Aabb {
 }
 
 /// Inside intervals of `field > iso` along the ray in `[t0, t1]`, walked
-/// through `region` (from [`walk_region`]).
+/// through `region` (from [`walk_region`]); their ends carry normals
+/// when `normals` (else zero).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn spans(
     field: &Field,
     region: &Aabb,
@@ -61,6 +63,7 @@ pub(crate) fn spans(
     t0: f64,
     t1: f64,
     first: bool,
+    normals: bool,
 ) -> Spans {
     let mut out = Spans::new();
     let support = *region;
@@ -104,6 +107,7 @@ pub(crate) fn spans(
         open: None,
         out: &mut out,
         first,
+        normals,
         done: false,
         last: None,
     };
@@ -207,6 +211,8 @@ struct Walk<'a> {
     open: Option<End>,
     out: &'a mut Spans,
     first: bool,
+    /// Whether the spans' ends need normals (a shadow ray's do not).
+    normals: bool,
     done: bool,
     /// The last piece's far end and `h = F − iso` there.
     last: Option<(f64, f64)>,
@@ -215,7 +221,10 @@ struct Walk<'a> {
 impl Walk<'_> {
     fn set(&mut self, local: &Field, inside: bool, t: f64) {
         // The local view equals the field on its piece, gradients included.
-        let normal = |t: f64| -local.gradient(self.ray.at(t));
+        let normal = |t: f64| match self.normals {
+            true => -local.gradient(self.ray.at(t)),
+            false => DVec3::ZERO,
+        };
         match (inside, self.open.is_some()) {
             (true, false) => {
                 let enter = End {

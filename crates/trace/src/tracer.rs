@@ -225,6 +225,26 @@ impl Tracer {
     }
 }
 
+impl Tracer {
+    /// Whether the ray meets the solid in `(t0, t1)`: [`Tracer::first_hit`]
+    /// without the normal, for shadow rays (robust fields and fractals
+    /// then skip the gradient at the crossing).
+    pub fn blocked(&self, ray: &Ray, t0: f64, t1: f64) -> bool {
+        thread_local! {
+            static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new({
+                let mut s = Scratch::default();
+                s.skip_normals = true;
+                s
+            });
+        }
+        let spans =
+            SCRATCH.with(|s| spans(&self.root, ray, t0, t1, self.iso, true, &mut s.borrow_mut()));
+        spans
+            .first()
+            .is_some_and(|s| s.enter.t > t0 && s.enter.t < t1)
+    }
+}
+
 impl RaySurface for Tracer {
     fn first_inside(&self, ray: &Ray, t0: f64, t1: f64) -> Option<Hit> {
         let s = *self.spans(ray, t0, t1).first()?;
@@ -401,11 +421,18 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
                 v
             }
         },
-        TNode::Robust(f, region, cells) => {
-            robust::spans(f, region, cells.as_ref(), ray, t0, t1, first)
-        }
+        TNode::Robust(f, region, cells) => robust::spans(
+            f,
+            region,
+            cells.as_ref(),
+            ray,
+            t0,
+            t1,
+            first,
+            !s.skip_normals,
+        ),
         TNode::Shape(l) => crate::shapes::spans(l, ray, t0, t1).unwrap_or_default(),
-        TNode::Fractal(l) => crate::fractal::spans(l, ray, t0, t1, first),
+        TNode::Fractal(l) => crate::fractal::spans(l, ray, t0, t1, first, !s.skip_normals),
         TNode::Everywhere(inside) => match inside {
             true => vec![Span {
                 enter: intervals::End {

@@ -237,3 +237,52 @@ fn impossible_settings_are_refused() {
         assert!(e.to_string().starts_with("invalid render settings"), "{e}");
     }
 }
+
+/// A shadow ray's `blocked` is `first_hit` without the normal: the same
+/// answer on every ray, through a robust field (a function leaf), a
+/// fractal and a blend, with and without an end before the hit.
+#[test]
+fn blocked_is_first_hit_without_the_normal() {
+    use blobtree_field::{Function, Shape, ShapeLeaf};
+    let leaf = |shape| {
+        Node::Shape(ShapeLeaf {
+            shape,
+            material: None,
+        })
+    };
+    let trees = [
+        leaf(Shape::Function(Function::new(
+            "max(sqrt(x*x + y*y + z*z) - 1.2, sin(4*x)*cos(4*y) + sin(4*y)*cos(4*z) + sin(4*z)*cos(4*x))",
+        ))),
+        leaf(Shape::Julia {
+            c: [-0.2, 0.6, 0.2, 0.0],
+            iterations: 8,
+        }),
+        molecule().0.root,
+    ];
+    let mut seed = 7u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for root in trees {
+        let tracer = Tracer::new(&BlobTree { root, iso: 0.5 }).unwrap();
+        let (mut hits, mut misses) = (0, 0);
+        for _ in 0..400 {
+            let origin = DVec3::new(next(), next(), next()) * 3.0;
+            let dir = DVec3::new(next(), next(), next()) - origin * 0.3;
+            let ray = Ray { origin, dir };
+            let end = [f64::INFINITY, 0.5 + next().abs() * 2.0][hits % 2];
+            let hit = tracer.first_hit(&ray, 0.0, end).is_some();
+            assert_eq!(tracer.blocked(&ray, 0.0, end), hit, "{ray:?} to {end}");
+            if hit {
+                hits += 1
+            } else {
+                misses += 1
+            }
+        }
+        assert!(hits > 20 && misses > 20, "{hits} hits, {misses} misses");
+    }
+}
