@@ -61,12 +61,28 @@ impl ShapeLeaf {
     /// Value and gradient of the field.
     pub fn value_and_gradient(&self, x: DVec3, iso: f64) -> (f64, DVec3) {
         let w = self.clamp_width();
-        let d = self.shape.distance(x);
-        let g = if d.abs() < w {
-            -self.shape.distance_gradient(x)
-        } else {
-            DVec3::ZERO
+        let (d, g) = match &self.shape {
+            // One forward-mode pass gives both (its value is the point
+            // value, bit for bit).
+            Shape::Function(f) => {
+                let (v, g) = tape(f).value_and_gradient(x);
+                let clip = f.clip();
+                let d = crate::distance::clipped(v, clip, x);
+                (d, crate::distance::clipped_gradient(v, g, clip, x))
+            }
+            s => {
+                let d = s.distance(x);
+                (
+                    d,
+                    if d.abs() < w {
+                        s.distance_gradient(x)
+                    } else {
+                        DVec3::ZERO
+                    },
+                )
+            }
         };
+        let g = if d.abs() < w { -g } else { DVec3::ZERO };
         (iso - d.clamp(-w, w), g)
     }
 

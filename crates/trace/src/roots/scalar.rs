@@ -111,7 +111,7 @@ pub fn regula_falsi_from(
 
 /// The root of a sign change of `f` on `[a, b]` whose ends' values the
 /// caller has, bracketed to within `tol`, in few evaluations: regula falsi
-/// with the Illinois weighting, guarded as Brent guards his method (a step
+/// with Anderson and Björck's weighting, guarded as Brent guards his method (a step
 /// that does not halve the one before it, or leaves the bracket, becomes a
 /// bisection) and closed as Dekker closes his: once the steps are under
 /// `tol / 2`, a probe that far past the newest point toward the other end
@@ -141,11 +141,14 @@ pub fn secant_root(
         }
         let (lo, hi) = (a.min(b), a.max(b));
         let mut x = (a * fb - b * wa) / (fb - wa);
-        if !(x > lo && x < hi) || (x - b).abs() > 0.5 * last_step {
-            x = 0.5 * (a + b);
-        }
+        // The close comes first: a step that lands on `b` itself (a
+        // converged secant) is a probe across the root, not a step out of
+        // the bracket to bisect (which restarted from the far end and
+        // took up to 28 evaluations).
         if (x - b).abs() < h {
             x = b + h.copysign(a - b);
+        } else if !(x > lo && x < hi) || (x - b).abs() > 0.5 * last_step {
+            x = 0.5 * (a + b);
         }
         last_step = (x - b).abs();
         let fx = f(x);
@@ -153,8 +156,13 @@ pub fn secant_root(
             return x;
         }
         if (fx < 0.0) == (fb < 0.0) {
-            // The bracket is [a, x]: `a` stays, and weighs half as much.
-            wa *= 0.5;
+            // The bracket is [a, x]: `a` stays, and weighs less, by
+            // Anderson and Björck's factor 1 − f(x)/f(b) (the Illinois
+            // half where that is not positive): the next secant then
+            // lands past the root about as the parabola through the three
+            // points would.
+            let m = 1.0 - fx / fb;
+            wa *= if m > 0.0 { m } else { 0.5 };
         } else {
             // The bracket is [b, x].
             (a, fa, wa) = (b, fb, fb);

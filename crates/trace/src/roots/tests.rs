@@ -187,3 +187,47 @@ proptest! {
         }
     }
 }
+
+/// A ball's distance along rays, cut into cells as the robust walk cuts
+/// it, with the crossing anywhere in the cell: few evaluations on every
+/// one, with no tail (a secant that landed on the root once counted as a
+/// step out of the bracket, and bisection from the far end took up to 28).
+#[test]
+fn secant_root_has_no_tail_on_smooth_crossings() {
+    use std::cell::Cell;
+    let mut seed = 3u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut total, mut most, mut runs) = (0usize, 0usize, 0usize);
+    for _ in 0..3000 {
+        let (ox, oy) = ((2.0 * next() - 1.0) * 1.48, (2.0 * next() - 1.0) * 1.48);
+        let f = |t: f64| (ox * ox + oy * oy + (6.0 - t) * (6.0 - t)).sqrt() - 1.5;
+        let Some(root) =
+            (ox * ox + oy * oy <= 2.25).then(|| 6.0 - (2.25 - ox * ox - oy * oy).sqrt())
+        else {
+            continue;
+        };
+        let a = root - next() * 0.05;
+        let b = a + 0.05;
+        let n = Cell::new(0usize);
+        let g = |t: f64| {
+            n.set(n.get() + 1);
+            f(t)
+        };
+        let tol = 3.2e-12;
+        let r = secant_root(g, (a, f(a)), (b, f(b)), tol);
+        assert!((r - root).abs() <= 2.0 * tol, "{r} vs {root}");
+        total += n.get();
+        most = most.max(n.get());
+        runs += 1;
+    }
+    let mean = total as f64 / runs as f64;
+    assert!(
+        runs > 2000 && mean <= 4.5 && most <= 10,
+        "mean {mean}, most {most} over {runs}"
+    );
+}
