@@ -136,9 +136,11 @@ pub(crate) fn spans(
         // ray its slope there: most cells are then monotone along the ray
         // without a bound of their own. The value at a cell's far wall is
         // the next cell's near one.
-        // The class of the run before a surface cell gives the sign of h at
-        // the cell's near wall (its box holds that wall), so a monotone
-        // cell whose far end keeps that sign needs no value at the near one.
+        // The sign of h where the walk stands, once it knows it: a settled
+        // run's class, and after a surface cell the state the walk left
+        // it in (a cell's crossings are all found, so that is h's sign
+        // at its far wall). Not at the ray's start: the walk begins
+        // outside whatever h is there.
         let mut before: Option<bool> = None;
         cells.walk(ray, t0, t1, |k, a, b, i| {
             match k {
@@ -156,12 +158,12 @@ pub(crate) fn spans(
                     let ends = [w.known(a), None];
                     match along {
                         Some(s) if s.lo > 0.0 || s.hi < 0.0 => {
-                            w.monotone_after(local, a, b, ends, before.take())
+                            w.monotone_after(local, a, b, ends, before, s)
                         }
                         Some(s) => w.reach(local, a, b, ends, s),
                         None => w.piece(local, a, b, ends),
                     }
-                    before = None;
+                    before = Some(w.open.is_some());
                 }
             }
             !w.done
@@ -291,10 +293,12 @@ impl Walk<'_> {
         }
     }
 
-    /// [`Walk::monotone`] for a cell whose near end's sign is known from
-    /// the cell before it (`inside`): the far end is asked first, and
-    /// when it has that sign too there is no crossing and no value is
-    /// needed at the near end.
+    /// [`Walk::monotone`] for a cell whose slope along the ray is `slope`
+    /// (of one sign) and whose near end's sign may be known (`inside`):
+    /// where h moves away from zero from there the cell has no crossing
+    /// and needs no value at all (a shadow ray leaving a surface); else
+    /// the far end is asked first, and when it keeps that sign the near
+    /// value is not needed either.
     fn monotone_after(
         &mut self,
         local: &Field,
@@ -302,16 +306,31 @@ impl Walk<'_> {
         b: f64,
         ends: [Option<f64>; 2],
         inside: Option<bool>,
+        slope: Interval,
     ) {
-        if let (None, Some(inside), false) = (ends[0], inside, self.done) {
-            let gb = local.value(self.ray.at(b)) - self.iso;
-            if (gb > 0.0) == inside {
-                self.last = Some((b, gb));
-                return self.set(local, inside, a);
-            }
-            return self.monotone(local, a, b, [None, Some(gb)]);
+        if self.done {
+            return;
         }
-        self.monotone(local, a, b, ends)
+        let Some(inside) = ends[0].map(|ga| ga > 0.0).or(inside) else {
+            return self.monotone(local, a, b, ends);
+        };
+        let away = if inside {
+            slope.lo > 0.0
+        } else {
+            slope.hi < 0.0
+        };
+        if away {
+            return self.set(local, inside, a);
+        }
+        if ends[0].is_some() {
+            return self.monotone(local, a, b, ends);
+        }
+        let gb = local.value(self.ray.at(b)) - self.iso;
+        if (gb > 0.0) == inside {
+            self.last = Some((b, gb));
+            return self.set(local, inside, a);
+        }
+        self.monotone(local, a, b, [None, Some(gb)])
     }
 
     /// A piece whose slope bound `slope` (a cell's) holds zero: the values
