@@ -184,6 +184,13 @@ fn pov_parametric_surfaces_match_povray() {
     check_pov("parametric");
 }
 
+/// f_noise3d as a surface and as a pigment: POV-Ray's noise, value for
+/// value.
+#[test]
+fn pov_noise_matches_povray() {
+    check_pov("noise");
+}
+
 /// Julia fractals of the three kinds POV-Ray draws the same way
 /// (quaternion q² + c off the k = 0 slice, quaternion q³ + c, hypercomplex
 /// q² + c), traced through their interval bounds: POV-Ray 3.7's picture at

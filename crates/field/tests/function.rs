@@ -10,7 +10,7 @@ fn tape(expr: &str) -> std::sync::Arc<blobtree_field::FunctionTape> {
 }
 
 /// Expressions that use every operator and built-in between them.
-const EXPRESSIONS: [&str; 14] = [
+const EXPRESSIONS: [&str; 15] = [
     "sqrt(x^2 + y^2 + z^2) - 1",
     "max(sqrt(x*x + y*y + z*z) - 1.8, abs(sin(3*x)*cos(3*y) + sin(3*y)*cos(3*z) + sin(3*z)*cos(3*x)) - 0.35)",
     "min(x, y, z) + max(x - y, 0.3) - x^3 * y^-2",
@@ -25,6 +25,7 @@ const EXPRESSIONS: [&str; 14] = [
     "-x^2 + 2^-y - (y - z) ^ 2",
     "abs(x) - abs(y) + sin(x*y*z*9) - cos(x+y+z)",
     "sqrt(x - 0.5) + ln(y) - asin(z * 3)",
+    "noise3d(x * 2, y * 2, z * 2) - 0.5 + 0.3 * noise3d(x + 7, y, z, 1)",
 ];
 
 fn rng(seed: u64) -> impl FnMut() -> f64 {
@@ -150,6 +151,51 @@ fn batch_values_are_the_point_values() {
             }
         }
     }
+}
+
+/// POV-Ray's noise, value for value: POV-Ray 3.7.0.10 printed these
+/// (`#debug str(f_noise3d(...), 0, 15)` and `f_noise_generator(..., 1)`),
+/// at points on both sides of zero, near a cell wall from below, and far
+/// out where the lattice wraps.
+#[test]
+fn noise_is_povray_noise() {
+    let points = [
+        ([0.3, 0.7, 0.1], 0.395001395366071, 0.253942564736030),
+        ([-1.25, 2.5, -3.75], 0.565737269314048, 0.602485680847168),
+        ([10.1, -20.2, 30.3], 0.764159263030937, 1.0),
+        (
+            [-0.00000000001, 0.5, 0.5],
+            0.446921763717244,
+            0.359933687493686,
+        ),
+        (
+            [123.456, -654.321, 0.001],
+            0.615317859427390,
+            0.703700340526708,
+        ),
+        (
+            [-4095.5, 4096.5, 7.25],
+            0.575201393979987,
+            0.621805905859375,
+        ),
+    ];
+    let (two, one) = (tape("noise3d(x, y, z)"), tape("noise3d(x, y, z, 1)"));
+    for (p, by_two, by_one) in points {
+        let p = DVec3::from_array(p);
+        assert!(
+            (two.value(p) - by_two).abs() < 1e-13,
+            "{p}: {}",
+            two.value(p)
+        );
+        assert!(
+            (one.value(p) - by_one).abs() < 1e-13,
+            "{p}: {}",
+            one.value(p)
+        );
+    }
+    let f = Function::new("noise3d(x, y, z, 3)");
+    let e = f.compile().unwrap_err();
+    assert!(e.to_string().contains("1 or 2"), "{e}");
 }
 
 /// Constants on either side of a difference, a quotient, a min and a max,

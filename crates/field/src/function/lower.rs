@@ -3,6 +3,7 @@
 //! declared sub-functions, sub-functions inlined (each distinct call
 //! once), and integer powers written as products.
 
+use super::noise::Generator;
 use super::parse::{Ast, AstKind, Definition, SyntaxError};
 use super::tape::{Bin, Builder, Inst, Un, MAX_INSTRUCTIONS};
 use std::collections::{BTreeMap, HashMap};
@@ -32,7 +33,7 @@ struct Lower<'a> {
 
 /// The built-in functions and their argument counts (`min`, `max`: 2 or
 /// more; `select`: 3 or 4).
-pub const BUILTINS: [(&str, usize); 27] = [
+pub const BUILTINS: [(&str, usize); 28] = [
     ("sqrt", 1),
     ("exp", 1),
     ("ln", 1),
@@ -60,6 +61,7 @@ pub const BUILTINS: [(&str, usize); 27] = [
     ("select", 3),
     ("if", 3),
     ("clamp", 3),
+    ("noise3d", 3),
 ];
 
 /// Lowers the expression; returns the builder's instructions and the result.
@@ -266,13 +268,13 @@ impl Lower<'_> {
         let variadic = matches!(name, "min" | "max");
         let ok = match name {
             "min" | "max" => v.len() >= 2,
-            "select" => v.len() == 3 || v.len() == 4,
+            "select" | "noise3d" => v.len() == 3 || v.len() == 4,
             _ => v.len() == arity,
         };
         if !ok {
             let want = if variadic {
                 "2 or more".to_string()
-            } else if name == "select" {
+            } else if name == "select" || name == "noise3d" {
                 "3 or 4".to_string()
             } else {
                 arity.to_string()
@@ -335,6 +337,25 @@ impl Lower<'_> {
                 Inst::Bin(op, acc, v[v.len() - 1])
             }
             "if" => Inst::Select(v[0], v[1], v[2]),
+            // POV-Ray's noise (its `f_noise3d`), by generator 2 (POV-Ray
+            // 3.7's default) unless a fourth argument names 1.
+            "noise3d" => {
+                let generator = match v.get(3).map(|&g| &self.b.ssa[g as usize]) {
+                    None => Generator::RangeCorrected,
+                    Some(Inst::Const(g)) if *g == 2.0 => Generator::RangeCorrected,
+                    Some(Inst::Const(g)) if *g == 1.0 => Generator::Original,
+                    Some(_) => {
+                        return Err(self.fail(
+                            def,
+                            at,
+                            "`noise3d`'s fourth argument is POV-Ray's noise generator: \
+                             a constant 1 or 2 (3, Perlin's improved noise, is not supported)"
+                                .to_string(),
+                        ))
+                    }
+                };
+                Inst::Noise(v[0], v[1], v[2], generator)
+            }
             "clamp" => {
                 let lo = self.push(Inst::Bin(Bin::Max, v[0], v[1]), def, at)?;
                 Inst::Bin(Bin::Min, lo, v[2])

@@ -19,6 +19,7 @@
 //! ```
 
 mod lower;
+mod noise;
 mod num;
 mod parse;
 mod tape;

@@ -62,6 +62,9 @@ pub trait Scalar: Copy {
     fn cut(self, x: Self) -> bool;
     /// The value became unknowable (NaN at some point of the box).
     fn lost(self) -> bool;
+    /// One number the value holds (a box's lowest), for what is constant
+    /// over it (a lattice cell, once `steady` says so).
+    fn sample(self) -> f64;
 }
 
 impl Scalar for f64 {
@@ -208,6 +211,10 @@ impl Scalar for f64 {
     #[inline]
     fn lost(self) -> bool {
         false
+    }
+    #[inline]
+    fn sample(self) -> f64 {
+        self
     }
 }
 
@@ -367,6 +374,10 @@ impl Scalar for Interval {
     #[inline]
     fn lost(self) -> bool {
         self.lo == f64::NEG_INFINITY && self.hi == f64::INFINITY
+    }
+    #[inline]
+    fn sample(self) -> f64 {
+        self.lo
     }
 }
 

@@ -8,6 +8,7 @@
 //! `min`, `max` or branch whose one side surely wins is replaced by that
 //! side, and the instructions only the other side needed are dropped.
 
+use super::noise::{noise, Generator};
 use super::num::{Jet, Scalar};
 use crate::Interval;
 use std::collections::HashMap;
@@ -70,6 +71,8 @@ pub enum Inst {
     Scale(u32, f64),
     /// `a + k` for a constant k.
     Offset(u32, f64),
+    /// POV-Ray's noise at (x, y, z) (see [`super::noise`]).
+    Noise(u32, u32, u32, Generator),
 }
 
 impl Inst {
@@ -80,7 +83,7 @@ impl Inst {
                 (1, [a, 0, 0])
             }
             Inst::Bin(_, a, b) => (2, [a, b, 0]),
-            Inst::Select(c, a, b) => (3, [c, a, b]),
+            Inst::Select(c, a, b) | Inst::Noise(c, a, b, _) => (3, [c, a, b]),
         };
         a.into_iter().take(n)
     }
@@ -94,6 +97,7 @@ impl Inst {
             Inst::Offset(a, k) => Inst::Offset(f(a), k),
             Inst::Bin(o, a, b) => Inst::Bin(o, f(a), f(b)),
             Inst::Select(c, a, b) => Inst::Select(f(c), f(a), f(b)),
+            Inst::Noise(x, y, z, g) => Inst::Noise(f(x), f(y), f(z), g),
         }
     }
 
@@ -108,6 +112,7 @@ impl Inst {
             Inst::Select(c, a, b) => (5, 0, c, a, b),
             Inst::Scale(a, k) => (6, k.to_bits(), a, 0, 0),
             Inst::Offset(a, k) => (7, k.to_bits(), a, 0, 0),
+            Inst::Noise(x, y, z, g) => (8, g as u64, x, y, z),
         }
     }
 }
@@ -146,6 +151,7 @@ pub fn apply<T: Scalar, const N: usize>(
         Inst::Powi(a, n) => r(a).powi(n),
         Inst::Scale(a, k) => r(a).scale(k),
         Inst::Offset(a, k) => r(a).offset(k),
+        Inst::Noise(x, y, z, g) => noise([r(x), r(y), r(z)], g),
         Inst::Bin(op, a, b) => {
             let (a, b) = (r(a), r(b));
             match op {

@@ -24,7 +24,14 @@ use std::rc::Rc;
 /// documentation and its internal functions (x, y, z first, then the
 /// parameters P0, P1, ...). The algebraic surfaces scale their polynomial
 /// by P0 and clamp it to [-10, 10], as POV-Ray does.
-const INCLUDED: [(&str, &str); 14] = [
+const INCLUDED: [(&str, &str); 16] = [
+    // POV-Ray's noise, by its default generator (2) or a chosen one (3,
+    // Perlin's improved noise, reads as 2).
+    ("f_noise3d", "f_noise3d(x, y, z) = noise3d(x, y, z)"),
+    (
+        "f_noise_generator",
+        "f_noise_generator(x, y, z, P0) = if(P0 == 1, noise3d(x, y, z, 1), noise3d(x, y, z))",
+    ),
     (
         "f_sphere",
         "f_sphere(x, y, z, P0) = sqrt(x*x + y*y + z*z) - P0",
