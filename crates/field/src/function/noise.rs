@@ -345,7 +345,8 @@ fn lattice(x: f64) -> f64 {
 const LIPSCHITZ: f64 = 11.5;
 
 /// The noise at `p` (jets of x, y and z), in [0, 1].
-pub fn noise<T: Scalar, const N: usize>(p: [Jet<T, N>; 3], generator: Generator) -> Jet<T, N> {
+pub fn noise<T: Scalar, const N: usize>(p: &[Jet<T, N>; 3], generator: Generator) -> Jet<T, N> {
+    let p = *p;
     let (shift, scale) = match generator {
         Generator::Original => (0.5, 1.0),
         Generator::RangeCorrected => (1.05242, 0.48985582),

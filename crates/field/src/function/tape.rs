@@ -124,6 +124,20 @@ pub fn apply<T: Scalar, const N: usize>(
     vars: &[Jet<T, N>; 3],
     r: impl Fn(u32) -> Jet<T, N>,
 ) -> Jet<T, N> {
+    apply_with::<T, N, true>(inst, vars, r)
+}
+
+/// [`apply`] for a tape that holds noise (`NOISE`) or not. The tape
+/// runners' loops are this match inlined; the noise arm's code in it (a
+/// call, and its operands' copies) made LLVM spill the loop's registers,
+/// and a blob sum's interval runs took a quarter longer. Tapes without
+/// noise run the match without it.
+#[inline]
+fn apply_with<T: Scalar, const N: usize, const NOISE: bool>(
+    inst: &Inst,
+    vars: &[Jet<T, N>; 3],
+    r: impl Fn(u32) -> Jet<T, N>,
+) -> Jet<T, N> {
     match *inst {
         Inst::Const(c) => Jet::constant(c),
         Inst::Var(v) => vars[v as usize],
@@ -151,7 +165,10 @@ pub fn apply<T: Scalar, const N: usize>(
         Inst::Powi(a, n) => r(a).powi(n),
         Inst::Scale(a, k) => r(a).scale(k),
         Inst::Offset(a, k) => r(a).offset(k),
-        Inst::Noise(x, y, z, g) => noise([r(x), r(y), r(z)], g),
+        Inst::Noise(x, y, z, g) => match NOISE {
+            true => noise(&[r(x), r(y), r(z)], g),
+            false => unreachable!("noise in a tape marked without it"),
+        },
         Inst::Bin(op, a, b) => {
             let (a, b) = (r(a), r(b));
             match op {
@@ -287,6 +304,8 @@ pub struct Tape {
     /// The register form for point values ([`Tape::value`]), where it fits
     /// the stack's slots: one flat match, no jets.
     steps: Vec<(Step, u8)>,
+    /// Whether an instruction is noise (see [`apply_with`]).
+    noisy: bool,
 }
 
 /// One instruction of [`Tape::value`]: operands and results are slots.
@@ -600,6 +619,7 @@ impl Tape {
         let (regs, slots) = allocate(&ssa);
         let steps = steps(&ssa, &regs, slots);
         Tape {
+            noisy: ssa.iter().any(|i| matches!(i, Inst::Noise(..))),
             ssa,
             regs,
             slots,
@@ -827,10 +847,21 @@ impl Tape {
         vars: &[Jet<T, N>; 3],
         s: &mut [Jet<T, N>; STACK_SLOTS],
     ) -> (Jet<T, N>, bool) {
+        match self.noisy {
+            true => self.run_fixed_with::<T, N, true>(vars, s),
+            false => self.run_fixed_with::<T, N, false>(vars, s),
+        }
+    }
+
+    fn run_fixed_with<T: Scalar, const N: usize, const NOISE: bool>(
+        &self,
+        vars: &[Jet<T, N>; 3],
+        s: &mut [Jet<T, N>; STACK_SLOTS],
+    ) -> (Jet<T, N>, bool) {
         let mut last = 0;
         let mut lost = false;
         for (inst, slot) in &self.regs {
-            let v = apply(inst, vars, |o| s[o as usize % STACK_SLOTS]);
+            let v = apply_with::<T, N, NOISE>(inst, vars, |o| s[o as usize % STACK_SLOTS]);
             lost |= v.v.lost();
             s[*slot as usize % STACK_SLOTS] = v;
             last = *slot;
@@ -843,10 +874,21 @@ impl Tape {
         vars: &[Jet<T, N>; 3],
         s: &mut [Jet<T, N>],
     ) -> (Jet<T, N>, bool) {
+        match self.noisy {
+            true => self.run_in_with::<T, N, true>(vars, s),
+            false => self.run_in_with::<T, N, false>(vars, s),
+        }
+    }
+
+    fn run_in_with<T: Scalar, const N: usize, const NOISE: bool>(
+        &self,
+        vars: &[Jet<T, N>; 3],
+        s: &mut [Jet<T, N>],
+    ) -> (Jet<T, N>, bool) {
         let mut last = 0;
         let mut lost = false;
         for (inst, slot) in &self.regs {
-            let v = apply(inst, vars, |o| s[o as usize]);
+            let v = apply_with::<T, N, NOISE>(inst, vars, |o| s[o as usize]);
             lost |= v.v.lost();
             s[*slot as usize] = v;
             last = *slot;
@@ -888,6 +930,7 @@ impl Tape {
         let (regs, slots) = allocate(&ssa);
         let steps = steps(&ssa, &regs, slots);
         Some(Tape {
+            noisy: ssa.iter().any(|i| matches!(i, Inst::Noise(..))),
             ssa,
             regs,
             slots,
