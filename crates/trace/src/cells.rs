@@ -688,16 +688,10 @@ mod tests {
             let [x, y, z] = r.to_array().map(|v| (v.floor() as usize).min(n - 1));
             cells.class[(z * n + y) * n + x]
         };
-        let mut seed = 12345u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rng = blobtree_testing::Rng(12345);
         for _ in 0..300 {
-            let o = DVec3::new(next(), next(), next()) * 4.0;
-            let d = DVec3::new(next(), next(), next());
+            let o = rng.vec(4.0);
+            let d = rng.vec(1.0);
             let ray = Ray { origin: o, dir: d };
             let Some((a0, b0)) = region.clip_ray(&ray, 0.0, 100.0) else {
                 continue;

@@ -260,21 +260,15 @@ fn blocked_is_first_hit_without_the_normal() {
         }),
         molecule().0.root,
     ];
-    let mut seed = 7u64;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut rng = blobtree_testing::Rng(7);
     for root in trees {
         let tracer = Tracer::new(&BlobTree { root, iso: 0.5 }).unwrap();
         let (mut hits, mut misses) = (0, 0);
         for _ in 0..400 {
-            let origin = DVec3::new(next(), next(), next()) * 3.0;
-            let dir = DVec3::new(next(), next(), next()) - origin * 0.3;
+            let origin = rng.vec(3.0);
+            let dir = rng.vec(1.0) - origin * 0.3;
             let ray = Ray { origin, dir };
-            let end = [f64::INFINITY, 0.5 + next().abs() * 2.0][hits % 2];
+            let end = [f64::INFINITY, rng.range(0.5, 2.5)][hits % 2];
             let hit = tracer.first_hit(&ray, 0.0, end).is_some();
             assert_eq!(tracer.blocked(&ray, 0.0, end), hit, "{ray:?} to {end}");
             if hit {
