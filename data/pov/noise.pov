@@ -1,7 +1,8 @@
 // POV-Ray's solid noise: a ball eroded by f_noise3d (an isosurface, so
-// the noise is traced as a surface) and a floor painted by the same noise
-// through a function pigment and a colour map. Both must be POV-Ray's
-// noise value for value: its table, its hash and its generator 2.
+// the noise is traced as a surface) and painted by it through a function
+// pigment, and a floor painted by the bozo pattern (the noise itself).
+// All must be POV-Ray's noise value for value: its table, its hash and
+// its generator 2.
 // Reference: povray +W640 +H480 -A +FN File_Gamma=1.0 noise.pov
 #version 3.7;
 global_settings { assumed_gamma 1.0 }
@@ -37,8 +38,9 @@ plane {
   y, -1.2
   texture {
     pigment {
-      function { f_noise3d(x * 1.5, 0, z * 1.5) }
+      bozo
       color_map { [0 color rgb <0.1, 0.1, 0.1>] [1 color rgb <0.95, 0.95, 0.9>] }
+      scale 0.6
     }
     finish { Plain }
   }

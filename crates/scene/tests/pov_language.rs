@@ -660,12 +660,12 @@ fn warnings_of_declarations_come_with_their_use() {
             .map(|m| (m.line, m.message))
             .collect()
     };
-    let decl = "#declare T = texture { pigment { bozo } }\n";
+    let decl = "#declare T = texture { pigment { granite } }\n";
     assert!(warnings(&format!("{decl}sphere {{ 0, 1 }}")).is_empty());
     let w = warnings(&format!("{decl}sphere {{ 0, 1 texture {{ T }} }}"));
     assert_eq!(w.len(), 1);
     assert!(
-        w[0].1.contains("the pattern `bozo` is left out") && w[0].0 == 3,
+        w[0].1.contains("the pattern `granite` is left out") && w[0].0 == 3,
         "{w:?}"
     );
 }
@@ -747,4 +747,28 @@ fn vectors_without_commas_and_optional_amounts() {
         (glam::DVec3::splat(-1.0), glam::DVec3::new(1.0, 2.0, 3.0))
     );
     assert!(s.materials.values().any(|m| m.specular == 0.6));
+}
+
+/// `bozo` and `spotted` are POV-Ray's noise itself, by generator 2 unless
+/// the pigment names 1 (data/pov/noise.pov checks the values against
+/// POV-Ray's picture).
+#[test]
+fn bozo_and_spotted_are_the_noise() {
+    for (pigment, expr) in [
+        ("bozo", "noise3d(x, y, z)"),
+        ("spotted scale 2", "noise3d(x, y, z)"),
+        ("bozo noise_generator 1", "noise3d(x, y, z, 1)"),
+        ("bozo noise_generator 2", "noise3d(x, y, z)"),
+    ] {
+        let s = ok(&format!("sphere {{ 0, 1 pigment {{ {pigment} }} }}"));
+        let p = s
+            .materials
+            .values()
+            .find_map(|m| m.pigment.as_ref())
+            .expect("a pattern pigment");
+        match &p.pattern {
+            blobtree_trace::Pattern::Function(f) => assert_eq!(f.expr(), expr, "{pigment}"),
+            other => panic!("{pigment}: {other:?}"),
+        }
+    }
 }

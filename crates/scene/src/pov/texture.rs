@@ -5,6 +5,7 @@ use super::expr::is_colour_word;
 use super::lexer::Tok;
 use super::transform::is_transform;
 use super::values::{Declared, FinishSpec, PigmentSpec, TexSpec, Val};
+use blobtree_field::Function;
 use blobtree_trace::{Pattern, Pigment, Wave};
 use glam::{DAffine3, DVec3};
 
@@ -42,8 +43,6 @@ fn is_other_pattern(w: &str) -> bool {
     matches!(
         w,
         "agate"
-            | "bozo"
-            | "spotted"
             | "granite"
             | "radial"
             | "ripples"
@@ -150,6 +149,12 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
                 let (f, _) = super::isosurface::body_function(c, &toks, open, false)?;
                 pattern = Some(Pattern::Function(f));
             }
+            Some("bozo" | "spotted") => {
+                // POV-Ray's noise itself (generator 2 unless the pigment
+                // names 1).
+                c.next();
+                pattern = Some(Pattern::Function(Function::new("noise3d(x, y, z)")));
+            }
             Some(k @ ("onion" | "wood" | "marble" | "leopard")) => {
                 pattern = Some(match k {
                     "onion" => Pattern::Onion,
@@ -248,7 +253,16 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
                 };
                 wave = Some(Wave::Poly(e));
             }
-            "turbulence" | "octaves" | "omega" | "lambda" | "noise_generator" => {
+            "noise_generator" => {
+                c.next();
+                let g = c.float()?;
+                if let Some(Pattern::Function(f)) = &mut pattern {
+                    if f.expr() == "noise3d(x, y, z)" && g == 1.0 {
+                        *f = Function::new("noise3d(x, y, z, 1)");
+                    }
+                }
+            }
+            "turbulence" | "octaves" | "omega" | "lambda" => {
                 c.next();
                 if w == "turbulence" {
                     c.vector()?;
