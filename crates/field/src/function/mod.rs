@@ -22,6 +22,7 @@ mod lower;
 mod noise;
 mod num;
 mod parse;
+mod steps;
 mod tape;
 
 use crate::{Aabb, Interval};
