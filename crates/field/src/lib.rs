@@ -32,6 +32,7 @@ mod interval;
 mod leaf;
 mod line;
 mod local;
+pub mod noise;
 pub mod ops;
 mod potential;
 mod primitive;

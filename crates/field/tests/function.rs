@@ -10,7 +10,7 @@ fn tape(expr: &str) -> std::sync::Arc<blobtree_field::FunctionTape> {
 }
 
 /// Expressions that use every operator and built-in between them.
-const EXPRESSIONS: [&str; 15] = [
+const EXPRESSIONS: [&str; 16] = [
     "sqrt(x^2 + y^2 + z^2) - 1",
     "max(sqrt(x*x + y*y + z*z) - 1.8, abs(sin(3*x)*cos(3*y) + sin(3*y)*cos(3*z) + sin(3*z)*cos(3*x)) - 0.35)",
     "min(x, y, z) + max(x - y, 0.3) - x^3 * y^-2",
@@ -26,6 +26,7 @@ const EXPRESSIONS: [&str; 15] = [
     "abs(x) - abs(y) + sin(x*y*z*9) - cos(x+y+z)",
     "sqrt(x - 0.5) + ln(y) - asin(z * 3)",
     "noise3d(x * 2, y * 2, z * 2) - 0.5 + 0.3 * noise3d(x + 7, y, z, 1)",
+    "noise3d(x * 3, y - 1, z * 2, 3) - 0.5",
 ];
 
 fn rng(seed: u64) -> impl FnMut() -> f64 {
@@ -193,9 +194,9 @@ fn noise_is_povray_noise() {
             one.value(p)
         );
     }
-    let f = Function::new("noise3d(x, y, z, 3)");
+    let f = Function::new("noise3d(x, y, z, 4)");
     let e = f.compile().unwrap_err();
-    assert!(e.to_string().contains("1 or 2"), "{e}");
+    assert!(e.to_string().contains("1, 2 or 3"), "{e}");
 }
 
 /// Constants on either side of a difference, a quotient, a min and a max,
@@ -405,4 +406,75 @@ fn random_text_compiles_or_fails_cleanly() {
         }
     }
     assert!(ok > 500, "only {ok} of the texts compiled");
+}
+
+/// The points of data/pov/pattern_values.pov, in its order.
+const PATTERN_POINTS: [[f64; 3]; 12] = [
+    [0.3, 0.7, 0.2],
+    [-1.25, 0.5, 2.75],
+    [3.1, -2.2, 0.45],
+    [-0.6, -0.35, -1.8],
+    [10.2, 4.4, -7.7],
+    [0.05, 1.95, 0.5],
+    [-3.3, 2.2, 1.1],
+    [1.5, 1.5, -1.5],
+    [0.77, -0.123, 5.5],
+    [-7.1, -0.9, 0.3],
+    [2.25, 0.0, -0.75],
+    [0.001, 0.002, 0.003],
+];
+
+/// POV-Ray's printed values of `what` at the 12 points.
+fn povray_values(what: &str) -> Vec<f64> {
+    let text = include_str!("../../../data/reference/pattern_values.txt");
+    let v: Vec<f64> = text
+        .lines()
+        .filter_map(|l| {
+            let mut w = l.split_whitespace();
+            (w.next() == Some(what)).then(|| w.nth(1).unwrap().parse().unwrap())
+        })
+        .collect();
+    assert_eq!(v.len(), 12, "{what}");
+    v
+}
+
+#[test]
+fn noise_dnoise_and_turbulence_are_povrays() {
+    use blobtree_field::noise::{self, Generator, Turbulence};
+    let pts = PATTERN_POINTS.map(DVec3::from_array);
+    for (what, g) in [
+        ("noise", Generator::RangeCorrected),
+        ("noise1", Generator::Original),
+        ("noise3", Generator::Perlin),
+    ] {
+        for (p, want) in pts.iter().zip(povray_values(what)) {
+            let got = noise::value(*p, g);
+            // POV-Ray's Perlin noise adds 10⁷ to each coordinate, which
+            // rounds it to 2·10⁻⁹; ours adds only the fraction.
+            let tol = if g == Generator::Perlin { 1e-8 } else { 1e-12 };
+            assert!(
+                (got - want).abs() < tol,
+                "{what} at {p}: {got} vs POV-Ray {want}"
+            );
+        }
+    }
+    // vturbulence(2, 0.5, octaves, p) is POV-Ray's DTurbulence.
+    for (what, octaves) in [("dnoise", 1), ("dturb3", 3)] {
+        let t = Turbulence {
+            octaves,
+            omega: 0.5,
+            lambda: 2.0,
+        };
+        let want: Vec<[f64; 3]> = {
+            let c = ["x", "y", "z"].map(|k| povray_values(&format!("{what}.{k}")));
+            (0..12).map(|i| [c[0][i], c[1][i], c[2][i]]).collect()
+        };
+        for (p, w) in pts.iter().zip(want) {
+            let got = t.vector(*p);
+            assert!(
+                (got - DVec3::from_array(w)).abs().max_element() < 1e-12,
+                "{what} at {p}: {got} vs POV-Ray {w:?}"
+            );
+        }
+    }
 }

@@ -3,9 +3,9 @@
 //! declared sub-functions, sub-functions inlined (each distinct call
 //! once), and integer powers written as products.
 
-use super::noise::Generator;
 use super::parse::{Ast, AstKind, Definition, SyntaxError};
 use super::tape::{Bin, Builder, Inst, Un, MAX_INSTRUCTIONS};
+use crate::noise::Generator;
 use std::collections::{BTreeMap, HashMap};
 
 /// Where names come from while lowering.
@@ -338,18 +338,19 @@ impl Lower<'_> {
             }
             "if" => Inst::Select(v[0], v[1], v[2]),
             // POV-Ray's noise (its `f_noise3d`), by generator 2 (POV-Ray
-            // 3.7's default) unless a fourth argument names 1.
+            // 3.7's default) unless a fourth argument names 1 or 3.
             "noise3d" => {
                 let generator = match v.get(3).map(|&g| &self.b.ssa[g as usize]) {
                     None => Generator::RangeCorrected,
                     Some(Inst::Const(g)) if *g == 2.0 => Generator::RangeCorrected,
                     Some(Inst::Const(g)) if *g == 1.0 => Generator::Original,
+                    Some(Inst::Const(g)) if *g == 3.0 => Generator::Perlin,
                     Some(_) => {
                         return Err(self.fail(
                             def,
                             at,
                             "`noise3d`'s fourth argument is POV-Ray's noise generator: \
-                             a constant 1 or 2 (3, Perlin's improved noise, is not supported)"
+                             a constant 1, 2 or 3"
                                 .to_string(),
                         ))
                     }

@@ -19,8 +19,7 @@
 //! ```
 
 mod lower;
-mod noise;
-mod num;
+pub(crate) mod num;
 mod parse;
 mod steps;
 mod tape;

@@ -8,9 +8,9 @@
 //! `min`, `max` or branch whose one side surely wins is replaced by that
 //! side, and the instructions only the other side needed are dropped.
 
-use super::noise::{noise, Generator};
 use super::num::{Jet, Scalar};
 use super::steps::{steps, Step, STACK_SLOTS};
+use crate::noise::{noise, Generator};
 use crate::Interval;
 use std::collections::HashMap;
 
@@ -72,7 +72,7 @@ pub enum Inst {
     Scale(u32, f64),
     /// `a + k` for a constant k.
     Offset(u32, f64),
-    /// POV-Ray's noise at (x, y, z) (see [`super::noise`]).
+    /// POV-Ray's noise at (x, y, z) (see [`crate::noise`]).
     Noise(u32, u32, u32, Generator),
 }
 
