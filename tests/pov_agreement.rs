@@ -191,6 +191,15 @@ fn pov_noise_matches_povray() {
     check_pov("noise");
 }
 
+/// POV-Ray's noise patterns (agate, granite, wrinkles, dents, spotted),
+/// marble and wood with turbulence, ripples, waves, a spiral, quilted,
+/// radial, a turbulence warp, bricks and hexagons: POV-Ray 3.7's picture
+/// at 640x480.
+#[test]
+fn pov_patterns_match_povray() {
+    check_pov("patterns");
+}
+
 /// Julia fractals of the three kinds POV-Ray draws the same way
 /// (quaternion q² + c off the k = 0 slice, quaternion q³ + c, hypercomplex
 /// q² + c), traced through their interval bounds: POV-Ray 3.7's picture at

@@ -408,7 +408,7 @@ fn random_text_compiles_or_fails_cleanly() {
     assert!(ok > 500, "only {ok} of the texts compiled");
 }
 
-/// The points of data/pov/pattern_values.pov, in its order.
+/// The points of data/reference/pattern_values.pov, in its order.
 const PATTERN_POINTS: [[f64; 3]; 12] = [
     [0.3, 0.7, 0.2],
     [-1.25, 0.5, 2.75],

@@ -335,7 +335,7 @@ fn unsupported_constructs_are_named() {
         (
             3,
             25,
-            "the pigment `image_map` is not in the supported POV-Ray subset (a colour or the patterns checker, gradient, onion, wood, marble, leopard, function)".into()
+            "the pigment `image_map` is not in the supported POV-Ray subset (a colour or one of the patterns agate, boxed, bozo, brick, bumps, checker, cylindrical, dents, function, gradient, granite, hexagon, leopard, marble, onion, planar, quilted, radial, ripples, spherical, spiral1, spiral2, spotted, waves, wood, wrinkles)".into()
         )
     );
     assert_eq!(

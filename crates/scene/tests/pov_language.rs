@@ -593,13 +593,13 @@ fn pattern_pigments_move_with_their_objects() {
     // The mean stands for the colour of consumers without positions.
     assert_eq!(checker_material.color, DVec3::splat(0.5));
     let got = import(
-        "sphere { 0, 1 pigment { granite color_map { [0 rgb 0] [1 rgb 1] } } }",
+        "sphere { 0, 1 pigment { crackle color_map { [0 rgb 0] [1 rgb 1] } } }",
         &PovOptions::default(),
     )
     .unwrap();
     assert!(got.messages[0]
         .message
-        .contains("the pattern `granite` is left out"));
+        .contains("the pattern `crackle` is left out"));
 }
 
 /// POV-Ray shows an object's surface from inside it: a plane whose
@@ -660,12 +660,12 @@ fn warnings_of_declarations_come_with_their_use() {
             .map(|m| (m.line, m.message))
             .collect()
     };
-    let decl = "#declare T = texture { pigment { granite } }\n";
+    let decl = "#declare T = texture { pigment { crackle } }\n";
     assert!(warnings(&format!("{decl}sphere {{ 0, 1 }}")).is_empty());
     let w = warnings(&format!("{decl}sphere {{ 0, 1 texture {{ T }} }}"));
     assert_eq!(w.len(), 1);
     assert!(
-        w[0].1.contains("the pattern `granite` is left out") && w[0].0 == 3,
+        w[0].1.contains("the pattern `crackle` is left out") && w[0].0 == 3,
         "{w:?}"
     );
 }
@@ -749,26 +749,105 @@ fn vectors_without_commas_and_optional_amounts() {
     assert!(s.materials.values().any(|m| m.specular == 0.6));
 }
 
-/// `bozo` and `spotted` are POV-Ray's noise itself, by generator 2 unless
-/// the pigment names 1 (data/pov/noise.pov checks the values against
-/// POV-Ray's picture).
+/// `bozo`, `spotted` and `bumps` are POV-Ray's noise itself, by the
+/// pigment's generator, else the scene's (2 unless global_settings names
+/// another).
 #[test]
 fn bozo_and_spotted_are_the_noise() {
-    for (pigment, expr) in [
-        ("bozo", "noise3d(x, y, z)"),
-        ("spotted scale 2", "noise3d(x, y, z)"),
-        ("bozo noise_generator 1", "noise3d(x, y, z, 1)"),
-        ("bozo noise_generator 2", "noise3d(x, y, z)"),
+    use blobtree_field::noise::Generator;
+    for (scene, g) in [
+        ("sphere { 0, 1 pigment { bozo } }", Generator::RangeCorrected),
+        ("sphere { 0, 1 pigment { spotted scale 2 } }", Generator::RangeCorrected),
+        ("sphere { 0, 1 pigment { bumps noise_generator 1 } }", Generator::Original),
+        (
+            "global_settings { noise_generator 3 } sphere { 0, 1 pigment { bozo } }",
+            Generator::Perlin,
+        ),
+        (
+            "global_settings { noise_generator 3 } sphere { 0, 1 pigment { bozo noise_generator 2 } }",
+            Generator::RangeCorrected,
+        ),
     ] {
-        let s = ok(&format!("sphere {{ 0, 1 pigment {{ {pigment} }} }}"));
+        let s = ok(scene);
         let p = s
             .materials
             .values()
             .find_map(|m| m.pigment.as_ref())
             .expect("a pattern pigment");
-        match &p.pattern {
-            blobtree_trace::Pattern::Function(f) => assert_eq!(f.expr(), expr, "{pigment}"),
-            other => panic!("{pigment}: {other:?}"),
+        assert_eq!(p.pattern, blobtree_trace::Pattern::Noise, "{scene}");
+        assert_eq!(p.generator, g, "{scene}");
+    }
+    assert!(err("global_settings { noise_generator 4 }").contains("1, 2 or 3"));
+}
+
+/// Every pattern variant of data/reference/pattern_values.pov, read as a
+/// pigment, gives POV-Ray's printed values at its 12 points (the value
+/// after turbulence, frequency, phase and wave, or a discrete pattern's
+/// index).
+#[test]
+fn patterns_are_povrays() {
+    const POINTS: [[f64; 3]; 12] = [
+        [0.3, 0.7, 0.2],
+        [-1.25, 0.5, 2.75],
+        [3.1, -2.2, 0.45],
+        [-0.6, -0.35, -1.8],
+        [10.2, 4.4, -7.7],
+        [0.05, 1.95, 0.5],
+        [-3.3, 2.2, 1.1],
+        [1.5, 1.5, -1.5],
+        [0.77, -0.123, 5.5],
+        [-7.1, -0.9, 0.3],
+        [2.25, 0.0, -0.75],
+        [0.001, 0.002, 0.003],
+    ];
+    let pov = include_str!("../../../data/reference/pattern_values.pov");
+    let values = include_str!("../../../data/reference/pattern_values.txt");
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    for line in pov.lines().filter(|l| l.starts_with("Show(\"")) {
+        let name = line.split('"').nth(1).unwrap();
+        let body = line
+            .split_once("pattern { ")
+            .and_then(|(_, r)| r.rsplit_once(" } })"))
+            .unwrap()
+            .0;
+        if ["cells", "crackle"].contains(&name) {
+            continue;
+        }
+        let s = ok(&format!("sphere {{ 0, 1 pigment {{ {body} }} }}"));
+        let p = s
+            .materials
+            .values()
+            .find_map(|m| m.pigment.as_ref())
+            .unwrap_or_else(|| panic!("{name}: no pattern pigment"));
+        let want: Vec<f64> = values
+            .lines()
+            .filter_map(|l| {
+                let mut w = l.split_whitespace();
+                (w.next() == Some(name)).then(|| w.nth(1).unwrap().parse().unwrap())
+            })
+            .collect();
+        assert_eq!(want.len(), 12, "{name}");
+        for (q, w) in POINTS.iter().zip(want) {
+            let got = p.value_at(glam::DVec3::from_array(*q));
+            checked += 1;
+            // Generator 3's values carry POV-Ray's rounding (see the noise
+            // test in blobtree-field).
+            let tol = if body.contains("noise_generator 3") {
+                1e-8
+            } else {
+                1e-9
+            };
+            if (got - w).abs() > tol {
+                failures.push(format!("{name} at {q:?}: {got} vs POV-Ray {w}"));
+            }
         }
     }
+    assert!(checked >= 500, "{checked}");
+    assert!(
+        failures.is_empty(),
+        "{} of {checked}:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }

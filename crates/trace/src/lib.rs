@@ -19,6 +19,7 @@ mod exact;
 mod fractal;
 pub mod intervals;
 mod material;
+mod pattern;
 mod pigment;
 mod png;
 mod render;
@@ -29,7 +30,8 @@ mod tracer;
 
 pub use camera::{Camera, CameraBasis};
 pub use material::{Light, Material};
-pub use pigment::{Pattern, Pigment, Wave};
+pub use pattern::{Pattern, PatternContext, PatternWarp, TurbulenceWarp};
+pub use pigment::{Pigment, Wave};
 pub use png::{encode_rgb8, stitch, write_apng, PART_KEY};
 pub use render::{
     render, render_cancellable, render_with_progress, Encoding, Image, Part, Region, RenderError,

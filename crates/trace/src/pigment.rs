@@ -2,31 +2,9 @@
 //! A pattern gives a value at a point (in the pigment's own space), a wave
 //! shapes it, and a colour map turns it into a colour.
 
+use crate::pattern::{cycloidal, triangle, Pattern, PatternContext, PatternWarp, TurbulenceWarp};
+use blobtree_field::noise::Generator;
 use glam::{DAffine3, DVec3};
-
-/// What lays the colours out.
-#[derive(Clone, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum Pattern {
-    /// Unit cubes of alternating colours: map entries 0 and 1.
-    Checker,
-    /// Stripes across `direction` (a unit vector), one per unit.
-    Gradient {
-        /// The direction the value grows in.
-        direction: DVec3,
-    },
-    /// Concentric spheres about the origin, one per unit.
-    Onion,
-    /// Concentric cylinders about the z axis, one per unit.
-    Wood,
-    /// Bands along x.
-    Marble,
-    /// Regular spots: `((sin x + sin y + sin z) / 3)²`.
-    Leopard,
-    /// A user's function of the point (a function leaf's language); like
-    /// POV-Ray's `function` pattern, its value wraps into [0, 1).
-    Function(blobtree_field::Function),
-}
 
 /// How a pattern's value in [0, 1) is shaped before the colour map.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,10 +32,22 @@ pub struct Pigment {
     /// The pattern.
     pub pattern: Pattern,
     /// `(value, colour)` entries in increasing value; colours blend
-    /// linearly between neighbours.
+    /// linearly between neighbours. A discrete pattern (checker, hexagon,
+    /// brick) takes entry i for its value i.
     pub map: Vec<(f64, DVec3)>,
     /// World space to the pattern's space.
     pub to_pattern: DAffine3,
+    /// Warps after `to_pattern`, in order (POV-Ray's `warp { }` blocks and
+    /// the transforms between them).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub warps: Vec<PatternWarp>,
+    /// The pattern's own turbulence, applied last: it moves the point,
+    /// except for marble and wood, which read it (and agate its octaves).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub turbulence: Option<TurbulenceWarp>,
+    /// The noise generator of noise patterns.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub generator: Generator,
     /// Repeats per unit of the value (0 leaves it as it is).
     pub frequency: f64,
     /// Offset of the value, in repeats.
@@ -66,40 +56,64 @@ pub struct Pigment {
     pub wave: Wave,
 }
 
+/// POV-Ray clamps warped points to ±10¹⁷.
+const COORDINATE_LIMIT: f64 = 1e17;
+
 impl Pigment {
+    /// A pigment of `pattern` and `map` with nothing else: no transform,
+    /// warp or turbulence, frequency 1, the pattern's default wave.
+    pub fn new(pattern: Pattern, map: Vec<(f64, DVec3)>) -> Pigment {
+        Pigment {
+            wave: pattern.default_wave(),
+            pattern,
+            map,
+            to_pattern: DAffine3::IDENTITY,
+            warps: Vec::new(),
+            turbulence: None,
+            generator: Generator::default(),
+            frequency: 1.0,
+            phase: 0.0,
+        }
+    }
+
+    /// The pattern's value at world point `p`: after the transform, the
+    /// warps, the turbulence, frequency, phase and wave; a discrete
+    /// pattern's index as it is.
+    pub fn value_at(&self, p: DVec3) -> f64 {
+        let mut q = self.to_pattern.transform_point3(p);
+        for w in &self.warps {
+            q = w.apply(q);
+        }
+        if let Some(t) = &self.turbulence {
+            if !self.pattern.reads_turbulence() {
+                q = t.apply(q);
+            }
+        }
+        let q = q.clamp(
+            DVec3::splat(-COORDINATE_LIMIT),
+            DVec3::splat(COORDINATE_LIMIT),
+        );
+        let cx = PatternContext {
+            turbulence: self.turbulence.as_ref(),
+            generator: self.generator,
+            frequency: self.frequency,
+            phase: self.phase,
+        };
+        let v = self.pattern.value(q, &cx);
+        if self.pattern.is_discrete() {
+            v
+        } else {
+            self.shape(v)
+        }
+    }
+
     /// The colour at world point `p`.
     pub fn colour_at(&self, p: DVec3) -> DVec3 {
-        let q = self.to_pattern.transform_point3(p);
-        let v = match &self.pattern {
-            Pattern::Checker => {
-                // POV-Ray nudges the cell edges so that faces on integer
-                // planes take one colour.
-                let e = 1e-6;
-                let s = (q.x + e).floor() + (q.y + e).floor() + (q.z + e).floor();
-                return self.entry(if s.rem_euclid(2.0) >= 1.0 { 1 } else { 0 });
-            }
-            Pattern::Gradient { direction } => q.dot(*direction),
-            Pattern::Onion => q.length(),
-            Pattern::Wood => (q.x * q.x + q.y * q.y).sqrt(),
-            Pattern::Marble => q.x,
-            Pattern::Leopard => {
-                let s = (q.x.sin() + q.y.sin() + q.z.sin()) / 3.0;
-                s * s
-            }
-            Pattern::Function(f) => match f.compile() {
-                Ok(t) => {
-                    let v = t.value(q);
-                    if v.is_finite() {
-                        v - v.floor()
-                    } else {
-                        0.0
-                    }
-                }
-                // Checked where the pigment was made: unreachable there.
-                Err(_) => 0.0,
-            },
-        };
-        self.lookup(self.shape(v))
+        let v = self.value_at(p);
+        if self.pattern.is_discrete() {
+            return self.entry(v as usize);
+        }
+        self.lookup(v)
     }
 
     /// The value after frequency, phase and wave, as POV-Ray shapes it.
@@ -113,16 +127,9 @@ impl Pigment {
         }
         match self.wave {
             Wave::Ramp => v,
-            Wave::Triangle => {
-                let f = v - v.floor();
-                if f <= 0.5 {
-                    2.0 * f
-                } else {
-                    2.0 * (1.0 - f)
-                }
-            }
-            Wave::Sine => (1.0 + (v * std::f64::consts::TAU).sin()) * 0.5,
-            Wave::Scallop => (v * std::f64::consts::PI).sin().abs(),
+            Wave::Triangle => triangle(v),
+            Wave::Sine => (1.0 + cycloidal(v)) * 0.5,
+            Wave::Scallop => cycloidal(v * 0.5).abs(),
             Wave::Cubic => v * v * (3.0 - 2.0 * v),
             Wave::Poly(e) => v.powf(e),
         }
@@ -175,12 +182,8 @@ mod tests {
 
     fn pigment(pattern: Pattern, wave: Wave) -> Pigment {
         Pigment {
-            pattern,
-            map: vec![(0.0, DVec3::ZERO), (1.0, DVec3::ONE)],
-            to_pattern: DAffine3::IDENTITY,
-            frequency: 1.0,
-            phase: 0.0,
             wave,
+            ..Pigment::new(pattern, vec![(0.0, DVec3::ZERO), (1.0, DVec3::ONE)])
         }
     }
 

@@ -19,6 +19,16 @@ pub(crate) struct CameraSpec {
     orthographic: bool,
 }
 
+/// A `noise_generator`'s number: 1, 2 or 3.
+pub(crate) fn noise_generator(c: &mut Cursor) -> Result<blobtree_field::noise::Generator> {
+    let pos = c.pos();
+    let n = c.float()?;
+    match blobtree_field::noise::Generator::from_number(n) {
+        Some(g) => Ok(g),
+        None => c.err(pos, format!("expected noise_generator 1, 2 or 3, got {n}")),
+    }
+}
+
 /// `global_settings`: gamma and trace depth change nothing here; the
 /// lighting models (radiosity, photons, ...) are left out with a warning.
 pub(crate) fn global_settings(c: &mut Cursor) -> Result<()> {
@@ -40,8 +50,9 @@ pub(crate) fn global_settings(c: &mut Cursor) -> Result<()> {
                 }
                 c.s.gamma = g;
             }
-            "max_trace_level" | "adc_bailout" | "number_of_waves" | "noise_generator"
-            | "max_intersections" | "charset" | "hf_gray_16" => {
+            "noise_generator" => c.s.noise_generator = noise_generator(c)?,
+            "max_trace_level" | "adc_bailout" | "number_of_waves" | "max_intersections"
+            | "charset" | "hf_gray_16" => {
                 if !matches!(c.peek(), Tok::Punct('}')) && !matches!(c.peek(), Tok::Ident(_)) {
                     c.float()?;
                 } else if w == "charset" {

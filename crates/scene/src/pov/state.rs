@@ -28,6 +28,9 @@ pub(crate) struct State {
     pub default: TexSpec,
     /// `assumed_gamma` (0 until given, which means 1).
     pub gamma: f64,
+    /// `noise_generator` (POV-Ray's default 2): the noise of patterns
+    /// that name none, read after it.
+    pub noise_generator: blobtree_field::noise::Generator,
 }
 
 /// What follows an object's own arguments: transforms, texture, inverse.

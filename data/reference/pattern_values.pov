@@ -2,7 +2,7 @@
 // printed to the debug stream: data/reference/pattern_values.txt holds
 // them. Remake it with
 //   povray -D +W1 +H1 +Ipattern_values.pov 2>&1 \
-//     | grep -E "^[a-z_0-9.]+ [0-9]+ -?[0-9]" > ../reference/pattern_values.txt
+//     | grep -E "^[a-z_0-9.]+ [0-9]+ -?[0-9]" > pattern_values.txt
 // Each line is: what, the point's index in Pts, the value (vturbulence's
 // components as .x, .y, .z).
 #version 3.7;
@@ -77,4 +77,7 @@ Show("planar", function { pattern { planar } })
 Show("cells", function { pattern { cells } })
 Show("crackle", function { pattern { crackle } })
 Show("marble_sine", function { pattern { marble sine_wave } })
+Show("bozo_w", function { pattern { bozo warp { turbulence 0.5 } scale 0.5 } })
+Show("bozo_sw", function { pattern { bozo scale 0.7 warp { turbulence <0.2,0.5,0.1> octaves 3 lambda 3 } rotate 30*y } })
+Show("marble_tw", function { pattern { marble turbulence 0.5 warp { turbulence 0.3 omega 0.7 } translate <0.3,0,0> } })
 Show("granite_tri", function { pattern { granite triangle_wave frequency 2 } })

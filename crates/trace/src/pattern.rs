@@ -1,0 +1,514 @@
+//! POV-Ray's patterns: a number at each point of space, which a pigment
+//! maps to colours and a normal turns into bumps.
+//!
+//! Each is computed as POV-Ray 3.7 computes it (its documentation, and
+//! its printed values: data/reference/pattern_values.txt), on the noise of
+//! [`blobtree_field::noise`], so that a scene's marble is POV-Ray's
+//! marble. The value here is the raw one; the pigment applies frequency,
+//! phase and the wave ([`crate::Pigment`]).
+
+use blobtree_field::noise::{self, Generator, Turbulence};
+use glam::{DAffine3, DVec3};
+use std::f64::consts::{PI, TAU};
+use std::sync::OnceLock;
+
+/// A pattern.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Pattern {
+    /// Unit cubes of alternating colours: map entries 0 and 1.
+    Checker,
+    /// Stripes across `direction` (a unit vector), one per unit.
+    Gradient {
+        /// The direction the value grows in.
+        direction: DVec3,
+    },
+    /// Concentric spheres about the origin, one per unit.
+    Onion,
+    /// Concentric cylinders about the z axis, one per unit; the pattern's
+    /// turbulence ripples them.
+    Wood,
+    /// Bands along x, moved along x by the pattern's turbulence.
+    Marble,
+    /// Regular spots: `((sin x + sin y + sin z) / 3)²`.
+    Leopard,
+    /// A user's function of the point (a function leaf's language); like
+    /// POV-Ray's `function` pattern, its value wraps into [0, 1).
+    Function(blobtree_field::Function),
+    /// The noise itself: POV-Ray's `bozo`, `spotted` and `bumps`.
+    Noise,
+    /// Bands along z disturbed by the pattern's turbulence sum, scaled by
+    /// `turbulence` (`agate_turb`).
+    Agate {
+        /// The weight of the turbulence sum (POV-Ray's default 1).
+        turbulence: f64,
+    },
+    /// The noise cubed.
+    Dents,
+    /// Six octaves of |noise| (1/f), for stone.
+    Granite,
+    /// Ten octaves of noise.
+    Wrinkles,
+    /// Concentric waves from POV-Ray's ten wave sources.
+    Ripples,
+    /// Waves of ten frequencies from POV-Ray's ten wave sources.
+    Waves,
+    /// A spiral about the z axis with `arms` arms.
+    Spiral1 {
+        /// How many arms.
+        arms: f64,
+    },
+    /// Two spirals about the z axis, crossing.
+    Spiral2 {
+        /// How many arms.
+        arms: f64,
+    },
+    /// The angle about the y axis, one turn per unit.
+    Radial,
+    /// Cushions in unit cubes, shaped by two control values.
+    Quilted {
+        /// The curve's first control value (POV-Ray's default 1).
+        control0: f64,
+        /// The curve's second control value (POV-Ray's default 1).
+        control1: f64,
+    },
+    /// Hexagons in the xz plane: map entries 0, 1 and 2.
+    Hexagon,
+    /// Bricks (entry 1) in mortar (entry 0).
+    Brick {
+        /// A brick's size (POV-Ray's default ⟨8, 3, 4.5⟩).
+        size: DVec3,
+        /// The mortar's thickness (POV-Ray's default 0.5).
+        mortar: f64,
+    },
+    /// 1 on the y axis, falling to 0 at distance 1.
+    Cylindrical,
+    /// 1 at the origin, falling to 0 at distance 1.
+    Spherical,
+    /// 1 at the origin, falling to 0 on the cube's faces at ±1.
+    Boxed,
+    /// 1 on the xz plane, falling to 0 at distance 1.
+    Planar,
+}
+
+/// A turbulence warp: the point moves by `amount` (per axis) times the
+/// turbulence sum of [`noise::vector`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct TurbulenceWarp {
+    /// How far, per axis.
+    pub amount: DVec3,
+    /// Octaves, omega and lambda.
+    pub sum: Turbulence,
+}
+
+impl TurbulenceWarp {
+    /// `p` moved by the warp.
+    pub fn apply(&self, p: DVec3) -> DVec3 {
+        if self.amount == DVec3::ZERO {
+            return p;
+        }
+        p + self.sum.vector(p) * self.amount
+    }
+}
+
+/// A change of the point before the pattern is read, as POV-Ray's
+/// `warp { }` blocks and the transforms between them.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum PatternWarp {
+    /// An affine map of the point (a transform's inverse).
+    Transform(DAffine3),
+    /// `warp { turbulence ... }`.
+    Turbulence(TurbulenceWarp),
+}
+
+impl PatternWarp {
+    /// `p` after the warp.
+    pub fn apply(&self, p: DVec3) -> DVec3 {
+        match self {
+            PatternWarp::Transform(m) => m.transform_point3(p),
+            PatternWarp::Turbulence(t) => t.apply(p),
+        }
+    }
+}
+
+/// What a pattern reads besides the point.
+#[derive(Clone, Copy, Debug)]
+pub struct PatternContext<'a> {
+    /// The pattern's own turbulence (`turbulence` in the pigment).
+    pub turbulence: Option<&'a TurbulenceWarp>,
+    /// The noise generator.
+    pub generator: Generator,
+    /// The pigment's frequency and phase, which ripples and waves read.
+    pub frequency: f64,
+    /// See `frequency`.
+    pub phase: f64,
+}
+
+/// POV-Ray's EPSILON.
+const EPSILON: f64 = 1e-10;
+
+impl Pattern {
+    /// Whether the value is an index into the map (checker, hexagon,
+    /// brick) rather than a number in [0, 1].
+    pub fn is_discrete(&self) -> bool {
+        matches!(
+            self,
+            Pattern::Checker | Pattern::Hexagon | Pattern::Brick { .. }
+        )
+    }
+
+    /// Whether the pattern reads its turbulence itself (marble, wood)
+    /// instead of moving the point by it.
+    pub fn reads_turbulence(&self) -> bool {
+        matches!(self, Pattern::Marble | Pattern::Wood)
+    }
+
+    /// POV-Ray's default wave for the pattern: triangle for wood, marble
+    /// and the spirals, ramp for the rest.
+    pub fn default_wave(&self) -> crate::Wave {
+        match self {
+            Pattern::Wood | Pattern::Marble | Pattern::Spiral1 { .. } | Pattern::Spiral2 { .. } => {
+                crate::Wave::Triangle
+            }
+            _ => crate::Wave::Ramp,
+        }
+    }
+
+    /// The raw value at pattern-space point `q`.
+    pub fn value(&self, q: DVec3, cx: &PatternContext) -> f64 {
+        let g = cx.generator;
+        let n = |p: DVec3| noise::value(p, g);
+        match self {
+            Pattern::Checker => {
+                // POV-Ray nudges the cell edges so that faces on integer
+                // planes take one colour; the nudge is wider here, for the
+                // tracer's hit points.
+                let e = 1e-6;
+                let s = (q.x + e).floor() + (q.y + e).floor() + (q.z + e).floor();
+                if s.rem_euclid(2.0) >= 1.0 {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            Pattern::Gradient { direction } => {
+                let r = q.dot(*direction);
+                if r > 1.0 {
+                    r % 1.0
+                } else {
+                    r
+                }
+            }
+            Pattern::Onion => q.length() % 1.0,
+            Pattern::Wood => {
+                let mut p = DVec3::new(q.x, q.y, 0.0);
+                if let Some(t) = cx.turbulence {
+                    let d = t.sum.vector(q);
+                    p.x += cycloidal((q.x + d.x) * t.amount.x);
+                    p.y += cycloidal((q.y + d.y) * t.amount.y);
+                }
+                p.length()
+            }
+            Pattern::Marble => {
+                q.x + cx
+                    .turbulence
+                    .map_or(0.0, |t| t.amount.x * t.sum.scalar(q, g))
+            }
+            Pattern::Leopard => {
+                let s = (q.x.sin() + q.y.sin() + q.z.sin()) / 3.0;
+                s * s
+            }
+            Pattern::Function(f) => match f.compile() {
+                Ok(t) => {
+                    let v = t.value(q);
+                    if v.is_finite() {
+                        v - v.floor()
+                    } else {
+                        0.0
+                    }
+                }
+                // Checked where the pigment was made: unreachable there.
+                Err(_) => 0.0,
+            },
+            Pattern::Noise => n(q),
+            Pattern::Agate { turbulence } => {
+                let t = cx.turbulence.map_or_else(Turbulence::default, |t| t.sum);
+                let turb = turbulence * t.scalar(q, g);
+                let v = 0.5 * (cycloidal(1.3 * turb + 1.1 * q.z) + 1.0);
+                if v < 0.0 {
+                    0.0
+                } else {
+                    v.min(1.0).powf(0.77)
+                }
+            }
+            Pattern::Dents => {
+                let v = n(q);
+                v * v * v
+            }
+            Pattern::Granite => {
+                let p = q * 4.0;
+                let mut sum = 0.0;
+                let mut freq = 1.0;
+                for _ in 0..6 {
+                    let v = n(p * freq);
+                    let t = match g {
+                        Generator::Original => (0.5 - v).abs(),
+                        _ => (1.0 - 2.0 * v).abs().min(0.5),
+                    };
+                    sum += t / freq;
+                    freq *= 2.0;
+                }
+                sum
+            }
+            Pattern::Wrinkles => {
+                let layer = |p: DVec3| match g {
+                    Generator::Original => n(p),
+                    _ => (n(p) * 2.0 - 0.5).clamp(0.0, 1.0),
+                };
+                let mut v = layer(q);
+                let (mut lambda, mut omega) = (2.0, 0.5);
+                for _ in 1..10 {
+                    v += omega * layer(q * lambda);
+                    lambda *= 2.0;
+                    omega *= 0.5;
+                }
+                v / 2.0
+            }
+            Pattern::Ripples => {
+                let w = waves();
+                let sum: f64 = w
+                    .sources
+                    .iter()
+                    .map(|s| {
+                        let l = nonzero((q - *s).length());
+                        cycloidal(l * cx.frequency + cx.phase)
+                    })
+                    .sum();
+                0.5 * (1.0 + sum / w.sources.len() as f64)
+            }
+            Pattern::Waves => {
+                let w = waves();
+                let sum: f64 = w
+                    .sources
+                    .iter()
+                    .zip(&w.frequencies)
+                    .map(|(s, f)| {
+                        let l = nonzero((q - *s).length());
+                        cycloidal(l * cx.frequency * f + cx.phase) / f
+                    })
+                    .sum();
+                0.2 * (2.5 + sum / w.sources.len() as f64)
+            }
+            Pattern::Spiral1 { arms } => spiral(q, *arms, cx) + turbulence_term(q, cx),
+            Pattern::Spiral2 { arms } => {
+                let rad = (q.x * q.x + q.y * q.y).sqrt();
+                triangle(rad) + triangle(spiral(q, *arms, cx) + turbulence_term(q, cx))
+            }
+            Pattern::Radial => {
+                if q.x.abs() < 0.001 && q.z.abs() < 0.001 {
+                    0.25
+                } else {
+                    0.25 + (q.x.atan2(q.z) + PI) / TAU
+                }
+            }
+            Pattern::Quilted { control0, control1 } => {
+                let v = DVec3::new(
+                    q.x - pov_floor(q.x) - 0.5,
+                    q.y - pov_floor(q.y) - 0.5,
+                    q.z - pov_floor(q.z) - 0.5,
+                );
+                let v = v * quilt_cubic(v.length(), *control0, *control1);
+                (v.x.abs() + v.y.abs() + v.z.abs()) / 3.0
+            }
+            Pattern::Hexagon => hexagon(q),
+            Pattern::Brick { size, mortar } => brick(q, *size, *mortar),
+            Pattern::Cylindrical => clip_density((q.x * q.x + q.z * q.z).sqrt()),
+            Pattern::Spherical => clip_density(q.length()),
+            Pattern::Boxed => clip_density(q.abs().max_element()),
+            Pattern::Planar => clip_density(q.y.abs()),
+        }
+    }
+}
+
+/// POV-Ray's density falloff: 1 − v inside [0, 1].
+fn clip_density(v: f64) -> f64 {
+    if v < 0.0 {
+        1.0
+    } else if v > 1.0 {
+        0.0
+    } else {
+        1.0 - v
+    }
+}
+
+/// A wave source's distance, 1 where it is 0 (as POV-Ray).
+fn nonzero(l: f64) -> f64 {
+    if l == 0.0 {
+        1.0
+    } else {
+        l
+    }
+}
+
+/// POV-Ray's floor for its patterns (its FLOOR macro).
+fn pov_floor(x: f64) -> f64 {
+    if x >= 0.0 {
+        x.floor()
+    } else {
+        -(-x).floor() - 1.0
+    }
+}
+
+/// The spiral's value: height, radius and arms times the turn.
+fn spiral(q: DVec3, arms: f64, _cx: &PatternContext) -> f64 {
+    let rad = (q.x * q.x + q.y * q.y).sqrt();
+    let phi = if rad == 0.0 {
+        0.0
+    } else if q.x < 0.0 {
+        3.0 * PI / 2.0 - (q.y / rad).asin()
+    } else {
+        PI / 2.0 + (q.y / rad).asin()
+    };
+    q.z + rad + arms * phi / TAU
+}
+
+/// The spirals' own turbulence term: the turbulence sum times its x
+/// amount.
+fn turbulence_term(q: DVec3, cx: &PatternContext) -> f64 {
+    cx.turbulence
+        .map_or(0.0, |t| t.amount.x * t.sum.scalar(q, cx.generator))
+}
+
+/// POV-Ray's `Triangle_Wave`: up from 0 to 1 over half a unit and back.
+pub(crate) fn triangle(v: f64) -> f64 {
+    let f = v - v.floor();
+    if f >= 0.5 {
+        2.0 * (1.0 - f)
+    } else {
+        2.0 * f
+    }
+}
+
+/// POV-Ray's `cycloidal`: sin 2πv.
+pub(crate) fn cycloidal(v: f64) -> f64 {
+    (v * TAU).sin()
+}
+
+/// The cubic of the quilted pattern.
+fn quilt_cubic(t: f64, p1: f64, p2: f64) -> f64 {
+    let it = 1.0 - t;
+    (t * t * t + 3.0 * t * it * it * p1 + 3.0 * t * t * it * p2) * 1.154700538
+}
+
+/// POV-Ray's wave sources for ripples and waves: ten unit directions from
+/// DNoise at (i, 0, 0), and frequencies from its random generator.
+struct WaveSources {
+    sources: Vec<DVec3>,
+    frequencies: Vec<f64>,
+}
+
+fn waves() -> &'static WaveSources {
+    static W: OnceLock<WaveSources> = OnceLock::new();
+    W.get_or_init(|| {
+        let mut next: i32 = -560851967;
+        let mut sources = Vec::new();
+        let mut frequencies = Vec::new();
+        for i in 0..10 {
+            sources.push(noise::vector(DVec3::new(f64::from(i), 0.0, 0.0)).normalize_or_zero());
+            next = (i64::from(next) * 1812433253 + 12345) as i32;
+            frequencies.push(f64::from((next >> 16) & 0x7FFF) * 0.000030518509476 + 0.01);
+        }
+        WaveSources {
+            sources,
+            frequencies,
+        }
+    })
+}
+
+/// POV-Ray's hexagon pattern: 0, 1 or 2.
+fn hexagon(q: DVec3) -> f64 {
+    const XF: f64 = 0.5;
+    const ZF: f64 = 0.866025404;
+    let x = q.x.abs();
+    let z = if q.z < 0.0 {
+        5.196152424 - q.z.abs()
+    } else {
+        q.z
+    };
+    let mut xs = x / XF;
+    let mut zs = z / ZF;
+    xs -= (xs / 6.0).floor() * 6.0;
+    zs -= (zs / 6.0).floor() * 6.0;
+    let xm = (pov_floor(xs) as i64).rem_euclid(6);
+    let zm = (pov_floor(zs) as i64).rem_euclid(6);
+    let v = match xm {
+        0 | 5 => match zm {
+            0 | 5 => 0,
+            1 | 2 => 1,
+            _ => 2,
+        },
+        2 | 3 => match zm {
+            0 | 1 => 2,
+            2 | 3 => 0,
+            _ => 1,
+        },
+        _ => {
+            let mut xl = xs - xm as f64;
+            let zl = zs - zm as f64;
+            if (xm + zm) % 2 == 1 {
+                xl = 1.0 - xl;
+            }
+            if xl == 0.0 {
+                xl = 0.0001;
+            }
+            if zl / xl < 1.0 {
+                match zm {
+                    0 | 3 => 0,
+                    2 | 5 => 1,
+                    _ => 2,
+                }
+            } else {
+                match zm {
+                    0 | 3 => 2,
+                    2 | 5 => 0,
+                    _ => 1,
+                }
+            }
+        }
+    };
+    f64::from(v)
+}
+
+/// POV-Ray's brick pattern: 0 in the mortar, 1 in a brick.
+fn brick(q: DVec3, size: DVec3, mortar: f64) -> f64 {
+    // POV-Ray keeps the mortar in single precision.
+    let mortar = mortar as f32 as f64;
+    let fudge = EPSILON + mortar;
+    let p = q + DVec3::splat(fudge);
+    let m = DVec3::splat(mortar) / size;
+    let frac = |v: f64| {
+        let f = v - v.trunc();
+        if f < 0.0 {
+            f + 1.0
+        } else {
+            f
+        }
+    };
+    if frac(p.y / size.y) <= m.y {
+        return 0.0;
+    }
+    let course = frac(p.y / size.y * 0.5);
+    let odd = course <= 0.5;
+    let bx = frac(p.x / size.x + if odd { 0.0 } else { 0.5 });
+    if bx <= m.x {
+        return 0.0;
+    }
+    let bz = frac(p.z / size.z + if odd { 0.5 } else { 0.0 });
+    if bz <= m.z {
+        return 0.0;
+    }
+    1.0
+}
