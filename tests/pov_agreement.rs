@@ -200,6 +200,15 @@ fn pov_patterns_match_povray() {
     check_pov("patterns");
 }
 
+/// POV-Ray's normals: bumps, dents, wrinkles, ripples, waves and quilted
+/// by their own rules, granite, marble, agate (through a slope map),
+/// leopard, spotted and wood by their slopes: POV-Ray 3.7's picture at
+/// 640x480.
+#[test]
+fn pov_normals_match_povray() {
+    check_pov("normals");
+}
+
 /// Julia fractals of the three kinds POV-Ray draws the same way
 /// (quaternion q² + c off the k = 0 slice, quaternion q³ + c, hypercomplex
 /// q² + c), traced through their interval bounds: POV-Ray 3.7's picture at

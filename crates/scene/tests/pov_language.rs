@@ -356,7 +356,7 @@ fn unsupported_declarations_fail_only_when_used() {
 #[test]
 fn modifiers_that_only_change_looks_warn() {
     let got = import(
-        "sphere { 0, 1 no_shadow normal { bumps 0.3 } }\nsky_sphere { pigment { rgb 1 } }",
+        "sphere { 0, 1 no_shadow interior { ior 1.5 } }\nsky_sphere { pigment { rgb 1 } }",
         &PovOptions::default(),
     )
     .unwrap();
@@ -573,7 +573,7 @@ fn pattern_pigments_move_with_their_objects() {
             .iter()
             .find(|m| {
                 let p = m.pigment.as_ref().unwrap();
-                (p.pattern == blobtree_trace::Pattern::Checker) == checker
+                (p.place.pattern == blobtree_trace::Pattern::Checker) == checker
             })
             .unwrap()
     };
@@ -774,8 +774,8 @@ fn bozo_and_spotted_are_the_noise() {
             .values()
             .find_map(|m| m.pigment.as_ref())
             .expect("a pattern pigment");
-        assert_eq!(p.pattern, blobtree_trace::Pattern::Noise, "{scene}");
-        assert_eq!(p.generator, g, "{scene}");
+        assert_eq!(p.place.pattern, blobtree_trace::Pattern::Noise, "{scene}");
+        assert_eq!(p.place.generator, g, "{scene}");
     }
     assert!(err("global_settings { noise_generator 4 }").contains("1, 2 or 3"));
 }
@@ -829,7 +829,7 @@ fn patterns_are_povrays() {
             .collect();
         assert_eq!(want.len(), 12, "{name}");
         for (q, w) in POINTS.iter().zip(want) {
-            let got = p.value_at(glam::DVec3::from_array(*q));
+            let got = p.place.value_at(glam::DVec3::from_array(*q));
             checked += 1;
             // Generator 3's values carry POV-Ray's rounding (see the noise
             // test in blobtree-field).
@@ -850,4 +850,56 @@ fn patterns_are_povrays() {
         failures.len(),
         failures.join("\n")
     );
+}
+
+/// `normal { }` blocks: the pattern and its amount, POV-Ray's own rules
+/// for the six patterns that have them and slopes for the rest,
+/// bump_size, accuracy and slope_map, declared normals, and normals moved
+/// with their objects; a pattern left out warns and shades smooth.
+#[test]
+fn normals_are_read_with_their_patterns() {
+    use blobtree_trace::{BumpRule, Normal, Pattern};
+    let normal = |body: &str| -> Option<Normal> {
+        let s = ok(body);
+        s.materials
+            .values()
+            .find_map(|m| m.normal.as_deref().cloned())
+    };
+    let n = normal("sphere { 0, 1 normal { bumps 0.4 scale 0.2 } }").unwrap();
+    assert_eq!(
+        (n.place.pattern.clone(), n.rule, n.amount),
+        (Pattern::Noise, BumpRule::Own, 0.4)
+    );
+    let p = n.place.to_pattern.transform_point3(glam::DVec3::ONE);
+    assert!((p - glam::DVec3::splat(5.0)).length() < 1e-12, "{p}");
+    // bozo in a normal is the same noise, tilting by its slope.
+    let n = normal("sphere { 0, 1 normal { bozo, 0.7 } }").unwrap();
+    assert_eq!((n.rule, n.amount), (BumpRule::Slope, 0.7));
+    let n = normal(
+        "#declare N = normal { granite bump_size 0.3 accuracy 0.05 slope_map { [0 <0, 1>] [1, <1, 0>] } }\nsphere { 0, 1 texture { normal { N } } translate 2*x }",
+    )
+    .unwrap();
+    assert_eq!(
+        (n.place.pattern.clone(), n.amount, n.slope_map.len()),
+        (Pattern::Granite, 0.3, 2)
+    );
+    assert!((n.accuracy - 0.05).abs() < 1e-8);
+    // The object's translate moves the pattern.
+    let p = n
+        .place
+        .to_pattern
+        .transform_point3(glam::DVec3::new(2.0, 0.0, 0.0));
+    assert!(p.length() < 1e-12, "{p}");
+    let n = normal("sphere { 0, 1 normal { ripples 0.5 frequency 3 } }").unwrap();
+    assert_eq!((n.rule, n.place.frequency), (BumpRule::Own, 3.0));
+    let got = import(
+        "sphere { 0, 1 normal { crackle 0.5 } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert!(got.messages[0]
+        .message
+        .contains("the normal pattern `crackle` is left out"));
+    assert!(got.scene.materials.values().all(|m| m.normal.is_none()));
+    assert!(err("sphere { 0, 1 normal { bumps accuracy 0 } }").contains("accuracy must be > 0"));
 }

@@ -19,6 +19,7 @@ mod exact;
 mod fractal;
 pub mod intervals;
 mod material;
+mod normal;
 mod pattern;
 mod pigment;
 mod png;
@@ -30,8 +31,9 @@ mod tracer;
 
 pub use camera::{Camera, CameraBasis};
 pub use material::{Light, Material};
-pub use pattern::{Pattern, PatternContext, PatternWarp, TurbulenceWarp};
-pub use pigment::{Pigment, Wave};
+pub use normal::{BumpRule, Normal};
+pub use pattern::{Pattern, PatternContext, PatternWarp, Placed, TurbulenceWarp, Wave};
+pub use pigment::Pigment;
 pub use png::{encode_rgb8, stitch, write_apng, PART_KEY};
 pub use render::{
     render, render_cancellable, render_with_progress, Encoding, Image, Part, Region, RenderError,

@@ -105,6 +105,9 @@ pub struct Material {
     /// `color` (which stays the colour of consumers without positions).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub pigment: Option<Box<crate::Pigment>>,
+    /// A pattern that tilts the shading normal (POV-Ray's `normal { }`).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub normal: Option<Box<crate::Normal>>,
 }
 
 impl Default for Material {
@@ -117,6 +120,7 @@ impl Default for Material {
             shininess: 32.0,
             reflection: 0.0,
             pigment: None,
+            normal: None,
         }
     }
 }
@@ -139,9 +143,10 @@ impl Material {
     }
 
     /// This material at world point `p`: its pigment's colour there, and
-    /// no pigment.
+    /// no pigment (the normal pattern stays, to tilt the normal there).
     pub fn at(&self, p: DVec3) -> Material {
         Material {
+            normal: self.normal.clone(),
             color: self.pigment.as_ref().map_or(self.color, |g| g.colour_at(p)),
             ambient: self.ambient,
             diffuse: self.diffuse,
@@ -162,7 +167,8 @@ impl Material {
         Material::mix(&refs)
     }
 
-    /// The weighted mix of materials (weights need not sum to one).
+    /// The weighted mix of materials (weights need not sum to one); the
+    /// normal pattern is the heaviest part's.
     pub fn mix(parts: &[(f64, &Material)]) -> Material {
         let total: f64 = parts.iter().map(|p| p.0).sum();
         if total <= 0.0 {
@@ -176,6 +182,10 @@ impl Material {
             shininess: 0.0,
             reflection: 0.0,
             pigment: None,
+            normal: parts
+                .iter()
+                .max_by(|a, b| a.0.total_cmp(&b.0))
+                .and_then(|(_, m)| m.normal.clone()),
         };
         for (w, p) in parts {
             let w = w / total;

@@ -12,6 +12,24 @@ use glam::{DAffine3, DVec3};
 use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
 
+/// How a pattern's value in [0, 1) is shaped before the colour map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Wave {
+    /// The value as it is.
+    Ramp,
+    /// Up and back down.
+    Triangle,
+    /// `(1 + sin 2πv) / 2`.
+    Sine,
+    /// `|sin πv|`.
+    Scallop,
+    /// `3v² − 2v³`.
+    Cubic,
+    /// `v^e`.
+    Poly(f64),
+}
+
 /// A pattern.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -147,6 +165,147 @@ pub struct PatternContext<'a> {
     pub phase: f64,
 }
 
+/// A pattern where it lies, as POV-Ray's pigments and normals both hold
+/// one: its transform and warps, its own turbulence, its noise generator,
+/// and the frequency, phase and wave that shape its value.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct Placed {
+    /// The pattern.
+    pub pattern: Pattern,
+    /// World space to the pattern's space.
+    pub to_pattern: DAffine3,
+    /// Warps after `to_pattern`, in order (POV-Ray's `warp { }` blocks and
+    /// the transforms between them).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub warps: Vec<PatternWarp>,
+    /// The pattern's own turbulence, applied last: it moves the point,
+    /// except for marble and wood, which read it (and agate its octaves).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub turbulence: Option<TurbulenceWarp>,
+    /// The noise generator of noise patterns.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub generator: Generator,
+    /// Repeats per unit of the value (0 leaves it as it is).
+    pub frequency: f64,
+    /// Offset of the value, in repeats.
+    pub phase: f64,
+    /// The wave.
+    pub wave: Wave,
+}
+
+/// POV-Ray clamps warped points to ±10¹⁷.
+const COORDINATE_LIMIT: f64 = 1e17;
+
+impl Placed {
+    /// `pattern` at the origin, unwarped, frequency 1, its default wave.
+    pub fn new(pattern: Pattern) -> Placed {
+        Placed {
+            wave: pattern.default_wave(),
+            pattern,
+            to_pattern: DAffine3::IDENTITY,
+            warps: Vec::new(),
+            turbulence: None,
+            generator: Generator::default(),
+            frequency: 1.0,
+            phase: 0.0,
+        }
+    }
+
+    /// World point `p` in the pattern's space: after the transform, the
+    /// warps and the turbulence.
+    pub fn warp(&self, p: DVec3) -> DVec3 {
+        let mut q = self.to_pattern.transform_point3(p);
+        for w in &self.warps {
+            q = w.apply(q);
+        }
+        if let Some(t) = &self.turbulence {
+            if !self.pattern.reads_turbulence() {
+                q = t.apply(q);
+            }
+        }
+        q.clamp(
+            DVec3::splat(-COORDINATE_LIMIT),
+            DVec3::splat(COORDINATE_LIMIT),
+        )
+    }
+
+    /// The context the pattern reads.
+    pub(crate) fn context(&self) -> PatternContext<'_> {
+        PatternContext {
+            turbulence: self.turbulence.as_ref(),
+            generator: self.generator,
+            frequency: self.frequency,
+            phase: self.phase,
+        }
+    }
+
+    /// The value at pattern-space point `q` (already warped): after
+    /// frequency, phase and wave; a discrete pattern's index as it is.
+    pub fn value_in_pattern_space(&self, q: DVec3) -> f64 {
+        let v = self.pattern.value(q, &self.context());
+        if self.pattern.is_discrete() {
+            v
+        } else {
+            self.shape(v)
+        }
+    }
+
+    /// The value at world point `p`.
+    pub fn value_at(&self, p: DVec3) -> f64 {
+        self.value_in_pattern_space(self.warp(p))
+    }
+
+    /// The value after frequency, phase and wave, as POV-Ray shapes it.
+    fn shape(&self, v: f64) -> f64 {
+        let mut v = v;
+        if self.frequency != 0.0 {
+            v = (v * self.frequency + self.phase) % 1.00001;
+        }
+        if v < 0.0 {
+            v -= v.floor();
+        }
+        match self.wave {
+            Wave::Ramp => v,
+            Wave::Triangle => triangle(v),
+            Wave::Sine => (1.0 + cycloidal(v)) * 0.5,
+            Wave::Scallop => cycloidal(v * 0.5).abs(),
+            Wave::Cubic => v * v * (3.0 - 2.0 * v),
+            Wave::Poly(e) => v.powf(e),
+        }
+    }
+
+    /// The linear maps a normal goes through into the pattern's space:
+    /// the transform's and those of the transform warps (turbulence
+    /// leaves normals alone, as POV-Ray's does).
+    fn linear_maps(&self) -> impl Iterator<Item = glam::DMat3> + '_ {
+        std::iter::once(self.to_pattern.matrix3).chain(self.warps.iter().filter_map(|w| match w {
+            PatternWarp::Transform(m) => Some(m.matrix3),
+            PatternWarp::Turbulence(_) => None,
+        }))
+    }
+
+    /// A world normal in the pattern's space, unit length.
+    pub fn normal_to_pattern(&self, n: DVec3) -> DVec3 {
+        let mut n = n.normalize_or_zero();
+        for m in self.linear_maps() {
+            n = m.inverse().transpose() * n;
+        }
+        n.normalize_or_zero()
+    }
+
+    /// A pattern-space normal back in world space, unit length.
+    pub fn normal_to_world(&self, n: DVec3) -> DVec3 {
+        let maps: Vec<glam::DMat3> = self.linear_maps().collect();
+        let mut n = n;
+        for m in maps.iter().rev() {
+            n = m.transpose() * n;
+        }
+        n.normalize_or_zero()
+    }
+}
+
 /// POV-Ray's EPSILON.
 const EPSILON: f64 = 1e-10;
 
@@ -168,12 +327,12 @@ impl Pattern {
 
     /// POV-Ray's default wave for the pattern: triangle for wood, marble
     /// and the spirals, ramp for the rest.
-    pub fn default_wave(&self) -> crate::Wave {
+    pub fn default_wave(&self) -> Wave {
         match self {
             Pattern::Wood | Pattern::Marble | Pattern::Spiral1 { .. } | Pattern::Spiral2 { .. } => {
                 crate::Wave::Triangle
             }
-            _ => crate::Wave::Ramp,
+            _ => Wave::Ramp,
         }
     }
 
@@ -345,7 +504,7 @@ fn clip_density(v: f64) -> f64 {
 }
 
 /// A wave source's distance, 1 where it is 0 (as POV-Ray).
-fn nonzero(l: f64) -> f64 {
+pub(crate) fn nonzero(l: f64) -> f64 {
     if l == 0.0 {
         1.0
     } else {
@@ -354,7 +513,7 @@ fn nonzero(l: f64) -> f64 {
 }
 
 /// POV-Ray's floor for its patterns (its FLOOR macro).
-fn pov_floor(x: f64) -> f64 {
+pub(crate) fn pov_floor(x: f64) -> f64 {
     if x >= 0.0 {
         x.floor()
     } else {
@@ -398,19 +557,19 @@ pub(crate) fn cycloidal(v: f64) -> f64 {
 }
 
 /// The cubic of the quilted pattern.
-fn quilt_cubic(t: f64, p1: f64, p2: f64) -> f64 {
+pub(crate) fn quilt_cubic(t: f64, p1: f64, p2: f64) -> f64 {
     let it = 1.0 - t;
     (t * t * t + 3.0 * t * it * it * p1 + 3.0 * t * t * it * p2) * 1.154700538
 }
 
 /// POV-Ray's wave sources for ripples and waves: ten unit directions from
 /// DNoise at (i, 0, 0), and frequencies from its random generator.
-struct WaveSources {
-    sources: Vec<DVec3>,
-    frequencies: Vec<f64>,
+pub(crate) struct WaveSources {
+    pub(crate) sources: Vec<DVec3>,
+    pub(crate) frequencies: Vec<f64>,
 }
 
-fn waves() -> &'static WaveSources {
+pub(crate) fn waves() -> &'static WaveSources {
     static W: OnceLock<WaveSources> = OnceLock::new();
     W.get_or_init(|| {
         let mut next: i32 = -560851967;

@@ -2,137 +2,39 @@
 //! A pattern gives a value at a point (in the pigment's own space), a wave
 //! shapes it, and a colour map turns it into a colour.
 
-use crate::pattern::{cycloidal, triangle, Pattern, PatternContext, PatternWarp, TurbulenceWarp};
-use blobtree_field::noise::Generator;
-use glam::{DAffine3, DVec3};
-
-/// How a pattern's value in [0, 1) is shaped before the colour map.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum Wave {
-    /// The value as it is.
-    Ramp,
-    /// Up and back down.
-    Triangle,
-    /// `(1 + sin 2πv) / 2`.
-    Sine,
-    /// `|sin πv|`.
-    Scallop,
-    /// `3v² − 2v³`.
-    Cubic,
-    /// `v^e`.
-    Poly(f64),
-}
+use crate::pattern::{Pattern, Placed};
+use glam::DVec3;
 
 /// A pattern pigment.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Pigment {
-    /// The pattern.
-    pub pattern: Pattern,
+    /// The pattern and where it lies.
+    pub place: Placed,
     /// `(value, colour)` entries in increasing value; colours blend
     /// linearly between neighbours. A discrete pattern (checker, hexagon,
     /// brick) takes entry i for its value i.
     pub map: Vec<(f64, DVec3)>,
-    /// World space to the pattern's space.
-    pub to_pattern: DAffine3,
-    /// Warps after `to_pattern`, in order (POV-Ray's `warp { }` blocks and
-    /// the transforms between them).
-    #[cfg_attr(feature = "serde", serde(default))]
-    pub warps: Vec<PatternWarp>,
-    /// The pattern's own turbulence, applied last: it moves the point,
-    /// except for marble and wood, which read it (and agate its octaves).
-    #[cfg_attr(feature = "serde", serde(default))]
-    pub turbulence: Option<TurbulenceWarp>,
-    /// The noise generator of noise patterns.
-    #[cfg_attr(feature = "serde", serde(default))]
-    pub generator: Generator,
-    /// Repeats per unit of the value (0 leaves it as it is).
-    pub frequency: f64,
-    /// Offset of the value, in repeats.
-    pub phase: f64,
-    /// The wave.
-    pub wave: Wave,
 }
-
-/// POV-Ray clamps warped points to ±10¹⁷.
-const COORDINATE_LIMIT: f64 = 1e17;
 
 impl Pigment {
     /// A pigment of `pattern` and `map` with nothing else: no transform,
     /// warp or turbulence, frequency 1, the pattern's default wave.
     pub fn new(pattern: Pattern, map: Vec<(f64, DVec3)>) -> Pigment {
         Pigment {
-            wave: pattern.default_wave(),
-            pattern,
+            place: Placed::new(pattern),
             map,
-            to_pattern: DAffine3::IDENTITY,
-            warps: Vec::new(),
-            turbulence: None,
-            generator: Generator::default(),
-            frequency: 1.0,
-            phase: 0.0,
-        }
-    }
-
-    /// The pattern's value at world point `p`: after the transform, the
-    /// warps, the turbulence, frequency, phase and wave; a discrete
-    /// pattern's index as it is.
-    pub fn value_at(&self, p: DVec3) -> f64 {
-        let mut q = self.to_pattern.transform_point3(p);
-        for w in &self.warps {
-            q = w.apply(q);
-        }
-        if let Some(t) = &self.turbulence {
-            if !self.pattern.reads_turbulence() {
-                q = t.apply(q);
-            }
-        }
-        let q = q.clamp(
-            DVec3::splat(-COORDINATE_LIMIT),
-            DVec3::splat(COORDINATE_LIMIT),
-        );
-        let cx = PatternContext {
-            turbulence: self.turbulence.as_ref(),
-            generator: self.generator,
-            frequency: self.frequency,
-            phase: self.phase,
-        };
-        let v = self.pattern.value(q, &cx);
-        if self.pattern.is_discrete() {
-            v
-        } else {
-            self.shape(v)
         }
     }
 
     /// The colour at world point `p`.
     pub fn colour_at(&self, p: DVec3) -> DVec3 {
-        let v = self.value_at(p);
-        if self.pattern.is_discrete() {
+        let v = self.place.value_at(p);
+        if self.place.pattern.is_discrete() {
             return self.entry(v as usize);
         }
         self.lookup(v)
-    }
-
-    /// The value after frequency, phase and wave, as POV-Ray shapes it.
-    fn shape(&self, v: f64) -> f64 {
-        let mut v = v;
-        if self.frequency != 0.0 {
-            v = (v * self.frequency + self.phase) % 1.00001;
-        }
-        if v < 0.0 {
-            v -= v.floor();
-        }
-        match self.wave {
-            Wave::Ramp => v,
-            Wave::Triangle => triangle(v),
-            Wave::Sine => (1.0 + cycloidal(v)) * 0.5,
-            Wave::Scallop => cycloidal(v * 0.5).abs(),
-            Wave::Cubic => v * v * (3.0 - 2.0 * v),
-            Wave::Poly(e) => v.powf(e),
-        }
     }
 
     fn entry(&self, i: usize) -> DVec3 {
@@ -179,12 +81,13 @@ impl Pigment {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Wave;
+    use glam::DAffine3;
 
     fn pigment(pattern: Pattern, wave: Wave) -> Pigment {
-        Pigment {
-            wave,
-            ..Pigment::new(pattern, vec![(0.0, DVec3::ZERO), (1.0, DVec3::ONE)])
-        }
+        let mut p = Pigment::new(pattern, vec![(0.0, DVec3::ZERO), (1.0, DVec3::ONE)]);
+        p.place.wave = wave;
+        p
     }
 
     #[test]
@@ -237,7 +140,7 @@ mod tests {
     #[test]
     fn the_pattern_moves_with_its_transform() {
         let mut p = pigment(Pattern::Checker, Wave::Ramp);
-        p.to_pattern = DAffine3::from_translation(DVec3::new(1.0, 0.0, 0.0));
+        p.place.to_pattern = DAffine3::from_translation(DVec3::new(1.0, 0.0, 0.0));
         assert_eq!(p.colour_at(DVec3::new(0.5, 0.5, 0.5)), DVec3::ONE);
     }
 }

@@ -402,11 +402,16 @@ impl<'a> Shader<'a> {
             return (self.shading.background, None);
         };
         let p = ray.at(hit.t);
-        let mut n = hit.normal;
+        let m = self.material_at(p);
+        // Bumps tilt the outward normal, which then faces the eye (as
+        // POV-Ray orders them).
+        let mut n = match &m.normal {
+            Some(b) => b.perturb(p, hit.normal),
+            None => hit.normal,
+        };
         if n.dot(ray.dir) > 0.0 {
             n = -n;
         }
-        let m = self.material_at(p);
         let mut c = m.color * m.ambient;
         let start = p + n * self.eps;
         for light in &self.shading.lights {

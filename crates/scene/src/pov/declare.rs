@@ -21,8 +21,7 @@ const MAX_ARRAY: usize = 1 << 20;
 fn is_block_keyword(w: &str) -> bool {
     matches!(
         w,
-        "normal"
-            | "interior"
+        "interior"
             | "material"
             | "media"
             | "density"
@@ -65,6 +64,7 @@ impl Cursor {
             w.as_str(),
             "texture"
                 | "pigment"
+                | "normal"
                 | "finish"
                 | "transform"
                 | "function"
@@ -157,6 +157,7 @@ impl Cursor {
                 Declared::Texture(t, n.or(name.map(str::to_string)))
             }
             "pigment" => Declared::Pigment(pigment_body(self)?),
+            "normal" => Declared::Normal(super::normal::normal_body(self)?),
             "color_map" | "colour_map" => Declared::ColourMap(super::texture::colour_map(self)?),
             "finish" => Declared::Finish(finish_body(self)?),
             "transform" => Declared::Transform(transform_block(self)?),

@@ -59,12 +59,9 @@ impl Default for Mods {
 }
 
 /// Modifiers that change only how an object looks and are left out, with
-/// a warning: POV-Ray's `normal`, `interior`, `photons`, ...
+/// a warning: POV-Ray's `interior`, `photons`, ...
 fn is_look_block(w: &str) -> bool {
-    matches!(
-        w,
-        "normal" | "interior" | "photons" | "radiosity" | "interior_texture"
-    )
+    matches!(w, "interior" | "photons" | "radiosity" | "interior_texture")
 }
 
 /// Parses an object modifier if the next token starts one.
@@ -185,6 +182,11 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
             m.texture.finish.merge(&f);
             m.texture_name = None;
         }
+        Some("normal") => {
+            c.next();
+            m.texture.normal = super::normal::normal_body(c)?;
+            m.texture_name = None;
+        }
         Some("inverse") => {
             c.next();
             m.inverse = !m.inverse;
@@ -205,11 +207,11 @@ pub(crate) fn finish_object(c: &mut Cursor, mut node: Node, mods: Mods) -> Node 
     if !mods.texture.is_empty() {
         let mut tex = mods.texture.clone();
         let mut declared = mods.texture_name.as_deref();
-        if let Some(super::values::PigmentSpec::Pattern(p)) = &mut tex.pigment {
-            if mods.since_texture != DAffine3::IDENTITY {
-                p.to_pattern *= mods.since_texture.inverse();
-                declared = None;
-            }
+        let patterned = matches!(tex.pigment, Some(super::values::PigmentSpec::Pattern(_)))
+            || tex.normal.is_some();
+        if patterned && mods.since_texture != DAffine3::IDENTITY {
+            tex.move_patterns(&mods.since_texture.inverse());
+            declared = None;
         }
         let name = material_name(&mut c.s, &tex, declared);
         fill_material(&mut node, &name);
@@ -273,7 +275,11 @@ pub(crate) fn material_name(s: &mut State, t: &TexSpec, declared: Option<&str>) 
 /// node's space to its parent's): their leaves get materials whose
 /// pattern is placed so. Shared subtrees with patterns are copied.
 pub(crate) fn place_patterns(s: &mut State, node: &mut Node, t: &DAffine3) {
-    if !s.materials.iter().any(|(_, m)| m.pigment.is_some()) {
+    if !s
+        .materials
+        .iter()
+        .any(|(_, m)| m.pigment.is_some() || m.normal.is_some())
+    {
         return;
     }
     let inv = t.inverse();
@@ -282,11 +288,16 @@ pub(crate) fn place_patterns(s: &mut State, node: &mut Node, t: &DAffine3) {
         let Some((_, m)) = s.materials.iter().find(|(k, _)| k == n) else {
             return;
         };
-        let Some(p) = &m.pigment else { return };
+        if m.pigment.is_none() && m.normal.is_none() {
+            return;
+        }
         let mut moved = m.clone();
-        let mut q = p.clone();
-        q.to_pattern *= inv;
-        moved.pigment = Some(q);
+        if let Some(p) = &mut moved.pigment {
+            p.place.to_pattern *= inv;
+        }
+        if let Some(b) = &mut moved.normal {
+            b.place.to_pattern *= inv;
+        }
         let existing = s
             .materials
             .iter()

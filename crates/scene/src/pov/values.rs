@@ -59,6 +59,8 @@ pub(crate) enum Declared {
     Value(Val),
     Texture(TexSpec, Option<String>),
     Pigment(PigmentSpec),
+    /// A normal (`None`: its pattern is left out).
+    Normal(Option<Box<blobtree_trace::Normal>>),
     /// A `color_map`: `(value, colour)` entries.
     ColourMap(Vec<(f64, DVec3)>),
     Finish(FinishSpec),
@@ -82,6 +84,7 @@ impl Declared {
             Declared::Value(v) => v.kind(),
             Declared::Texture(..) => "texture",
             Declared::Pigment(_) => "pigment",
+            Declared::Normal(_) => "normal",
             Declared::ColourMap(_) => "colour map",
             Declared::Finish(_) => "finish",
             Declared::Object(_) => "object",
@@ -136,12 +139,24 @@ impl PigmentSpec {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct TexSpec {
     pub(crate) pigment: Option<PigmentSpec>,
+    pub(crate) normal: Option<Box<blobtree_trace::Normal>>,
     pub(crate) finish: FinishSpec,
 }
 
 impl TexSpec {
     pub(crate) fn is_empty(&self) -> bool {
         *self == TexSpec::default()
+    }
+
+    /// Moves the pigment's and the normal's patterns by `inv` (the
+    /// inverse of a transform applied after them).
+    pub(crate) fn move_patterns(&mut self, inv: &glam::DAffine3) {
+        if let Some(PigmentSpec::Pattern(p)) = &mut self.pigment {
+            p.place.to_pattern *= *inv;
+        }
+        if let Some(n) = &mut self.normal {
+            n.place.to_pattern *= *inv;
+        }
     }
 
     /// Our Blinn-Phong material for POV-Ray's finish: `specular` is a
@@ -164,6 +179,7 @@ impl TexSpec {
                 Some(PigmentSpec::Pattern(p)) => Some(p.clone()),
                 _ => None,
             },
+            normal: self.normal.clone().or_else(|| default.normal.clone()),
             ambient: f.ambient.unwrap_or(0.1),
             diffuse: f.diffuse.unwrap_or(0.6),
             specular,
