@@ -209,6 +209,15 @@ fn pov_normals_match_povray() {
     check_pov("normals");
 }
 
+/// POV-Ray's finishes: Phong highlights of three sizes, a specular one,
+/// brilliance, metallic highlights, reflection added (with and without
+/// conserve_energy) on a reflecting checkered floor: POV-Ray 3.7's picture
+/// at 640x480.
+#[test]
+fn pov_finishes_match_povray() {
+    check_pov("finishes");
+}
+
 /// Julia fractals of the three kinds POV-Ray draws the same way
 /// (quaternion q² + c off the k = 0 slice, quaternion q³ + c, hypercomplex
 /// q² + c), traced through their interval bounds: POV-Ray 3.7's picture at

@@ -24,7 +24,7 @@ impl Scene {
         progress: &(dyn Fn(usize, usize) + Sync),
     ) -> Result<(Mesh, Option<SimplifyReport>), MeshError> {
         let tree = self.blob_tree();
-        let shading = self.shading();
+        let shading = self.linear_shading();
         // One material for every primitive: a constant colour, no blending.
         let mut names = std::collections::BTreeSet::new();
         tree.for_each_material("tree", &mut |_, m| {

@@ -36,6 +36,18 @@ pub struct Scene {
     /// How the scene moves; `None` for a still scene.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub animation: Option<crate::Animation>,
+    /// The gamma colours are shaded in (POV-Ray's `assumed_gamma`; see
+    /// [`blobtree_trace::Shading::working_gamma`]); 1: linear.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub working_gamma: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn is_one(g: &f64) -> bool {
+    *g == 1.0
 }
 
 fn default_background() -> DVec3 {
@@ -67,6 +79,31 @@ impl Scene {
             materials: self.materials.clone(),
             default_material: self.material(None),
             background: self.background,
+            working_gamma: self.working_gamma,
         }
+    }
+
+    /// [`Scene::shading`] with linear colours: those shaded in a working
+    /// gamma decoded (for meshes' colours, which are linear).
+    pub fn linear_shading(&self) -> blobtree_trace::Shading {
+        let mut s = self.shading();
+        let g = s.working_gamma;
+        if g == 1.0 {
+            return s;
+        }
+        let dec = |c: DVec3| c.max(DVec3::ZERO).powf(g);
+        for m in s
+            .materials
+            .values_mut()
+            .chain(std::iter::once(&mut s.default_material))
+        {
+            m.color = dec(m.color);
+            if let Some(p) = &mut m.pigment {
+                p.map.iter_mut().for_each(|e| e.1 = dec(e.1));
+            }
+        }
+        s.background = dec(s.background);
+        s.working_gamma = 1.0;
+        s
     }
 }

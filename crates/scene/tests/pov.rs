@@ -140,8 +140,8 @@ fn declared_objects_are_shared_and_textures_named() {
     );
     assert_eq!(l.material.as_deref(), Some("T"));
     let m = &s.materials["T"];
-    assert_eq!((m.ambient, m.diffuse, m.specular), (0.2, 0.7, 0.5));
-    assert_eq!(m.shininess, 160.0);
+    assert_eq!((m.ambient, m.diffuse, m.phong), (0.2, 0.7, 0.5));
+    assert_eq!((m.specular, m.phong_size), (0.0, 40.0));
 }
 
 #[test]

@@ -670,20 +670,29 @@ fn warnings_of_declarations_come_with_their_use() {
     );
 }
 
-/// `assumed_gamma 2.2`: colours, light colours, the background and ambient
-/// are decoded with the gamma, as POV-Ray 3.7 shades them (its picture of
-/// `rgb 0.5` on that setting is 55/255 = 0.5^2.2 in linear output).
+/// `assumed_gamma 2.2`: POV-Ray shades in that gamma, with the colours as
+/// written, and a pixel's value v is the linear v^2.2. Its picture of a
+/// ball `rgb 0.5` with `diffuse 0.5` lit head-on is 12/255 at the centre,
+/// (0.5 · 0.5)^2.2 (decoding the colour alone would give 28/255).
 #[test]
-fn assumed_gamma_decodes_colours() {
-    let s = ok("global_settings { assumed_gamma 2.2 }\nbackground { rgb 0.5 }\nlight_source { <0, 0, -10> rgb 0.5 }\nsphere { 0, 1 pigment { rgb <0.5, 0.25, 1> } finish { ambient 0.4 } }");
-    let g = |v: f64| v.powf(2.2);
-    assert!((s.background.x - g(0.5)).abs() < 1e-12);
-    let blobtree_trace::Light::Point { color, .. } = &s.lights[0] else {
-        panic!()
+fn assumed_gamma_is_the_working_gamma() {
+    let s = ok("global_settings { assumed_gamma 2.2 }\nlight_source { <0, 0, -100> rgb 1 }\nsphere { 0, 1 pigment { rgb 0.5 } finish { ambient 0 diffuse 0.5 } }");
+    assert_eq!(s.working_gamma, 2.2);
+    let m = s.materials.values().find(|m| m.diffuse == 0.5).unwrap();
+    assert_eq!(m.color, glam::DVec3::splat(0.5));
+    let tracer = blobtree_trace::Tracer::new(&s.blob_tree()).unwrap();
+    let settings = blobtree_trace::RenderSettings {
+        width: 9,
+        height: 9,
+        ..Default::default()
     };
-    assert!((color.x - g(0.5)).abs() < 1e-12);
-    let m = s.materials.values().find(|m| m.color.z == 1.0).unwrap();
-    assert!((m.color.y - g(0.25)).abs() < 1e-12 && (m.ambient - g(0.4)).abs() < 1e-12);
+    let img = blobtree_trace::render(&tracer, &s.shading(), &settings).unwrap();
+    let px = img.rgb8(blobtree_trace::Encoding::Linear);
+    assert_eq!(px[(4 * 9 + 4) * 3], 12);
+    // Meshes' colours are linear: the colour decoded.
+    let lin = s.linear_shading();
+    let m = lin.materials.values().find(|m| m.diffuse == 0.5).unwrap();
+    assert!((m.color.x - 0.5f64.powf(2.2)).abs() < 1e-12);
     let e = err("global_settings { assumed_gamma -1 }\nsphere { 0, 1 }");
     assert!(
         e.contains("expected an assumed_gamma in (0, 10], got -1"),

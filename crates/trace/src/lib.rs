@@ -30,7 +30,7 @@ mod shapes;
 mod tracer;
 
 pub use camera::{Camera, CameraBasis};
-pub use material::{Light, Material};
+pub use material::{Light, Material, ReflectionRule};
 pub use normal::{BumpRule, Normal};
 pub use pattern::{Pattern, PatternContext, PatternWarp, Placed, TurbulenceWarp, Wave};
 pub use pigment::Pigment;

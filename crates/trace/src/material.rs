@@ -84,7 +84,8 @@ impl Light {
     }
 }
 
-/// Blinn-Phong surface properties.
+/// Surface properties: Blinn-Phong, and POV-Ray's finish (its Phong
+/// highlight, brilliance, metallic highlights and added reflection).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
@@ -108,6 +109,31 @@ pub struct Material {
     /// A pattern that tilts the shading normal (POV-Ray's `normal { }`).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub normal: Option<Box<crate::Normal>>,
+    /// POV-Ray's Phong highlight: `phong · cos^phong_size` of the angle
+    /// between the light and the view direction mirrored about the normal.
+    pub phong: f64,
+    /// The Phong highlight's exponent (POV-Ray's default 40).
+    pub phong_size: f64,
+    /// The diffuse term's exponent on the cosine (1: Lambert).
+    pub brilliance: f64,
+    /// How much highlights take the surface's colour (0: the light's).
+    pub metallic: f64,
+    /// How the reflected colour joins the rest.
+    pub reflection_rule: ReflectionRule,
+}
+
+/// How a surface's reflection joins its own colour.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum ReflectionRule {
+    /// A blend: `(1 − r) · colour + r · reflected`, a mirror's share taken
+    /// from the rest.
+    #[default]
+    Blend,
+    /// Added: `colour + r · reflected`, as POV-Ray adds it (its
+    /// `conserve_energy` changes only what a transparent surface lets
+    /// through).
+    Add,
 }
 
 impl Default for Material {
@@ -121,21 +147,43 @@ impl Default for Material {
             reflection: 0.0,
             pigment: None,
             normal: None,
+            phong: 0.0,
+            phong_size: 40.0,
+            brilliance: 1.0,
+            metallic: 0.0,
+            reflection_rule: ReflectionRule::Blend,
         }
     }
 }
 
 impl Material {
+    /// The colour of a highlight for a light of colour `light`: the
+    /// light's, tinted towards the surface's colour by `metallic` (POV-Ray's
+    /// empirical Fresnel falloff in the angle between normal and light,
+    /// whose cosine is `cos`).
+    pub fn highlight(&self, light: DVec3, cos: f64) -> DVec3 {
+        if self.metallic <= 0.0 {
+            return light;
+        }
+        let x = cos.clamp(-1.0, 1.0).acos().abs() / std::f64::consts::FRAC_PI_2;
+        let f = (0.014567225 / ((x - 1.12) * (x - 1.12)) - 0.011612903).clamp(0.0, 1.0);
+        light * (DVec3::ONE + self.metallic * (1.0 - f) * (self.color - DVec3::ONE))
+    }
+
     /// glTF's metallic and roughness for this finish: the mirror
     /// reflectance stands for metalness, and the Phong exponent maps to
     /// roughness by the usual Blinn-Phong to GGX match (α² = 2/(n + 2),
     /// roughness = √α); no specular at all is fully rough.
     pub fn metallic_roughness(&self) -> (f32, f32) {
-        let roughness = if self.specular <= 0.0 {
-            1.0
+        // A Phong lobe of exponent n is about a Blinn one of 4n.
+        let exponent = if self.specular > 0.0 {
+            Some(self.shininess)
+        } else if self.phong > 0.0 {
+            Some(4.0 * self.phong_size)
         } else {
-            (2.0 / (self.shininess + 2.0)).sqrt().sqrt()
+            None
         };
+        let roughness = exponent.map_or(1.0, |n| (2.0 / (n + 2.0)).sqrt().sqrt());
         (
             self.reflection.clamp(0.0, 1.0) as f32,
             roughness.clamp(0.0, 1.0) as f32,
@@ -154,6 +202,11 @@ impl Material {
             shininess: self.shininess,
             reflection: self.reflection,
             pigment: None,
+            phong: self.phong,
+            phong_size: self.phong_size,
+            brilliance: self.brilliance,
+            metallic: self.metallic,
+            reflection_rule: self.reflection_rule,
         }
     }
 
@@ -174,6 +227,7 @@ impl Material {
         if total <= 0.0 {
             return parts.first().map(|p| p.1.clone()).unwrap_or_default();
         }
+        let heaviest = parts.iter().max_by(|a, b| a.0.total_cmp(&b.0)).map(|p| p.1);
         let mut m = Material {
             color: DVec3::ZERO,
             ambient: 0.0,
@@ -182,10 +236,12 @@ impl Material {
             shininess: 0.0,
             reflection: 0.0,
             pigment: None,
-            normal: parts
-                .iter()
-                .max_by(|a, b| a.0.total_cmp(&b.0))
-                .and_then(|(_, m)| m.normal.clone()),
+            normal: heaviest.and_then(|m| m.normal.clone()),
+            phong: 0.0,
+            phong_size: 0.0,
+            brilliance: 0.0,
+            metallic: 0.0,
+            reflection_rule: heaviest.map_or(ReflectionRule::Blend, |m| m.reflection_rule),
         };
         for (w, p) in parts {
             let w = w / total;
@@ -195,6 +251,10 @@ impl Material {
             m.specular += p.specular * w;
             m.shininess += p.shininess * w;
             m.reflection += p.reflection * w;
+            m.phong += p.phong * w;
+            m.phong_size += p.phong_size * w;
+            m.brilliance += p.brilliance * w;
+            m.metallic += p.metallic * w;
         }
         m
     }

@@ -4,7 +4,7 @@
 //! on its own rays, so the image is the same for any thread count.
 
 use crate::camera::Camera;
-use crate::material::{Light, Material};
+use crate::material::{Light, Material, ReflectionRule};
 use crate::tracer::Tracer;
 use blobtree_field::{Hit, Ray};
 use glam::DVec3;
@@ -109,6 +109,10 @@ pub struct Shading {
     pub default_material: Material,
     /// Colour of rays that miss.
     pub background: DVec3,
+    /// The gamma the colours are shaded in (POV-Ray's `assumed_gamma`):
+    /// a pixel's shaded value v, clamped to [0, 1], is the linear v^γ.
+    /// 1: the colours are linear.
+    pub working_gamma: f64,
 }
 
 /// How 8-bit colour values encode the linear ones.
@@ -134,6 +138,7 @@ impl Default for Shading {
             materials: BTreeMap::new(),
             default_material: Material::default(),
             background: DVec3::new(0.1, 0.12, 0.18),
+            working_gamma: 1.0,
         }
     }
 }
@@ -382,6 +387,10 @@ impl<'a> Shader<'a> {
             color += self.trace(&r, 0).0;
         }
         color /= f64::from(samples);
+        let g = self.shading.working_gamma;
+        if g != 1.0 {
+            color = color.clamp(DVec3::ZERO, DVec3::ONE).powf(g);
+        }
         let (depth, normal) = hit.map_or((f64::INFINITY, DVec3::ZERO), |h| (h.t, h.normal));
         Pixel {
             color,
@@ -445,12 +454,32 @@ impl<'a> Shader<'a> {
             if self.tracer.blocked(&shadow, 0.0, dist) {
                 continue;
             }
-            let mut add = m.color * (m.diffuse * ndl);
+            let lambert = if m.brilliance == 1.0 {
+                ndl
+            } else {
+                ndl.powf(m.brilliance)
+            };
+            let mut add = m.color * (m.diffuse * lambert);
+            // The highlights' strength: Blinn's specular, POV-Ray's Phong.
+            let mut shine = 0.0;
             if m.specular > 0.0 {
                 let hv = (l - ray.dir.normalize()).normalize();
-                add += DVec3::splat(m.specular * n.dot(hv).max(0.0).powf(m.shininess));
+                shine += m.specular * n.dot(hv).max(0.0).powf(m.shininess);
             }
-            c += add * lc;
+            if m.phong > 0.0 {
+                // The view direction mirrored about the normal.
+                let d = ray.dir.normalize();
+                let cos = (d - 2.0 * d.dot(n) * n).dot(l);
+                if cos > 0.0 {
+                    shine += m.phong * cos.powf(m.phong_size);
+                }
+            }
+            if m.metallic > 0.0 {
+                c += add * lc + m.highlight(lc, ndl) * shine;
+            } else {
+                add += DVec3::splat(shine);
+                c += add * lc;
+            }
         }
         if m.reflection > 0.0 && depth < self.max_depth {
             let d = ray.dir.normalize();
@@ -459,7 +488,10 @@ impl<'a> Shader<'a> {
                 dir: d - 2.0 * d.dot(n) * n,
             };
             let (rc, _) = self.trace(&r, depth + 1);
-            c = c * (1.0 - m.reflection) + rc * m.reflection;
+            c = match m.reflection_rule {
+                ReflectionRule::Blend => c * (1.0 - m.reflection) + rc * m.reflection,
+                ReflectionRule::Add => c + rc * m.reflection,
+            };
         }
         (c, Some(hit))
     }

@@ -202,5 +202,6 @@ pub fn forest(count: usize, flat: bool) -> Scene {
             simplify: None,
         },
         animation: None,
+        working_gamma: 1.0,
     }
 }

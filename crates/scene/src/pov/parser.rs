@@ -105,34 +105,10 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
         DEFAULT_MATERIAL.into(),
         TexSpec::default().material(&s.default),
     );
-    // `assumed_gamma G`: the scene's colours (and ambient, a colour in
-    // POV-Ray) are encoded with gamma G; we shade in linear light.
-    let (mut lights, mut background) = (lights, s.background);
-    if s.gamma > 0.0 && s.gamma != 1.0 {
-        let g = s.gamma;
-        let dec = |c: DVec3| {
-            DVec3::new(
-                c.x.max(0.0).powf(g),
-                c.y.max(0.0).powf(g),
-                c.z.max(0.0).powf(g),
-            )
-        };
-        for m in materials.values_mut() {
-            m.color = dec(m.color);
-            m.ambient = m.ambient.max(0.0).powf(g);
-            if let Some(p) = &mut m.pigment {
-                p.map.iter_mut().for_each(|e| e.1 = dec(e.1));
-            }
-        }
-        for l in &mut lights {
-            match l {
-                Light::Point { color, .. }
-                | Light::Spot { color, .. }
-                | Light::Directional { color, .. } => *color = dec(*color),
-            }
-        }
-        background = dec(background);
-    }
+    // `assumed_gamma G`: POV-Ray shades in gamma G (the colours as
+    // written) and a pixel's value v is the linear v^G.
+    let (lights, background) = (lights, s.background);
+    let working_gamma = if s.gamma > 0.0 { s.gamma } else { 1.0 };
     let scene = Scene {
         camera,
         lights,
@@ -142,6 +118,7 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
         tree: root,
         mesh: Default::default(),
         animation: None,
+        working_gamma,
     };
     Ok((scene, cam_pos))
 }

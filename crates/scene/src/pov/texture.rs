@@ -240,10 +240,19 @@ pub(crate) fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {
             "ambient" | "emission" | "reflection" if !c.is_punct('{') => mean_of(c)?,
             "reflection" if c.is_punct('{') => reflection_block(c)?,
             "metallic" => {
-                c.optional_float()?;
+                // `metallic` alone is metallic 1.
+                let v = c.optional_float()?.unwrap_or(1.0);
+                if v < 0.0 {
+                    return c.err(pos, format!("`metallic` must be >= 0, got {v}"));
+                }
+                f.metallic = Some(v);
                 continue;
             }
-            "conserve_energy" => continue,
+            "conserve_energy" => {
+                // It changes only what a transparent surface lets through.
+                c.optional_bool()?;
+                continue;
+            }
             "irid" | "subsurface" => {
                 c.warn(pos, format!("the finish item `{w}` is left out"));
                 c.skip_block()?;
@@ -269,7 +278,8 @@ pub(crate) fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {
             "phong" => f.phong = Some(v),
             "phong_size" if v > 0.0 => f.phong_size = Some(v),
             "reflection" => f.reflection = Some(v.min(1.0)),
-            "brilliance" | "crand" | "metallic" | "fresnel" => {
+            "brilliance" => f.brilliance = Some(v),
+            "crand" | "fresnel" => {
                 if w == "crand" && v > 0.0 {
                     c.warn(pos, "`crand` is left out");
                 }

@@ -107,6 +107,8 @@ pub(crate) struct FinishSpec {
     pub(crate) phong: Option<f64>,
     pub(crate) phong_size: Option<f64>,
     pub(crate) reflection: Option<f64>,
+    pub(crate) brilliance: Option<f64>,
+    pub(crate) metallic: Option<f64>,
 }
 
 impl FinishSpec {
@@ -114,7 +116,10 @@ impl FinishSpec {
         macro_rules! take {
             ($($f:ident),*) => { $( if o.$f.is_some() { self.$f = o.$f; } )* };
         }
-        take!(ambient, diffuse, specular, roughness, phong, phong_size, reflection);
+        take!(
+            ambient, diffuse, specular, roughness, phong, phong_size, reflection, brilliance,
+            metallic
+        );
     }
 }
 
@@ -159,20 +164,17 @@ impl TexSpec {
         }
     }
 
-    /// Our Blinn-Phong material for POV-Ray's finish: `specular` is a
-    /// Blinn highlight of exponent 1/roughness (default 0.05), `phong` a
-    /// Phong one of `phong_size` (default 40), about a Blinn exponent 4×
-    /// as large. POV-Ray's defaults: black pigment, ambient 0.1, diffuse 0.6.
+    /// Our material for POV-Ray's finish: `specular` is a Blinn highlight
+    /// of exponent 1/roughness (default 0.05) as POV-Ray's, `phong` its
+    /// Phong highlight of `phong_size` (default 40), reflection adds
+    /// (`conserve_energy` matters only to transparency, which is left
+    /// out). POV-Ray's defaults: black pigment,
+    /// ambient 0.1, diffuse 0.6.
     pub(crate) fn material(&self, default: &TexSpec) -> blobtree_trace::Material {
         let mut f = default.finish.clone();
         f.merge(&self.finish);
         let f = &f;
         let pigment = self.pigment.as_ref().or(default.pigment.as_ref());
-        let (specular, shininess) = match (f.specular, f.phong) {
-            (Some(s), _) if s > 0.0 => (s, 1.0 / f.roughness.unwrap_or(0.05)),
-            (_, Some(p)) if p > 0.0 => (p, 4.0 * f.phong_size.unwrap_or(40.0)),
-            _ => (0.0, 20.0),
-        };
         blobtree_trace::Material {
             color: pigment.map_or(DVec3::ZERO, PigmentSpec::colour),
             pigment: match pigment {
@@ -180,10 +182,15 @@ impl TexSpec {
                 _ => None,
             },
             normal: self.normal.clone().or_else(|| default.normal.clone()),
+            specular: f.specular.unwrap_or(0.0),
+            shininess: 1.0 / f.roughness.unwrap_or(0.05),
+            phong: f.phong.unwrap_or(0.0),
+            phong_size: f.phong_size.unwrap_or(40.0),
+            brilliance: f.brilliance.unwrap_or(1.0),
+            metallic: f.metallic.unwrap_or(0.0),
+            reflection_rule: blobtree_trace::ReflectionRule::Add,
             ambient: f.ambient.unwrap_or(0.1),
             diffuse: f.diffuse.unwrap_or(0.6),
-            specular,
-            shininess,
             reflection: f.reflection.unwrap_or(0.0),
         }
     }
