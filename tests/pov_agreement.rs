@@ -40,9 +40,17 @@ fn compare_scene(scene: &blobtree::Scene, name: &str) -> (f64, f64, f64) {
     let mut hitmiss = 0usize;
     let mut abs = 0u64;
     let mut off = 0usize;
+    // With a sky sphere a miss is no one colour: the reference misses where
+    // it shows our sky (within 2/255), which counts only the misses of ours
+    // POV-Ray hits; the mean difference counts the rest.
+    let sky = !scene.sky.is_empty();
     for (i, px) in reference.pixels().enumerate() {
-        let ref_hit = px.0[..] != bg[..];
         let our_hit = img.depth[i].is_finite();
+        let ref_hit = if sky {
+            our_hit || (0..3).any(|c| px.0[c].abs_diff(ours[3 * i + c]) > 2)
+        } else {
+            px.0[..] != bg[..]
+        };
         hitmiss += usize::from(ref_hit != our_hit);
         let mut worst = 0;
         for c in 0..3 {
@@ -216,6 +224,14 @@ fn pov_normals_match_povray() {
 #[test]
 fn pov_finishes_match_povray() {
     check_pov("finishes");
+}
+
+/// POV-Ray's sky_sphere: a gradient's pigment map of turbulent clouds
+/// under a haze whose colour map filters and transmits, reflected in a
+/// ball, by a left-handed camera: POV-Ray 3.7's picture at 640x480.
+#[test]
+fn pov_sky_matches_povray() {
+    check_pov("sky");
 }
 
 /// Julia fractals of the three kinds POV-Ray draws the same way

@@ -36,6 +36,9 @@ pub struct Scene {
     /// How the scene moves; `None` for a still scene.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub animation: Option<crate::Animation>,
+    /// POV-Ray's `sky_sphere` (see [`blobtree_trace::Shading::sky`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sky: Vec<blobtree_trace::Pigment>,
     /// The gamma colours are shaded in (POV-Ray's `assumed_gamma`; see
     /// [`blobtree_trace::Shading::working_gamma`]); 1: linear.
     #[serde(default = "one", skip_serializing_if = "is_one")]
@@ -79,6 +82,7 @@ impl Scene {
             materials: self.materials.clone(),
             default_material: self.material(None),
             background: self.background,
+            sky: self.sky.clone(),
             working_gamma: self.working_gamma,
         }
     }
@@ -99,10 +103,11 @@ impl Scene {
         {
             m.color = dec(m.color);
             if let Some(p) = &mut m.pigment {
-                p.map.iter_mut().for_each(|e| e.1 = dec(e.1));
+                p.map_colours(&dec);
             }
         }
         s.background = dec(s.background);
+        s.sky.iter_mut().for_each(|p| p.map_colours(&dec));
         s.working_gamma = 1.0;
         s
     }

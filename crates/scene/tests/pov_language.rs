@@ -356,7 +356,7 @@ fn unsupported_declarations_fail_only_when_used() {
 #[test]
 fn modifiers_that_only_change_looks_warn() {
     let got = import(
-        "sphere { 0, 1 no_shadow interior { ior 1.5 } }\nsky_sphere { pigment { rgb 1 } }",
+        "sphere { 0, 1 no_shadow interior { ior 1.5 } }\nfog { distance 10 rgb 1 }",
         &PovOptions::default(),
     )
     .unwrap();
@@ -859,6 +859,41 @@ fn patterns_are_povrays() {
         failures.len(),
         failures.join("\n")
     );
+}
+
+/// `sky_sphere`: its pigments in order (declared ones too), plain colours
+/// as constant pigments, pigment maps, transforms moving every layer, and
+/// colour maps' filter and transmit kept (a surface's warn instead).
+#[test]
+fn sky_spheres_are_read_in_layers() {
+    let s = ok("#declare S = sky_sphere { pigment { rgb <0.2, 0.3, 0.9> } }\nsky_sphere { S pigment { gradient y pigment_map { [0 rgb 1] [1 bozo color_map { [0 rgbt 1] [1 rgbf <1, 0, 0, 0.5>] }] } } translate y }\nsphere { 0, 1 }");
+    assert_eq!(s.sky.len(), 2);
+    assert_eq!(
+        s.sky[0].colour_at(glam::DVec3::Y),
+        glam::DVec3::new(0.2, 0.3, 0.9)
+    );
+    let top = &s.sky[1];
+    assert_eq!(top.pigment_map.len(), 2);
+    assert_eq!(
+        top.pigment_map[1].1.transparency,
+        vec![[0.0, 1.0], [0.5, 0.0]]
+    );
+    // The translate moved both layers: y = 1 is the gradient's 0.
+    let p = top.place.to_pattern.transform_point3(glam::DVec3::Y);
+    assert!(p.length() < 1e-12, "{p}");
+    let got = import(
+        "sky_sphere { pigment { bozo color_map { [0 rgbt 1] [1 rgb 0] } } }\nsphere { 0, 1 pigment { bozo color_map { [0 rgbt 1] [1 rgb 0] } } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    let w: Vec<usize> = got
+        .messages
+        .iter()
+        .filter(|m| m.warning)
+        .map(|m| m.line)
+        .collect();
+    assert_eq!(w, vec![4], "only the surface's pigment warns");
+    assert!(err("sky_sphere { finish { ambient 1 } }\nsphere { 0, 1 }").contains("in a sky sphere"));
 }
 
 /// `normal { }` blocks: the pattern and its amount, POV-Ray's own rules

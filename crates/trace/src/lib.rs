@@ -33,7 +33,7 @@ pub use camera::{Camera, CameraBasis};
 pub use material::{Light, Material, ReflectionRule};
 pub use normal::{BumpRule, Normal};
 pub use pattern::{Pattern, PatternContext, PatternWarp, Placed, TurbulenceWarp, Wave};
-pub use pigment::Pigment;
+pub use pigment::{Pigment, Rgbft};
 pub use png::{encode_rgb8, stitch, write_apng, PART_KEY};
 pub use render::{
     render, render_cancellable, render_with_progress, Encoding, Image, Part, Region, RenderError,

@@ -5,6 +5,42 @@
 use crate::pattern::{Pattern, Placed};
 use glam::DVec3;
 
+/// A colour with POV-Ray's filter and transmit: what a layer lets
+/// through, tinted by the colour (filter) or not (transmit).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rgbft {
+    /// The colour.
+    pub colour: DVec3,
+    /// The share let through tinted by the colour.
+    pub filter: f64,
+    /// The share let through as it is.
+    pub transmit: f64,
+}
+
+impl Rgbft {
+    fn opaque(colour: DVec3) -> Rgbft {
+        Rgbft {
+            colour,
+            ..Rgbft::default()
+        }
+    }
+
+    fn lerp(self, o: Rgbft, t: f64) -> Rgbft {
+        Rgbft {
+            colour: self.colour.lerp(o.colour, t),
+            filter: self.filter + (o.filter - self.filter) * t,
+            transmit: self.transmit + (o.transmit - self.transmit) * t,
+        }
+    }
+
+    /// What shows through this layer of light `under`: its opaque part's
+    /// colour, the filtered and the transmitted light (POV-Ray's rule).
+    pub fn over(self, under: DVec3) -> DVec3 {
+        let opaque = (1.0 - self.filter - self.transmit).max(0.0);
+        self.colour * opaque + under * (self.colour * self.filter + DVec3::splat(self.transmit))
+    }
+}
+
 /// A pattern pigment.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -16,6 +52,20 @@ pub struct Pigment {
     /// linearly between neighbours. A discrete pattern (checker, hexagon,
     /// brick) takes entry i for its value i.
     pub map: Vec<(f64, DVec3)>,
+    /// Filter and transmit of each map entry, when some entry lets light
+    /// through (empty: all opaque).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    pub transparency: Vec<[f64; 2]>,
+    /// `(value, pigment)` entries (POV-Ray's `pigment_map`): when given,
+    /// the pigments' colours at the point blend as a colour map's do.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    pub pigment_map: Vec<(f64, Pigment)>,
 }
 
 impl Pigment {
@@ -25,57 +75,118 @@ impl Pigment {
         Pigment {
             place: Placed::new(pattern),
             map,
+            transparency: Vec::new(),
+            pigment_map: Vec::new(),
         }
     }
 
     /// The colour at world point `p`.
     pub fn colour_at(&self, p: DVec3) -> DVec3 {
+        self.rgbft_at(p).colour
+    }
+
+    /// The colour, filter and transmit at world point `p`.
+    pub fn rgbft_at(&self, p: DVec3) -> Rgbft {
         let v = self.place.value_at(p);
-        if self.place.pattern.is_discrete() {
-            return self.entry(v as usize);
-        }
-        self.lookup(v)
-    }
-
-    fn entry(&self, i: usize) -> DVec3 {
-        self.map
-            .get(i)
-            .or(self.map.last())
-            .map_or(DVec3::ZERO, |e| e.1)
-    }
-
-    /// The colour map at `v`: the end colours outside it, linear between
-    /// entries inside.
-    fn lookup(&self, v: f64) -> DVec3 {
-        let m = &self.map;
-        let Some(first) = m.first() else {
-            return DVec3::splat(v);
-        };
-        if v <= first.0 {
-            return first.1;
-        }
-        for w in m.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            if v < b.0 {
-                let t = if b.0 > a.0 {
-                    (v - a.0) / (b.0 - a.0)
-                } else {
-                    1.0
-                };
-                return a.1.lerp(b.1, t);
+        let (i, j, t) = if self.place.pattern.is_discrete() {
+            let i = v as usize;
+            (i, i, 0.0)
+        } else {
+            match search(self.entries(), v, |k| self.key(k)) {
+                Some(f) => f,
+                None => return Rgbft::opaque(DVec3::splat(v)),
             }
+        };
+        let at = |k: usize| -> Rgbft {
+            let k = k.min(self.entries().saturating_sub(1));
+            if !self.pigment_map.is_empty() {
+                return self.pigment_map[k].1.rgbft_at(p);
+            }
+            let mut c = Rgbft::opaque(self.map.get(k).map_or(DVec3::ZERO, |e| e.1));
+            if let Some([f, tr]) = self.transparency.get(k) {
+                c.filter = *f;
+                c.transmit = *tr;
+            }
+            c
+        };
+        if i == j || t == 0.0 {
+            at(i)
+        } else {
+            at(i).lerp(at(j), t)
         }
-        m.last().expect("non-empty").1
+    }
+
+    fn entries(&self) -> usize {
+        if self.pigment_map.is_empty() {
+            self.map.len()
+        } else {
+            self.pigment_map.len()
+        }
+    }
+
+    fn key(&self, k: usize) -> f64 {
+        if self.pigment_map.is_empty() {
+            self.map[k].0
+        } else {
+            self.pigment_map[k].0
+        }
     }
 
     /// A representative colour (the map's mean), for consumers without
     /// positions (mesh colours).
     pub fn mean(&self) -> DVec3 {
+        if !self.pigment_map.is_empty() {
+            let n = self.pigment_map.len() as f64;
+            return self.pigment_map.iter().map(|e| e.1.mean()).sum::<DVec3>() / n;
+        }
         if self.map.is_empty() {
             return DVec3::splat(0.5);
         }
         self.map.iter().map(|e| e.1).sum::<DVec3>() / self.map.len() as f64
     }
+
+    /// A pigment of one colour (`rgbft`'s filter and transmit too).
+    pub fn constant(colour: DVec3, filter: f64, transmit: f64) -> Pigment {
+        let mut p = Pigment::new(Pattern::Planar, vec![(0.0, colour)]);
+        if filter != 0.0 || transmit != 0.0 {
+            p.transparency = vec![[filter, transmit]];
+        }
+        p
+    }
+
+    /// Moves the pigment, its pigment map's included: `inv` is the
+    /// inverse of the transform applied after it.
+    pub fn move_by(&mut self, inv: &glam::DAffine3) {
+        self.place.to_pattern *= *inv;
+        self.pigment_map.iter_mut().for_each(|e| e.1.move_by(inv));
+    }
+
+    /// Every colour of the pigment, its maps' included, changed by `f`
+    /// (a working gamma decoded, for one).
+    pub fn map_colours(&mut self, f: &impl Fn(DVec3) -> DVec3) {
+        self.map.iter_mut().for_each(|e| e.1 = f(e.1));
+        self.pigment_map.iter_mut().for_each(|e| e.1.map_colours(f));
+    }
+}
+
+/// Where `v` falls in a map of `n` entries with keys `key(k)` (in
+/// increasing order): the two entries to blend and the weight of the
+/// second; the end entries outside the map. `None` for an empty map.
+fn search(n: usize, v: f64, key: impl Fn(usize) -> f64) -> Option<(usize, usize, f64)> {
+    if n == 0 {
+        return None;
+    }
+    if v <= key(0) {
+        return Some((0, 0, 0.0));
+    }
+    for k in 0..n - 1 {
+        let (a, b) = (key(k), key(k + 1));
+        if v < b {
+            let t = if b > a { (v - a) / (b - a) } else { 1.0 };
+            return Some((k, k + 1, t));
+        }
+    }
+    Some((n - 1, n - 1, 0.0))
 }
 
 #[cfg(test)]
@@ -131,10 +242,29 @@ mod tests {
             (0.6, DVec3::Z),
             (0.8, DVec3::ONE),
         ];
-        assert_eq!(p.lookup(0.1), DVec3::X);
-        assert!((p.lookup(0.4) - DVec3::new(0.5, 0.5, 0.0)).length() < 1e-12);
-        assert!((p.lookup(0.7) - DVec3::new(0.5, 0.5, 1.0)).length() < 1e-12);
-        assert_eq!(p.lookup(0.9), DVec3::ONE);
+        let at = |v: f64| p.colour_at(DVec3::splat(v / 3f64.sqrt()));
+        assert_eq!(at(0.1), DVec3::X);
+        assert!((at(0.4) - DVec3::new(0.5, 0.5, 0.0)).length() < 1e-9);
+        assert!((at(0.7) - DVec3::new(0.5, 0.5, 1.0)).length() < 1e-9);
+        assert_eq!(at(0.9), DVec3::ONE);
+    }
+
+    /// A layer's opaque part shows its colour, its filter lets the light
+    /// below through tinted by it, its transmit untinted.
+    #[test]
+    fn layers_filter_and_transmit_what_is_below() {
+        let under = DVec3::new(0.2, 0.4, 0.8);
+        let c = |f, t| Rgbft {
+            colour: DVec3::new(1.0, 0.5, 0.0),
+            filter: f,
+            transmit: t,
+        };
+        assert_eq!(c(0.0, 0.0).over(under), DVec3::new(1.0, 0.5, 0.0));
+        assert_eq!(c(0.0, 1.0).over(under), under);
+        assert_eq!(c(1.0, 0.0).over(under), DVec3::new(0.2, 0.2, 0.0));
+        let half = c(0.25, 0.25).over(under);
+        let want = DVec3::new(0.5, 0.25, 0.0) + DVec3::new(0.05, 0.05, 0.0) + under * 0.25;
+        assert!((half - want).length() < 1e-12, "{half}");
     }
 
     #[test]

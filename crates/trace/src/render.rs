@@ -109,6 +109,10 @@ pub struct Shading {
     pub default_material: Material,
     /// Colour of rays that miss.
     pub background: DVec3,
+    /// POV-Ray's `sky_sphere`: pigments read at a missing ray's unit
+    /// direction, each over the ones before it and the first over the
+    /// background (empty: the background alone).
+    pub sky: Vec<crate::Pigment>,
     /// The gamma the colours are shaded in (POV-Ray's `assumed_gamma`):
     /// a pixel's shaded value v, clamped to [0, 1], is the linear v^γ.
     /// 1: the colours are linear.
@@ -138,6 +142,7 @@ impl Default for Shading {
             materials: BTreeMap::new(),
             default_material: Material::default(),
             background: DVec3::new(0.1, 0.12, 0.18),
+            sky: Vec::new(),
             working_gamma: 1.0,
         }
     }
@@ -408,7 +413,7 @@ impl<'a> Shader<'a> {
 
     fn trace(&self, ray: &Ray, depth: u32) -> (DVec3, Option<Hit>) {
         let Some(hit) = self.tracer.first_hit(ray, 0.0, f64::INFINITY) else {
-            return (self.shading.background, None);
+            return (self.shading.sky_colour(ray.dir), None);
         };
         let p = ray.at(hit.t);
         let m = self.material_at(p);
@@ -498,6 +503,15 @@ impl<'a> Shader<'a> {
 }
 
 impl Shading {
+    /// The colour a ray of direction `dir` sees when it misses: the sky
+    /// sphere's layers over the background.
+    pub fn sky_colour(&self, dir: DVec3) -> DVec3 {
+        let d = dir.normalize_or_zero();
+        self.sky
+            .iter()
+            .fold(self.background, |under, p| p.rgbft_at(d).over(under))
+    }
+
     /// The material at a surface point: the primitives' materials blended
     /// by their field contributions there, cubed, so that each primitive's
     /// colour holds on its own part of the surface and blends only where

@@ -202,6 +202,7 @@ pub fn forest(count: usize, flat: bool) -> Scene {
             simplify: None,
         },
         animation: None,
+        sky: Vec::new(),
         working_gamma: 1.0,
     }
 }

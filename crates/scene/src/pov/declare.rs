@@ -35,7 +35,6 @@ fn is_block_keyword(w: &str) -> bool {
             | "camera"
             | "fog"
             | "rainbow"
-            | "sky_sphere"
             | "photons"
             | "interior_texture"
             | "light_group"
@@ -65,6 +64,7 @@ impl Cursor {
             "texture"
                 | "pigment"
                 | "normal"
+                | "sky_sphere"
                 | "finish"
                 | "transform"
                 | "function"
@@ -158,6 +158,7 @@ impl Cursor {
             }
             "pigment" => Declared::Pigment(pigment_body(self)?),
             "normal" => Declared::Normal(super::normal::normal_body(self)?),
+            "sky_sphere" => Declared::Sky(super::texture::sky_sphere(self)?),
             "color_map" | "colour_map" => Declared::ColourMap(super::texture::colour_map(self)?),
             "finish" => Declared::Finish(finish_body(self)?),
             "transform" => Declared::Transform(transform_block(self)?),

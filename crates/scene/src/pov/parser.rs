@@ -69,6 +69,9 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
         let m = |p: DVec3| mirror.transform_point3(p);
         let mut root = root;
         super::state::place_patterns(&mut s, &mut root, &mirror);
+        // The sky is read at directions in POV-Ray's space.
+        let inv = mirror.inverse();
+        s.sky.iter_mut().for_each(|p| p.move_by(&inv));
         (
             transformed(root, &mirror),
             Camera {
@@ -118,6 +121,7 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
         tree: root,
         mesh: Default::default(),
         animation: None,
+        sky: s.sky,
         working_gamma,
     };
     Ok((scene, cam_pos))
@@ -152,8 +156,8 @@ fn statements(c: &mut Cursor) -> Result<()> {
                     "global_settings" => global_settings(c)?,
                     // POV-Ray 3.1's `default { ... }`, without the `#`.
                     "default" => super::texture::default_directive(c)?,
-                    "sky_sphere" | "fog" | "rainbow" | "media" | "atmosphere" | "photons"
-                    | "radiosity" => {
+                    "sky_sphere" => c.s.sky = super::texture::sky_sphere(c)?,
+                    "fog" | "rainbow" | "media" | "atmosphere" | "photons" | "radiosity" => {
                         c.warn(
                             pos,
                             format!("`{w}` is left out: it changes only how the scene looks"),

@@ -307,6 +307,14 @@ impl PatternMods {
         Ok(true)
     }
 
+    /// The transforms listed (forward, composed; warps left out).
+    pub(crate) fn placement(&self) -> DAffine3 {
+        self.warps
+            .iter()
+            .rev()
+            .fold(self.place.unwrap_or_default(), |m, (before, _)| m * *before)
+    }
+
     /// The modifiers applied to a pattern's place.
     pub(crate) fn apply(self, c: &Cursor, p: &mut Placed) {
         // POV-Ray applies its list last to first: the transforms after the

@@ -28,6 +28,8 @@ pub(crate) struct State {
     pub default: TexSpec,
     /// `assumed_gamma` (0 until given, which means 1).
     pub gamma: f64,
+    /// The `sky_sphere`'s pigments.
+    pub sky: Vec<blobtree_trace::Pigment>,
     /// `noise_generator` (POV-Ray's default 2): the noise of patterns
     /// that name none, read after it.
     pub noise_generator: blobtree_field::noise::Generator,
@@ -293,7 +295,7 @@ pub(crate) fn place_patterns(s: &mut State, node: &mut Node, t: &DAffine3) {
         }
         let mut moved = m.clone();
         if let Some(p) = &mut moved.pigment {
-            p.place.to_pattern *= inv;
+            p.move_by(&inv);
         }
         if let Some(b) = &mut moved.normal {
             b.place.to_pattern *= inv;

@@ -39,6 +39,12 @@ pub(crate) fn starts_colour(c: &mut Cursor) -> bool {
 
 pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
     c.punct('{')?;
+    pigment_items(c, '}', true)
+}
+
+/// A pigment's items up to `close` (`}`, or `]` in a pigment map); on a
+/// surface (`surface`) filter and transmit are left out with a warning.
+fn pigment_items(c: &mut Cursor, close: char, surface: bool) -> Result<PigmentSpec> {
     let pos = c.pos();
     let mut base: Option<PigmentSpec> = None;
     if let Some(w) = c.word() {
@@ -96,14 +102,15 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
             base = Some(PigmentSpec::Plain(colour(c)?));
         }
     }
-    let mut map: Option<Vec<(f64, DVec3)>> = None;
+    let mut map: Option<Vec<(f64, [f64; 5])>> = None;
+    let mut pigments: Vec<(f64, Pigment)> = Vec::new();
     let mut mods = PatternMods::default();
     let mut target = match (&pattern, &mut base) {
         (Some(_), _) => pattern.as_mut(),
         (None, Some(PigmentSpec::Pattern(p))) => Some(&mut p.place.pattern),
         _ => None,
     };
-    while !c.eat_punct('}') {
+    while !c.eat_punct(close) {
         let ipos = c.pos();
         if mods.item(c, target.as_deref_mut())? {
             continue;
@@ -116,11 +123,15 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
                 c.next();
                 map = Some(colour_map(c)?);
             }
+            "pigment_map" => {
+                c.next();
+                pigments = pigment_map(c)?;
+            }
             "quick_color" | "quick_colour" => {
                 c.next();
                 colour(c)?;
             }
-            "pigment_map" | "colour_map_name" => {
+            "colour_map_name" => {
                 c.next();
                 c.warn(ipos, format!("`{w}` is left out"));
                 c.skip_block()?;
@@ -128,6 +139,25 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
             _ => return c.expected("a pigment item or `}`"),
         }
     }
+    // The colour map: colours, and filter and transmit where any is set.
+    let transparent = map
+        .as_ref()
+        .is_some_and(|m| m.iter().any(|e| e.1[3] != 0.0 || e.1[4] != 0.0));
+    if transparent && surface {
+        c.warn(
+            pos,
+            "filter and transmit (transparency) are left out: the colour is opaque",
+        );
+    }
+    let transparency: Vec<[f64; 2]> = match (&map, transparent) {
+        (Some(m), true) => m.iter().map(|e| [e.1[3], e.1[4]]).collect(),
+        _ => Vec::new(),
+    };
+    let map: Option<Vec<(f64, DVec3)>> = map.map(|m| {
+        m.iter()
+            .map(|e| (e.0, DVec3::new(e.1[0], e.1[1], e.1[2])))
+            .collect()
+    });
     if let Some(w) = other {
         let m = map.unwrap_or_else(|| {
             if list.is_empty() {
@@ -149,7 +179,10 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
             PigmentSpec::Pattern(mut p) => {
                 if let Some(m) = map {
                     p.map = m;
+                    p.transparency = transparency;
                 }
+                let inv = mods.placement().inverse();
+                p.pigment_map.iter_mut().for_each(|e| e.1.move_by(&inv));
                 mods.apply(c, &mut p.place);
                 PigmentSpec::Pattern(p)
             }
@@ -168,15 +201,85 @@ pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
         (p, None) => default_map(p),
     };
     let mut p = Pigment::new(pattern, map);
+    p.transparency = transparency;
+    // A pigment map's pigments move with the pigment's transforms.
+    let inv = mods.placement().inverse();
+    pigments.iter_mut().for_each(|e| e.1.move_by(&inv));
+    p.pigment_map = pigments;
     mods.apply(c, &mut p.place);
     Ok(PigmentSpec::Pattern(Box::new(p)))
 }
 
-/// `{ [v colour] ... }`, the old `[v1 v2 colour1 colour2]` form, or a
-/// declared map.
-pub(crate) fn colour_map(c: &mut Cursor) -> Result<Vec<(f64, DVec3)>> {
+/// `sky_sphere { [declared] pigment { } ... transforms }`: the pigments,
+/// each over the ones before it, read at a ray's direction.
+pub(crate) fn sky_sphere(c: &mut Cursor) -> Result<Vec<Pigment>> {
     c.punct('{')?;
-    let mut m: Vec<(f64, DVec3)> = Vec::new();
+    let mut sky: Vec<Pigment> = Vec::new();
+    if let Some(w) = c.word() {
+        if let Some(Declared::Sky(d)) = c.lookup(&w).cloned() {
+            c.next();
+            c.used(&w);
+            sky = d;
+        }
+    }
+    while !c.eat_punct('}') {
+        let pos = c.pos();
+        match c.word().as_deref() {
+            Some("pigment") => {
+                c.next();
+                c.punct('{')?;
+                sky.push(as_pigment(pigment_items(c, '}', false)?));
+            }
+            Some(w) if is_transform(w) => {
+                let inv = super::transform::transform(c)?.inverse();
+                sky.iter_mut().for_each(|p| p.move_by(&inv));
+            }
+            Some("emission") => {
+                c.next();
+                c.warn(pos, "a sky sphere's `emission` is left out");
+                c.colour_value()?;
+            }
+            _ => return c.expected("`pigment`, a transform or `}` in a sky sphere"),
+        }
+    }
+    Ok(sky)
+}
+
+/// A pigment as a [`Pigment`]: a plain colour as a constant one.
+pub(crate) fn as_pigment(p: PigmentSpec) -> Pigment {
+    match p {
+        PigmentSpec::Pattern(p) => *p,
+        PigmentSpec::Plain(rgb) => Pigment::constant(rgb, 0.0, 0.0),
+    }
+}
+
+/// `{ [v pigment items] ... }`: each entry a pigment's items (a declared
+/// pigment, a colour or a pattern, and modifiers) up to its `]`.
+fn pigment_map(c: &mut Cursor) -> Result<Vec<(f64, Pigment)>> {
+    c.punct('{')?;
+    let mut m = Vec::new();
+    while !c.eat_punct('}') {
+        let pos = c.pos();
+        c.punct('[')?;
+        let v = c.float()?;
+        c.comma();
+        m.push((v, as_pigment(pigment_items(c, ']', false)?)));
+        if m.len() > 256 {
+            return c.err(pos, "a pigment map has at most 256 entries");
+        }
+    }
+    if m.is_empty() {
+        return c.expected("`[` and a pigment map entry");
+    }
+    m.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(m)
+}
+
+/// `{ [v colour] ... }`, the old `[v1 v2 colour1 colour2]` form, or a
+/// declared map: `(value, rgbft)` entries.
+pub(crate) fn colour_map(c: &mut Cursor) -> Result<Vec<(f64, [f64; 5])>> {
+    c.punct('{')?;
+    let mut m: Vec<(f64, [f64; 5])> = Vec::new();
     if let Some(w) = c.word() {
         if let Some(Declared::ColourMap(d)) = c.lookup(&w) {
             m = d.clone();
@@ -191,13 +294,13 @@ pub(crate) fn colour_map(c: &mut Cursor) -> Result<Vec<(f64, DVec3)>> {
         if matches!(c.peek(), Tok::Number(_)) {
             let v2 = c.float()?;
             c.comma();
-            let a = colour(c)?;
+            let a = rgbft(c)?;
             c.comma();
-            let b = colour(c)?;
+            let b = rgbft(c)?;
             m.push((v, a));
             m.push((v2, b));
         } else {
-            m.push((v, colour(c)?));
+            m.push((v, rgbft(c)?));
         }
         c.punct(']')?;
         if m.len() > 256 {
@@ -210,6 +313,16 @@ pub(crate) fn colour_map(c: &mut Cursor) -> Result<Vec<(f64, DVec3)>> {
     // Entries in increasing value, as POV-Ray requires.
     m.sort_by(|a, b| a.0.total_cmp(&b.0));
     Ok(m)
+}
+
+/// A colour with its filter and transmit, checked.
+fn rgbft(c: &mut Cursor) -> Result<[f64; 5]> {
+    let pos = c.pos();
+    let v = c.colour_value()?;
+    if !v.iter().all(|x| x.is_finite()) || v[..3].iter().any(|&x| x < 0.0) {
+        return c.err(pos, format!("expected colour components >= 0, got {v:?}"));
+    }
+    Ok(v)
 }
 
 pub(crate) fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {

@@ -61,8 +61,10 @@ pub(crate) enum Declared {
     Pigment(PigmentSpec),
     /// A normal (`None`: its pattern is left out).
     Normal(Option<Box<blobtree_trace::Normal>>),
-    /// A `color_map`: `(value, colour)` entries.
-    ColourMap(Vec<(f64, DVec3)>),
+    /// A `color_map`: `(value, rgbft)` entries.
+    ColourMap(Vec<(f64, [f64; 5])>),
+    /// A `sky_sphere`'s pigments.
+    Sky(Vec<blobtree_trace::Pigment>),
     Finish(FinishSpec),
     Object(Arc<Node>),
     Transform(DAffine3),
@@ -86,6 +88,7 @@ impl Declared {
             Declared::Pigment(_) => "pigment",
             Declared::Normal(_) => "normal",
             Declared::ColourMap(_) => "colour map",
+            Declared::Sky(_) => "sky sphere",
             Declared::Finish(_) => "finish",
             Declared::Object(_) => "object",
             Declared::Transform(_) => "transform",
@@ -157,7 +160,7 @@ impl TexSpec {
     /// inverse of a transform applied after them).
     pub(crate) fn move_patterns(&mut self, inv: &glam::DAffine3) {
         if let Some(PigmentSpec::Pattern(p)) = &mut self.pigment {
-            p.place.to_pattern *= *inv;
+            p.move_by(inv);
         }
         if let Some(n) = &mut self.normal {
             n.place.to_pattern *= *inv;
