@@ -234,6 +234,15 @@ fn pov_sky_matches_povray() {
     check_pov("sky");
 }
 
+/// Transparency: balls and a box that filter and transmit (a pattern's
+/// colour map too), bent by their interiors' indices with total internal
+/// reflection, their shadows tinted by what they let through: POV-Ray
+/// 3.7's picture at 640x480.
+#[test]
+fn pov_glass_matches_povray() {
+    check_pov("glass");
+}
+
 /// Julia fractals of the three kinds POV-Ray draws the same way
 /// (quaternion q² + c off the k = 0 slice, quaternion q³ + c, hypercomplex
 /// q² + c), traced through their interval bounds: POV-Ray 3.7's picture at

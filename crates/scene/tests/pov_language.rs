@@ -258,13 +258,20 @@ fn colours_in_every_form() {
     assert_eq!(colour("color <0.5, 0.5, 0.5> * 2"), [1.0, 1.0, 1.0]);
     let s = colour("srgb <1, 0.5, 0>");
     assert!((s[1] - 0.214_041).abs() < 1e-5 && s[0] == 1.0, "{s:?}");
-    // Transparency is read, and left out with a warning.
+    // Filter and transmit are kept.
     let got = import(
-        "sphere { 0, 1 pigment { color rgb 1 filter 0.5 } }",
+        "sphere { 0, 1 pigment { color rgb 1 filter 0.5 transmit 0.25 } }",
         &PovOptions::default(),
     )
     .unwrap();
-    assert!(got.messages[0].warning && got.messages[0].message.contains("filter and transmit"));
+    assert!(got.messages.is_empty());
+    let m = got
+        .scene
+        .materials
+        .values()
+        .find(|m| m.filter > 0.0)
+        .unwrap();
+    assert_eq!((m.filter, m.transmit), (0.5, 0.25));
 }
 
 #[test]
@@ -356,7 +363,7 @@ fn unsupported_declarations_fail_only_when_used() {
 #[test]
 fn modifiers_that_only_change_looks_warn() {
     let got = import(
-        "sphere { 0, 1 no_shadow interior { ior 1.5 } }\nfog { distance 10 rgb 1 }",
+        "sphere { 0, 1 no_shadow photons { target } }\nfog { distance 10 rgb 1 }",
         &PovOptions::default(),
     )
     .unwrap();
@@ -787,6 +794,21 @@ fn bozo_and_spotted_are_the_noise() {
         assert_eq!(p.place.generator, g, "{scene}");
     }
     assert!(err("global_settings { noise_generator 4 }").contains("1, 2 or 3"));
+    // Warps other than turbulence warn, and what follows them is read.
+    let got = import(
+        "sphere { 0, 1 pigment { bozo warp { black_hole <0, 0, 0>, 1 } scale 2 } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert!(got.messages[0].message.contains("this `warp` is left out"));
+    let p = got
+        .scene
+        .materials
+        .values()
+        .find_map(|m| m.pigment.as_ref())
+        .unwrap();
+    let q = p.place.to_pattern.transform_point3(glam::DVec3::splat(2.0));
+    assert!((q - glam::DVec3::ONE).length() < 1e-12, "{q}");
 }
 
 /// Every pattern variant of data/reference/pattern_values.pov, read as a
@@ -863,7 +885,7 @@ fn patterns_are_povrays() {
 
 /// `sky_sphere`: its pigments in order (declared ones too), plain colours
 /// as constant pigments, pigment maps, transforms moving every layer, and
-/// colour maps' filter and transmit kept (a surface's warn instead).
+/// colour maps' filter and transmit kept (a surface's too).
 #[test]
 fn sky_spheres_are_read_in_layers() {
     let s = ok("#declare S = sky_sphere { pigment { rgb <0.2, 0.3, 0.9> } }\nsky_sphere { S pigment { gradient y pigment_map { [0 rgb 1] [1 bozo color_map { [0 rgbt 1] [1 rgbf <1, 0, 0, 0.5>] }] } } translate y }\nsphere { 0, 1 }");
@@ -886,14 +908,39 @@ fn sky_spheres_are_read_in_layers() {
         &PovOptions::default(),
     )
     .unwrap();
-    let w: Vec<usize> = got
-        .messages
-        .iter()
-        .filter(|m| m.warning)
-        .map(|m| m.line)
-        .collect();
-    assert_eq!(w, vec![4], "only the surface's pigment warns");
+    assert!(got.messages.is_empty(), "{:?}", got.messages);
+    let p = got
+        .scene
+        .materials
+        .values()
+        .find_map(|m| m.pigment.as_ref())
+        .unwrap();
+    assert_eq!(p.transparency, vec![[0.0, 1.0], [0.0, 0.0]]);
     assert!(err("sky_sphere { finish { ambient 1 } }\nsphere { 0, 1 }").contains("in a sky sphere"));
+}
+
+/// Plain colours keep their filter and transmit, and `interior { ior }`
+/// its index (in objects and materials); the rest of an interior warns.
+#[test]
+fn transparent_colours_and_interiors_are_read() {
+    let s = ok("sphere { 0, 1 pigment { rgbft <1, 0.5, 0, 0.3, 0.4> } interior { ior 1.5 } }\nsphere { 2*x, 1 material { texture { pigment { rgbt <0, 0, 1, 0.8> } } interior { ior 1.33 } } }");
+    let mut got: Vec<(f64, f64, f64)> = s
+        .materials
+        .values()
+        .filter(|m| m.ior != 1.0)
+        .map(|m| (m.filter, m.transmit, m.ior))
+        .collect();
+    got.sort_by(|a, b| a.2.total_cmp(&b.2));
+    assert_eq!(got, vec![(0.0, 0.8, 1.33), (0.3, 0.4, 1.5)]);
+    let w = import(
+        "sphere { 0, 1 interior { ior 1.5 fade_distance 2 } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert!(w.messages[0]
+        .message
+        .contains("the interior item `fade_distance` is left out"));
+    assert!(err("sphere { 0, 1 interior { ior 0 } }").contains("an ior must be > 0"));
 }
 
 /// `normal { }` blocks: the pattern and its amount, POV-Ray's own rules

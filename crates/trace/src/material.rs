@@ -120,6 +120,15 @@ pub struct Material {
     pub metallic: f64,
     /// How the reflected colour joins the rest.
     pub reflection_rule: ReflectionRule,
+    /// The share of the light behind let through tinted by the colour
+    /// (POV-Ray's filter; a pigment's own, where it has one, wins).
+    pub filter: f64,
+    /// The share of the light behind let through as it is (POV-Ray's
+    /// transmit).
+    pub transmit: f64,
+    /// The index of refraction inside (POV-Ray's `interior { ior }`): 1
+    /// lets light through unbent.
+    pub ior: f64,
 }
 
 /// How a surface's reflection joins its own colour.
@@ -152,11 +161,28 @@ impl Default for Material {
             brilliance: 1.0,
             metallic: 0.0,
             reflection_rule: ReflectionRule::Blend,
+            filter: 0.0,
+            transmit: 0.0,
+            ior: 1.0,
         }
     }
 }
 
 impl Material {
+    /// Whether the material may let light through (its own or its
+    /// pigment's filter or transmit).
+    pub fn may_let_through(&self) -> bool {
+        self.filter > 0.0
+            || self.transmit > 0.0
+            || self.pigment.as_ref().is_some_and(|p| p.may_let_through())
+    }
+
+    /// What light from behind comes through, per channel: `filter · colour
+    /// + transmit`.
+    pub fn let_through(&self) -> DVec3 {
+        self.color * self.filter + DVec3::splat(self.transmit)
+    }
+
     /// The colour of a highlight for a light of colour `light`: the
     /// light's, tinted towards the surface's colour by `metallic` (POV-Ray's
     /// empirical Fresnel falloff in the angle between normal and light,
@@ -193,9 +219,19 @@ impl Material {
     /// This material at world point `p`: its pigment's colour there, and
     /// no pigment (the normal pattern stays, to tilt the normal there).
     pub fn at(&self, p: DVec3) -> Material {
+        let (color, filter, transmit) = match &self.pigment {
+            Some(g) => {
+                let c = g.rgbft_at(p);
+                (c.colour, c.filter, c.transmit)
+            }
+            None => (self.color, self.filter, self.transmit),
+        };
         Material {
             normal: self.normal.clone(),
-            color: self.pigment.as_ref().map_or(self.color, |g| g.colour_at(p)),
+            color,
+            filter,
+            transmit,
+            ior: self.ior,
             ambient: self.ambient,
             diffuse: self.diffuse,
             specular: self.specular,
@@ -242,6 +278,9 @@ impl Material {
             brilliance: 0.0,
             metallic: 0.0,
             reflection_rule: heaviest.map_or(ReflectionRule::Blend, |m| m.reflection_rule),
+            filter: 0.0,
+            transmit: 0.0,
+            ior: heaviest.map_or(1.0, |m| m.ior),
         };
         for (w, p) in parts {
             let w = w / total;
@@ -255,6 +294,8 @@ impl Material {
             m.phong_size += p.phong_size * w;
             m.brilliance += p.brilliance * w;
             m.metallic += p.metallic * w;
+            m.filter += p.filter * w;
+            m.transmit += p.transmit * w;
         }
         m
     }

@@ -132,6 +132,12 @@ impl Pigment {
         }
     }
 
+    /// Whether some entry lets light through.
+    pub fn may_let_through(&self) -> bool {
+        self.transparency.iter().any(|e| e[0] > 0.0 || e[1] > 0.0)
+            || self.pigment_map.iter().any(|e| e.1.may_let_through())
+    }
+
     /// A representative colour (the map's mean), for consumers without
     /// positions (mesh colours).
     pub fn mean(&self) -> DVec3 {

@@ -352,6 +352,9 @@ struct Shader<'a> {
     eps: f64,
     /// The one material every primitive uses, when that is so.
     uniform: Option<Material>,
+    /// Whether some material lets light through: rays then go on through
+    /// surfaces and shadows are filtered (otherwise the opaque paths).
+    transparent: bool,
 }
 
 impl<'a> Shader<'a> {
@@ -369,6 +372,8 @@ impl<'a> Shader<'a> {
             ),
             _ => None,
         };
+        let transparent = shading.default_material.may_let_through()
+            || shading.materials.values().any(Material::may_let_through);
         Shader {
             tracer,
             shading,
@@ -376,6 +381,7 @@ impl<'a> Shader<'a> {
             camera: shading.camera.basis(),
             eps: 1e-6 * tracer.size(),
             uniform,
+            transparent,
         }
     }
 
@@ -412,7 +418,12 @@ impl<'a> Shader<'a> {
     }
 
     fn trace(&self, ray: &Ray, depth: u32) -> (DVec3, Option<Hit>) {
-        let Some(hit) = self.tracer.first_hit(ray, 0.0, f64::INFINITY) else {
+        let hit = if self.transparent {
+            self.tracer.next_crossing(ray, 0.0, f64::INFINITY)
+        } else {
+            self.tracer.first_hit(ray, 0.0, f64::INFINITY)
+        };
+        let Some(hit) = hit else {
             return (self.shading.sky_colour(ray.dir), None);
         };
         let p = ray.at(hit.t);
@@ -426,7 +437,14 @@ impl<'a> Shader<'a> {
         if n.dot(ray.dir) > 0.0 {
             n = -n;
         }
+        // What the surface lets through takes its share of the surface's
+        // own ambient and diffuse light (POV-Ray's rule; highlights stay).
+        let clear = m.filter + m.transmit;
+        let opacity = (1.0 - clear).clamp(0.0, 1.0);
         let mut c = m.color * m.ambient;
+        if clear > 0.0 {
+            c *= opacity;
+        }
         let start = p + n * self.eps;
         for light in &self.shading.lights {
             let (l, dist, lc) = match light {
@@ -456,15 +474,26 @@ impl<'a> Shader<'a> {
                 origin: start,
                 dir: l,
             };
-            if self.tracer.blocked(&shadow, 0.0, dist) {
+            let lc = if self.transparent {
+                let k = self.shadow_through(&shadow, dist);
+                if k == DVec3::ZERO {
+                    continue;
+                }
+                lc * k
+            } else if self.tracer.blocked(&shadow, 0.0, dist) {
                 continue;
-            }
+            } else {
+                lc
+            };
             let lambert = if m.brilliance == 1.0 {
                 ndl
             } else {
                 ndl.powf(m.brilliance)
             };
             let mut add = m.color * (m.diffuse * lambert);
+            if clear > 0.0 {
+                add *= opacity;
+            }
             // The highlights' strength: Blinn's specular, POV-Ray's Phong.
             let mut shine = 0.0;
             if m.specular > 0.0 {
@@ -486,6 +515,17 @@ impl<'a> Shader<'a> {
                 c += add * lc;
             }
         }
+        if clear > 0.0 && depth < self.max_depth {
+            // On through the surface, bent by the interior's index.
+            let d = ray.dir.normalize();
+            let dir = refract(d, hit.normal, m.ior);
+            let through = Ray {
+                origin: p + dir * self.eps,
+                dir,
+            };
+            let (behind, _) = self.trace(&through, depth + 1);
+            c += behind * m.let_through();
+        }
         if m.reflection > 0.0 && depth < self.max_depth {
             let d = ray.dir.normalize();
             let r = Ray {
@@ -499,6 +539,65 @@ impl<'a> Shader<'a> {
             };
         }
         (c, Some(hit))
+    }
+}
+
+/// Most transparent surfaces a shadow ray is followed through.
+const MAX_SHADOW_CROSSINGS: usize = 64;
+
+impl Shader<'_> {
+    /// How much of a light `dist` along `ray` arrives: 1 unblocked, 0 by an
+    /// opaque surface, and through transparent ones what each lets
+    /// through (unbent, as POV-Ray's shadows).
+    fn shadow_through(&self, ray: &Ray, dist: f64) -> DVec3 {
+        let mut k = DVec3::ONE;
+        let mut origin = ray.origin;
+        let mut left = dist;
+        for _ in 0..MAX_SHADOW_CROSSINGS {
+            let r = Ray {
+                origin,
+                dir: ray.dir,
+            };
+            let Some(h) = self.tracer.next_crossing(&r, 0.0, left) else {
+                return k;
+            };
+            let q = r.at(h.t);
+            let m = self.material_at(q);
+            if m.filter + m.transmit <= 0.0 {
+                return DVec3::ZERO;
+            }
+            k *= m.let_through();
+            if k.max_element() < 1e-4 {
+                return DVec3::ZERO;
+            }
+            origin = q + ray.dir * self.eps;
+            left -= h.t + self.eps;
+            if left <= 0.0 {
+                return k;
+            }
+        }
+        DVec3::ZERO
+    }
+}
+
+/// `d` (unit) through a surface of outward unit normal `n` into or out of
+/// a medium of index `ior` by Snell's law; past the critical angle, `d`
+/// mirrored (total internal reflection). `ior` 1 leaves `d` as it is.
+fn refract(d: DVec3, n: DVec3, ior: f64) -> DVec3 {
+    if ior == 1.0 || n == DVec3::ZERO {
+        return d;
+    }
+    let (eta, nn) = if d.dot(n) < 0.0 {
+        (1.0 / ior, n)
+    } else {
+        (ior, -n)
+    };
+    let cos_i = -d.dot(nn);
+    let k = 1.0 - eta * eta * (1.0 - cos_i * cos_i);
+    if k < 0.0 {
+        d + 2.0 * cos_i * nn
+    } else {
+        (eta * d + (eta * cos_i - k.sqrt()) * nn).normalize()
     }
 }
 
@@ -689,6 +788,29 @@ impl Image {
 
 #[cfg(test)]
 mod tests {
+    /// Snell's law into and out of glass, the critical angle's total
+    /// internal reflection, and index 1 passing straight through.
+    #[test]
+    fn refraction_bends_by_snell_and_reflects_past_the_critical_angle() {
+        let n = DVec3::Y;
+        let a = 30f64.to_radians();
+        let d = DVec3::new(a.sin(), -a.cos(), 0.0);
+        let inside = super::refract(d, n, 1.5);
+        assert!((inside.x - a.sin() / 1.5).abs() < 1e-12 && inside.y < 0.0);
+        // Out again through a parallel face (its outward normal −y): the
+        // same direction as before.
+        let out = super::refract(inside, -n, 1.5);
+        assert!((out - d).length() < 1e-12, "{out}");
+        // From inside at 60 degrees (past asin(1/1.5) = 41.8): mirrored.
+        let b = 60f64.to_radians();
+        let up = DVec3::new(b.sin(), b.cos(), 0.0);
+        assert_eq!(
+            super::refract(up, n, 1.5),
+            DVec3::new(b.sin(), -b.cos(), 0.0)
+        );
+        assert_eq!(super::refract(d, n, 1.0), d);
+    }
+
     use super::*;
 
     /// The table's bytes are the powf formula's: around every threshold,

@@ -226,6 +226,25 @@ impl Tracer {
 }
 
 impl Tracer {
+    /// The first surface crossing in `(t0, t1)`, entering or leaving the
+    /// solid (a ray inside a transparent object meets the far side), with
+    /// the outward normal.
+    pub fn next_crossing(&self, ray: &Ray, t0: f64, t1: f64) -> Option<Hit> {
+        let spans = self.spans(ray, t0, t1);
+        let end = spans
+            .iter()
+            .flat_map(|s| [s.enter, s.exit])
+            .find(|e| e.t > t0 && e.t < t1)?;
+        let mut n = end.normal;
+        if n.length_squared() == 0.0 || !n.is_finite() {
+            n = -self.field.gradient(ray.at(end.t));
+        }
+        Some(Hit {
+            t: end.t,
+            normal: n.normalize_or_zero(),
+        })
+    }
+
     /// Whether the ray meets the solid in `(t0, t1)`: [`Tracer::first_hit`]
     /// without the normal, for shadow rays (robust fields and fractals
     /// then skip the gradient at the crossing).

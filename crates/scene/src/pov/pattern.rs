@@ -265,7 +265,11 @@ impl PatternMods {
                         ipos,
                         "this `warp` is left out: the pattern is not disturbed",
                     );
-                    c.skip_to_close(open)?;
+                    // The kind's word, held by the look above, goes first.
+                    if !c.eat_punct('}') {
+                        c.next();
+                        c.skip_to_close(open)?;
+                    }
                 }
             }
             "agate_turb" => {

@@ -61,9 +61,39 @@ impl Default for Mods {
 }
 
 /// Modifiers that change only how an object looks and are left out, with
-/// a warning: POV-Ray's `interior`, `photons`, ...
+/// a warning: POV-Ray's `photons`, `radiosity`, ...
 fn is_look_block(w: &str) -> bool {
-    matches!(w, "interior" | "photons" | "radiosity" | "interior_texture")
+    matches!(w, "photons" | "radiosity" | "interior_texture")
+}
+
+/// `interior { ior ... }`: the index of refraction, if given; the rest
+/// (fading, dispersion, caustics, media) is left out with a warning.
+fn interior_body(c: &mut Cursor) -> Result<Option<f64>> {
+    c.punct('{')?;
+    let open = c.pos();
+    let mut ior = None;
+    while !c.eat_punct('}') {
+        let pos = c.pos();
+        match c.word().as_deref() {
+            Some("ior") => {
+                c.next();
+                let v = c.float()?;
+                if v.is_nan() || v <= 0.0 {
+                    return c.err(pos, format!("an ior must be > 0, got {v}"));
+                }
+                ior = Some(v);
+            }
+            Some(w) => {
+                let w = w.to_string();
+                c.warn(pos, format!("the interior item `{w}` is left out"));
+                c.next();
+                c.skip_to_close(open)?;
+                return Ok(ior);
+            }
+            None => return c.expected("`ior` or `}` in an interior"),
+        }
+    }
+    Ok(ior)
 }
 
 /// Parses an object modifier if the next token starts one.
@@ -131,6 +161,10 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
                     let (t, n) = texture_body(c)?;
                     m.texture = t;
                     m.texture_name = n;
+                } else if c.eat_ident("interior") {
+                    if let Some(ior) = interior_body(c)? {
+                        m.texture.ior = Some(ior);
+                    }
                 } else if c.ident().is_some_and(is_look_block) {
                     let w = c.word().expect("a word");
                     c.next();
@@ -188,6 +222,13 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
             c.next();
             m.texture.normal = super::normal::normal_body(c)?;
             m.texture_name = None;
+        }
+        Some("interior") => {
+            c.next();
+            if let Some(ior) = interior_body(c)? {
+                m.texture.ior = Some(ior);
+                m.texture_name = None;
+            }
         }
         Some("inverse") => {
             c.next();

@@ -39,12 +39,11 @@ pub(crate) fn starts_colour(c: &mut Cursor) -> bool {
 
 pub(crate) fn pigment_body(c: &mut Cursor) -> Result<PigmentSpec> {
     c.punct('{')?;
-    pigment_items(c, '}', true)
+    pigment_items(c, '}')
 }
 
-/// A pigment's items up to `close` (`}`, or `]` in a pigment map); on a
-/// surface (`surface`) filter and transmit are left out with a warning.
-fn pigment_items(c: &mut Cursor, close: char, surface: bool) -> Result<PigmentSpec> {
+/// A pigment's items up to `close` (`}`, or `]` in a pigment map).
+fn pigment_items(c: &mut Cursor, close: char) -> Result<PigmentSpec> {
     let pos = c.pos();
     let mut base: Option<PigmentSpec> = None;
     if let Some(w) = c.word() {
@@ -99,7 +98,11 @@ fn pigment_items(c: &mut Cursor, close: char, surface: bool) -> Result<PigmentSp
                     None => c.expected("a colour or a pattern"),
                 };
             }
-            base = Some(PigmentSpec::Plain(colour(c)?));
+            let v = rgbft(c)?;
+            base = Some(PigmentSpec::Plain(
+                DVec3::new(v[0], v[1], v[2]),
+                [v[3].max(0.0), v[4].max(0.0)],
+            ));
         }
     }
     let mut map: Option<Vec<(f64, [f64; 5])>> = None;
@@ -143,12 +146,6 @@ fn pigment_items(c: &mut Cursor, close: char, surface: bool) -> Result<PigmentSp
     let transparent = map
         .as_ref()
         .is_some_and(|m| m.iter().any(|e| e.1[3] != 0.0 || e.1[4] != 0.0));
-    if transparent && surface {
-        c.warn(
-            pos,
-            "filter and transmit (transparency) are left out: the colour is opaque",
-        );
-    }
     let transparency: Vec<[f64; 2]> = match (&map, transparent) {
         (Some(m), true) => m.iter().map(|e| [e.1[3], e.1[4]]).collect(),
         _ => Vec::new(),
@@ -171,7 +168,7 @@ fn pigment_items(c: &mut Cursor, close: char, surface: bool) -> Result<PigmentSp
             pos,
             format!("the pattern `{w}` is left out: the pigment is its colour map's mean"),
         );
-        return Ok(PigmentSpec::Plain(mean));
+        return Ok(PigmentSpec::Plain(mean, [0.0, 0.0]));
     }
     let Some(pattern) = pattern else {
         // A plain or declared pigment; a pattern one takes the modifiers.
@@ -228,7 +225,7 @@ pub(crate) fn sky_sphere(c: &mut Cursor) -> Result<Vec<Pigment>> {
             Some("pigment") => {
                 c.next();
                 c.punct('{')?;
-                sky.push(as_pigment(pigment_items(c, '}', false)?));
+                sky.push(as_pigment(pigment_items(c, '}')?));
             }
             Some(w) if is_transform(w) => {
                 let inv = super::transform::transform(c)?.inverse();
@@ -249,7 +246,7 @@ pub(crate) fn sky_sphere(c: &mut Cursor) -> Result<Vec<Pigment>> {
 pub(crate) fn as_pigment(p: PigmentSpec) -> Pigment {
     match p {
         PigmentSpec::Pattern(p) => *p,
-        PigmentSpec::Plain(rgb) => Pigment::constant(rgb, 0.0, 0.0),
+        PigmentSpec::Plain(rgb, [f, t]) => Pigment::constant(rgb, f, t),
     }
 }
 
@@ -263,7 +260,7 @@ fn pigment_map(c: &mut Cursor) -> Result<Vec<(f64, Pigment)>> {
         c.punct('[')?;
         let v = c.float()?;
         c.comma();
-        m.push((v, as_pigment(pigment_items(c, ']', false)?)));
+        m.push((v, as_pigment(pigment_items(c, ']')?)));
         if m.len() > 256 {
             return c.err(pos, "a pigment map has at most 256 entries");
         }

@@ -129,7 +129,8 @@ impl FinishSpec {
 /// A pigment: a plain colour or a pattern.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum PigmentSpec {
-    Plain(DVec3),
+    /// A colour and its filter and transmit.
+    Plain(DVec3, [f64; 2]),
     Pattern(Box<blobtree_trace::Pigment>),
 }
 
@@ -137,7 +138,7 @@ impl PigmentSpec {
     /// The colour of consumers without positions.
     pub(crate) fn colour(&self) -> DVec3 {
         match self {
-            PigmentSpec::Plain(c) => *c,
+            PigmentSpec::Plain(c, _) => *c,
             PigmentSpec::Pattern(p) => p.mean(),
         }
     }
@@ -147,6 +148,8 @@ impl PigmentSpec {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct TexSpec {
     pub(crate) pigment: Option<PigmentSpec>,
+    /// `interior { ior }`.
+    pub(crate) ior: Option<f64>,
     pub(crate) normal: Option<Box<blobtree_trace::Normal>>,
     pub(crate) finish: FinishSpec,
 }
@@ -192,6 +195,15 @@ impl TexSpec {
             brilliance: f.brilliance.unwrap_or(1.0),
             metallic: f.metallic.unwrap_or(0.0),
             reflection_rule: blobtree_trace::ReflectionRule::Add,
+            filter: match pigment {
+                Some(PigmentSpec::Plain(_, ft)) => ft[0],
+                _ => 0.0,
+            },
+            transmit: match pigment {
+                Some(PigmentSpec::Plain(_, ft)) => ft[1],
+                _ => 0.0,
+            },
+            ior: self.ior.or(default.ior).unwrap_or(1.0),
             ambient: f.ambient.unwrap_or(0.1),
             diffuse: f.diffuse.unwrap_or(0.6),
             reflection: f.reflection.unwrap_or(0.0),
