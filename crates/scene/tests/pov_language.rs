@@ -941,6 +941,23 @@ fn transparent_colours_and_interiors_are_read() {
         .message
         .contains("the interior item `fade_distance` is left out"));
     assert!(err("sphere { 0, 1 interior { ior 0 } }").contains("an ior must be > 0"));
+    // A layered texture is its top layer, opaque (the layers below are
+    // left out, so nothing would show through to them).
+    let got = import(
+        "sphere { 0, 1 texture { pigment { rgb 1 } } texture { pigment { rgbf <1, 0, 0, 0.5> } } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert!(got.messages[0]
+        .message
+        .contains("drawn as its top layer alone"));
+    let m = got
+        .scene
+        .materials
+        .values()
+        .find(|m| m.color.y == 0.0)
+        .unwrap();
+    assert_eq!((m.filter, m.transmit), (0.0, 0.0));
 }
 
 /// `normal { }` blocks: the pattern and its amount, POV-Ray's own rules

@@ -230,7 +230,12 @@ impl Tracer {
     /// solid (a ray inside a transparent object meets the far side), with
     /// the outward normal.
     pub fn next_crossing(&self, ray: &Ray, t0: f64, t1: f64) -> Option<Hit> {
-        let spans = self.spans(ray, t0, t1);
+        thread_local! {
+            static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+        }
+        // The first span is enough: the ray leaves it, or enters it.
+        let spans =
+            SCRATCH.with(|s| spans(&self.root, ray, t0, t1, self.iso, true, &mut s.borrow_mut()));
         let end = spans
             .iter()
             .flat_map(|s| [s.enter, s.exit])

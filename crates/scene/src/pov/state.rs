@@ -45,6 +45,8 @@ pub(crate) struct Mods {
     pub clip: Vec<Node>,
     /// The transforms after the texture: a pattern moves with these only.
     pub since_texture: DAffine3,
+    /// Whether a `texture { }` was read: a second one is a layer on top.
+    pub textured: bool,
 }
 
 impl Default for Mods {
@@ -56,6 +58,7 @@ impl Default for Mods {
             inverse: false,
             clip: Vec::new(),
             since_texture: DAffine3::IDENTITY,
+            textured: false,
         }
     }
 }
@@ -201,7 +204,19 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
         }
         Some("texture") => {
             c.next();
-            let (t, n) = texture_body(c)?;
+            let (mut t, mut n) = texture_body(c)?;
+            if m.textured {
+                // Layered textures are drawn as their top layer, opaque:
+                // what it lets through would show the layers below, which
+                // are left out.
+                c.warn(
+                    pos,
+                    "a layered texture is drawn as its top layer alone, opaque",
+                );
+                t.make_opaque();
+                n = None;
+            }
+            m.textured = true;
             m.texture = t;
             m.texture_name = n;
             m.since_texture = DAffine3::IDENTITY;

@@ -159,6 +159,15 @@ impl TexSpec {
         *self == TexSpec::default()
     }
 
+    /// The texture with its filter and transmit dropped.
+    pub(crate) fn make_opaque(&mut self) {
+        match &mut self.pigment {
+            Some(PigmentSpec::Plain(_, ft)) => *ft = [0.0, 0.0],
+            Some(PigmentSpec::Pattern(p)) => p.make_opaque(),
+            None => {}
+        }
+    }
+
     /// Moves the pigment's and the normal's patterns by `inv` (the
     /// inverse of a transform applied after them).
     pub(crate) fn move_patterns(&mut self, inv: &glam::DAffine3) {
