@@ -26,6 +26,7 @@ mod png;
 mod render;
 mod robust;
 pub mod roots;
+mod shade;
 mod shapes;
 mod tracer;
 

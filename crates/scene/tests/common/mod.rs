@@ -1,0 +1,27 @@
+//! What the POV-Ray importer's tests share: a scene's head (a
+//! right-handed camera) and import, ok and err on a body.
+
+#![allow(dead_code)]
+
+use blobtree_scene::{parse_pov_with, PovImport, PovOptions, Scene, SceneError};
+
+/// A right-handed camera: the tree is not mirrored.
+pub const HEAD: &str =
+    "#version 3.7;\ncamera { location <0, 0, -5> look_at <0, 0, 0> right -x*4/3 }\n";
+
+pub fn import(body: &str, options: &PovOptions) -> Result<PovImport, SceneError> {
+    parse_pov_with(&format!("{HEAD}{body}"), "t.pov", options)
+}
+
+pub fn ok(body: &str) -> Scene {
+    import(body, &PovOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scene
+}
+
+pub fn err(body: &str) -> String {
+    match import(body, &PovOptions::default()) {
+        Ok(_) => panic!("expected an error for {body}"),
+        Err(e) => e.to_string(),
+    }
+}

@@ -1,0 +1,284 @@
+//! How the POV-Ray importer reads looks: noise patterns and their
+//! values against POV-Ray's printed ones, normals, sky spheres,
+//! transparency and the working gamma.
+
+mod common;
+use blobtree_scene::PovOptions;
+use common::{err, import, ok};
+
+/// `assumed_gamma 2.2`: POV-Ray shades in that gamma, with the colours as
+/// written, and a pixel's value v is the linear v^2.2. Its picture of a
+/// ball `rgb 0.5` with `diffuse 0.5` lit head-on is 12/255 at the centre,
+/// (0.5 · 0.5)^2.2 (decoding the colour alone would give 28/255).
+#[test]
+fn assumed_gamma_is_the_working_gamma() {
+    let s = ok("global_settings { assumed_gamma 2.2 }\nlight_source { <0, 0, -100> rgb 1 }\nsphere { 0, 1 pigment { rgb 0.5 } finish { ambient 0 diffuse 0.5 } }");
+    assert_eq!(s.working_gamma, 2.2);
+    let m = s.materials.values().find(|m| m.diffuse == 0.5).unwrap();
+    assert_eq!(m.color, glam::DVec3::splat(0.5));
+    let tracer = blobtree_trace::Tracer::new(&s.blob_tree()).unwrap();
+    let settings = blobtree_trace::RenderSettings {
+        width: 9,
+        height: 9,
+        ..Default::default()
+    };
+    let img = blobtree_trace::render(&tracer, &s.shading(), &settings).unwrap();
+    let px = img.rgb8(blobtree_trace::Encoding::Linear);
+    assert_eq!(px[(4 * 9 + 4) * 3], 12);
+    // Meshes' colours are linear: the colour decoded.
+    let lin = s.linear_shading();
+    let m = lin.materials.values().find(|m| m.diffuse == 0.5).unwrap();
+    assert!((m.color.x - 0.5f64.powf(2.2)).abs() < 1e-12);
+    let e = err("global_settings { assumed_gamma -1 }\nsphere { 0, 1 }");
+    assert!(
+        e.contains("expected an assumed_gamma in (0, 10], got -1"),
+        "{e}"
+    );
+}
+
+/// `bozo`, `spotted` and `bumps` are POV-Ray's noise itself, by the
+/// pigment's generator, else the scene's (2 unless global_settings names
+/// another).
+#[test]
+fn bozo_and_spotted_are_the_noise() {
+    use blobtree_field::noise::Generator;
+    for (scene, g) in [
+        ("sphere { 0, 1 pigment { bozo } }", Generator::RangeCorrected),
+        ("sphere { 0, 1 pigment { spotted scale 2 } }", Generator::RangeCorrected),
+        ("sphere { 0, 1 pigment { bumps noise_generator 1 } }", Generator::Original),
+        (
+            "global_settings { noise_generator 3 } sphere { 0, 1 pigment { bozo } }",
+            Generator::Perlin,
+        ),
+        (
+            "global_settings { noise_generator 3 } sphere { 0, 1 pigment { bozo noise_generator 2 } }",
+            Generator::RangeCorrected,
+        ),
+    ] {
+        let s = ok(scene);
+        let p = s
+            .materials
+            .values()
+            .find_map(|m| m.pigment.as_ref())
+            .expect("a pattern pigment");
+        assert_eq!(p.place.pattern, blobtree_trace::Pattern::Noise, "{scene}");
+        assert_eq!(p.place.generator, g, "{scene}");
+    }
+    assert!(err("global_settings { noise_generator 4 }").contains("1, 2 or 3"));
+    // Warps other than turbulence warn, and what follows them is read.
+    let got = import(
+        "sphere { 0, 1 pigment { bozo warp { black_hole <0, 0, 0>, 1 } scale 2 } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert!(got.messages[0].message.contains("this `warp` is left out"));
+    let p = got
+        .scene
+        .materials
+        .values()
+        .find_map(|m| m.pigment.as_ref())
+        .unwrap();
+    let q = p.place.to_pattern.transform_point3(glam::DVec3::splat(2.0));
+    assert!((q - glam::DVec3::ONE).length() < 1e-12, "{q}");
+}
+
+/// Every pattern variant of data/reference/pattern_values.pov, read as a
+/// pigment, gives POV-Ray's printed values at its 12 points (the value
+/// after turbulence, frequency, phase and wave, or a discrete pattern's
+/// index).
+#[test]
+fn patterns_are_povrays() {
+    const POINTS: [[f64; 3]; 12] = [
+        [0.3, 0.7, 0.2],
+        [-1.25, 0.5, 2.75],
+        [3.1, -2.2, 0.45],
+        [-0.6, -0.35, -1.8],
+        [10.2, 4.4, -7.7],
+        [0.05, 1.95, 0.5],
+        [-3.3, 2.2, 1.1],
+        [1.5, 1.5, -1.5],
+        [0.77, -0.123, 5.5],
+        [-7.1, -0.9, 0.3],
+        [2.25, 0.0, -0.75],
+        [0.001, 0.002, 0.003],
+    ];
+    let pov = include_str!("../../../data/reference/pattern_values.pov");
+    let values = include_str!("../../../data/reference/pattern_values.txt");
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    for line in pov.lines().filter(|l| l.starts_with("Show(\"")) {
+        let name = line.split('"').nth(1).unwrap();
+        let body = line
+            .split_once("pattern { ")
+            .and_then(|(_, r)| r.rsplit_once(" } })"))
+            .unwrap()
+            .0;
+        if ["cells", "crackle"].contains(&name) {
+            continue;
+        }
+        let s = ok(&format!("sphere {{ 0, 1 pigment {{ {body} }} }}"));
+        let p = s
+            .materials
+            .values()
+            .find_map(|m| m.pigment.as_ref())
+            .unwrap_or_else(|| panic!("{name}: no pattern pigment"));
+        let want: Vec<f64> = values
+            .lines()
+            .filter_map(|l| {
+                let mut w = l.split_whitespace();
+                (w.next() == Some(name)).then(|| w.nth(1).unwrap().parse().unwrap())
+            })
+            .collect();
+        assert_eq!(want.len(), 12, "{name}");
+        for (q, w) in POINTS.iter().zip(want) {
+            let got = p.place.value_at(glam::DVec3::from_array(*q));
+            checked += 1;
+            // Generator 3's values carry POV-Ray's rounding (see the noise
+            // test in blobtree-field).
+            let tol = if body.contains("noise_generator 3") {
+                1e-8
+            } else {
+                1e-9
+            };
+            if (got - w).abs() > tol {
+                failures.push(format!("{name} at {q:?}: {got} vs POV-Ray {w}"));
+            }
+        }
+    }
+    assert!(checked >= 500, "{checked}");
+    assert!(
+        failures.is_empty(),
+        "{} of {checked}:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+/// `sky_sphere`: its pigments in order (declared ones too), plain colours
+/// as constant pigments, pigment maps, transforms moving every layer, and
+/// colour maps' filter and transmit kept (a surface's too).
+#[test]
+fn sky_spheres_are_read_in_layers() {
+    let s = ok("#declare S = sky_sphere { pigment { rgb <0.2, 0.3, 0.9> } }\nsky_sphere { S pigment { gradient y pigment_map { [0 rgb 1] [1 bozo color_map { [0 rgbt 1] [1 rgbf <1, 0, 0, 0.5>] }] } } translate y }\nsphere { 0, 1 }");
+    assert_eq!(s.sky.len(), 2);
+    assert_eq!(
+        s.sky[0].colour_at(glam::DVec3::Y),
+        glam::DVec3::new(0.2, 0.3, 0.9)
+    );
+    let top = &s.sky[1];
+    assert_eq!(top.pigment_map.len(), 2);
+    assert_eq!(
+        top.pigment_map[1].1.transparency,
+        vec![[0.0, 1.0], [0.5, 0.0]]
+    );
+    // The translate moved both layers: y = 1 is the gradient's 0.
+    let p = top.place.to_pattern.transform_point3(glam::DVec3::Y);
+    assert!(p.length() < 1e-12, "{p}");
+    let got = import(
+        "sky_sphere { pigment { bozo color_map { [0 rgbt 1] [1 rgb 0] } } }\nsphere { 0, 1 pigment { bozo color_map { [0 rgbt 1] [1 rgb 0] } } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert!(got.messages.is_empty(), "{:?}", got.messages);
+    let p = got
+        .scene
+        .materials
+        .values()
+        .find_map(|m| m.pigment.as_ref())
+        .unwrap();
+    assert_eq!(p.transparency, vec![[0.0, 1.0], [0.0, 0.0]]);
+    assert!(err("sky_sphere { finish { ambient 1 } }\nsphere { 0, 1 }").contains("in a sky sphere"));
+}
+
+/// Plain colours keep their filter and transmit, and `interior { ior }`
+/// its index (in objects and materials); the rest of an interior warns.
+#[test]
+fn transparent_colours_and_interiors_are_read() {
+    let s = ok("sphere { 0, 1 pigment { rgbft <1, 0.5, 0, 0.3, 0.4> } interior { ior 1.5 } }\nsphere { 2*x, 1 material { texture { pigment { rgbt <0, 0, 1, 0.8> } } interior { ior 1.33 } } }");
+    let mut got: Vec<(f64, f64, f64)> = s
+        .materials
+        .values()
+        .filter(|m| m.ior != 1.0)
+        .map(|m| (m.filter, m.transmit, m.ior))
+        .collect();
+    got.sort_by(|a, b| a.2.total_cmp(&b.2));
+    assert_eq!(got, vec![(0.0, 0.8, 1.33), (0.3, 0.4, 1.5)]);
+    let w = import(
+        "sphere { 0, 1 interior { ior 1.5 fade_distance 2 } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert!(w.messages[0]
+        .message
+        .contains("the interior item `fade_distance` is left out"));
+    assert!(err("sphere { 0, 1 interior { ior 0 } }").contains("an ior must be > 0"));
+    // A layered texture is its top layer, opaque (the layers below are
+    // left out, so nothing would show through to them).
+    let got = import(
+        "sphere { 0, 1 texture { pigment { rgb 1 } } texture { pigment { rgbf <1, 0, 0, 0.5> } } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert!(got.messages[0]
+        .message
+        .contains("drawn as its top layer alone"));
+    let m = got
+        .scene
+        .materials
+        .values()
+        .find(|m| m.color.y == 0.0)
+        .unwrap();
+    assert_eq!((m.filter, m.transmit), (0.0, 0.0));
+}
+
+/// `normal { }` blocks: the pattern and its amount, POV-Ray's own rules
+/// for the six patterns that have them and slopes for the rest,
+/// bump_size, accuracy and slope_map, declared normals, and normals moved
+/// with their objects; a pattern left out warns and shades smooth.
+#[test]
+fn normals_are_read_with_their_patterns() {
+    use blobtree_trace::{BumpRule, Normal, Pattern};
+    let normal = |body: &str| -> Option<Normal> {
+        let s = ok(body);
+        s.materials
+            .values()
+            .find_map(|m| m.normal.as_deref().cloned())
+    };
+    let n = normal("sphere { 0, 1 normal { bumps 0.4 scale 0.2 } }").unwrap();
+    assert_eq!(
+        (n.place.pattern.clone(), n.rule, n.amount),
+        (Pattern::Noise, BumpRule::Own, 0.4)
+    );
+    let p = n.place.to_pattern.transform_point3(glam::DVec3::ONE);
+    assert!((p - glam::DVec3::splat(5.0)).length() < 1e-12, "{p}");
+    // bozo in a normal is the same noise, tilting by its slope.
+    let n = normal("sphere { 0, 1 normal { bozo, 0.7 } }").unwrap();
+    assert_eq!((n.rule, n.amount), (BumpRule::Slope, 0.7));
+    let n = normal(
+        "#declare N = normal { granite bump_size 0.3 accuracy 0.05 slope_map { [0 <0, 1>] [1, <1, 0>] } }\nsphere { 0, 1 texture { normal { N } } translate 2*x }",
+    )
+    .unwrap();
+    assert_eq!(
+        (n.place.pattern.clone(), n.amount, n.slope_map.len()),
+        (Pattern::Granite, 0.3, 2)
+    );
+    assert!((n.accuracy - 0.05).abs() < 1e-8);
+    // The object's translate moves the pattern.
+    let p = n
+        .place
+        .to_pattern
+        .transform_point3(glam::DVec3::new(2.0, 0.0, 0.0));
+    assert!(p.length() < 1e-12, "{p}");
+    let n = normal("sphere { 0, 1 normal { ripples 0.5 frequency 3 } }").unwrap();
+    assert_eq!((n.rule, n.place.frequency), (BumpRule::Own, 3.0));
+    let got = import(
+        "sphere { 0, 1 normal { crackle 0.5 } }",
+        &PovOptions::default(),
+    )
+    .unwrap();
+    assert!(got.messages[0]
+        .message
+        .contains("the normal pattern `crackle` is left out"));
+    assert!(got.scene.materials.values().all(|m| m.normal.is_none()));
+    assert!(err("sphere { 0, 1 normal { bumps accuracy 0 } }").contains("accuracy must be > 0"));
+}

@@ -1,0 +1,302 @@
+//! Shading a ray: the surface it meets, lit by each light through what
+//! blocks or filters the way, with what it lets through and what it
+//! mirrors; a missing ray sees the sky.
+
+use crate::material::{Light, Material, ReflectionRule};
+use crate::render::Shading;
+use crate::tracer::Tracer;
+use blobtree_field::{Hit, Ray};
+use glam::DVec3;
+
+/// A pixel's shaded colour and its centre ray's depth and normal.
+pub(crate) struct Pixel {
+    pub(crate) color: DVec3,
+    pub(crate) depth: f64,
+    pub(crate) normal: DVec3,
+}
+
+/// What shading a frame reads, set up once per frame.
+pub(crate) struct Shader<'a> {
+    tracer: &'a Tracer,
+    shading: &'a Shading,
+    max_depth: u32,
+    camera: crate::camera::CameraBasis,
+    eps: f64,
+    /// The one material every primitive uses, when that is so.
+    uniform: Option<Material>,
+    /// Whether some material lets light through: rays then go on through
+    /// surfaces and shadows are filtered (otherwise the opaque paths).
+    transparent: bool,
+}
+
+impl<'a> Shader<'a> {
+    pub(crate) fn new(tracer: &'a Tracer, shading: &'a Shading, max_depth: u32) -> Self {
+        let mut names = std::collections::BTreeSet::new();
+        tracer.for_each_material(&mut |m| {
+            names.insert(m.map(str::to_string));
+        });
+        let uniform = match names.len() {
+            0 => Some(shading.default_material.clone()),
+            1 => Some(
+                shading
+                    .material(names.iter().next().expect("one").as_deref())
+                    .clone(),
+            ),
+            _ => None,
+        };
+        let transparent = shading.default_material.may_let_through()
+            || shading.materials.values().any(Material::may_let_through);
+        Shader {
+            tracer,
+            shading,
+            max_depth,
+            camera: shading.camera.basis(),
+            eps: 1e-6 * tracer.size(),
+            uniform,
+            transparent,
+        }
+    }
+
+    pub(crate) fn pixel(&self, x: u32, y: u32, w: u32, h: u32, samples: u32) -> Pixel {
+        let cam = &self.camera;
+        let centre = cam.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
+        let (c0, hit) = self.trace(&centre, 0);
+        let mut color = c0;
+        for i in 1..samples {
+            // R2 low-discrepancy offsets: deterministic and well spread.
+            let fx = (0.5 + f64::from(i) * 0.754_877_666_246_692_7).fract();
+            let fy = (0.5 + f64::from(i) * 0.569_840_290_998_053_2).fract();
+            let r = cam.ray(f64::from(x) + fx, f64::from(y) + fy, w, h);
+            color += self.trace(&r, 0).0;
+        }
+        color /= f64::from(samples);
+        let g = self.shading.working_gamma;
+        if g != 1.0 {
+            color = color.clamp(DVec3::ZERO, DVec3::ONE).powf(g);
+        }
+        let (depth, normal) = hit.map_or((f64::INFINITY, DVec3::ZERO), |h| (h.t, h.normal));
+        Pixel {
+            color,
+            depth,
+            normal,
+        }
+    }
+
+    fn material_at(&self, p: DVec3) -> Material {
+        if let Some(m) = &self.uniform {
+            return m.at(p);
+        }
+        self.shading.material_at(self.tracer.field(), p)
+    }
+
+    fn trace(&self, ray: &Ray, depth: u32) -> (DVec3, Option<Hit>) {
+        let hit = if self.transparent {
+            self.tracer.next_crossing(ray, 0.0, f64::INFINITY)
+        } else {
+            self.tracer.first_hit(ray, 0.0, f64::INFINITY)
+        };
+        let Some(hit) = hit else {
+            return (self.shading.sky_colour(ray.dir), None);
+        };
+        let p = ray.at(hit.t);
+        let m = self.material_at(p);
+        // Bumps tilt the outward normal, which then faces the eye (as
+        // POV-Ray orders them).
+        let mut n = match &m.normal {
+            Some(b) => b.perturb(p, hit.normal),
+            None => hit.normal,
+        };
+        if n.dot(ray.dir) > 0.0 {
+            n = -n;
+        }
+        // What the surface lets through takes its share of the surface's
+        // own ambient and diffuse light (POV-Ray's rule; highlights stay).
+        let clear = m.filter + m.transmit;
+        let opacity = (1.0 - clear).clamp(0.0, 1.0);
+        let mut c = m.color * m.ambient;
+        if clear > 0.0 {
+            c *= opacity;
+        }
+        let start = p + n * self.eps;
+        for light in &self.shading.lights {
+            let (l, dist, lc) = match light {
+                Light::Point { position, color } => {
+                    let v = *position - start;
+                    (v.normalize(), v.length(), *color)
+                }
+                Light::Spot {
+                    position, color, ..
+                } => {
+                    let v = *position - start;
+                    let k = light.spot_factor(-v.normalize());
+                    if k <= 0.0 {
+                        continue;
+                    }
+                    (v.normalize(), v.length(), *color * k)
+                }
+                Light::Directional { direction, color } => {
+                    (-direction.normalize(), f64::INFINITY, *color)
+                }
+            };
+            let ndl = n.dot(l);
+            if ndl <= 0.0 {
+                continue;
+            }
+            let shadow = Ray {
+                origin: start,
+                dir: l,
+            };
+            let lc = if self.transparent {
+                let k = self.shadow_through(&shadow, dist);
+                if k == DVec3::ZERO {
+                    continue;
+                }
+                lc * k
+            } else if self.tracer.blocked(&shadow, 0.0, dist) {
+                continue;
+            } else {
+                lc
+            };
+            let lambert = if m.brilliance == 1.0 {
+                ndl
+            } else {
+                ndl.powf(m.brilliance)
+            };
+            let mut add = m.color * (m.diffuse * lambert);
+            if clear > 0.0 {
+                add *= opacity;
+            }
+            // The highlights' strength: Blinn's specular, POV-Ray's Phong.
+            let mut shine = 0.0;
+            if m.specular > 0.0 {
+                let hv = (l - ray.dir.normalize()).normalize();
+                shine += m.specular * n.dot(hv).max(0.0).powf(m.shininess);
+            }
+            if m.phong > 0.0 {
+                // The view direction mirrored about the normal.
+                let d = ray.dir.normalize();
+                let cos = (d - 2.0 * d.dot(n) * n).dot(l);
+                if cos > 0.0 {
+                    shine += m.phong * cos.powf(m.phong_size);
+                }
+            }
+            if m.metallic > 0.0 {
+                c += add * lc + m.highlight(lc, ndl) * shine;
+            } else {
+                add += DVec3::splat(shine);
+                c += add * lc;
+            }
+        }
+        if clear > 0.0 && depth < self.max_depth {
+            // On through the surface, bent by the interior's index.
+            let d = ray.dir.normalize();
+            let dir = refract(d, hit.normal, m.ior);
+            let through = Ray {
+                origin: p + dir * self.eps,
+                dir,
+            };
+            let (behind, _) = self.trace(&through, depth + 1);
+            c += behind * m.let_through();
+        }
+        if m.reflection > 0.0 && depth < self.max_depth {
+            let d = ray.dir.normalize();
+            let r = Ray {
+                origin: start,
+                dir: d - 2.0 * d.dot(n) * n,
+            };
+            let (rc, _) = self.trace(&r, depth + 1);
+            c = match m.reflection_rule {
+                ReflectionRule::Blend => c * (1.0 - m.reflection) + rc * m.reflection,
+                ReflectionRule::Add => c + rc * m.reflection,
+            };
+        }
+        (c, Some(hit))
+    }
+}
+
+/// Most transparent surfaces a shadow ray is followed through.
+const MAX_SHADOW_CROSSINGS: usize = 64;
+
+impl Shader<'_> {
+    /// How much of a light `dist` along `ray` arrives: 1 unblocked, 0 by an
+    /// opaque surface, and through transparent ones what each lets
+    /// through (unbent, as POV-Ray's shadows).
+    fn shadow_through(&self, ray: &Ray, dist: f64) -> DVec3 {
+        let mut k = DVec3::ONE;
+        let mut origin = ray.origin;
+        let mut left = dist;
+        for _ in 0..MAX_SHADOW_CROSSINGS {
+            let r = Ray {
+                origin,
+                dir: ray.dir,
+            };
+            let Some(h) = self.tracer.next_crossing(&r, 0.0, left) else {
+                return k;
+            };
+            let q = r.at(h.t);
+            let m = self.material_at(q);
+            if m.filter + m.transmit <= 0.0 {
+                return DVec3::ZERO;
+            }
+            k *= m.let_through();
+            if k.max_element() < 1e-4 {
+                return DVec3::ZERO;
+            }
+            origin = q + ray.dir * self.eps;
+            left -= h.t + self.eps;
+            if left <= 0.0 {
+                return k;
+            }
+        }
+        DVec3::ZERO
+    }
+}
+
+/// `d` (unit) through a surface of outward unit normal `n` into or out of
+/// a medium of index `ior` by Snell's law; past the critical angle, `d`
+/// mirrored (total internal reflection). `ior` 1 leaves `d` as it is.
+fn refract(d: DVec3, n: DVec3, ior: f64) -> DVec3 {
+    if ior == 1.0 || n == DVec3::ZERO {
+        return d;
+    }
+    let (eta, nn) = if d.dot(n) < 0.0 {
+        (1.0 / ior, n)
+    } else {
+        (ior, -n)
+    };
+    let cos_i = -d.dot(nn);
+    let k = 1.0 - eta * eta * (1.0 - cos_i * cos_i);
+    if k < 0.0 {
+        d + 2.0 * cos_i * nn
+    } else {
+        (eta * d + (eta * cos_i - k.sqrt()) * nn).normalize()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    /// Snell's law into and out of glass, the critical angle's total
+    /// internal reflection, and index 1 passing straight through.
+    #[test]
+    fn refraction_bends_by_snell_and_reflects_past_the_critical_angle() {
+        let n = DVec3::Y;
+        let a = 30f64.to_radians();
+        let d = DVec3::new(a.sin(), -a.cos(), 0.0);
+        let inside = super::refract(d, n, 1.5);
+        assert!((inside.x - a.sin() / 1.5).abs() < 1e-12 && inside.y < 0.0);
+        // Out again through a parallel face (its outward normal −y): the
+        // same direction as before.
+        let out = super::refract(inside, -n, 1.5);
+        assert!((out - d).length() < 1e-12, "{out}");
+        // From inside at 60 degrees (past asin(1/1.5) = 41.8): mirrored.
+        let b = 60f64.to_radians();
+        let up = DVec3::new(b.sin(), b.cos(), 0.0);
+        assert_eq!(
+            super::refract(up, n, 1.5),
+            DVec3::new(b.sin(), -b.cos(), 0.0)
+        );
+        assert_eq!(super::refract(d, n, 1.0), d);
+    }
+}
