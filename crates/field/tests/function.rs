@@ -408,40 +408,11 @@ fn random_text_compiles_or_fails_cleanly() {
     assert!(ok > 500, "only {ok} of the texts compiled");
 }
 
-/// The points of data/reference/pattern_values.pov, in its order.
-const PATTERN_POINTS: [[f64; 3]; 12] = [
-    [0.3, 0.7, 0.2],
-    [-1.25, 0.5, 2.75],
-    [3.1, -2.2, 0.45],
-    [-0.6, -0.35, -1.8],
-    [10.2, 4.4, -7.7],
-    [0.05, 1.95, 0.5],
-    [-3.3, 2.2, 1.1],
-    [1.5, 1.5, -1.5],
-    [0.77, -0.123, 5.5],
-    [-7.1, -0.9, 0.3],
-    [2.25, 0.0, -0.75],
-    [0.001, 0.002, 0.003],
-];
-
-/// POV-Ray's printed values of `what` at the 12 points.
-fn povray_values(what: &str) -> Vec<f64> {
-    let text = include_str!("../../../data/reference/pattern_values.txt");
-    let v: Vec<f64> = text
-        .lines()
-        .filter_map(|l| {
-            let mut w = l.split_whitespace();
-            (w.next() == Some(what)).then(|| w.nth(1).unwrap().parse().unwrap())
-        })
-        .collect();
-    assert_eq!(v.len(), 12, "{what}");
-    v
-}
-
 #[test]
 fn noise_dnoise_and_turbulence_are_povrays() {
     use blobtree_field::noise::{self, Generator, Turbulence};
-    let pts = PATTERN_POINTS.map(DVec3::from_array);
+    use blobtree_testing::povray_values::{points, values as povray_values};
+    let pts = points();
     for (what, g) in [
         ("noise", Generator::RangeCorrected),
         ("noise1", Generator::Original),
@@ -467,7 +438,9 @@ fn noise_dnoise_and_turbulence_are_povrays() {
         };
         let want: Vec<[f64; 3]> = {
             let c = ["x", "y", "z"].map(|k| povray_values(&format!("{what}.{k}")));
-            (0..12).map(|i| [c[0][i], c[1][i], c[2][i]]).collect()
+            (0..pts.len())
+                .map(|i| [c[0][i], c[1][i], c[2][i]])
+                .collect()
         };
         for (p, w) in pts.iter().zip(want) {
             let got = t.vector(*p);

@@ -4,7 +4,7 @@
 
 mod common;
 use blobtree_scene::PovOptions;
-use common::{err, import, ok};
+use common::{err, first_message, import, ok};
 
 /// `assumed_gamma 2.2`: POV-Ray shades in that gamma, with the colours as
 /// written, and a pixel's value v is the linear v^2.2. Its picture of a
@@ -88,31 +88,10 @@ fn bozo_and_spotted_are_the_noise() {
 /// index).
 #[test]
 fn patterns_are_povrays() {
-    const POINTS: [[f64; 3]; 12] = [
-        [0.3, 0.7, 0.2],
-        [-1.25, 0.5, 2.75],
-        [3.1, -2.2, 0.45],
-        [-0.6, -0.35, -1.8],
-        [10.2, 4.4, -7.7],
-        [0.05, 1.95, 0.5],
-        [-3.3, 2.2, 1.1],
-        [1.5, 1.5, -1.5],
-        [0.77, -0.123, 5.5],
-        [-7.1, -0.9, 0.3],
-        [2.25, 0.0, -0.75],
-        [0.001, 0.002, 0.003],
-    ];
-    let pov = include_str!("../../../data/reference/pattern_values.pov");
-    let values = include_str!("../../../data/reference/pattern_values.txt");
+    use blobtree_testing::povray_values::{patterns, points, values};
     let mut failures = Vec::new();
     let mut checked = 0;
-    for line in pov.lines().filter(|l| l.starts_with("Show(\"")) {
-        let name = line.split('"').nth(1).unwrap();
-        let body = line
-            .split_once("pattern { ")
-            .and_then(|(_, r)| r.rsplit_once(" } })"))
-            .unwrap()
-            .0;
+    for (name, body) in patterns() {
         if ["cells", "crackle"].contains(&name) {
             continue;
         }
@@ -122,16 +101,8 @@ fn patterns_are_povrays() {
             .values()
             .find_map(|m| m.pigment.as_ref())
             .unwrap_or_else(|| panic!("{name}: no pattern pigment"));
-        let want: Vec<f64> = values
-            .lines()
-            .filter_map(|l| {
-                let mut w = l.split_whitespace();
-                (w.next() == Some(name)).then(|| w.nth(1).unwrap().parse().unwrap())
-            })
-            .collect();
-        assert_eq!(want.len(), 12, "{name}");
-        for (q, w) in POINTS.iter().zip(want) {
-            let got = p.place.value_at(glam::DVec3::from_array(*q));
+        for (q, w) in points().iter().zip(values(name)) {
+            let got = p.place.value_at(*q);
             checked += 1;
             // Generator 3's values carry POV-Ray's rounding (see the noise
             // test in blobtree-field).
@@ -141,7 +112,7 @@ fn patterns_are_povrays() {
                 1e-9
             };
             if (got - w).abs() > tol {
-                failures.push(format!("{name} at {q:?}: {got} vs POV-Ray {w}"));
+                failures.push(format!("{name} at {q}: {got} vs POV-Ray {w}"));
             }
         }
     }
@@ -203,31 +174,18 @@ fn transparent_colours_and_interiors_are_read() {
         .collect();
     got.sort_by(|a, b| a.2.total_cmp(&b.2));
     assert_eq!(got, vec![(0.0, 0.8, 1.33), (0.3, 0.4, 1.5)]);
-    let w = import(
-        "sphere { 0, 1 interior { ior 1.5 fade_distance 2 } }",
-        &PovOptions::default(),
-    )
-    .unwrap();
-    assert!(w.messages[0]
-        .message
-        .contains("the interior item `fade_distance` is left out"));
+    assert!(
+        first_message("sphere { 0, 1 interior { ior 1.5 fade_distance 2 } }")
+            .contains("the interior item `fade_distance` is left out")
+    );
     assert!(err("sphere { 0, 1 interior { ior 0 } }").contains("an ior must be > 0"));
     // A layered texture is its top layer, opaque (the layers below are
     // left out, so nothing would show through to them).
-    let got = import(
-        "sphere { 0, 1 texture { pigment { rgb 1 } } texture { pigment { rgbf <1, 0, 0, 0.5> } } }",
-        &PovOptions::default(),
-    )
-    .unwrap();
-    assert!(got.messages[0]
-        .message
-        .contains("drawn as its top layer alone"));
-    let m = got
-        .scene
-        .materials
-        .values()
-        .find(|m| m.color.y == 0.0)
-        .unwrap();
+    let layered =
+        "sphere { 0, 1 texture { pigment { rgb 1 } } texture { pigment { rgbf <1, 0, 0, 0.5> } } }";
+    assert!(first_message(layered).contains("drawn as its top layer alone"));
+    let s = ok(layered);
+    let m = s.materials.values().find(|m| m.color.y == 0.0).unwrap();
     assert_eq!((m.filter, m.transmit), (0.0, 0.0));
 }
 

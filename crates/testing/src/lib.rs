@@ -6,6 +6,7 @@
 
 pub mod browser;
 pub mod conformance;
+pub mod povray_values;
 pub mod tools;
 
 use blobtree_field::{

@@ -25,3 +25,13 @@ pub fn err(body: &str) -> String {
         Err(e) => e.to_string(),
     }
 }
+
+/// The first message importing `body` gives (a warning, mostly).
+pub fn first_message(body: &str) -> String {
+    import(body, &PovOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .messages
+        .first()
+        .map(|m| m.message.clone())
+        .unwrap_or_default()
+}
