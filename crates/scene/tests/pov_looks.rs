@@ -4,7 +4,7 @@
 
 mod common;
 use blobtree_scene::PovOptions;
-use common::{err, first_message, import, ok};
+use common::{err, first_message, import, ok, pattern_pigment};
 
 /// `assumed_gamma 2.2`: POV-Ray shades in that gamma, with the colours as
 /// written, and a pixel's value v is the linear v^2.2. Its picture of a
@@ -56,11 +56,7 @@ fn bozo_and_spotted_are_the_noise() {
         ),
     ] {
         let s = ok(scene);
-        let p = s
-            .materials
-            .values()
-            .find_map(|m| m.pigment.as_ref())
-            .expect("a pattern pigment");
+        let p = pattern_pigment(&s);
         assert_eq!(p.place.pattern, blobtree_trace::Pattern::Noise, "{scene}");
         assert_eq!(p.place.generator, g, "{scene}");
     }
@@ -72,12 +68,7 @@ fn bozo_and_spotted_are_the_noise() {
     )
     .unwrap();
     assert!(got.messages[0].message.contains("this `warp` is left out"));
-    let p = got
-        .scene
-        .materials
-        .values()
-        .find_map(|m| m.pigment.as_ref())
-        .unwrap();
+    let p = pattern_pigment(&got.scene);
     let q = p.place.to_pattern.transform_point3(glam::DVec3::splat(2.0));
     assert!((q - glam::DVec3::ONE).length() < 1e-12, "{q}");
 }
@@ -96,11 +87,7 @@ fn patterns_are_povrays() {
             continue;
         }
         let s = ok(&format!("sphere {{ 0, 1 pigment {{ {body} }} }}"));
-        let p = s
-            .materials
-            .values()
-            .find_map(|m| m.pigment.as_ref())
-            .unwrap_or_else(|| panic!("{name}: no pattern pigment"));
+        let p = pattern_pigment(&s);
         for (q, w) in points().iter().zip(values(name)) {
             let got = p.place.value_at(*q);
             checked += 1;
@@ -151,12 +138,7 @@ fn sky_spheres_are_read_in_layers() {
     )
     .unwrap();
     assert!(got.messages.is_empty(), "{:?}", got.messages);
-    let p = got
-        .scene
-        .materials
-        .values()
-        .find_map(|m| m.pigment.as_ref())
-        .unwrap();
+    let p = pattern_pigment(&got.scene);
     assert_eq!(p.transparency, vec![[0.0, 1.0], [0.0, 0.0]]);
     assert!(err("sky_sphere { finish { ambient 1 } }\nsphere { 0, 1 }").contains("in a sky sphere"));
 }

@@ -35,3 +35,11 @@ pub fn first_message(body: &str) -> String {
         .map(|m| m.message.clone())
         .unwrap_or_default()
 }
+
+/// The first pattern pigment among a scene's materials.
+pub fn pattern_pigment(s: &Scene) -> &blobtree_trace::Pigment {
+    s.materials
+        .values()
+        .find_map(|m| m.pigment.as_deref())
+        .expect("a pattern pigment")
+}
