@@ -4,31 +4,9 @@
 
 use blobtree_field::{Node, Shape, ShapeLeaf, Term};
 mod common;
-use blobtree_scene::{parse_pov_with, PovImport, PovOptions, Scene, SceneError};
-use common::{err, import, ok, HEAD};
+use blobtree_scene::{parse_pov_with, PovImport, PovOptions, SceneError};
+use common::{err, import, ok, spheres, HEAD};
 use std::path::{Path, PathBuf};
-
-/// The sphere leaves of the tree, in order: (centre, radius).
-fn spheres(s: &Scene) -> Vec<(glam::DVec3, f64)> {
-    fn walk(n: &Node, out: &mut Vec<(glam::DVec3, f64)>) {
-        match n {
-            Node::Shape(ShapeLeaf {
-                shape: Shape::Sphere { center, radius },
-                ..
-            }) => out.push((*center, *radius)),
-            Node::Union { children }
-            | Node::Intersection { children }
-            | Node::Difference { children }
-            | Node::Blend { children } => children.iter().for_each(|c| walk(c, out)),
-            Node::Transform { child, .. } => walk(child, out),
-            Node::Complement { child } => walk(child, out),
-            _ => {}
-        }
-    }
-    let mut out = Vec::new();
-    walk(&s.tree, &mut out);
-    out
-}
 
 /// The value of float expression `e`, through a sphere's radius.
 fn float(decls: &str, e: &str) -> f64 {

@@ -144,6 +144,8 @@ pub(crate) struct Cursor {
     /// The fields `inside(object, point)` compiled, by the object's
     /// address (the entry holds the object, so the address stays its).
     pub fields: HashMap<usize, (std::sync::Arc<Node>, Field)>,
+    /// The tracers `trace(object, ...)` built, keyed as `fields`.
+    pub tracers: HashMap<usize, (std::sync::Arc<Node>, std::sync::Arc<blobtree_trace::Tracer>)>,
 }
 
 impl Cursor {
@@ -188,6 +190,7 @@ impl Cursor {
             in_vector: 0,
             pending: None,
             fields: HashMap::new(),
+            tracers: HashMap::new(),
         }
     }
 

@@ -9,7 +9,7 @@ use super::objects::{is_object, object};
 use super::source::Tokens;
 use super::texture::{finish_body, pigment_body, texture_body};
 use super::transform::transform_block;
-use super::values::{ArrayVal, Declared, FunctionDef, Val};
+use super::values::{ArrayVal, Declared, FunctionDef, FunctionSource, PigmentSpec, Val};
 use std::rc::Rc;
 use std::sync::Arc;
 
@@ -186,6 +186,31 @@ impl Cursor {
         }
         let open = self.pos();
         self.punct('{')?;
+        // (Looked at raw: a peek would move the body's start.)
+        let source = ["pattern", "pigment"]
+            .into_iter()
+            .find(|w| self.raw_is_word(w));
+        if let Some(w) = source {
+            // A pattern's value or a pigment's colour at the point.
+            let at = self.pos();
+            self.next();
+            let spec = pigment_body(self)?;
+            self.punct('}')?;
+            let source = match (w, spec) {
+                ("pigment", spec) => FunctionSource::Pigment(super::texture::as_pigment(spec)),
+                (_, PigmentSpec::Pattern(p)) => FunctionSource::Pattern(p.place),
+                (_, PigmentSpec::Plain(..)) => {
+                    return self.err(at, "a `pattern` function needs a pattern, not a colour")
+                }
+            };
+            return Ok(Declared::Function(Rc::new(FunctionDef {
+                params,
+                toks: self.top_frame().toks.clone(),
+                start: 0,
+                end: 0,
+                source: Some(source),
+            })));
+        }
         let toks: Tokens = self.top_frame().toks.clone();
         let start = self.top_frame().i;
         self.skip_to_close(open)?;
@@ -198,6 +223,7 @@ impl Cursor {
             toks,
             start,
             end,
+            source: None,
         })))
     }
 

@@ -523,6 +523,24 @@ impl Cursor {
                 ),
             );
         }
+        if let Some(source) = &f.source {
+            let mut p = [0.0; 3];
+            for (k, a) in args.iter().enumerate().take(3) {
+                match a {
+                    Val::Float(v) => p[k] = *v,
+                    other => {
+                        return self.err(
+                            pos,
+                            format!(
+                                "the function `{name}` takes numbers, got a {}",
+                                other.kind()
+                            ),
+                        )
+                    }
+                }
+            }
+            return Ok(source.at(glam::DVec3::from_array(p)));
+        }
         let mut locals = super::cursor::Scope::default();
         for (p, a) in f.params.iter().zip(args) {
             match a {

@@ -1,12 +1,14 @@
 //! Questions about a declared object: `min_extent(object)` and
 //! `max_extent(object)`, the corners of its bounding box as POV-Ray gives
 //! them (its bounding box, not the tightest one: a blob's components'
-//! reach, a difference's first part); and `inside(object, point)`, which
-//! the compiled field answers.
+//! reach, a difference's first part); `inside(object, point)`, which
+//! the compiled field answers; and `trace(object, start, direction [,
+//! normal])`, which the tracer answers.
 
 use super::cursor::{Cursor, Result};
 use super::values::{Declared, Val};
-use blobtree_field::{Aabb, BlobTree, Field, Node};
+use blobtree_field::{Aabb, BlobTree, Field, Node, Ray};
+use blobtree_trace::Tracer;
 use glam::DVec3;
 use std::sync::Arc;
 
@@ -69,6 +71,73 @@ impl Cursor {
         Ok(Val::Float(f64::from(u8::from(
             field.value(p) > field.iso(),
         ))))
+    }
+
+    /// `trace(name, start, direction [, normal])`, after the name: the
+    /// first point where the ray from `start` along `direction` crosses
+    /// the object's surface, entering or leaving it, as POV-Ray's `trace`
+    /// (a ray from inside meets the far side). The declared vector
+    /// `normal` is set to the outward unit normal there. A ray that meets
+    /// nothing gives ⟨0, 0, 0⟩ and a zero normal, as in POV-Ray. Each
+    /// object's tracer is built once: scenes trace in loops (isocacti.pov
+    /// drops 750 rocks and thousands of spines on isosurfaces).
+    pub(crate) fn trace_call(&mut self) -> Result<Val> {
+        self.punct('(')?;
+        let at = self.pos();
+        let node = self.declared_object()?;
+        self.punct(',')?;
+        let start = self.vector()?;
+        self.punct(',')?;
+        let dpos = self.pos();
+        let dir = self.vector()?;
+        if dir.length_squared() == 0.0 {
+            return self.err(dpos, "`trace` needs a direction that is not zero");
+        }
+        let normal = if self.eat_punct(',') {
+            let (name, npos) = self.raw_name("a declared vector's name")?;
+            if self.lookup(&name).is_none() {
+                return self.err(
+                    npos,
+                    format!(
+                        "`{name}` is not declared: `trace` sets a declared vector to the normal"
+                    ),
+                );
+            }
+            Some(name)
+        } else {
+            None
+        };
+        self.punct(')')?;
+        let key = Arc::as_ptr(&node) as usize;
+        let tracer = match self.tracers.get(&key) {
+            Some((_, t)) => t.clone(),
+            None => {
+                let tree = BlobTree {
+                    root: node.as_ref().clone(),
+                    iso: self.s.iso.unwrap_or(0.5),
+                };
+                let t = match Tracer::new(&tree) {
+                    Ok(t) => Arc::new(t),
+                    Err(e) => return self.err(at, format!("`trace` cannot ask the object: {e}")),
+                };
+                // The entry keeps the object alive, so its address names it.
+                self.tracers.insert(key, (node, t.clone()));
+                t
+            }
+        };
+        let ray = Ray { origin: start, dir };
+        let (point, n) = match tracer.next_crossing(&ray, 0.0, f64::INFINITY) {
+            Some(h) => (ray.at(h.t), h.normal),
+            None => (DVec3::ZERO, DVec3::ZERO),
+        };
+        if let Some(name) = normal {
+            self.declare(
+                name,
+                Declared::Value(Val::Vector(n.to_array().to_vec())),
+                false,
+            );
+        }
+        Ok(Val::Vector(point.to_array().to_vec()))
     }
 
     /// A declared object's name (after `(`), resolved.

@@ -343,6 +343,9 @@ impl Cursor {
         if name == "inside" {
             return self.inside_call();
         }
+        if name == "trace" {
+            return self.trace_call();
+        }
         let args = self.arguments()?;
         if name == "seed" || name == "rand" {
             return self.random(name, &args, pos);

@@ -1,6 +1,7 @@
-//! POV-Ray's `height_field { [png | pgm | jpeg] "file" [smooth] [water_level L]
-//! [hierarchy B] }`: a terrain over the unit square, its heights the
-//! pixels of an image, as POV-Ray reads them (checked against POV-Ray 3.7
+//! POV-Ray's `height_field { [png | pgm | jpeg] "file" | function W, H { }
+//! [smooth] [water_level L] [hierarchy B] }`: a terrain over the unit
+//! square, its heights the pixels of an image (or of one made from a
+//! function or pigment, see [`function_heights`]), as POV-Ray reads them (checked against POV-Ray 3.7
 //! with its `trace`):
 //!
 //! - pixel column c is at x = c / (W − 1), and row r at z = 1 − r / (H − 1)
@@ -21,8 +22,8 @@
 //! a solid where the terrain reaches 0. POV-Ray draws the surface alone:
 //! the walls and the floor show here where POV-Ray shows what is behind
 //! them. With a `water_level` above 0 the terrain is no longer closed, and
-//! it becomes its surface alone (a shell). Other image types, and
-//! `function` height fields, are refused where they are written.
+//! it becomes its surface alone (a shell). Other image types are refused
+//! where they are written.
 
 use super::cursor::{Cursor, Result};
 use super::lexer::{Pos, Tok};
@@ -51,7 +52,6 @@ const MAX_PIXELS: usize = 1 << 22;
 
 /// The body of `height_field` after its `{`, up to its object modifiers.
 pub(crate) fn height_field(c: &mut Cursor, pos: Pos) -> Result<Node> {
-    let type_at = c.pos();
     let kind = match c.peek().clone() {
         Tok::Ident(w) => {
             c.next();
@@ -61,10 +61,9 @@ pub(crate) fn height_field(c: &mut Cursor, pos: Pos) -> Result<Node> {
         _ => String::new(),
     };
     if kind == "function" {
-        return c.err(
-            type_at,
-            "a `function` height_field is not in the supported subset: give an image file",
-        );
+        let heights = function_heights(c)?;
+        let (smooth, water) = options(c)?;
+        return surface(c, &heights, smooth, water, pos);
     }
     let file_at = c.pos();
     let file = c.string()?;
@@ -77,6 +76,26 @@ pub(crate) fn height_field(c: &mut Cursor, pos: Pos) -> Result<Node> {
     } else {
         kind
     };
+    let (smooth, water) = options(c)?;
+    let path = c.find_file(&file, file_at, "the height_field image")?;
+    let bytes = std::fs::read(&path).map_err(|e| format!("{} cannot be read: {e}", path.display()));
+    let heights = bytes.and_then(|b| match kind.as_str() {
+        "png" => read_png(&b),
+        "pgm" => read_pgm(&b),
+        "jpeg" | "jpg" => read_jpeg(&b),
+        other => Err(format!(
+            "height_field images of type `{other}` are not read: png, pgm and jpeg are"
+        )),
+    });
+    let heights = match heights {
+        Ok(h) => h,
+        Err(e) => return c.err(file_at, format!("height_field `{file}`: {e}")),
+    };
+    surface(c, &heights, smooth, water, pos)
+}
+
+/// `[smooth] [water_level L] [hierarchy B] [gamma G] [premultiplied B]`.
+fn options(c: &mut Cursor) -> Result<(bool, f64)> {
     let mut smooth = false;
     let mut water = 0.0;
     loop {
@@ -96,21 +115,60 @@ pub(crate) fn height_field(c: &mut Cursor, pos: Pos) -> Result<Node> {
             break;
         }
     }
-    let path = c.find_file(&file, file_at, "the height_field image")?;
-    let bytes = std::fs::read(&path).map_err(|e| format!("{} cannot be read: {e}", path.display()));
-    let heights = bytes.and_then(|b| match kind.as_str() {
-        "png" => read_png(&b),
-        "pgm" => read_pgm(&b),
-        "jpeg" | "jpg" => read_jpeg(&b),
-        other => Err(format!(
-            "height_field images of type `{other}` are not read: png, pgm and jpeg are"
-        )),
-    });
-    let heights = match heights {
-        Ok(h) => h,
-        Err(e) => return c.err(file_at, format!("height_field `{file}`: {e}")),
+    Ok((smooth, water))
+}
+
+/// `function W, H { pigment { } | expression }` after `function`: the
+/// heights of a W × H image made as POV-Ray makes it. Pixel (column i,
+/// row j) holds the function at (i / (W − 1), j / (H − 1), 0), or the
+/// pigment's grey there (0.297 r + 0.589 g + 0.114 b, in single
+/// precision); as in POV-Ray the value is stored in 16 bits, wrapping
+/// (1.7 gives 0.7, −0.2 gives 0.8), and read back over 65536 (checked
+/// against POV-Ray 3.7's `trace`: 0.3 gives 0.2999878).
+fn function_heights(c: &mut Cursor) -> Result<Heights> {
+    let size_at = c.pos();
+    let w = c.float()?;
+    c.comma();
+    let h = c.float()?;
+    let whole = |v: f64| v.fract() == 0.0 && v >= 2.0 && v <= MAX_PIXELS as f64;
+    if !whole(w) || !whole(h) {
+        return c.err(
+            size_at,
+            format!(
+                "a function height_field's size is two whole numbers of at least 2, got {w}, {h}"
+            ),
+        );
+    }
+    let (w, h) = (w as usize, h as usize);
+    if let Err(e) = checked(w, h) {
+        return c.err(size_at, e);
+    }
+    c.make(size_at, w * h, &format!("a {w}x{h} function height_field"))?;
+    let open = c.pos();
+    c.punct('{')?;
+    let value: Box<dyn Fn(DVec3) -> f64 + Sync> = if c.eat_ident("pigment") {
+        let g = super::texture::as_pigment(super::texture::pigment_body(c)?);
+        c.punct('}')?;
+        Box::new(move |p| {
+            let col = g.colour_at(p).as_vec3();
+            f64::from(col.x * 0.297 + col.y * 0.589 + col.z * 0.114)
+        })
+    } else {
+        let toks = super::isosurface::block(c, open)?;
+        let (_, tape) = super::isosurface::body_function(c, &toks, open, false)?;
+        Box::new(move |p| f64::from(tape.value(p) as f32))
     };
-    surface(c, &heights, smooth, water, pos)
+    use rayon::prelude::*;
+    let v: Vec<f64> = (0..w * h)
+        .into_par_iter()
+        .map(|k| {
+            let (i, j) = (k % w, k / w);
+            let p = DVec3::new(i as f64 / (w - 1) as f64, j as f64 / (h - 1) as f64, 0.0);
+            let stored = (value(p) * 65535.0) as i64;
+            stored.rem_euclid(65536) as f64 / 65536.0
+        })
+        .collect();
+    Ok(Heights { w, h, v })
 }
 
 /// The solid: the top surface (with vertex normals when `smooth`), walls

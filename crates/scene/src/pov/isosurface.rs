@@ -216,6 +216,12 @@ fn declared(c: &Cursor, name: &str, f: &Rc<FunctionDef>, pos: Pos, defs: &mut De
     if defs.names.iter().any(|n| n == name) {
         return Ok(());
     }
+    if f.source.is_some() {
+        return c.err(
+            pos,
+            format!("`{name}` is a pattern or pigment function: it can be called in the scene's expressions, not inside a function body"),
+        );
+    }
     if defs.active.iter().any(|n| n == name) {
         return c.err(pos, format!("the function `{name}` calls itself"));
     }

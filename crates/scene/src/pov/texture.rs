@@ -31,7 +31,11 @@ pub(crate) fn colour(c: &mut Cursor) -> Result<DVec3> {
 pub(crate) fn starts_colour(c: &mut Cursor) -> bool {
     match c.peek().clone() {
         Tok::Ident(w) if is_colour_word(&w) => true,
-        Tok::Ident(w) => matches!(c.lookup(&w), Some(Declared::Value(Val::Vector(_)))),
+        // An array's element: `Colours[i] * 0.5`.
+        Tok::Ident(w) => matches!(
+            c.lookup(&w),
+            Some(Declared::Value(Val::Vector(_)) | Declared::Array(_))
+        ),
         Tok::Punct('<') | Tok::Number(_) => true,
         _ => false,
     }

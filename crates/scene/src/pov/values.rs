@@ -36,13 +36,40 @@ pub(crate) struct MacroDef {
 }
 
 /// A user function (`function(a, b) { ... }`): its parameters (x, y, z
-/// by default) and the token range of its body.
+/// by default) and the token range of its body, or the pattern or
+/// pigment it reads (`function { pattern { } }`, `function { pigment { }
+/// }`), whose body range is then empty.
 #[derive(Debug)]
 pub(crate) struct FunctionDef {
     pub params: Vec<String>,
     pub toks: Tokens,
     pub start: usize,
     pub end: usize,
+    pub source: Option<FunctionSource>,
+}
+
+/// What a pattern or pigment function reads at its point.
+#[derive(Debug)]
+pub(crate) enum FunctionSource {
+    /// A number: the pattern's value after its wave (no colour map).
+    Pattern(blobtree_trace::Placed),
+    /// A colour ⟨r, g, b, filter, transmit⟩.
+    Pigment(blobtree_trace::Pigment),
+}
+
+impl FunctionSource {
+    /// The function's value at `p`.
+    pub(crate) fn at(&self, p: glam::DVec3) -> Val {
+        match self {
+            FunctionSource::Pattern(place) => Val::Float(place.value_at(p)),
+            FunctionSource::Pigment(g) => {
+                let c = g.rgbft_at(p);
+                Val::Vector(vec![
+                    c.colour.x, c.colour.y, c.colour.z, c.filter, c.transmit,
+                ])
+            }
+        }
+    }
 }
 
 /// An array: its dimensions and its elements, row-major, unset until

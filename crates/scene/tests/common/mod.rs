@@ -3,6 +3,7 @@
 
 #![allow(dead_code)]
 
+use blobtree_field::{Node, Shape, ShapeLeaf};
 use blobtree_scene::{parse_pov_with, PovImport, PovOptions, Scene, SceneError};
 
 /// A right-handed camera: the tree is not mirrored.
@@ -42,4 +43,26 @@ pub fn pattern_pigment(s: &Scene) -> &blobtree_trace::Pigment {
         .values()
         .find_map(|m| m.pigment.as_deref())
         .expect("a pattern pigment")
+}
+
+/// The sphere leaves of the tree, in order: (centre, radius).
+pub fn spheres(s: &Scene) -> Vec<(glam::DVec3, f64)> {
+    fn walk(n: &Node, out: &mut Vec<(glam::DVec3, f64)>) {
+        match n {
+            Node::Shape(ShapeLeaf {
+                shape: Shape::Sphere { center, radius },
+                ..
+            }) => out.push((*center, *radius)),
+            Node::Union { children }
+            | Node::Intersection { children }
+            | Node::Difference { children }
+            | Node::Blend { children } => children.iter().for_each(|c| walk(c, out)),
+            Node::Transform { child, .. } => walk(child, out),
+            Node::Complement { child } => walk(child, out),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(&s.tree, &mut out);
+    out
 }
