@@ -53,8 +53,10 @@ impl Scene {
             mesh.colors = blended_colours(
                 &mesh,
                 |p| {
+                    // The outward normal, for slope patterns.
+                    let n = -field.gradient(p).normalize_or_zero();
                     shading
-                        .blended_material(field, p)
+                        .blended_material(field, p, n)
                         .map(|m| m.color.as_vec3().to_array())
                 },
                 |p| {
@@ -63,7 +65,8 @@ impl Scene {
                     let name = [1.0, 8.0, 64.0]
                         .iter()
                         .find_map(|k| field.material_near(p, k * cell));
-                    shading.material(name).at(p).color.as_vec3().to_array()
+                    let n = -field.gradient(p).normalize_or_zero();
+                    shading.material(name).at(p, n).color.as_vec3().to_array()
                 },
             );
         }

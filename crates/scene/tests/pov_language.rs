@@ -323,7 +323,7 @@ fn unsupported_declarations_fail_only_when_used() {
 #[test]
 fn modifiers_that_only_change_looks_warn() {
     let got = import(
-        "sphere { 0, 1 no_shadow photons { target } }\nfog { distance 10 rgb 1 }",
+        "sphere { 0, 1 no_image photons { target } }\nfog { distance 10 rgb 1 }",
         &PovOptions::default(),
     )
     .unwrap();
@@ -333,7 +333,7 @@ fn modifiers_that_only_change_looks_warn() {
         .filter(|m| m.warning)
         .map(|m| (m.line, m.column))
         .collect();
-    assert_eq!(w, vec![(3, 15), (3, 25), (4, 1)]);
+    assert_eq!(w, vec![(3, 15), (3, 24), (4, 1)]);
     // Geometry outside the subset is an error, not a warning.
     let e = err("ovus { 1, 0.5 }");
     assert!(

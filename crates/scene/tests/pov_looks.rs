@@ -222,3 +222,90 @@ fn normals_are_read_with_their_patterns() {
     assert!(got.scene.materials.values().all(|m| m.normal.is_none()));
     assert!(err("sphere { 0, 1 normal { bumps accuracy 0 } }").contains("accuracy must be > 0"));
 }
+
+/// Renders `body` after `head` at `w` × `w` (linear values).
+fn render_linear(head: &str, body: &str, w: u32) -> Vec<u8> {
+    let s =
+        blobtree_scene::parse_pov_with(&format!("{head}{body}"), "t.pov", &PovOptions::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .scene;
+    let tracer = blobtree_trace::Tracer::new(&s.blob_tree()).unwrap();
+    let settings = blobtree_trace::RenderSettings {
+        width: w,
+        height: w,
+        ..Default::default()
+    };
+    let img = blobtree_trace::render(&tracer, &s.shading(), &settings).unwrap();
+    img.rgb8(blobtree_trace::Encoding::Linear)
+}
+
+/// The slope pattern on a ball seen head-on (orthographic, 111 pixels
+/// across 2.2 units), down its middle column, against POV-Ray 3.7's
+/// picture of the same scene (File_Gamma 1): 0.5 + asin(n · d) / π,
+/// stretched by its range, mixed with the altitude by the vectors'
+/// lengths, wrapping into [0, 1).
+#[test]
+fn slope_is_povrays() {
+    let head = "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n\
+        camera { orthographic location <0, 0, -10> look_at 0 right 2.2*x up 2.2*y }\n";
+    let rows = [5, 20, 35, 55, 75, 90, 105];
+    for (slope, want) in [
+        ("y", [0.957, 0.745, 0.631, 0.502, 0.369, 0.255, 0.043]),
+        (
+            "<0, 0.6, 0>, 0.25, 0.75",
+            [0.416, 0.988, 0.761, 0.498, 0.239, 0.012, 0.584],
+        ),
+        (
+            "y altitude y",
+            [0.973, 0.718, 0.514, 0.251, 0.988, 0.780, 0.525],
+        ),
+        (
+            "-y*0.8 altitude y*0.2",
+            [0.231, 0.345, 0.376, 0.400, 0.424, 0.455, 0.569],
+        ),
+        (
+            "y*0.5 altitude y, -1, 1",
+            [0.984, 0.812, 0.675, 0.502, 0.325, 0.188, 0.016],
+        ),
+    ] {
+        let body = format!("sphere {{ 0, 1 pigment {{ slope {{ {slope} }} color_map {{ [0 rgb 0] [1 rgb 1] }} }} finish {{ ambient 1 diffuse 0 }} }}");
+        let px = render_linear(head, &body, 111);
+        for (r, w) in rows.iter().zip(want) {
+            let got = f64::from(px[(r * 111 + 55) * 3]) / 255.0;
+            assert!(
+                (got - w).abs() <= 2.5 / 255.0,
+                "slope {{ {slope} }} row {r}: {got} vs {w}"
+            );
+        }
+    }
+}
+
+/// A texture map picks whole textures by its pattern: with `slope { y }`
+/// the top of a ball takes the upper entry, its underside the lower.
+#[test]
+fn texture_maps_pick_whole_textures() {
+    let head = "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n\
+        camera { orthographic location <0, 0, -10> look_at 0 right 2.2*x up 2.2*y }\n";
+    let body = "sphere { 0, 1 texture { slope { y } texture_map {\n\
+        [0.5 pigment { rgb <0, 0, 1> } finish { ambient 1 diffuse 0 }]\n\
+        [0.5 pigment { rgb <1, 0, 0> } finish { ambient 0.5 diffuse 0 }] } } }";
+    let px = render_linear(head, body, 111);
+    let at = |r: usize| &px[(r * 111 + 55) * 3..(r * 111 + 55) * 3 + 3];
+    assert_eq!(at(20), [128, 0, 0]);
+    assert_eq!(at(90), [0, 0, 255]);
+    assert!(err("sphere { 0, 1 texture { slope { y } } }").contains("needs a `texture_map`"));
+}
+
+/// `no_shadow`: a box between the light and the floor casts no shadow.
+#[test]
+fn no_shadow_objects_cast_none() {
+    let head = "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n\
+        camera { location <0, 5, -5> look_at 0 }\nlight_source { <0, 100, 0> rgb 1 }\n\
+        plane { y, 0 pigment { rgb 1 } finish { ambient 0 diffuse 1 } }\n";
+    let floor = |flag: &str| {
+        let body = format!("box {{ <-50, 20, -50>, <50, 21, 50> pigment {{ rgb 1 }} {flag} }}");
+        render_linear(head, &body, 33)[(16 * 33 + 16) * 3]
+    };
+    assert_eq!(floor(""), 0);
+    assert_eq!(floor("no_shadow"), 255);
+}

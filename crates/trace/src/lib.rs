@@ -31,7 +31,7 @@ mod shapes;
 mod tracer;
 
 pub use camera::{Camera, CameraBasis};
-pub use material::{Light, Material, ReflectionRule};
+pub use material::{Light, Material, ReflectionRule, TextureMap};
 pub use normal::{BumpRule, Normal};
 pub use pattern::{Pattern, PatternContext, PatternWarp, Placed, TurbulenceWarp, Wave};
 pub use pigment::{Pigment, Rgbft};

@@ -129,6 +129,56 @@ pub struct Material {
     /// The index of refraction inside (POV-Ray's `interior { ior }`): 1
     /// lets light through unbent.
     pub ior: f64,
+    /// Whole materials chosen point by point by a pattern (POV-Ray's
+    /// `texture_map`); where set, it decides everything above.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub texture_map: Option<Box<TextureMap>>,
+    /// Casts no shadow: shadow rays pass through (POV-Ray's `no_shadow`).
+    pub no_shadow: bool,
+}
+
+/// POV-Ray's `texture_map`: a pattern's value picks a material from the
+/// entries, blending the two it falls between. The blend mixes the
+/// materials' colours and coefficients, where POV-Ray mixes the two
+/// shaded colours: the same on the entries, and close between them.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct TextureMap {
+    /// The pattern.
+    pub place: crate::Placed,
+    /// (value, material), in increasing value.
+    pub entries: Vec<(f64, Material)>,
+}
+
+impl TextureMap {
+    /// The material at world point `p` of a surface whose outward normal
+    /// there is `n`.
+    pub fn at(&self, p: DVec3, n: DVec3) -> Material {
+        let v = self.place.value_on(p, n);
+        let (i, j, t) = if self.place.pattern.is_discrete() {
+            let i = (v as usize).min(self.entries.len().saturating_sub(1));
+            (i, i, 0.0)
+        } else {
+            match crate::pigment::search(self.entries.len(), v, |k| self.entries[k].0) {
+                Some(f) => f,
+                None => return Material::default(),
+            }
+        };
+        let a = self.entries[i].1.at(p, n);
+        if i == j || t == 0.0 {
+            return a;
+        }
+        let b = self.entries[j].1.at(p, n);
+        Material::mix(&[(1.0 - t, &a), (t, &b)])
+    }
+
+    /// Moves the pattern and every entry's patterns by `inv` (the inverse
+    /// of a transform applied after them).
+    pub fn move_by(&mut self, inv: &glam::DAffine3) {
+        self.place.to_pattern *= *inv;
+        self.entries.iter_mut().for_each(|e| e.1.move_patterns(inv));
+    }
 }
 
 /// How a surface's reflection joins its own colour.
@@ -164,6 +214,8 @@ impl Default for Material {
             filter: 0.0,
             transmit: 0.0,
             ior: 1.0,
+            texture_map: None,
+            no_shadow: false,
         }
     }
 }
@@ -216,12 +268,39 @@ impl Material {
         )
     }
 
-    /// This material at world point `p`: its pigment's colour there, and
-    /// no pigment (the normal pattern stays, to tilt the normal there).
-    pub fn at(&self, p: DVec3) -> Material {
+    /// Whether the material holds patterns (a pigment, a normal or a
+    /// texture map), which move with the object.
+    pub fn has_patterns(&self) -> bool {
+        self.pigment.is_some() || self.normal.is_some() || self.texture_map.is_some()
+    }
+
+    /// Moves the material's patterns by `inv` (the inverse of a transform
+    /// applied after them).
+    pub fn move_patterns(&mut self, inv: &glam::DAffine3) {
+        if let Some(p) = &mut self.pigment {
+            p.move_by(inv);
+        }
+        if let Some(b) = &mut self.normal {
+            b.place.to_pattern *= *inv;
+        }
+        if let Some(t) = &mut self.texture_map {
+            t.move_by(inv);
+        }
+    }
+
+    /// This material at world point `p` of a surface whose outward normal
+    /// there is `n`: its texture map's pick there, its pigment's colour
+    /// there, and no pigment (the normal pattern stays, to tilt the
+    /// normal there).
+    pub fn at(&self, p: DVec3, n: DVec3) -> Material {
+        if let Some(t) = &self.texture_map {
+            let mut m = t.at(p, n);
+            m.no_shadow |= self.no_shadow;
+            return m;
+        }
         let (color, filter, transmit) = match &self.pigment {
             Some(g) => {
-                let c = g.rgbft_at(p);
+                let c = g.rgbft_on(p, n);
                 (c.colour, c.filter, c.transmit)
             }
             None => (self.color, self.filter, self.transmit),
@@ -243,15 +322,21 @@ impl Material {
             brilliance: self.brilliance,
             metallic: self.metallic,
             reflection_rule: self.reflection_rule,
+            texture_map: None,
+            no_shadow: self.no_shadow,
         }
     }
 
-    /// The weighted mix of materials at `p` (weights need not sum to one).
-    pub fn mix_at(parts: &[(f64, &Material)], p: DVec3) -> Material {
-        if parts.iter().all(|(_, m)| m.pigment.is_none()) {
+    /// The weighted mix of materials at `p`, on a surface of outward
+    /// normal `n` (weights need not sum to one).
+    pub fn mix_at(parts: &[(f64, &Material)], p: DVec3, n: DVec3) -> Material {
+        if parts
+            .iter()
+            .all(|(_, m)| m.pigment.is_none() && m.texture_map.is_none())
+        {
             return Material::mix(parts);
         }
-        let at: Vec<(f64, Material)> = parts.iter().map(|(w, m)| (*w, m.at(p))).collect();
+        let at: Vec<(f64, Material)> = parts.iter().map(|(w, m)| (*w, m.at(p, n))).collect();
         let refs: Vec<(f64, &Material)> = at.iter().map(|(w, m)| (*w, m)).collect();
         Material::mix(&refs)
     }
@@ -281,6 +366,8 @@ impl Material {
             filter: 0.0,
             transmit: 0.0,
             ior: heaviest.map_or(1.0, |m| m.ior),
+            texture_map: None,
+            no_shadow: heaviest.is_some_and(|m| m.no_shadow),
         };
         for (w, p) in parts {
             let w = w / total;

@@ -107,6 +107,24 @@ pub enum Pattern {
     Boxed,
     /// 1 on the xz plane, falling to 0 at distance 1.
     Planar,
+    /// POV-Ray's `slope`: how the surface faces `direction`, 0.5 +
+    /// asin(n · direction) / π (1 facing it, 0.5 across, 0 away), mixed
+    /// with the height along `altitude`; each optionally stretched from
+    /// its [lo, hi] to [0, 1]. Without a surface normal it is 0, as in
+    /// POV-Ray.
+    Slope {
+        /// The unit direction the slope is measured against.
+        direction: DVec3,
+        /// The slope's [lo, hi], stretched to [0, 1] where lo < hi.
+        slope_range: (f64, f64),
+        /// The unit direction heights are measured along (zero: none).
+        altitude: DVec3,
+        /// The height's [lo, hi], stretched to [0, 1] where lo < hi.
+        altitude_range: (f64, f64),
+        /// The slope's share, |direction| / (|direction| + |altitude|)
+        /// of the vectors as written; the height has the rest.
+        weight: f64,
+    },
 }
 
 /// A turbulence warp: the point moves by `amount` (per axis) times the
@@ -163,6 +181,9 @@ pub struct PatternContext<'a> {
     pub frequency: f64,
     /// See `frequency`.
     pub phase: f64,
+    /// The surface normal in the pattern's space, where the pattern is
+    /// read on a surface (the slope pattern reads it).
+    pub normal: Option<DVec3>,
 }
 
 /// A pattern where it lies, as POV-Ray's pigments and normals both hold
@@ -238,6 +259,7 @@ impl Placed {
             generator: self.generator,
             frequency: self.frequency,
             phase: self.phase,
+            normal: None,
         }
     }
 
@@ -255,6 +277,17 @@ impl Placed {
     /// The value at world point `p`.
     pub fn value_at(&self, p: DVec3) -> f64 {
         self.value_in_pattern_space(self.warp(p))
+    }
+
+    /// The value at world point `p` of a surface whose outward normal
+    /// there is `n` (the slope pattern reads it; the rest ignore it).
+    pub fn value_on(&self, p: DVec3, n: DVec3) -> f64 {
+        if !matches!(self.pattern, Pattern::Slope { .. }) {
+            return self.value_at(p);
+        }
+        let mut cx = self.context();
+        cx.normal = Some(self.normal_to_pattern(n));
+        self.shape(self.pattern.value(self.warp(p), &cx))
     }
 
     /// The value after frequency, phase and wave, as POV-Ray shapes it.
@@ -488,6 +521,28 @@ impl Pattern {
             Pattern::Spherical => clip_density(q.length()),
             Pattern::Boxed => clip_density(q.abs().max_element()),
             Pattern::Planar => clip_density(q.y.abs()),
+            Pattern::Slope {
+                direction,
+                slope_range,
+                altitude,
+                altitude_range,
+                weight,
+            } => {
+                let Some(n) = cx.normal else { return 0.0 };
+                let stretch = |v: f64, (lo, hi): (f64, f64)| {
+                    if lo < hi {
+                        (v - lo) / (hi - lo)
+                    } else {
+                        v
+                    }
+                };
+                let slope = 0.5 + n.dot(*direction).clamp(-1.0, 1.0).asin() / PI;
+                let slope = stretch(slope, *slope_range);
+                if *weight >= 1.0 {
+                    return slope;
+                }
+                weight * slope + (1.0 - weight) * stretch(q.dot(*altitude), *altitude_range)
+            }
         }
     }
 }

@@ -87,7 +87,20 @@ impl Pigment {
 
     /// The colour, filter and transmit at world point `p`.
     pub fn rgbft_at(&self, p: DVec3) -> Rgbft {
-        let v = self.place.value_at(p);
+        self.rgbft(p, None)
+    }
+
+    /// The colour, filter and transmit at world point `p` of a surface
+    /// whose outward normal there is `n` (for the slope pattern).
+    pub fn rgbft_on(&self, p: DVec3, n: DVec3) -> Rgbft {
+        self.rgbft(p, Some(n))
+    }
+
+    fn rgbft(&self, p: DVec3, n: Option<DVec3>) -> Rgbft {
+        let v = match n {
+            Some(n) => self.place.value_on(p, n),
+            None => self.place.value_at(p),
+        };
         let (i, j, t) = if self.place.pattern.is_discrete() {
             let i = v as usize;
             (i, i, 0.0)
@@ -100,7 +113,7 @@ impl Pigment {
         let at = |k: usize| -> Rgbft {
             let k = k.min(self.entries().saturating_sub(1));
             if !self.pigment_map.is_empty() {
-                return self.pigment_map[k].1.rgbft_at(p);
+                return self.pigment_map[k].1.rgbft(p, n);
             }
             let mut c = Rgbft::opaque(self.map.get(k).map_or(DVec3::ZERO, |e| e.1));
             if let Some([f, tr]) = self.transparency.get(k) {
@@ -185,7 +198,7 @@ impl Pigment {
 /// Where `v` falls in a map of `n` entries with keys `key(k)` (in
 /// increasing order): the two entries to blend and the weight of the
 /// second; the end entries outside the map. `None` for an empty map.
-fn search(n: usize, v: f64, key: impl Fn(usize) -> f64) -> Option<(usize, usize, f64)> {
+pub(crate) fn search(n: usize, v: f64, key: impl Fn(usize) -> f64) -> Option<(usize, usize, f64)> {
     if n == 0 {
         return None;
     }

@@ -351,9 +351,9 @@ impl Shading {
     /// by their field contributions there, cubed, so that each primitive's
     /// colour holds on its own part of the surface and blends only where
     /// the fields are close.
-    pub fn material_at(&self, field: &blobtree_field::Field, p: DVec3) -> Material {
-        self.blended_material(field, p)
-            .unwrap_or_else(|| self.default_material.at(p))
+    pub fn material_at(&self, field: &blobtree_field::Field, p: DVec3, n: DVec3) -> Material {
+        self.blended_material(field, p, n)
+            .unwrap_or_else(|| self.default_material.at(p, n))
     }
 
     /// [`Shading::material_at`]'s blend, or `None` where no leaf
@@ -361,7 +361,12 @@ impl Shading {
     /// contribution test's 1e-6, such as a mesh's crease vertex, which
     /// then asks [`blobtree_field::Field::material_near`] with its own
     /// tolerance.
-    pub fn blended_material(&self, field: &blobtree_field::Field, p: DVec3) -> Option<Material> {
+    pub fn blended_material(
+        &self,
+        field: &blobtree_field::Field,
+        p: DVec3,
+        n: DVec3,
+    ) -> Option<Material> {
         let mut parts: Vec<(f64, Option<String>)> = Vec::new();
         field.contributions(p, &mut |material, v| {
             if v > 0.0 {
@@ -375,7 +380,7 @@ impl Shading {
         if mats.is_empty() {
             return None;
         }
-        Some(Material::mix_at(&mats, p))
+        Some(Material::mix_at(&mats, p, n))
     }
 
     /// The material a primitive names (or the default).

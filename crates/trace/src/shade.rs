@@ -27,6 +27,9 @@ pub(crate) struct Shader<'a> {
     /// Whether some material lets light through: rays then go on through
     /// surfaces and shadows are filtered (otherwise the opaque paths).
     transparent: bool,
+    /// Whether some material casts no shadow (shadow rays then walk
+    /// their crossings).
+    shadowless: bool,
 }
 
 impl<'a> Shader<'a> {
@@ -46,6 +49,8 @@ impl<'a> Shader<'a> {
         };
         let transparent = shading.default_material.may_let_through()
             || shading.materials.values().any(Material::may_let_through);
+        let shadowless =
+            shading.default_material.no_shadow || shading.materials.values().any(|m| m.no_shadow);
         Shader {
             tracer,
             shading,
@@ -54,6 +59,7 @@ impl<'a> Shader<'a> {
             eps: 1e-6 * tracer.size(),
             uniform,
             transparent,
+            shadowless,
         }
     }
 
@@ -82,11 +88,11 @@ impl<'a> Shader<'a> {
         }
     }
 
-    fn material_at(&self, p: DVec3) -> Material {
+    fn material_at(&self, p: DVec3, n: DVec3) -> Material {
         if let Some(m) = &self.uniform {
-            return m.at(p);
+            return m.at(p, n);
         }
-        self.shading.material_at(self.tracer.field(), p)
+        self.shading.material_at(self.tracer.field(), p, n)
     }
 
     fn trace(&self, ray: &Ray, depth: u32) -> (DVec3, Option<Hit>) {
@@ -99,7 +105,7 @@ impl<'a> Shader<'a> {
             return (self.shading.sky_colour(ray.dir), None);
         };
         let p = ray.at(hit.t);
-        let m = self.material_at(p);
+        let m = self.material_at(p, hit.normal);
         // Bumps tilt the outward normal, which then faces the eye (as
         // POV-Ray orders them).
         let mut n = match &m.normal {
@@ -146,7 +152,7 @@ impl<'a> Shader<'a> {
                 origin: start,
                 dir: l,
             };
-            let lc = if self.transparent {
+            let lc = if self.transparent || self.shadowless {
                 let k = self.shadow_through(&shadow, dist);
                 if k == DVec3::ZERO {
                     continue;
@@ -220,7 +226,8 @@ const MAX_SHADOW_CROSSINGS: usize = 64;
 impl Shader<'_> {
     /// How much of a light `dist` along `ray` arrives: 1 unblocked, 0 by an
     /// opaque surface, and through transparent ones what each lets
-    /// through (unbent, as POV-Ray's shadows).
+    /// through (unbent, as POV-Ray's shadows); surfaces that cast no
+    /// shadow are passed.
     fn shadow_through(&self, ray: &Ray, dist: f64) -> DVec3 {
         let mut k = DVec3::ONE;
         let mut origin = ray.origin;
@@ -234,11 +241,14 @@ impl Shader<'_> {
                 return k;
             };
             let q = r.at(h.t);
-            let m = self.material_at(q);
-            if m.filter + m.transmit <= 0.0 {
+            let m = self.material_at(q, h.normal);
+            if m.no_shadow {
+                // Passed as if it were not there.
+            } else if m.filter + m.transmit <= 0.0 {
                 return DVec3::ZERO;
+            } else {
+                k *= m.let_through();
             }
-            k *= m.let_through();
             if k.max_element() < 1e-4 {
                 return DVec3::ZERO;
             }

@@ -27,12 +27,54 @@ pub(crate) fn is_other_pattern(w: &str) -> bool {
             | "cubic"
             | "magnet"
             | "average"
-            | "slope"
             | "aoi"
             | "function"
             | "pigment_pattern"
             | "object"
     )
+}
+
+/// `slope { <direction> [, lo, hi] [altitude <a> [, lo, hi]] }` (or the
+/// old `slope <direction>`) after `slope`. The two vectors' lengths weigh
+/// the slope against the height, as in POV-Ray.
+fn slope(c: &mut Cursor) -> Result<Pattern> {
+    let braced = c.eat_punct('{');
+    let pos = c.pos();
+    if braced && c.eat_ident("point_at") {
+        return c.err(pos, "the `point_at` slope is not in the supported subset");
+    }
+    let d = c.vector()?;
+    let range = |c: &mut Cursor| -> Result<(f64, f64)> {
+        if !c.eat_punct(',') {
+            return Ok((0.0, 0.0));
+        }
+        let lo = c.float()?;
+        c.punct(',')?;
+        Ok((lo, c.float()?))
+    };
+    let (mut slope_range, mut altitude, mut altitude_range) = ((0.0, 0.0), DVec3::ZERO, (0.0, 0.0));
+    if braced {
+        slope_range = range(c)?;
+        if c.eat_ident("altitude") {
+            altitude = c.vector()?;
+            altitude_range = range(c)?;
+        }
+        c.punct('}')?;
+    }
+    let (ls, la) = (d.length(), altitude.length());
+    if ls == 0.0 && la == 0.0 {
+        return c.err(
+            pos,
+            "a slope needs a direction or an altitude that is not zero",
+        );
+    }
+    Ok(Pattern::Slope {
+        direction: d.normalize_or_zero(),
+        slope_range,
+        altitude: altitude.normalize_or_zero(),
+        altitude_range,
+        weight: ls / (ls + la),
+    })
 }
 
 /// POV-Ray's default colour maps of the patterns read here.
@@ -143,6 +185,10 @@ pub(crate) fn pattern_head(c: &mut Cursor, list: &mut Vec<DVec3>) -> Result<Opti
         "agate" => {
             c.next();
             Pattern::Agate { turbulence: 1.0 }
+        }
+        "slope" => {
+            c.next();
+            slope(c)?
         }
         "quilted" => {
             c.next();

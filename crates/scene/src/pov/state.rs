@@ -47,6 +47,8 @@ pub(crate) struct Mods {
     pub since_texture: DAffine3,
     /// Whether a `texture { }` was read: a second one is a layer on top.
     pub textured: bool,
+    /// `no_shadow`: the object casts no shadow.
+    pub no_shadow: bool,
 }
 
 impl Default for Mods {
@@ -59,6 +61,7 @@ impl Default for Mods {
             clip: Vec::new(),
             since_texture: DAffine3::IDENTITY,
             textured: false,
+            no_shadow: false,
         }
     }
 }
@@ -141,17 +144,21 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
             c.next();
             c.optional_bool()?;
         }
-        Some("no_shadow" | "no_image" | "no_reflection" | "double_illuminate" | "hollow") => {
-            // Shadows and visibility flags are not modelled; hollow only
-            // matters to media.
+        Some("no_shadow") => {
+            c.next();
+            m.no_shadow = true;
+        }
+        Some("no_image" | "no_reflection" | "double_illuminate" | "hollow") => {
+            // Visibility flags are not modelled; hollow only matters to
+            // media.
             let w = c.word().expect("a word");
             c.next();
             if w == "hollow" {
                 c.optional_bool()?;
-            } else if w != "hollow" {
+            } else {
                 c.warn(
                     pos,
-                    format!("`{w}` is left out: every object casts shadows and shows"),
+                    format!("`{w}` is left out: every object shows everywhere"),
                 );
             }
         }
@@ -266,13 +273,17 @@ pub(crate) fn finish_object(c: &mut Cursor, mut node: Node, mods: Mods) -> Node 
         let mut tex = mods.texture.clone();
         let mut declared = mods.texture_name.as_deref();
         let patterned = matches!(tex.pigment, Some(super::values::PigmentSpec::Pattern(_)))
-            || tex.normal.is_some();
+            || tex.normal.is_some()
+            || tex.texture_map.is_some();
         if patterned && mods.since_texture != DAffine3::IDENTITY {
             tex.move_patterns(&mods.since_texture.inverse());
             declared = None;
         }
         let name = material_name(&mut c.s, &tex, declared);
         fill_material(&mut node, &name);
+    }
+    if mods.no_shadow {
+        shadowless(&mut c.s, &mut node);
     }
     if !mods.clip.is_empty() {
         let mut children = vec![node];
@@ -333,11 +344,7 @@ pub(crate) fn material_name(s: &mut State, t: &TexSpec, declared: Option<&str>) 
 /// node's space to its parent's): their leaves get materials whose
 /// pattern is placed so. Shared subtrees with patterns are copied.
 pub(crate) fn place_patterns(s: &mut State, node: &mut Node, t: &DAffine3) {
-    if !s
-        .materials
-        .iter()
-        .any(|(_, m)| m.pigment.is_some() || m.normal.is_some())
-    {
+    if !s.materials.iter().any(|(_, m)| m.has_patterns()) {
         return;
     }
     let inv = t.inverse();
@@ -346,16 +353,11 @@ pub(crate) fn place_patterns(s: &mut State, node: &mut Node, t: &DAffine3) {
         let Some((_, m)) = s.materials.iter().find(|(k, _)| k == n) else {
             return;
         };
-        if m.pigment.is_none() && m.normal.is_none() {
+        if !m.has_patterns() {
             return;
         }
         let mut moved = m.clone();
-        if let Some(p) = &mut moved.pigment {
-            p.move_by(&inv);
-        }
-        if let Some(b) = &mut moved.normal {
-            b.place.to_pattern *= inv;
-        }
+        moved.move_patterns(&inv);
         let existing = s
             .materials
             .iter()
@@ -367,22 +369,55 @@ pub(crate) fn place_patterns(s: &mut State, node: &mut Node, t: &DAffine3) {
             k
         }));
     };
-    fn walk(s: &mut State, n: &mut Node, f: &mut dyn FnMut(&mut State, &mut Option<String>)) {
-        match n {
-            Node::Primitive(p) => f(s, &mut p.material),
-            Node::Shape(l) => f(s, &mut l.material),
-            Node::Blend { children }
-            | Node::Union { children }
-            | Node::Intersection { children }
-            | Node::Difference { children }
-            | Node::SmoothUnion { children, .. } => children.iter_mut().for_each(|c| walk(s, c, f)),
-            Node::Complement { child } => walk(s, child, f),
-            Node::Transform { child, .. } | Node::Warp { child, .. } => {
-                walk(s, Arc::make_mut(child), f)
-            }
+    walk_materials(s, node, &mut rename);
+}
+
+/// Calls `f` on every leaf's material name (shared subtrees are copied).
+fn walk_materials(s: &mut State, n: &mut Node, f: &mut dyn FnMut(&mut State, &mut Option<String>)) {
+    match n {
+        Node::Primitive(p) => f(s, &mut p.material),
+        Node::Shape(l) => f(s, &mut l.material),
+        Node::Blend { children }
+        | Node::Union { children }
+        | Node::Intersection { children }
+        | Node::Difference { children }
+        | Node::SmoothUnion { children, .. } => {
+            children.iter_mut().for_each(|c| walk_materials(s, c, f))
+        }
+        Node::Complement { child } => walk_materials(s, child, f),
+        Node::Transform { child, .. } | Node::Warp { child, .. } => {
+            walk_materials(s, Arc::make_mut(child), f)
         }
     }
-    walk(s, node, &mut rename);
+}
+
+/// Gives every leaf of `node` a copy of its material that casts no
+/// shadow (a leaf without one: of the `#default` texture).
+fn shadowless(s: &mut State, node: &mut Node) {
+    let mut rename = |s: &mut State, name: &mut Option<String>| {
+        let mut m = match name
+            .as_deref()
+            .and_then(|n| s.materials.iter().find(|(k, _)| k == n))
+        {
+            Some((_, m)) => m.clone(),
+            None => TexSpec::default().material(&s.default),
+        };
+        if m.no_shadow {
+            return;
+        }
+        m.no_shadow = true;
+        let existing = s
+            .materials
+            .iter()
+            .find(|(_, e)| *e == m)
+            .map(|(k, _)| k.clone());
+        *name = Some(existing.unwrap_or_else(|| {
+            let k = format!("texture{}", s.materials.len() + 1);
+            s.materials.push((k.clone(), m));
+            k
+        }));
+    };
+    walk_materials(s, node, &mut rename);
 }
 
 /// Gives `name` to every leaf that has no material yet.

@@ -81,9 +81,6 @@ fn pigment_items(c: &mut Cursor, close: char) -> Result<PigmentSpec> {
                         }
                         c.float()?;
                     }
-                    "slope" => {
-                        c.vector()?;
-                    }
                     "function" | "pigment_pattern" | "object" | "average" if c.is_punct('{') => {
                         c.skip_block()?;
                     }
@@ -452,6 +449,13 @@ fn reflection_block(c: &mut Cursor) -> Result<f64> {
 /// declared texture used as is.
 pub(crate) fn texture_body(c: &mut Cursor) -> Result<(TexSpec, Option<String>)> {
     c.punct('{')?;
+    texture_items(c, '}')
+}
+
+/// A texture's items up to `close` (`}`, or `]` in a texture map): a
+/// declared texture, pigment, normal, finish and transforms, or a pattern
+/// and its `texture_map`.
+fn texture_items(c: &mut Cursor, close: char) -> Result<(TexSpec, Option<String>)> {
     let mut t = TexSpec::default();
     let mut name = None;
     if let Some(w) = c.word() {
@@ -487,9 +491,28 @@ pub(crate) fn texture_body(c: &mut Cursor) -> Result<(TexSpec, Option<String>)> 
             None => {}
         }
     }
-    while !c.eat_punct('}') {
+    // A texture pattern, its modifiers and its map.
+    let mut pattern: Option<Pattern> = None;
+    let mut mods = PatternMods::default();
+    let mut entries: Vec<(f64, blobtree_trace::Material)> = Vec::new();
+    let pattern_at = c.pos();
+    while !c.eat_punct(close) {
         let pos = c.pos();
+        if pattern.is_none() && t.is_empty() {
+            pattern = pattern_head(c, &mut Vec::new())?;
+            if pattern.is_some() {
+                name = None;
+                continue;
+            }
+        }
+        if pattern.is_some() && mods.item(c, pattern.as_mut())? {
+            continue;
+        }
         match c.ident() {
+            Some("texture_map") if pattern.is_some() => {
+                c.next();
+                entries = texture_map(c)?;
+            }
             Some("pigment") => {
                 c.next();
                 t.pigment = Some(pigment_body(c)?);
@@ -522,7 +545,41 @@ pub(crate) fn texture_body(c: &mut Cursor) -> Result<(TexSpec, Option<String>)> 
             _ => return c.expected("`pigment`, `finish` or `}`"),
         }
     }
+    if let Some(pattern) = pattern {
+        if entries.is_empty() {
+            return c.err(pattern_at, "a texture's pattern needs a `texture_map`");
+        }
+        // The entries move with the texture's transforms.
+        let inv = mods.placement().inverse();
+        entries.iter_mut().for_each(|e| e.1.move_patterns(&inv));
+        let mut place = blobtree_trace::Placed::new(pattern);
+        mods.apply(c, &mut place);
+        t.texture_map = Some(Box::new(blobtree_trace::TextureMap { place, entries }));
+    }
     Ok((t, name))
+}
+
+/// `{ [v texture items] ... }`: each entry's material, with the scene's
+/// `#default` under it.
+fn texture_map(c: &mut Cursor) -> Result<Vec<(f64, blobtree_trace::Material)>> {
+    c.punct('{')?;
+    let mut m = Vec::new();
+    while !c.eat_punct('}') {
+        let pos = c.pos();
+        c.punct('[')?;
+        let v = c.float()?;
+        c.comma();
+        let (t, _) = texture_items(c, ']')?;
+        m.push((v, t.material(&c.s.default)));
+        if m.len() > 256 {
+            return c.err(pos, "a texture map has at most 256 entries");
+        }
+    }
+    if m.is_empty() {
+        return c.expected("`[` and a texture map entry");
+    }
+    m.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(m)
 }
 
 /// `#default { texture {..} | pigment {..} | finish {..} }`.

@@ -179,6 +179,8 @@ pub(crate) struct TexSpec {
     pub(crate) ior: Option<f64>,
     pub(crate) normal: Option<Box<blobtree_trace::Normal>>,
     pub(crate) finish: FinishSpec,
+    /// A pattern choosing whole textures, which then decide the rest.
+    pub(crate) texture_map: Option<Box<blobtree_trace::TextureMap>>,
 }
 
 impl TexSpec {
@@ -204,6 +206,9 @@ impl TexSpec {
         if let Some(n) = &mut self.normal {
             n.place.to_pattern *= *inv;
         }
+        if let Some(t) = &mut self.texture_map {
+            t.move_by(inv);
+        }
     }
 
     /// Our material for POV-Ray's finish: `specular` is a Blinn highlight
@@ -213,6 +218,14 @@ impl TexSpec {
     /// out). POV-Ray's defaults: black pigment,
     /// ambient 0.1, diffuse 0.6.
     pub(crate) fn material(&self, default: &TexSpec) -> blobtree_trace::Material {
+        if let Some(t) = &self.texture_map {
+            // The first entry stands for consumers without positions.
+            let mut m = t.entries[0].1.clone();
+            m.pigment = None;
+            m.normal = None;
+            m.texture_map = Some(t.clone());
+            return m;
+        }
         let mut f = default.finish.clone();
         f.merge(&self.finish);
         let f = &f;
@@ -243,6 +256,8 @@ impl TexSpec {
             ambient: f.ambient.unwrap_or(0.1),
             diffuse: f.diffuse.unwrap_or(0.6),
             reflection: f.reflection.unwrap_or(0.0),
+            texture_map: None,
+            no_shadow: false,
         }
     }
 }
