@@ -309,3 +309,18 @@ fn no_shadow_objects_cast_none() {
     assert_eq!(floor(""), 0);
     assert_eq!(floor("no_shadow"), 255);
 }
+
+/// A declared pattern pigment given a new pigment map takes it (as
+/// wallstucco.pov recolours its wall).
+#[test]
+fn a_new_pigment_map_replaces_the_declared_one() {
+    let s = ok(
+        "#declare W = pigment { gradient x pigment_map { [0 rgb 0] [1 rgb 1] } }\n\
+        sphere { 0, 1 pigment { W pigment_map { [0 rgb <1, 0, 0>] [1 rgb <0, 0, 1>] } } }",
+    );
+    let c = pattern_pigment(&s).colour_at(glam::DVec3::new(0.25, 0.0, 0.0));
+    assert!(
+        (c - glam::DVec3::new(0.75, 0.0, 0.25)).length() < 1e-12,
+        "{c}"
+    );
+}

@@ -103,3 +103,41 @@ fn function_height_fields_are_povrays() {
     assert!(err("height_field { function 1, 5 { x } }").contains("at least 2"));
     assert!(err("height_field { function 5.5, 5 { x } }").contains("whole numbers"));
 }
+
+/// The repeat and planar warps, pigment_pattern, and a function pattern
+/// reading a pigment function's channel, against the values POV-Ray 3.7
+/// printed for the same functions.
+#[test]
+fn warps_and_pigment_patterns_are_povrays() {
+    let s = ok("#declare F1 = function { pattern { gradient x warp { repeat x*0.5 } } }\n\
+        #declare F2 = function { pattern { gradient x warp { repeat x*0.5 flip x } } }\n\
+        #declare F3 = function { pattern { gradient y warp { repeat x*0.5 offset y*0.25 } } }\n\
+        #declare F4 = function { pattern { gradient y warp { repeat x*0.5 flip y } } }\n\
+        #declare F5 = function { pattern { gradient z warp { planar } } }\n\
+        #declare F6 = function { pattern { gradient y warp { planar } } }\n\
+        #declare F7 = function { pattern { gradient x warp { planar z, 0.4 } } }\n\
+        #declare F8 = function { pattern { gradient z warp { planar z, 0.4 } } }\n\
+        #declare G = function { pigment { gradient x color_map { [0 rgb <1,0,0>] [1 rgb <0,0,1>] } } }\n\
+        #declare F9 = function { pattern { function { G(x, y, z).gray } } }\n\
+        #declare F10 = function { pattern { pigment_pattern { gradient x color_map { [0 rgb <1,0,0>] [1 rgb <0,0,1>] } } } }\n\
+        sphere { <F1(0.7, 0, 0), F1(-0.2, 0, 0), F2(0.7, 0, 0)>, 1 }\n\
+        sphere { <F2(-0.2, 0, 0), F3(0.7, 0.1, 0), F3(1.2, 0.1, 0)>, 1 }\n\
+        sphere { <F4(0.7, 0.3, 0), F5(0.2, 0.3, 0.7), F6(0.2, 0.3, 0.7)>, 1 }\n\
+        sphere { <F7(0.2, 0.3, 0.7), F8(0.2, 0.3, 0.7), F9(0.25, 0, 0)>, 1 }\n\
+        sphere { <F10(0.25, 0, 0), 0, 0>, 1 }");
+    let got: Vec<DVec3> = spheres(&s).iter().map(|s| s.0).collect();
+    let want = [
+        DVec3::new(0.2, 0.3, 0.3),
+        DVec3::new(0.2, 0.35, 0.6),
+        DVec3::new(0.7, 0.0, 0.3),
+        DVec3::new(0.2, 0.4, 0.25125),
+        DVec3::new(0.25125, 0.0, 0.0),
+    ];
+    for (g, w) in got.iter().zip(want) {
+        assert!(close(*g, w), "{got:?}");
+    }
+    assert!(
+        err("sphere { 0, 1 pigment { gradient x warp { repeat <1, 1, 0> } } }")
+            .contains("one component")
+    );
+}

@@ -33,7 +33,7 @@ mod tracer;
 pub use camera::{Camera, CameraBasis};
 pub use material::{Light, Material, ReflectionRule, TextureMap};
 pub use normal::{BumpRule, Normal};
-pub use pattern::{Pattern, PatternContext, PatternWarp, Placed, TurbulenceWarp, Wave};
+pub use pattern::{Channel, Pattern, PatternContext, PatternWarp, Placed, TurbulenceWarp, Wave};
 pub use pigment::{Pigment, Rgbft};
 pub use png::{encode_rgb8, stitch, write_apng, PART_KEY};
 pub use render::{

@@ -107,6 +107,15 @@ pub enum Pattern {
     Boxed,
     /// 1 on the xz plane, falling to 0 at distance 1.
     Planar,
+    /// A channel of a pigment's colour there: POV-Ray's `pigment_pattern`
+    /// (its grey), and a function pattern that reads a pigment function
+    /// (`function { F(x, y, z).gray }`). Clamped to [0, 1].
+    Pigment {
+        /// The pigment, placed in this pattern's space.
+        pigment: Box<crate::Pigment>,
+        /// Which channel.
+        channel: Channel,
+    },
     /// POV-Ray's `slope`: how the surface faces `direction`, 0.5 +
     /// asin(n · direction) / π (1 facing it, 0.5 across, 0 away), mixed
     /// with the height along `altitude`; each optionally stretched from
@@ -125,6 +134,38 @@ pub enum Pattern {
         /// of the vectors as written; the height has the rest.
         weight: f64,
     },
+}
+
+/// A channel of a colour with filter and transmit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Channel {
+    /// Red.
+    Red,
+    /// Green.
+    Green,
+    /// Blue.
+    Blue,
+    /// Filter.
+    Filter,
+    /// Transmit.
+    Transmit,
+    /// POV-Ray's grey: 0.297 r + 0.589 g + 0.114 b.
+    Gray,
+}
+
+impl Channel {
+    /// The channel of `c`.
+    pub fn of(self, c: &crate::Rgbft) -> f64 {
+        match self {
+            Channel::Red => c.colour.x,
+            Channel::Green => c.colour.y,
+            Channel::Blue => c.colour.z,
+            Channel::Filter => c.filter,
+            Channel::Transmit => c.transmit,
+            Channel::Gray => 0.297 * c.colour.x + 0.589 * c.colour.y + 0.114 * c.colour.z,
+        }
+    }
 }
 
 /// A turbulence warp: the point moves by `amount` (per axis) times the
@@ -158,6 +199,27 @@ pub enum PatternWarp {
     Transform(DAffine3),
     /// `warp { turbulence ... }`.
     Turbulence(TurbulenceWarp),
+    /// `warp { repeat <w> offset <o> flip <f> }`: space cut into slabs of
+    /// width `width` along `axis`, each showing the first one, moved by
+    /// `offset` per slab, and every other one mirrored where `flip` is −1.
+    Repeat {
+        /// The axis (0, 1 or 2).
+        axis: usize,
+        /// The slab's width (> 0).
+        width: f64,
+        /// How far each slab moves from the one before.
+        offset: DVec3,
+        /// −1 on the axes every other slab mirrors, else 1.
+        flip: DVec3,
+    },
+    /// `warp { planar <n>, d }`: the point dropped onto the plane
+    /// n · p = d (n unit), so that the pattern stays the same along n.
+    Planar {
+        /// The plane's unit normal.
+        normal: DVec3,
+        /// Its distance from the origin.
+        distance: f64,
+    },
 }
 
 impl PatternWarp {
@@ -166,6 +228,24 @@ impl PatternWarp {
         match self {
             PatternWarp::Transform(m) => m.transform_point3(p),
             PatternWarp::Turbulence(t) => t.apply(p),
+            PatternWarp::Repeat {
+                axis,
+                width,
+                offset,
+                flip,
+            } => {
+                let n = (p[*axis] / width).floor();
+                let mut q = p;
+                q[*axis] -= n * width;
+                if (n as i64) & 1 != 0 {
+                    q *= *flip;
+                    if flip[*axis] < 0.0 {
+                        q[*axis] += width;
+                    }
+                }
+                q + n * *offset
+            }
+            PatternWarp::Planar { normal, distance } => p - (p.dot(*normal) - distance) * *normal,
         }
     }
 }
@@ -315,7 +395,7 @@ impl Placed {
     fn linear_maps(&self) -> impl Iterator<Item = glam::DMat3> + '_ {
         std::iter::once(self.to_pattern.matrix3).chain(self.warps.iter().filter_map(|w| match w {
             PatternWarp::Transform(m) => Some(m.matrix3),
-            PatternWarp::Turbulence(_) => None,
+            _ => None,
         }))
     }
 
@@ -521,6 +601,9 @@ impl Pattern {
             Pattern::Spherical => clip_density(q.length()),
             Pattern::Boxed => clip_density(q.abs().max_element()),
             Pattern::Planar => clip_density(q.y.abs()),
+            Pattern::Pigment { pigment, channel } => {
+                channel.of(&pigment.rgbft_at(q)).clamp(0.0, 1.0)
+            }
             Pattern::Slope {
                 direction,
                 slope_range,

@@ -3,11 +3,12 @@
 //! warps and turbulence, frequency, phase and wave, noise generator).
 
 use super::cursor::{Cursor, Result};
-use super::lexer::Tok;
+use super::lexer::{Pos, Tok};
 use super::texture::{colour, starts_colour};
 use super::transform::is_transform;
+use super::values::{Declared, FunctionSource};
 use blobtree_field::noise::Generator;
-use blobtree_trace::{Pattern, PatternWarp, Placed, TurbulenceWarp, Wave};
+use blobtree_trace::{Channel, Pattern, PatternWarp, Pigment, Placed, TurbulenceWarp, Wave};
 use glam::{DAffine3, DVec3};
 
 /// Patterns outside the subset: the pigment becomes its colour map's mean,
@@ -29,9 +30,115 @@ pub(crate) fn is_other_pattern(w: &str) -> bool {
             | "average"
             | "aoi"
             | "function"
-            | "pigment_pattern"
             | "object"
     )
+}
+
+/// A function pattern whose body is a pattern or pigment function read at
+/// the point, `F(x, y, z)` or `F(x, y, z).gray` (any channel): that
+/// pattern or pigment itself.
+fn pigment_function(c: &Cursor, toks: &[(Tok, Pos)]) -> Option<Pattern> {
+    let t: Vec<&Tok> = toks.iter().map(|(t, _)| t).collect();
+    let word = |k: usize| match t.get(k) {
+        Some(Tok::Ident(w)) => Some(&**w),
+        _ => None,
+    };
+    let punct = |k: usize, ch: char| matches!(t.get(k), Some(Tok::Punct(p)) if *p == ch);
+    let call = punct(1, '(')
+        && word(2) == Some("x")
+        && punct(3, ',')
+        && word(4) == Some("y")
+        && punct(5, ',')
+        && word(6) == Some("z")
+        && punct(7, ')');
+    if !call {
+        return None;
+    }
+    let Some(Declared::Function(f)) = c.lookup(word(0)?) else {
+        return None;
+    };
+    let channel = match (t.len(), word(9)) {
+        (8, _) => None,
+        (10, Some(w)) if punct(8, '.') => Some(match w {
+            "red" | "x" => Channel::Red,
+            "green" | "y" => Channel::Green,
+            "blue" | "z" => Channel::Blue,
+            "filter" => Channel::Filter,
+            "transmit" => Channel::Transmit,
+            "gray" | "grey" => Channel::Gray,
+            _ => return None,
+        }),
+        _ => return None,
+    };
+    match (f.source.as_ref()?, channel) {
+        (FunctionSource::Pigment(g), Some(channel)) => Some(Pattern::Pigment {
+            pigment: Box::new(g.clone()),
+            channel,
+        }),
+        (FunctionSource::Pattern(place), None) => {
+            let mut g = Pigment::new(
+                place.pattern.clone(),
+                vec![(0.0, DVec3::ZERO), (1.0, DVec3::ONE)],
+            );
+            g.place = place.clone();
+            Some(Pattern::Pigment {
+                pigment: Box::new(g),
+                channel: Channel::Red,
+            })
+        }
+        _ => None,
+    }
+}
+
+/// `repeat <w> [offset <o>] [flip <f>] }` after `repeat`: `w` names the
+/// axis (one component not zero) and the slab's width.
+fn repeat_warp(c: &mut Cursor, pos: Pos) -> Result<PatternWarp> {
+    let w = c.vector()?;
+    let axes: Vec<usize> = (0..3).filter(|&k| w[k] != 0.0).collect();
+    let [axis] = axes[..] else {
+        return c.err(
+            pos,
+            format!("a repeat warp's vector has one component that is not zero, got {w}"),
+        );
+    };
+    let (mut offset, mut flip) = (DVec3::ZERO, DVec3::ONE);
+    loop {
+        if c.eat_ident("offset") {
+            offset = c.vector()?;
+        } else if c.eat_ident("flip") {
+            let f = c.vector()?;
+            flip = DVec3::select(f.cmpne(DVec3::ZERO), DVec3::NEG_ONE, DVec3::ONE);
+        } else if c.eat_punct('}') {
+            break;
+        } else {
+            return c.expected("`offset`, `flip` or `}` in a repeat warp");
+        }
+    }
+    Ok(PatternWarp::Repeat {
+        axis,
+        width: w[axis].abs(),
+        offset,
+        flip,
+    })
+}
+
+/// `planar [<n>, d] }` after `planar` (POV-Ray's default: z, 0).
+fn planar_warp(c: &mut Cursor, pos: Pos) -> Result<PatternWarp> {
+    let (mut normal, mut distance) = (DVec3::Z, 0.0);
+    if !c.eat_punct('}') {
+        normal = c.vector()?;
+        c.comma();
+        distance = c.float()?;
+        c.punct('}')?;
+    }
+    if normal.length() == 0.0 {
+        return c.err(pos, "a planar warp needs a normal that is not zero");
+    }
+    let len = normal.length();
+    Ok(PatternWarp::Planar {
+        normal: normal / len,
+        distance: distance / len,
+    })
 }
 
 /// `slope { <direction> [, lo, hi] [altitude <a> [, lo, hi]] }` (or the
@@ -170,6 +277,9 @@ pub(crate) fn pattern_head(c: &mut Cursor, list: &mut Vec<DVec3>) -> Result<Opti
             let open = c.pos();
             c.punct('{')?;
             let toks = super::isosurface::block(c, open)?;
+            if let Some(p) = pigment_function(c, &toks) {
+                return Ok(Some(p));
+            }
             let (f, _) = super::isosurface::body_function(c, &toks, open, false)?;
             Pattern::Function(f)
         }
@@ -189,6 +299,14 @@ pub(crate) fn pattern_head(c: &mut Cursor, list: &mut Vec<DVec3>) -> Result<Opti
         "slope" => {
             c.next();
             slope(c)?
+        }
+        "pigment_pattern" => {
+            c.next();
+            let g = super::texture::as_pigment(super::texture::pigment_body(c)?);
+            Pattern::Pigment {
+                pigment: Box::new(g),
+                channel: Channel::Gray,
+            }
         }
         "quilted" => {
             c.next();
@@ -231,7 +349,7 @@ pub(crate) struct PatternMods {
     /// Transforms since the last warp (forward).
     place: Option<DAffine3>,
     /// Each warp with the transforms listed before it.
-    warps: Vec<(DAffine3, TurbulenceWarp)>,
+    warps: Vec<(DAffine3, PatternWarp)>,
     turbulence: Option<TurbulenceWarp>,
     frequency: Option<f64>,
     phase: Option<f64>,
@@ -305,7 +423,15 @@ impl PatternMods {
                         return c.expected("`octaves`, `omega`, `lambda` or `}`");
                     }
                     let before = self.place.take().unwrap_or_default();
-                    self.warps.push((before, t));
+                    self.warps.push((before, PatternWarp::Turbulence(t)));
+                } else if let Some(w) = ["repeat", "planar"].into_iter().find(|w| c.eat_ident(w)) {
+                    let warp = if w == "repeat" {
+                        repeat_warp(c, ipos)?
+                    } else {
+                        planar_warp(c, ipos)?
+                    };
+                    let before = self.place.take().unwrap_or_default();
+                    self.warps.push((before, warp));
                 } else {
                     c.warn(
                         ipos,
@@ -373,7 +499,7 @@ impl PatternMods {
         let place = self.place.unwrap_or_default();
         let mut warps: Vec<PatternWarp> = Vec::new();
         for (before, t) in self.warps.into_iter().rev() {
-            warps.push(PatternWarp::Turbulence(t));
+            warps.push(t);
             if before != DAffine3::IDENTITY {
                 warps.push(PatternWarp::Transform(before.inverse()));
             }

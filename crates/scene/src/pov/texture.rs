@@ -179,6 +179,10 @@ fn pigment_items(c: &mut Cursor, close: char) -> Result<PigmentSpec> {
                     p.map = m;
                     p.transparency = transparency;
                 }
+                // A new pigment map replaces the declared one.
+                if !pigments.is_empty() {
+                    p.pigment_map = pigments;
+                }
                 let inv = mods.placement().inverse();
                 p.pigment_map.iter_mut().for_each(|e| e.1.move_by(&inv));
                 mods.apply(c, &mut p.place);
