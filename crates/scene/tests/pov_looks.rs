@@ -308,6 +308,15 @@ fn no_shadow_objects_cast_none() {
     };
     assert_eq!(floor(""), 0);
     assert_eq!(floor("no_shadow"), 255);
+    // A texture given around a no_shadow object still colours it (woods'
+    // sample scenes declare such a union, then texture it).
+    let s = ok(
+        "#declare B = union { sphere { 0, 1 } box { 2, 3 } no_shadow }
+        object { B pigment { rgb <1, 0, 0> } }",
+    );
+    let used: Vec<&blobtree_trace::Material> =
+        s.materials.values().filter(|m| m.no_shadow).collect();
+    assert!(used.iter().any(|m| m.color == glam::DVec3::X), "{used:?}");
 }
 
 /// A declared pattern pigment given a new pigment map takes it (as

@@ -280,7 +280,7 @@ pub(crate) fn finish_object(c: &mut Cursor, mut node: Node, mods: Mods) -> Node 
             declared = None;
         }
         let name = material_name(&mut c.s, &tex, declared);
-        fill_material(&mut node, &name);
+        fill_material(&mut c.s, &mut node, &name);
     }
     if mods.no_shadow {
         shadowless(&mut c.s, &mut node);
@@ -391,58 +391,58 @@ fn walk_materials(s: &mut State, n: &mut Node, f: &mut dyn FnMut(&mut State, &mu
     }
 }
 
+/// The name of the default material that casts no shadow: what a leaf of
+/// a `no_shadow` object without a texture gets, until a texture around it
+/// fills it (with a no-shadow copy of that texture).
+const SHADOWLESS_DEFAULT: &str = "default_no_shadow";
+
 /// Gives every leaf of `node` a copy of its material that casts no
-/// shadow (a leaf without one: of the `#default` texture).
+/// shadow.
 fn shadowless(s: &mut State, node: &mut Node) {
-    let mut rename = |s: &mut State, name: &mut Option<String>| {
-        let mut m = match name
-            .as_deref()
-            .and_then(|n| s.materials.iter().find(|(k, _)| k == n))
-        {
-            Some((_, m)) => m.clone(),
-            None => TexSpec::default().material(&s.default),
-        };
-        if m.no_shadow {
-            return;
-        }
-        m.no_shadow = true;
-        let existing = s
-            .materials
-            .iter()
-            .find(|(_, e)| *e == m)
-            .map(|(k, _)| k.clone());
-        *name = Some(existing.unwrap_or_else(|| {
-            let k = format!("texture{}", s.materials.len() + 1);
-            s.materials.push((k.clone(), m));
-            k
-        }));
-    };
-    walk_materials(s, node, &mut rename);
+    walk_materials(s, node, &mut make_shadowless);
 }
 
-/// Gives `name` to every leaf that has no material yet.
-fn fill_material(n: &mut Node, name: &str) {
-    match n {
-        Node::Primitive(p) => {
-            if p.material.is_none() {
-                p.material = Some(name.to_string());
-            }
+/// The no-shadow copy of the material `name` (of the `#default` texture
+/// where `None`), registered if new.
+fn make_shadowless(s: &mut State, name: &mut Option<String>) {
+    let Some(n) = name.as_deref() else {
+        if !s.materials.iter().any(|(k, _)| k == SHADOWLESS_DEFAULT) {
+            let mut m = TexSpec::default().material(&s.default);
+            m.no_shadow = true;
+            s.materials.push((SHADOWLESS_DEFAULT.to_string(), m));
         }
-        Node::Shape(l) => {
-            if l.material.is_none() {
-                l.material = Some(name.to_string());
-            }
-        }
-        Node::Blend { children }
-        | Node::Union { children }
-        | Node::Intersection { children }
-        | Node::Difference { children }
-        | Node::SmoothUnion { children, .. } => {
-            children.iter_mut().for_each(|c| fill_material(c, name))
-        }
-        Node::Complement { child } => fill_material(child, name),
-        Node::Transform { child, .. } | Node::Warp { child, .. } => {
-            fill_material(Arc::make_mut(child), name)
-        }
+        *name = Some(SHADOWLESS_DEFAULT.to_string());
+        return;
+    };
+    let Some((_, m)) = s.materials.iter().find(|(k, _)| k == n) else {
+        return;
+    };
+    if m.no_shadow {
+        return;
     }
+    let mut m = m.clone();
+    m.no_shadow = true;
+    let existing = s
+        .materials
+        .iter()
+        .find(|(_, e)| *e == m)
+        .map(|(k, _)| k.clone());
+    *name = Some(existing.unwrap_or_else(|| {
+        let k = format!("texture{}", s.materials.len() + 1);
+        s.materials.push((k.clone(), m));
+        k
+    }));
+}
+
+/// Gives `name` to every leaf that has no material yet (a no-shadow copy
+/// to a leaf of a `no_shadow` object).
+fn fill_material(s: &mut State, n: &mut Node, name: &str) {
+    walk_materials(s, n, &mut |s, m| match m.as_deref() {
+        None => *m = Some(name.to_string()),
+        Some(SHADOWLESS_DEFAULT) => {
+            *m = Some(name.to_string());
+            make_shadowless(s, m);
+        }
+        Some(_) => {}
+    });
 }
