@@ -267,6 +267,16 @@ fn pov_height_fields_match_povray() {
     check_pov("height_fields");
 }
 
+/// What users scatter on terrains: a function height field made from a
+/// pigment, trees placed on it by `trace()` where a pattern function and
+/// the normal allow, a slope-and-altitude texture map, a wall of
+/// repeat-warped pigment_pattern bricks, and a no_shadow sky sphere:
+/// POV-Ray 3.7's picture at 320x240.
+#[test]
+fn pov_scatter_matches_povray() {
+    check_pov("scatter");
+}
+
 /// TrueType text in two of POV-Ray's fonts, laid out and kerned as POV-Ray
 /// lays it out, and centred through min_extent/max_extent. The fonts come
 /// from povray-includes, so the scene lives apart from data/pov.
