@@ -161,14 +161,20 @@ fn transparent_colours_and_interiors_are_read() {
             .contains("the interior item `fade_distance` is left out")
     );
     assert!(err("sphere { 0, 1 interior { ior 0 } }").contains("an ior must be > 0"));
-    // A layered texture is its top layer, opaque (the layers below are
-    // left out, so nothing would show through to them).
+    // A layered texture keeps its top layer's transparency and the layer
+    // below it, with no warning.
     let layered =
         "sphere { 0, 1 texture { pigment { rgb 1 } } texture { pigment { rgbf <1, 0, 0, 0.5> } } }";
-    assert!(first_message(layered).contains("drawn as its top layer alone"));
+    assert_eq!(first_message(layered), "");
     let s = ok(layered);
-    let m = s.materials.values().find(|m| m.color.y == 0.0).unwrap();
-    assert_eq!((m.filter, m.transmit), (0.0, 0.0));
+    let m = s
+        .materials
+        .values()
+        .find(|m| m.color == glam::DVec3::X)
+        .unwrap();
+    assert_eq!((m.filter, m.transmit), (0.5, 0.0));
+    assert_eq!(m.layers.len(), 1);
+    assert_eq!(m.layers[0].color, glam::DVec3::ONE);
 }
 
 /// `normal { }` blocks: the pattern and its amount, POV-Ray's own rules
@@ -332,4 +338,37 @@ fn a_new_pigment_map_replaces_the_declared_one() {
         (c - glam::DVec3::new(0.75, 0.0, 0.25)).length() < 1e-12,
         "{c}"
     );
+}
+
+/// Layered textures: each layer shows through what the layers above it
+/// let through (filter tinted by the colour, transmit as it is), lit by
+/// its own finish, and shadows pass what all the layers pass. The pixels
+/// are POV-Ray 3.7's of the same scenes (File_Gamma 1, 40x40).
+#[test]
+fn layered_textures_show_through_as_povrays() {
+    let head = "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n\
+        light_source { <0, 100, 0> rgb 1 }\n";
+    let boxes = "camera { orthographic location <0, 10, 0> look_at 0 right x*4 up z*4 }
+        #declare Base = texture { pigment { rgb <1, 0, 0> } finish { ambient 0 diffuse 1 } }
+        box { <-2, -1, -1.5>, <-0.67, 0, 1.5> texture { Base }
+          texture { pigment { rgbt <0, 0, 1, 0.5> } finish { ambient 0 diffuse 1 } } }
+        box { <-0.67, -1, -1.5>, <0.67, 0, 1.5> texture { Base }
+          texture { pigment { rgbf <1, 1, 0, 0.6> } finish { ambient 0.2 diffuse 0.5 } } }
+        #declare Three = texture { Base }
+          texture { pigment { rgbt <0, 1, 0, 0.5> } finish { ambient 0 diffuse 1 } }
+          texture { pigment { rgbft <0, 0, 1, 0.3, 0.4> } finish { ambient 0 diffuse 1 } }
+        box { <0.67, -1, -1.5>, <2, 0, 1.5> texture { Three } }";
+    let px = |img: &[u8], x: usize| img[(20 * 40 + x) * 3..][..3].to_vec();
+    let img = render_linear(head, boxes, 40);
+    // The declared three layers, the filtering layer, the transmitting one.
+    assert_eq!(px(&img, 5), [51, 51, 76]);
+    assert_eq!(px(&img, 20), [224, 71, 0]);
+    assert_eq!(px(&img, 35), [127, 0, 127]);
+    // Under a sheet of two layers, crossed twice: ((1, 0.5, 1) · 0.5)².
+    let sheet = "camera { orthographic location <0, 0.5, 0> look_at 0 right x*2 up z*2 }
+        plane { y, 0 pigment { rgb 1 } finish { ambient 0 diffuse 1 } }
+        box { <-50, 1, -50>, <50, 1.1, 50>
+          texture { pigment { rgbf <1, 0.5, 1, 1> } }
+          texture { pigment { rgbt <0, 1, 0, 0.5> } } }";
+    assert_eq!(px(&render_linear(head, sheet, 40), 20), [64, 16, 64]);
 }

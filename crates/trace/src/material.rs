@@ -135,6 +135,11 @@ pub struct Material {
     pub texture_map: Option<Box<TextureMap>>,
     /// Casts no shadow: shadow rays pass through (POV-Ray's `no_shadow`).
     pub no_shadow: bool,
+    /// The layers beneath this one, nearest first (POV-Ray's layered
+    /// textures): each shows through what the layers above it let
+    /// through, lit by its own finish and normal.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Vec::is_empty"))]
+    pub layers: Vec<Material>,
 }
 
 /// POV-Ray's `texture_map`: a pattern's value picks a material from the
@@ -216,6 +221,7 @@ impl Default for Material {
             ior: 1.0,
             texture_map: None,
             no_shadow: false,
+            layers: Vec::new(),
         }
     }
 }
@@ -227,6 +233,18 @@ impl Material {
         self.filter > 0.0
             || self.transmit > 0.0
             || self.pigment.as_ref().is_some_and(|p| p.may_let_through())
+            || self
+                .texture_map
+                .as_ref()
+                .is_some_and(|t| t.entries.iter().any(|(_, m)| m.may_let_through()))
+    }
+
+    /// What light from behind comes through all the layers, per channel:
+    /// the product of each layer's [`Material::let_through`].
+    pub fn let_through_layers(&self) -> DVec3 {
+        self.layers
+            .iter()
+            .fold(self.let_through(), |k, l| k * l.let_through())
     }
 
     /// What light from behind comes through, per channel: `filter · colour
@@ -271,7 +289,10 @@ impl Material {
     /// Whether the material holds patterns (a pigment, a normal or a
     /// texture map), which move with the object.
     pub fn has_patterns(&self) -> bool {
-        self.pigment.is_some() || self.normal.is_some() || self.texture_map.is_some()
+        self.pigment.is_some()
+            || self.normal.is_some()
+            || self.texture_map.is_some()
+            || self.layers.iter().any(Material::has_patterns)
     }
 
     /// Moves the material's patterns by `inv` (the inverse of a transform
@@ -286,6 +307,7 @@ impl Material {
         if let Some(t) = &mut self.texture_map {
             t.move_by(inv);
         }
+        self.layers.iter_mut().for_each(|l| l.move_patterns(inv));
     }
 
     /// This material at world point `p` of a surface whose outward normal
@@ -296,6 +318,7 @@ impl Material {
         if let Some(t) = &self.texture_map {
             let mut m = t.at(p, n);
             m.no_shadow |= self.no_shadow;
+            m.layers.extend(self.layers.iter().map(|l| l.at(p, n)));
             return m;
         }
         let (color, filter, transmit) = match &self.pigment {
@@ -324,6 +347,7 @@ impl Material {
             reflection_rule: self.reflection_rule,
             texture_map: None,
             no_shadow: self.no_shadow,
+            layers: self.layers.iter().map(|l| l.at(p, n)).collect(),
         }
     }
 
@@ -332,7 +356,7 @@ impl Material {
     pub fn mix_at(parts: &[(f64, &Material)], p: DVec3, n: DVec3) -> Material {
         if parts
             .iter()
-            .all(|(_, m)| m.pigment.is_none() && m.texture_map.is_none())
+            .all(|(_, m)| m.pigment.is_none() && m.texture_map.is_none() && m.layers.is_empty())
         {
             return Material::mix(parts);
         }
@@ -368,6 +392,7 @@ impl Material {
             ior: heaviest.map_or(1.0, |m| m.ior),
             texture_map: None,
             no_shadow: heaviest.is_some_and(|m| m.no_shadow),
+            layers: heaviest.map_or(Vec::new(), |m| m.layers.clone()),
         };
         for (w, p) in parts {
             let w = w / total;

@@ -145,13 +145,6 @@ impl Pigment {
         }
     }
 
-    /// The pigment with its filter and transmit dropped (its pigment
-    /// map's too).
-    pub fn make_opaque(&mut self) {
-        self.transparency.clear();
-        self.pigment_map.iter_mut().for_each(|e| e.1.make_opaque());
-    }
-
     /// Whether some entry lets light through.
     pub fn may_let_through(&self) -> bool {
         self.transparency.iter().any(|e| e[0] > 0.0 || e[1] > 0.0)

@@ -107,24 +107,94 @@ impl<'a> Shader<'a> {
         let p = ray.at(hit.t);
         let m = self.material_at(p, hit.normal);
         // Bumps tilt the outward normal, which then faces the eye (as
-        // POV-Ray orders them).
-        let mut n = match &m.normal {
-            Some(b) => b.perturb(p, hit.normal),
-            None => hit.normal,
+        // POV-Ray orders them); each layer has its own.
+        let facing = |layer: &Material| {
+            let n = match &layer.normal {
+                Some(b) => b.perturb(p, hit.normal),
+                None => hit.normal,
+            };
+            if n.dot(ray.dir) > 0.0 {
+                -n
+            } else {
+                n
+            }
         };
-        if n.dot(ray.dir) > 0.0 {
-            n = -n;
+        let n = facing(&m);
+        let start = p + n * self.eps;
+        let mut through = m.let_through();
+        let mut c;
+        let mut mirrors = Vec::new();
+        if m.layers.is_empty() {
+            c = self.lit(&m, n, ray, start, None);
+        } else {
+            // Layered: each layer below shows through what those above let
+            // through (POV-Ray stops where that is under its 1/255
+            // bailout); the lights' shadows are the same for all.
+            let mut shadows = vec![None; self.shading.lights.len()];
+            c = self.lit(&m, n, ray, start, Some(&mut shadows));
+            for layer in &m.layers {
+                if grey(through).abs() < 1.0 / 255.0 {
+                    break;
+                }
+                let ln = facing(layer);
+                c += self.lit(layer, ln, ray, start, Some(&mut shadows)) * through;
+                if layer.reflection > 0.0 {
+                    mirrors.push((layer, ln));
+                }
+                through *= layer.let_through();
+            }
         }
-        // What the surface lets through takes its share of the surface's
-        // own ambient and diffuse light (POV-Ray's rule; highlights stay).
+        if through != DVec3::ZERO && depth < self.max_depth {
+            // On through the surface, bent by the interior's index.
+            let d = ray.dir.normalize();
+            let dir = refract(d, hit.normal, m.ior);
+            let through_ray = Ray {
+                origin: p + dir * self.eps,
+                dir,
+            };
+            let (behind, _) = self.trace(&through_ray, depth + 1);
+            c += behind * through;
+        }
+        // Each layer's mirror adds at its own strength, as POV-Ray adds
+        // them.
+        for (layer, n) in std::iter::once((&m, n)).chain(mirrors) {
+            if layer.reflection > 0.0 && depth < self.max_depth {
+                let d = ray.dir.normalize();
+                let r = Ray {
+                    origin: start,
+                    dir: d - 2.0 * d.dot(n) * n,
+                };
+                let (rc, _) = self.trace(&r, depth + 1);
+                c = match layer.reflection_rule {
+                    ReflectionRule::Blend => c * (1.0 - layer.reflection) + rc * layer.reflection,
+                    ReflectionRule::Add => c + rc * layer.reflection,
+                };
+            }
+        }
+        (c, Some(hit))
+    }
+
+    /// One layer's own light at a surface point of eye-facing normal `n`:
+    /// its ambient, and each light's diffuse light and highlights, through
+    /// what blocks or filters the way from `start`. What the layer lets
+    /// through takes its share of the ambient and diffuse light (POV-Ray's
+    /// rule; highlights stay). `shadows` keeps each light's shadow for the
+    /// next layer at the same point.
+    fn lit(
+        &self,
+        m: &Material,
+        n: DVec3,
+        ray: &Ray,
+        start: DVec3,
+        mut shadows: Option<&mut [Option<Option<DVec3>>]>,
+    ) -> DVec3 {
         let clear = m.filter + m.transmit;
         let opacity = (1.0 - clear).clamp(0.0, 1.0);
         let mut c = m.color * m.ambient;
         if clear > 0.0 {
             c *= opacity;
         }
-        let start = p + n * self.eps;
-        for light in &self.shading.lights {
+        for (i, light) in self.shading.lights.iter().enumerate() {
             let (l, dist, lc) = match light {
                 Light::Point { position, color } => {
                     let v = *position - start;
@@ -148,20 +218,19 @@ impl<'a> Shader<'a> {
             if ndl <= 0.0 {
                 continue;
             }
-            let shadow = Ray {
-                origin: start,
-                dir: l,
-            };
-            let lc = if self.transparent || self.shadowless {
-                let k = self.shadow_through(&shadow, dist);
-                if k == DVec3::ZERO {
-                    continue;
+            let known = shadows.as_deref().and_then(|s| s[i]);
+            let lc = match known {
+                Some(k) => k,
+                None => {
+                    let k = self.light_through(start, l, dist, lc);
+                    if let Some(s) = shadows.as_deref_mut() {
+                        s[i] = Some(k);
+                    }
+                    k
                 }
-                lc * k
-            } else if self.tracer.blocked(&shadow, 0.0, dist) {
+            };
+            let Some(lc) = lc else {
                 continue;
-            } else {
-                lc
             };
             let lambert = if m.brilliance == 1.0 {
                 ndl
@@ -193,31 +262,30 @@ impl<'a> Shader<'a> {
                 c += add * lc;
             }
         }
-        if clear > 0.0 && depth < self.max_depth {
-            // On through the surface, bent by the interior's index.
-            let d = ray.dir.normalize();
-            let dir = refract(d, hit.normal, m.ior);
-            let through = Ray {
-                origin: p + dir * self.eps,
-                dir,
-            };
-            let (behind, _) = self.trace(&through, depth + 1);
-            c += behind * m.let_through();
-        }
-        if m.reflection > 0.0 && depth < self.max_depth {
-            let d = ray.dir.normalize();
-            let r = Ray {
-                origin: start,
-                dir: d - 2.0 * d.dot(n) * n,
-            };
-            let (rc, _) = self.trace(&r, depth + 1);
-            c = match m.reflection_rule {
-                ReflectionRule::Blend => c * (1.0 - m.reflection) + rc * m.reflection,
-                ReflectionRule::Add => c + rc * m.reflection,
-            };
-        }
-        (c, Some(hit))
+        c
     }
+
+    /// A light of colour `lc` at `dist` along unit `l` from `start`, as it
+    /// arrives there: `None` where blocked.
+    fn light_through(&self, start: DVec3, l: DVec3, dist: f64, lc: DVec3) -> Option<DVec3> {
+        let shadow = Ray {
+            origin: start,
+            dir: l,
+        };
+        if self.transparent || self.shadowless {
+            let k = self.shadow_through(&shadow, dist);
+            (k != DVec3::ZERO).then(|| lc * k)
+        } else if self.tracer.blocked(&shadow, 0.0, dist) {
+            None
+        } else {
+            Some(lc)
+        }
+    }
+}
+
+/// POV-Ray's grey of a colour (its luminance weights).
+fn grey(c: DVec3) -> f64 {
+    c.dot(DVec3::new(0.297, 0.589, 0.114))
 }
 
 /// Most transparent surfaces a shadow ray is followed through.
@@ -244,10 +312,10 @@ impl Shader<'_> {
             let m = self.material_at(q, h.normal);
             if m.no_shadow {
                 // Passed as if it were not there.
-            } else if m.filter + m.transmit <= 0.0 {
+            } else if m.layers.is_empty() && m.filter + m.transmit <= 0.0 {
                 return DVec3::ZERO;
             } else {
-                k *= m.let_through();
+                k *= m.let_through_layers();
             }
             if k.max_element() < 1e-4 {
                 return DVec3::ZERO;

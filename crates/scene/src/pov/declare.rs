@@ -144,15 +144,15 @@ impl Cursor {
         self.next();
         Ok(match w {
             "texture" => {
-                let (t, n) = texture_body(self)?;
-                // Layers above the first: POV-Ray shows them through the
-                // first's transparency, which is left out; they must still
-                // be readable.
+                let (mut t, mut n) = texture_body(self)?;
+                // Each texture after the first is a layer over those
+                // before.
                 while self.raw_is_word("texture") {
-                    let p = self.pos();
                     self.next();
-                    texture_body(self)?;
-                    self.warn(p, "a layered texture's upper layers are left out");
+                    let (mut upper, _) = texture_body(self)?;
+                    upper.over(t);
+                    t = upper;
+                    n = None;
                 }
                 Declared::Texture(t, n.or(name.map(str::to_string)))
             }

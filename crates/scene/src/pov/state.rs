@@ -213,14 +213,8 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
             c.next();
             let (mut t, mut n) = texture_body(c)?;
             if m.textured {
-                // Layered textures are drawn as their top layer, opaque:
-                // what it lets through would show the layers below, which
-                // are left out.
-                c.warn(
-                    pos,
-                    "a layered texture is drawn as its top layer alone, opaque",
-                );
-                t.make_opaque();
+                // A texture after another is a layer over it.
+                t.over(std::mem::take(&mut m.texture));
                 n = None;
             }
             m.textured = true;

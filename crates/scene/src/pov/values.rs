@@ -181,20 +181,14 @@ pub(crate) struct TexSpec {
     pub(crate) finish: FinishSpec,
     /// A pattern choosing whole textures, which then decide the rest.
     pub(crate) texture_map: Option<Box<blobtree_trace::TextureMap>>,
+    /// The layers beneath this texture, nearest first: POV-Ray layers a
+    /// texture written after another over it.
+    pub(crate) below: Vec<TexSpec>,
 }
 
 impl TexSpec {
     pub(crate) fn is_empty(&self) -> bool {
         *self == TexSpec::default()
-    }
-
-    /// The texture with its filter and transmit dropped.
-    pub(crate) fn make_opaque(&mut self) {
-        match &mut self.pigment {
-            Some(PigmentSpec::Plain(_, ft)) => *ft = [0.0, 0.0],
-            Some(PigmentSpec::Pattern(p)) => p.make_opaque(),
-            None => {}
-        }
     }
 
     /// Moves the pigment's and the normal's patterns by `inv` (the
@@ -209,6 +203,14 @@ impl TexSpec {
         if let Some(t) = &mut self.texture_map {
             t.move_by(inv);
         }
+        self.below.iter_mut().for_each(|t| t.move_patterns(inv));
+    }
+
+    /// This texture laid over `lower` (and its own layers).
+    pub(crate) fn over(&mut self, mut lower: TexSpec) {
+        let mut below = std::mem::take(&mut lower.below);
+        below.insert(0, lower);
+        self.below = below;
     }
 
     /// Our material for POV-Ray's finish: `specular` is a Blinn highlight
@@ -218,6 +220,13 @@ impl TexSpec {
     /// out). POV-Ray's defaults: black pigment,
     /// ambient 0.1, diffuse 0.6.
     pub(crate) fn material(&self, default: &TexSpec) -> blobtree_trace::Material {
+        let mut m = self.layer(default);
+        m.layers = self.below.iter().map(|t| t.layer(default)).collect();
+        m
+    }
+
+    /// One layer's material, without the layers beneath.
+    fn layer(&self, default: &TexSpec) -> blobtree_trace::Material {
         if let Some(t) = &self.texture_map {
             // The first entry stands for consumers without positions.
             let mut m = t.entries[0].1.clone();
@@ -258,6 +267,7 @@ impl TexSpec {
             reflection: f.reflection.unwrap_or(0.0),
             texture_map: None,
             no_shadow: false,
+            layers: Vec::new(),
         }
     }
 }
