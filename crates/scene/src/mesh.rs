@@ -32,7 +32,7 @@ impl Scene {
         });
         let uniform = (names.len() == 1).then(|| {
             let name = names.iter().next().expect("one name").as_deref();
-            shading.material(name).color.as_vec3().to_array()
+            rgb(shading.material(name).color)
         });
         let cell = bounds.size().max_element() / f64::from(resolution.max(2) - 1);
         let uniform_colour = |_: glam::DVec3| uniform.unwrap_or_default();
@@ -55,9 +55,7 @@ impl Scene {
                 |p| {
                     // The outward normal, for slope patterns.
                     let n = -field.gradient(p).normalize_or_zero();
-                    shading
-                        .blended_material(field, p, n)
-                        .map(|m| m.color.as_vec3().to_array())
+                    shading.blended_material(field, p, n).map(|m| rgb(m.color))
                 },
                 |p| {
                     // The nearest leaf's material, looked for wider as the
@@ -66,7 +64,7 @@ impl Scene {
                         .iter()
                         .find_map(|k| field.material_near(p, k * cell));
                     let n = -field.gradient(p).normalize_or_zero();
-                    shading.material(name).at(p, n).color.as_vec3().to_array()
+                    rgb(shading.material(name).at(p, n).color)
                 },
             );
         }
@@ -81,7 +79,7 @@ impl Scene {
                 let (metallic, roughness) = m.metallic_roughness();
                 MeshMaterial {
                     name: n.clone().unwrap_or_else(|| crate::DEFAULT_MATERIAL.into()),
-                    color: m.color.as_vec3().to_array(),
+                    color: rgb(m.color),
                     metallic,
                     roughness,
                 }
@@ -149,4 +147,12 @@ fn blended_colours(
             (None, n) => s.map(|x| x / *n as f32),
         })
         .collect()
+}
+
+/// A material colour as a mesh file stores it: each channel in [0, 1]
+/// (POV-Ray's colours may be negative or over 1; glTF's may not).
+fn rgb(c: glam::DVec3) -> [f32; 3] {
+    c.clamp(glam::DVec3::ZERO, glam::DVec3::ONE)
+        .as_vec3()
+        .to_array()
 }

@@ -75,7 +75,7 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
         match l {
             Light::Point { position, color } => {
                 finite3(&format!("{p}.position"), *position)?;
-                colour(&format!("{p}.color"), *color)?;
+                any_colour(&format!("{p}.color"), *color)?;
             }
             Light::Spot {
                 position,
@@ -105,7 +105,7 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
                         format!("expected a tightness >= 0, got {tightness}"),
                     ));
                 }
-                colour(&format!("{p}.color"), *color)?;
+                any_colour(&format!("{p}.color"), *color)?;
             }
             Light::Directional { direction, color } => {
                 finite3(&format!("{p}.direction"), *direction)?;
@@ -115,13 +115,13 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
                         "expected a non-zero direction",
                     ));
                 }
-                colour(&format!("{p}.color"), *color)?;
+                any_colour(&format!("{p}.color"), *color)?;
             }
         }
     }
     for (name, m) in &s.materials {
         let p = format!("materials.{name}");
-        colour(&format!("{p}.color"), m.color)?;
+        any_colour(&format!("{p}.color"), m.color)?;
         for (f, v) in [
             ("ambient", m.ambient),
             ("diffuse", m.diffuse),
@@ -180,6 +180,19 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
     });
     missing.map_or(Ok(()), Err)?;
     crate::animation::validate(s)
+}
+
+/// A light's or a material's colour: any finite value (POV-Ray's negative
+/// lights take light away; a pigment may be brighter than white).
+fn any_colour(path: &str, c: DVec3) -> Result<(), ModelError> {
+    if c.is_finite() {
+        Ok(())
+    } else {
+        Err(bad(
+            path,
+            format!("expected a colour with finite components, got {c}"),
+        ))
+    }
 }
 
 fn colour(path: &str, c: DVec3) -> Result<(), ModelError> {

@@ -372,3 +372,42 @@ fn layered_textures_show_through_as_povrays() {
           texture { pigment { rgbt <0, 1, 0, 0.5> } } }";
     assert_eq!(px(&render_linear(head, sheet, 40), 20), [64, 16, 64]);
 }
+
+/// Declared materials (and arrays of them) carry their texture, layers
+/// and interior; `checker texture { } texture { }` and `checker pigment
+/// { } pigment { }` list the pattern's entries in order; a negative
+/// colour is POV-Ray's too (a negative light takes light away).
+#[test]
+fn materials_entry_lists_and_negative_colours_are_read() {
+    let s = ok(
+        "#declare M = material { texture { pigment { rgbf <0, 1, 0, 0.5> } } interior { ior 1.5 } }
+        #declare A = array[2] { material { M }, material { texture { pigment { rgb x } } } }
+        sphere { 0, 1 material { A[0] } }
+        sphere { 3*x, 1 material { A[1] } }",
+    );
+    let m = s.materials.values().find(|m| m.ior == 1.5).unwrap();
+    assert_eq!((m.color, m.filter), (glam::DVec3::Y, 0.5));
+    assert!(s.materials.values().any(|m| m.color == glam::DVec3::X));
+    assert!(
+        err("#declare P = pigment { rgb 1 }\nsphere { 0, 1 material { P } }")
+            .contains("`P` is not a material")
+    );
+    let s = ok("plane { y, 0 texture { checker texture { pigment { rgb x } } texture { pigment { rgb z } } } }");
+    let t = s
+        .materials
+        .values()
+        .find_map(|m| m.texture_map.as_deref())
+        .unwrap();
+    let at = |x: f64| t.at(glam::DVec3::new(x, 0.0, 0.5), glam::DVec3::Y).color;
+    assert_eq!((at(0.5), at(1.5)), (glam::DVec3::X, glam::DVec3::Z));
+    let s = ok("plane { y, 0 pigment { checker pigment { rgb x } pigment { rgb z } } }");
+    let p = pattern_pigment(&s);
+    let at = |x: f64| p.colour_at(glam::DVec3::new(x, 0.0, 0.5));
+    assert_eq!((at(0.5), at(1.5)), (glam::DVec3::X, glam::DVec3::Z));
+    let s = ok("light_source { <0, 9, 0> rgb -0.5 }\nsphere { 0, 1 pigment { rgb <-1, 0.5, 2> } }");
+    assert!(s.lights.iter().any(|l| matches!(l, blobtree_trace::Light::Point { color, .. } if *color == glam::DVec3::splat(-0.5))));
+    assert!(s
+        .materials
+        .values()
+        .any(|m| m.color == glam::DVec3::new(-1.0, 0.5, 2.0)));
+}

@@ -347,7 +347,11 @@ impl Material {
             reflection_rule: self.reflection_rule,
             texture_map: None,
             no_shadow: self.no_shadow,
-            layers: self.layers.iter().map(|l| l.at(p, n)).collect(),
+            layers: if self.layers.is_empty() {
+                Vec::new()
+            } else {
+                self.layers.iter().map(|l| l.at(p, n)).collect()
+            },
         }
     }
 

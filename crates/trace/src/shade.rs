@@ -125,19 +125,19 @@ impl<'a> Shader<'a> {
         let mut c;
         let mut mirrors = Vec::new();
         if m.layers.is_empty() {
-            c = self.lit(&m, n, ray, start, None);
+            c = self.lit(&m, n, ray, start, &mut []);
         } else {
             // Layered: each layer below shows through what those above let
             // through (POV-Ray stops where that is under its 1/255
             // bailout); the lights' shadows are the same for all.
             let mut shadows = vec![None; self.shading.lights.len()];
-            c = self.lit(&m, n, ray, start, Some(&mut shadows));
+            c = self.lit(&m, n, ray, start, &mut shadows);
             for layer in &m.layers {
                 if grey(through).abs() < 1.0 / 255.0 {
                     break;
                 }
                 let ln = facing(layer);
-                c += self.lit(layer, ln, ray, start, Some(&mut shadows)) * through;
+                c += self.lit(layer, ln, ray, start, &mut shadows) * through;
                 if layer.reflection > 0.0 {
                     mirrors.push((layer, ln));
                 }
@@ -178,15 +178,16 @@ impl<'a> Shader<'a> {
     /// its ambient, and each light's diffuse light and highlights, through
     /// what blocks or filters the way from `start`. What the layer lets
     /// through takes its share of the ambient and diffuse light (POV-Ray's
-    /// rule; highlights stay). `shadows` keeps each light's shadow for the
-    /// next layer at the same point.
+    /// rule; highlights stay). `shadows` (empty, or one per light) keeps
+    /// each light's shadow for the next layer at the same point.
+    #[inline(always)]
     fn lit(
         &self,
         m: &Material,
         n: DVec3,
         ray: &Ray,
         start: DVec3,
-        mut shadows: Option<&mut [Option<Option<DVec3>>]>,
+        shadows: &mut [Option<Option<DVec3>>],
     ) -> DVec3 {
         let clear = m.filter + m.transmit;
         let opacity = (1.0 - clear).clamp(0.0, 1.0);
@@ -218,16 +219,10 @@ impl<'a> Shader<'a> {
             if ndl <= 0.0 {
                 continue;
             }
-            let known = shadows.as_deref().and_then(|s| s[i]);
-            let lc = match known {
-                Some(k) => k,
-                None => {
-                    let k = self.light_through(start, l, dist, lc);
-                    if let Some(s) = shadows.as_deref_mut() {
-                        s[i] = Some(k);
-                    }
-                    k
-                }
+            let lc = match shadows.get_mut(i) {
+                None => self.light_through(start, l, dist, lc),
+                Some(Some(k)) => *k,
+                Some(slot) => *slot.insert(self.light_through(start, l, dist, lc)),
             };
             let Some(lc) = lc else {
                 continue;
@@ -267,6 +262,7 @@ impl<'a> Shader<'a> {
 
     /// A light of colour `lc` at `dist` along unit `l` from `start`, as it
     /// arrives there: `None` where blocked.
+    #[inline(always)]
     fn light_through(&self, start: DVec3, l: DVec3, dist: f64, lc: DVec3) -> Option<DVec3> {
         let shadow = Ray {
             origin: start,

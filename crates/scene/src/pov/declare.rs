@@ -22,7 +22,6 @@ fn is_block_keyword(w: &str) -> bool {
     matches!(
         w,
         "interior"
-            | "material"
             | "media"
             | "density"
             | "spline"
@@ -62,6 +61,7 @@ impl Cursor {
         let deferred = matches!(
             w.as_str(),
             "texture"
+                | "material"
                 | "pigment"
                 | "normal"
                 | "sky_sphere"
@@ -155,6 +155,10 @@ impl Cursor {
                     n = None;
                 }
                 Declared::Texture(t, n.or(name.map(str::to_string)))
+            }
+            "material" => {
+                let (t, n) = super::state::material_body(self)?;
+                Declared::Material(t, n.or(name.map(str::to_string)))
             }
             "pigment" => Declared::Pigment(pigment_body(self)?),
             "normal" => Declared::Normal(super::normal::normal_body(self)?),

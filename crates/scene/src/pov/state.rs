@@ -6,7 +6,7 @@ use super::camera::CameraSpec;
 use super::cursor::{Cursor, Result};
 use super::lexer::Pos;
 use super::texture::{finish_body, pigment_body, texture_body};
-use super::transform::transform;
+use super::transform::{is_transform, transform};
 use super::values::TexSpec;
 use blobtree_field::{Node, Transform};
 use blobtree_trace::{Light, Material};
@@ -102,6 +102,89 @@ fn interior_body(c: &mut Cursor) -> Result<Option<f64>> {
     Ok(ior)
 }
 
+/// `material { [declared] texture { }... interior { } transforms }`: the
+/// texture (layered where there are several) with the interior's ior, and
+/// its name where it is a declared one unchanged.
+pub(crate) fn material_body(c: &mut Cursor) -> Result<(TexSpec, Option<String>)> {
+    c.punct('{')?;
+    let mut t = TexSpec::default();
+    let mut name = None;
+    let mut textured = false;
+    if let Some(w) = c.word() {
+        let found = match c.lookup(&w) {
+            Some(super::values::Declared::Array(_)) => {
+                // An element of an array of materials.
+                c.next();
+                let e = c.array_element(&w)?;
+                c.unread(super::lexer::Tok::Ident(w.as_str().into()));
+                e
+            }
+            d => d.cloned(),
+        };
+        match found {
+            Some(super::values::Declared::Material(d, n)) => {
+                c.next();
+                c.used(&w);
+                t = d;
+                name = n;
+                textured = true;
+            }
+            Some(d @ super::values::Declared::Unsupported { .. }) => {
+                return c.err_here(super::objects::unsupported_use(c, &w, &d))
+            }
+            Some(_) if !is_material_item(&w) => {
+                return c.err_here(format!("`{w}` is not a material"));
+            }
+            _ => {}
+        }
+    }
+    while !c.eat_punct('}') {
+        let pos = c.pos();
+        match c.word().as_deref() {
+            Some("texture") => {
+                c.next();
+                let (mut layer, n) = texture_body(c)?;
+                if textured {
+                    layer.over(std::mem::take(&mut t));
+                    name = None;
+                } else {
+                    name = n;
+                }
+                t = layer;
+                textured = true;
+            }
+            Some("interior") => {
+                c.next();
+                if let Some(ior) = interior_body(c)? {
+                    t.ior = Some(ior);
+                }
+                name = None;
+            }
+            Some(w) if is_transform(w) => {
+                // A material's transform moves its texture's patterns.
+                let m = transform(c)?;
+                t.move_patterns(&m.inverse());
+                name = None;
+            }
+            Some(w) if is_look_block(w) => {
+                let w = w.to_string();
+                c.next();
+                c.warn(
+                    pos,
+                    format!("`{w}` is left out: it changes only how the object looks"),
+                );
+                c.skip_block()?;
+            }
+            _ => return c.expected("`texture`, `interior` or `}` in a material"),
+        }
+    }
+    Ok((t, name))
+}
+
+fn is_material_item(w: &str) -> bool {
+    matches!(w, "texture" | "interior") || is_transform(w) || is_look_block(w)
+}
+
 /// Parses an object modifier if the next token starts one.
 pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
     let pos = c.pos();
@@ -164,39 +247,11 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
         }
         Some("material") => {
             c.next();
-            c.punct('{')?;
-            while !c.eat_punct('}') {
-                if c.ident() == Some("texture") {
-                    c.next();
-                    let (t, n) = texture_body(c)?;
-                    m.texture = t;
-                    m.texture_name = n;
-                } else if c.eat_ident("interior") {
-                    if let Some(ior) = interior_body(c)? {
-                        m.texture.ior = Some(ior);
-                    }
-                } else if c.ident().is_some_and(is_look_block) {
-                    let w = c.word().expect("a word");
-                    c.next();
-                    c.warn(
-                        pos,
-                        format!("`{w}` is left out: it changes only how the object looks"),
-                    );
-                    c.skip_block()?;
-                } else if let Some(w) = c.word() {
-                    match c.lookup(&w) {
-                        Some(super::values::Declared::Texture(t, n)) => {
-                            m.texture = t.clone();
-                            m.texture_name = n.clone();
-                            c.next();
-                            c.used(&w);
-                        }
-                        _ => return c.expected("`texture`, `interior` or `}` in a material"),
-                    }
-                } else {
-                    return c.expected("`texture`, `interior` or `}` in a material");
-                }
-            }
+            let (t, n) = material_body(c)?;
+            m.texture = t;
+            m.texture_name = n;
+            m.textured = true;
+            m.since_texture = DAffine3::IDENTITY;
         }
         Some(w) if is_look_block(w) => {
             let w = w.to_string();

@@ -15,8 +15,10 @@ pub(crate) fn colour(c: &mut Cursor) -> Result<DVec3> {
     let pos = c.pos();
     let v = c.colour_value()?;
     let rgb = DVec3::new(v[0], v[1], v[2]);
-    if !rgb.is_finite() || rgb.min_element() < 0.0 {
-        return c.err(pos, format!("expected colour components >= 0, got {rgb}"));
+    // Negative components are POV-Ray's too: a negative light takes
+    // light away.
+    if !rgb.is_finite() {
+        return c.err(pos, format!("expected finite colour components, got {rgb}"));
     }
     if v[3] > 0.0 || v[4] > 0.0 {
         c.warn(
@@ -130,6 +132,13 @@ fn pigment_items(c: &mut Cursor, close: char) -> Result<PigmentSpec> {
             "pigment_map" => {
                 c.next();
                 pigments = pigment_map(c)?;
+            }
+            "pigment" if target.as_deref().is_some_and(Pattern::is_discrete) => {
+                // `checker pigment { } pigment { }`: the pigments in the
+                // pattern's order.
+                c.next();
+                let e = as_pigment(pigment_body(c)?);
+                pigments.push((pigments.len() as f64, e));
             }
             "quick_color" | "quick_colour" => {
                 c.next();
@@ -321,8 +330,8 @@ pub(crate) fn colour_map(c: &mut Cursor) -> Result<Vec<(f64, [f64; 5])>> {
 fn rgbft(c: &mut Cursor) -> Result<[f64; 5]> {
     let pos = c.pos();
     let v = c.colour_value()?;
-    if !v.iter().all(|x| x.is_finite()) || v[..3].iter().any(|&x| x < 0.0) {
-        return c.err(pos, format!("expected colour components >= 0, got {v:?}"));
+    if !v.iter().all(|x| x.is_finite()) {
+        return c.err(pos, format!("expected finite colour components, got {v:?}"));
     }
     Ok(v)
 }
@@ -516,6 +525,13 @@ fn texture_items(c: &mut Cursor, close: char) -> Result<(TexSpec, Option<String>
             Some("texture_map") if pattern.is_some() => {
                 c.next();
                 entries = texture_map(c)?;
+            }
+            Some("texture") if pattern.as_ref().is_some_and(Pattern::is_discrete) => {
+                // `checker texture { } texture { }`: the textures in the
+                // pattern's order.
+                c.next();
+                let (e, _) = texture_body(c)?;
+                entries.push((entries.len() as f64, e.material(&c.s.default)));
             }
             Some("pigment") => {
                 c.next();

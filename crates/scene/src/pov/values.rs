@@ -85,6 +85,8 @@ pub(crate) struct ArrayVal {
 pub(crate) enum Declared {
     Value(Val),
     Texture(TexSpec, Option<String>),
+    /// A material: its texture (with the interior's ior) and name.
+    Material(TexSpec, Option<String>),
     Pigment(PigmentSpec),
     /// A normal (`None`: its pattern is left out).
     Normal(Option<Box<blobtree_trace::Normal>>),
@@ -112,6 +114,7 @@ impl Declared {
         match self {
             Declared::Value(v) => v.kind(),
             Declared::Texture(..) => "texture",
+            Declared::Material(..) => "material",
             Declared::Pigment(_) => "pigment",
             Declared::Normal(_) => "normal",
             Declared::ColourMap(_) => "colour map",
