@@ -65,6 +65,16 @@ fn pigment_items(c: &mut Cursor, close: char) -> Result<PigmentSpec> {
             _ => {}
         }
     }
+    // uv_mapping reads the pattern at the surface's (u, v): meshes'
+    // uv_vectors are not kept, so the pattern stays in space.
+    if c.raw_is_word("uv_mapping") {
+        let at = c.pos();
+        c.next();
+        c.warn(
+            at,
+            "`uv_mapping` is left out: the pattern is read at the surface point",
+        );
+    }
     // The pattern and its map, if any.
     let mut pattern: Option<Pattern> = None;
     let mut other: Option<String> = None;
