@@ -412,6 +412,10 @@ fn materials_entry_lists_and_negative_colours_are_read() {
         .any(|m| m.color == glam::DVec3::new(-1.0, 0.5, 2.0)));
     // uv_mapping is left out with a located warning, the pattern kept.
     let uv = "sphere { 0, 1 pigment { uv_mapping checker rgb 0 rgb 1 } }";
-    assert!(first_message(uv).contains("`uv_mapping` is left out"), "{}", first_message(uv));
+    assert!(
+        first_message(uv).contains("`uv_mapping` is left out"),
+        "{}",
+        first_message(uv)
+    );
     assert!(ok(uv).materials.values().any(|m| m.pigment.is_some()));
 }
