@@ -185,6 +185,17 @@ fn is_material_item(w: &str) -> bool {
     matches!(w, "texture" | "interior") || is_transform(w) || is_look_block(w)
 }
 
+/// The name of material `m` among the scene's: an equal one's, or a new
+/// one's.
+fn intern(s: &mut State, m: Material) -> String {
+    if let Some((k, _)) = s.materials.iter().find(|(_, e)| *e == m) {
+        return k.clone();
+    }
+    let k = format!("texture{}", s.materials.len() + 1);
+    s.materials.push((k.clone(), m));
+    k
+}
+
 /// Parses an object modifier if the next token starts one.
 pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
     let pos = c.pos();
@@ -407,16 +418,7 @@ pub(crate) fn place_patterns(s: &mut State, node: &mut Node, t: &DAffine3) {
         }
         let mut moved = m.clone();
         moved.move_patterns(&inv);
-        let existing = s
-            .materials
-            .iter()
-            .find(|(_, e)| *e == moved)
-            .map(|(k, _)| k.clone());
-        *name = Some(existing.unwrap_or_else(|| {
-            let k = format!("texture{}", s.materials.len() + 1);
-            s.materials.push((k.clone(), moved));
-            k
-        }));
+        *name = Some(intern(s, moved));
     };
     walk_materials(s, node, &mut rename);
 }
@@ -471,16 +473,7 @@ fn make_shadowless(s: &mut State, name: &mut Option<String>) {
     }
     let mut m = m.clone();
     m.no_shadow = true;
-    let existing = s
-        .materials
-        .iter()
-        .find(|(_, e)| *e == m)
-        .map(|(k, _)| k.clone());
-    *name = Some(existing.unwrap_or_else(|| {
-        let k = format!("texture{}", s.materials.len() + 1);
-        s.materials.push((k.clone(), m));
-        k
-    }));
+    *name = Some(intern(s, m));
 }
 
 /// Gives `name` to every leaf that has no material yet (a no-shadow copy

@@ -277,6 +277,15 @@ pub(crate) fn as_pigment(p: PigmentSpec) -> Pigment {
 /// `{ [v pigment items] ... }`: each entry a pigment's items (a declared
 /// pigment, a colour or a pattern, and modifiers) up to its `]`.
 fn pigment_map(c: &mut Cursor) -> Result<Vec<(f64, Pigment)>> {
+    map_entries(c, "pigment", |c| Ok(as_pigment(pigment_items(c, ']')?)))
+}
+
+/// A map's `{ [v entry] ... }`, at most 256 entries, in increasing value.
+fn map_entries<T>(
+    c: &mut Cursor,
+    what: &str,
+    mut entry: impl FnMut(&mut Cursor) -> Result<T>,
+) -> Result<Vec<(f64, T)>> {
     c.punct('{')?;
     let mut m = Vec::new();
     while !c.eat_punct('}') {
@@ -284,13 +293,13 @@ fn pigment_map(c: &mut Cursor) -> Result<Vec<(f64, Pigment)>> {
         c.punct('[')?;
         let v = c.float()?;
         c.comma();
-        m.push((v, as_pigment(pigment_items(c, ']')?)));
+        m.push((v, entry(c)?));
         if m.len() > 256 {
-            return c.err(pos, "a pigment map has at most 256 entries");
+            return c.err(pos, format!("a {what} map has at most 256 entries"));
         }
     }
     if m.is_empty() {
-        return c.expected("`[` and a pigment map entry");
+        return c.expected(&format!("`[` and a {what} map entry"));
     }
     m.sort_by(|a, b| a.0.total_cmp(&b.0));
     Ok(m)
@@ -592,24 +601,10 @@ fn texture_items(c: &mut Cursor, close: char) -> Result<(TexSpec, Option<String>
 /// `{ [v texture items] ... }`: each entry's material, with the scene's
 /// `#default` under it.
 fn texture_map(c: &mut Cursor) -> Result<Vec<(f64, blobtree_trace::Material)>> {
-    c.punct('{')?;
-    let mut m = Vec::new();
-    while !c.eat_punct('}') {
-        let pos = c.pos();
-        c.punct('[')?;
-        let v = c.float()?;
-        c.comma();
+    map_entries(c, "texture", |c| {
         let (t, _) = texture_items(c, ']')?;
-        m.push((v, t.material(&c.s.default)));
-        if m.len() > 256 {
-            return c.err(pos, "a texture map has at most 256 entries");
-        }
-    }
-    if m.is_empty() {
-        return c.expected("`[` and a texture map entry");
-    }
-    m.sort_by(|a, b| a.0.total_cmp(&b.0));
-    Ok(m)
+        Ok(t.material(&c.s.default))
+    })
 }
 
 /// `#default { texture {..} | pigment {..} | finish {..} }`.
