@@ -29,11 +29,12 @@ pub mod roots;
 mod shade;
 mod shapes;
 mod tracer;
+mod warp;
 
 pub use camera::{Camera, CameraBasis};
 pub use material::{Light, Material, ReflectionRule, TextureMap};
 pub use normal::{BumpRule, Normal};
-pub use pattern::{Channel, Pattern, PatternContext, PatternWarp, Placed, TurbulenceWarp, Wave};
+pub use pattern::{Channel, Pattern, PatternContext, Placed, Wave};
 pub use pigment::{Pigment, Rgbft};
 pub use png::{encode_rgb8, stitch, write_apng, PART_KEY};
 pub use render::{
@@ -41,3 +42,4 @@ pub use render::{
     RenderSettings, Shading, MAX_SAMPLES, MAX_SIDE,
 };
 pub use tracer::Tracer;
+pub use warp::{PatternWarp, TurbulenceWarp};
