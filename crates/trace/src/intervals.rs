@@ -36,18 +36,23 @@ fn tiny(s: &Span) -> bool {
 /// Drops numerically tiny intervals and joins touching ones.
 pub fn clean(v: &mut Spans) {
     v.retain(|s| !tiny(s));
-    let mut out: Spans = Vec::with_capacity(v.len());
-    for s in v.drain(..) {
-        match out.last_mut() {
+    // Merged in place: the first `kept` spans are the result so far.
+    let mut kept: usize = 0;
+    for i in 0..v.len() {
+        let s = v[i];
+        match kept.checked_sub(1).map(|k| &mut v[k]) {
             Some(l) if s.enter.t <= l.exit.t => {
                 if s.exit.t > l.exit.t {
                     l.exit = s.exit;
                 }
             }
-            _ => out.push(s),
+            _ => {
+                v[kept] = s;
+                kept += 1;
+            }
         }
     }
-    *v = out;
+    v.truncate(kept);
 }
 
 /// A ∪ B.

@@ -5,39 +5,84 @@
 
 use std::f64::consts::PI;
 
+/// Up to four real roots, held in place: the closed forms run once per
+/// ray span, where a heap vector per call cost more than the formulas.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Roots {
+    v: [f64; 4],
+    n: usize,
+}
+
+impl Roots {
+    fn push(&mut self, x: f64) {
+        self.v[self.n] = x;
+        self.n += 1;
+    }
+
+    fn of(xs: &[f64]) -> Roots {
+        let mut r = Roots::default();
+        xs.iter().for_each(|&x| r.push(x));
+        r
+    }
+
+    fn sorted(mut self) -> Roots {
+        self.v[..self.n].sort_by(f64::total_cmp);
+        self
+    }
+}
+
+impl std::ops::Deref for Roots {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        &self.v[..self.n]
+    }
+}
+
+impl IntoIterator for Roots {
+    type Item = f64;
+    type IntoIter = std::iter::Take<std::array::IntoIter<f64, 4>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.v.into_iter().take(self.n)
+    }
+}
+
 /// Real roots of `c[0] + c[1] x + c[2] x²`, ascending (coefficients lowest
 /// first, as for [`cubic`] and [`quartic`]).
-pub fn quadratic(c: &[f64]) -> Vec<f64> {
+pub fn quadratic(c: &[f64]) -> Roots {
     abc(c[2], c[1], c[0])
 }
 
 /// Real roots of `a x² + b x + c`.
-fn abc(a: f64, b: f64, c: f64) -> Vec<f64> {
+fn abc(a: f64, b: f64, c: f64) -> Roots {
     if a == 0.0 {
-        return if b == 0.0 { vec![] } else { vec![-c / b] };
+        return if b == 0.0 {
+            Roots::default()
+        } else {
+            Roots::of(&[-c / b])
+        };
     }
     let disc = b * b - 4.0 * a * c;
     if disc < 0.0 {
         // A double root that rounding pushed just below zero.
         if disc > -1e-14 * b * b {
-            return vec![-b / (2.0 * a)];
+            return Roots::of(&[-b / (2.0 * a)]);
         }
-        return vec![];
+        return Roots::default();
     }
     if disc == 0.0 {
-        return vec![-b / (2.0 * a)];
+        return Roots::of(&[-b / (2.0 * a)]);
     }
     let q = -0.5 * (b + disc.sqrt().copysign(b));
     let (r1, r2) = (q / a, if q != 0.0 { c / q } else { 0.0 });
     if r1 <= r2 {
-        vec![r1, r2]
+        Roots::of(&[r1, r2])
     } else {
-        vec![r2, r1]
+        Roots::of(&[r2, r1])
     }
 }
 
 /// Real roots of `c[0] + c[1] x + c[2] x² + c[3] x³`.
-pub fn cubic(c: &[f64]) -> Vec<f64> {
+pub fn cubic(c: &[f64]) -> Roots {
     if c[3] == 0.0 {
         return abc(c[2], c[1], c[0]);
     }
@@ -49,29 +94,27 @@ pub fn cubic(c: &[f64]) -> Vec<f64> {
     if r * r < q3 {
         let theta = (r / q3.sqrt()).clamp(-1.0, 1.0).acos();
         let s = -2.0 * q.sqrt();
-        let mut v = vec![
+        Roots::of(&[
             s * (theta / 3.0).cos() - shift,
             s * ((theta + 2.0 * PI) / 3.0).cos() - shift,
             s * ((theta - 2.0 * PI) / 3.0).cos() - shift,
-        ];
-        v.sort_by(f64::total_cmp);
-        v
+        ])
+        .sorted()
     } else {
         let big = -(r.abs() + (r * r - q3).sqrt()).cbrt().copysign(r);
         let small = if big != 0.0 { q / big } else { 0.0 };
-        let mut v = vec![big + small - shift];
+        let mut v = Roots::of(&[big + small - shift]);
         // The complex pair's imaginary part is √3/2 (big − small); when it
         // vanishes the pair is a real double root.
         if (big - small).abs() <= 1e-7 * (big.abs() + small.abs()) {
             v.push(-0.5 * (big + small) - shift);
         }
-        v.sort_by(f64::total_cmp);
-        v
+        v.sorted()
     }
 }
 
 /// Real roots of `c[0] + c[1] x + … + c[4] x⁴`.
-pub fn quartic(c: &[f64]) -> Vec<f64> {
+pub fn quartic(c: &[f64]) -> Roots {
     if c[4] == 0.0 {
         return cubic(&c[..4]);
     }
@@ -83,7 +126,7 @@ pub fn quartic(c: &[f64]) -> Vec<f64> {
     let r = d - a * cc / 4.0 + a2 * b / 16.0 - 3.0 * a2 * a2 / 256.0;
     let shift = a / 4.0;
     let scale = p.abs().max(r.abs().sqrt()).max(1e-300);
-    let mut ys = Vec::with_capacity(4);
+    let mut ys = Roots::default();
     if q.abs() <= 1e-14 * scale * scale.sqrt() {
         // Biquadratic: z = y².
         for z in abc(1.0, p, r) {
@@ -102,11 +145,12 @@ pub fn quartic(c: &[f64]) -> Vec<f64> {
         if m > 0.0 {
             let s = (2.0 * m).sqrt();
             let t = q / (2.0 * s);
-            ys.extend(abc(1.0, s, p / 2.0 + m - t));
-            ys.extend(abc(1.0, -s, p / 2.0 + m + t));
+            abc(1.0, s, p / 2.0 + m - t)
+                .into_iter()
+                .chain(abc(1.0, -s, p / 2.0 + m + t))
+                .for_each(|y| ys.push(y));
         }
     }
-    let mut v: Vec<f64> = ys.into_iter().map(|y| y - shift).collect();
-    v.sort_by(f64::total_cmp);
-    v
+    ys.v[..ys.n].iter_mut().for_each(|y| *y -= shift);
+    ys.sorted()
 }

@@ -19,7 +19,7 @@ mod laguerre;
 mod scalar;
 mod sturm;
 
-pub use closed::{cubic, quadratic, quartic};
+pub use closed::{cubic, quadratic, quartic, Roots};
 pub use complex::Complex;
 pub use laguerre::laguerre_all;
 pub use scalar::{bisect, newton_polish, regula_falsi, regula_falsi_from, secant_root};
@@ -105,9 +105,9 @@ pub fn polished_roots(c: &[f64], a: f64, b: f64) -> Vec<f64> {
     }
     let mut roots: Vec<f64> = match n {
         1 => vec![-c[0] / c[1]],
-        2 => quadratic(c),
-        3 => cubic(c),
-        4 => quartic(c),
+        2 => quadratic(c).to_vec(),
+        3 => cubic(c).to_vec(),
+        4 => quartic(c).to_vec(),
         _ => laguerre_all(c)
             .into_iter()
             .filter(|z| z.im.abs() <= 1e-7 * (1.0 + z.re.abs()))

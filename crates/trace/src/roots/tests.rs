@@ -14,7 +14,7 @@ fn assert_roots(found: &[f64], want: &[f64], tol: f64) {
 
 #[test]
 fn closed_forms_on_known_polynomials() {
-    assert_eq!(quadratic(&[2.0, -3.0, 1.0]), vec![1.0, 2.0]);
+    assert_eq!(quadratic(&[2.0, -3.0, 1.0]).to_vec(), vec![1.0, 2.0]);
     // Cancellation-prone: roots 1e-8 and 1e8.
     let r = quadratic(&[1.0, -(1e8 + 1e-8), 1.0]);
     assert!(
