@@ -43,7 +43,8 @@ fn compare_scene(scene: &blobtree::Scene, name: &str) -> (f64, f64, f64) {
     // With a sky sphere a miss is no one colour: the reference misses where
     // it shows our sky (within 2/255), which counts only the misses of ours
     // POV-Ray hits; the mean difference counts the rest.
-    let sky = !scene.sky.is_empty();
+    // A fog colours the misses too: they are told apart the same way.
+    let sky = !scene.sky.is_empty() || !scene.fog.is_empty();
     for (i, px) in reference.pixels().enumerate() {
         let our_hit = img.depth[i].is_finite();
         let ref_hit = if sky {
@@ -275,6 +276,13 @@ fn pov_height_fields_match_povray() {
 #[test]
 fn pov_scatter_matches_povray() {
     check_pov("scatter");
+}
+
+/// A filtering constant fog and a turbulent ground fog with a transmit
+/// floor over a checker floor: POV-Ray 3.7's picture at 320x240.
+#[test]
+fn pov_fog_matches_povray() {
+    check_pov("fog");
 }
 
 /// TrueType text in two of POV-Ray's fonts, laid out and kerned as POV-Ray

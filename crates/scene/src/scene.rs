@@ -43,6 +43,9 @@ pub struct Scene {
     /// [`blobtree_trace::Shading::working_gamma`]); 1: linear.
     #[serde(default = "one", skip_serializing_if = "is_one")]
     pub working_gamma: f64,
+    /// Fogs in the air (POV-Ray's `fog`; see [`blobtree_trace::Fog`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fog: Vec<blobtree_trace::Fog>,
 }
 
 fn one() -> f64 {
@@ -84,6 +87,7 @@ impl Scene {
             background: self.background,
             sky: self.sky.clone(),
             working_gamma: self.working_gamma,
+            fog: self.fog.clone(),
         }
     }
 

@@ -323,7 +323,7 @@ fn unsupported_declarations_fail_only_when_used() {
 #[test]
 fn modifiers_that_only_change_looks_warn() {
     let got = import(
-        "sphere { 0, 1 no_image photons { target } }\nfog { distance 10 rgb 1 }",
+        "sphere { 0, 1 no_image photons { target } }\nrainbow { distance 10 }",
         &PovOptions::default(),
     )
     .unwrap();

@@ -419,3 +419,30 @@ fn materials_entry_lists_and_negative_colours_are_read() {
     );
     assert!(ok(uv).materials.values().any(|m| m.pigment.is_some()));
 }
+
+/// `fog { }` is read (constant and ground, colour with filter and
+/// transmit, turbulence), a fog of no distance is dropped, and impossible
+/// ones are refused where they are written; `rgb 1 rgb 0.2` is two
+/// colours, as POV-Ray reads a checker's.
+#[test]
+fn fogs_and_colour_lists_are_read() {
+    let s = ok("sphere { 0, 1 }\nfog { fog_type 2 distance 3 color rgbt <0.9, 0.9, 1, 0.1> fog_offset 0.3 fog_alt 0.4 turbulence 0.5 }\nfog { distance 0 rgb 1 }");
+    assert_eq!(s.fog.len(), 1);
+    let f = &s.fog[0];
+    assert_eq!((f.distance, f.transmit), (3.0, 0.1));
+    let g = f.ground.unwrap();
+    assert_eq!((g.offset, g.alt, g.up), (0.3, 0.4, glam::DVec3::Y));
+    assert_eq!(f.turbulence.unwrap().scale, glam::DVec3::splat(0.5));
+    assert!(err("sphere { 0, 1 }\nfog { fog_type 3 distance 1 }").contains("fog_type 1 or 2"));
+    assert!(err("sphere { 0, 1 }\nfog { distance -1 }").contains("distance must be >= 0"));
+    assert!(
+        err("sphere { 0, 1 }\nfog { fog_type 2 distance 1 fog_alt 0 }").contains("fog_alt > 0")
+    );
+    let s = ok("plane { y, 0 pigment { checker rgb 1 rgb 0.2 } }");
+    let p = pattern_pigment(&s);
+    let at = |x: f64| p.colour_at(glam::DVec3::new(x, 0.0, 0.5));
+    assert_eq!(
+        (at(0.5), at(1.5)),
+        (glam::DVec3::ONE, glam::DVec3::splat(0.2))
+    );
+}

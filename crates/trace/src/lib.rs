@@ -16,6 +16,7 @@ mod bounded;
 mod camera;
 mod cells;
 mod exact;
+mod fog;
 mod fractal;
 pub mod intervals;
 mod material;
@@ -32,6 +33,7 @@ mod tracer;
 mod warp;
 
 pub use camera::{Camera, CameraBasis};
+pub use fog::{Fog, FogTurbulence, GroundFog};
 pub use material::{Light, Material, ReflectionRule, TextureMap};
 pub use normal::{BumpRule, Normal};
 pub use pattern::{Channel, Pattern, PatternContext, Placed, Wave};

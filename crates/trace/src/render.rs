@@ -116,6 +116,9 @@ pub struct Shading {
     /// a pixel's shaded value v, clamped to [0, 1], is the linear v^γ.
     /// 1: the colours are linear.
     pub working_gamma: f64,
+    /// Fogs in the air between the eye and what it sees (POV-Ray's
+    /// `fog`); shadow rays pass them unchanged, as POV-Ray's do.
+    pub fog: Vec<crate::Fog>,
 }
 
 /// How 8-bit colour values encode the linear ones.
@@ -143,6 +146,7 @@ impl Default for Shading {
             background: DVec3::new(0.1, 0.12, 0.18),
             sky: Vec::new(),
             working_gamma: 1.0,
+            fog: Vec::new(),
         }
     }
 }

@@ -66,14 +66,14 @@ impl<'a> Shader<'a> {
     pub(crate) fn pixel(&self, x: u32, y: u32, w: u32, h: u32, samples: u32) -> Pixel {
         let cam = &self.camera;
         let centre = cam.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
-        let (c0, hit) = self.trace(&centre, 0);
+        let (c0, hit) = self.trace(&centre, 0, true);
         let mut color = c0;
         for i in 1..samples {
             // R2 low-discrepancy offsets: deterministic and well spread.
             let fx = (0.5 + f64::from(i) * 0.754_877_666_246_692_7).fract();
             let fy = (0.5 + f64::from(i) * 0.569_840_290_998_053_2).fract();
             let r = cam.ray(f64::from(x) + fx, f64::from(y) + fy, w, h);
-            color += self.trace(&r, 0).0;
+            color += self.trace(&r, 0, true).0;
         }
         color /= f64::from(samples);
         let g = self.shading.working_gamma;
@@ -95,7 +95,21 @@ impl<'a> Shader<'a> {
         self.shading.material_at(self.tracer.field(), p, n)
     }
 
-    fn trace(&self, ray: &Ray, depth: u32) -> (DVec3, Option<Hit>) {
+    /// The colour `ray` sees, `in_air` where it travels outside objects
+    /// (where the scene's fog is), and what it meets.
+    fn trace(&self, ray: &Ray, depth: u32, in_air: bool) -> (DVec3, Option<Hit>) {
+        let (c, hit) = self.surface(ray, depth, in_air);
+        if !in_air || self.shading.fog.is_empty() {
+            return (c, hit);
+        }
+        let len = ray.dir.length();
+        let width = hit.map_or(crate::fog::FAR, |h| h.t * len);
+        let c = crate::fog::through(&self.shading.fog, ray.origin, ray.dir / len, width, c);
+        (c, hit)
+    }
+
+    /// The colour of what `ray` meets (the sky where it meets nothing).
+    fn surface(&self, ray: &Ray, depth: u32, in_air: bool) -> (DVec3, Option<Hit>) {
         let hit = if self.transparent {
             self.tracer.next_crossing(ray, 0.0, f64::INFINITY)
         } else {
@@ -152,7 +166,8 @@ impl<'a> Shader<'a> {
                 origin: p + dir * self.eps,
                 dir,
             };
-            let (behind, _) = self.trace(&through_ray, depth + 1);
+            // Leaving an object, the ray is in the air again.
+            let (behind, _) = self.trace(&through_ray, depth + 1, d.dot(hit.normal) > 0.0);
             c += behind * through;
         }
         // Each layer's mirror adds at its own strength, as POV-Ray adds
@@ -164,7 +179,7 @@ impl<'a> Shader<'a> {
                     origin: start,
                     dir: d - 2.0 * d.dot(n) * n,
                 };
-                let (rc, _) = self.trace(&r, depth + 1);
+                let (rc, _) = self.trace(&r, depth + 1, in_air);
                 c = match layer.reflection_rule {
                     ReflectionRule::Blend => c * (1.0 - layer.reflection) + rc * layer.reflection,
                     ReflectionRule::Add => c + rc * layer.reflection,

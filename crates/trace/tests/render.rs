@@ -88,6 +88,7 @@ fn molecule() -> (BlobTree, Shading) {
         default_material: Material::default(),
         background: DVec3::new(0.1, 0.12, 0.18),
         sky: Vec::new(),
+        fog: Vec::new(),
         working_gamma: 1.0,
     };
     (tree, shading)

@@ -203,6 +203,7 @@ pub fn forest(count: usize, flat: bool) -> Scene {
         },
         animation: None,
         sky: Vec::new(),
+        fog: Vec::new(),
         working_gamma: 1.0,
     }
 }

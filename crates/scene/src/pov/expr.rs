@@ -662,6 +662,7 @@ impl Cursor {
         let mut c = [0.0; 5];
         let _ = self.eat_ident("color") || self.eat_ident("colour");
         let mut items = 0;
+        let mut whole = false;
         while let Some(w) = self.word() {
             let pos = self.pos();
             let n = match w.as_str() {
@@ -671,6 +672,13 @@ impl Cursor {
                 "red" | "green" | "blue" | "filter" | "transmit" | "gray" | "grey" => 1,
                 _ => break,
             };
+            // A second whole colour starts the next colour (`checker rgb 1
+            // rgb 0.2` is two, as POV-Ray reads it); single channels
+            // modify the one read.
+            if n > 1 && whole {
+                break;
+            }
+            whole |= n > 1;
             self.next();
             items += 1;
             if n == 1 {

@@ -30,6 +30,7 @@ mod directive;
 mod even_odd;
 mod expr;
 mod extent;
+mod fog;
 mod functions;
 mod height_field;
 mod isosurface;

@@ -123,6 +123,7 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
         animation: None,
         sky: s.sky,
         working_gamma,
+        fog: s.fog,
     };
     Ok((scene, cam_pos))
 }
@@ -157,7 +158,14 @@ fn statements(c: &mut Cursor) -> Result<()> {
                     // POV-Ray 3.1's `default { ... }`, without the `#`.
                     "default" => super::texture::default_directive(c)?,
                     "sky_sphere" => c.s.sky = super::texture::sky_sphere(c)?,
-                    "fog" | "rainbow" | "media" | "atmosphere" | "photons" | "radiosity" => {
+                    "fog" => {
+                        let f = super::fog::fog_body(c, c.s.noise_generator)?;
+                        // A fog of no distance does nothing (POV-Ray's rule).
+                        if f.distance > 0.0 {
+                            c.s.fog.push(f);
+                        }
+                    }
+                    "rainbow" | "media" | "atmosphere" | "photons" | "radiosity" => {
                         c.warn(
                             pos,
                             format!("`{w}` is left out: it changes only how the scene looks"),

@@ -533,7 +533,7 @@ impl PatternMods {
 
 /// One of `turbulence`, `octaves`, `omega` and `lambda`, as POV-Ray reads
 /// them: octaves within 1 to 10, omega and lambda in single precision.
-fn turbulence_item(c: &mut Cursor, w: &str, t: &mut TurbulenceWarp) -> Result<()> {
+pub(crate) fn turbulence_item(c: &mut Cursor, w: &str, t: &mut TurbulenceWarp) -> Result<()> {
     match w {
         "turbulence" => t.amount = c.vector()?,
         "octaves" => t.sum.octaves = c.float()?.clamp(1.0, 10.0) as u32,

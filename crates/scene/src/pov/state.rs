@@ -30,6 +30,8 @@ pub(crate) struct State {
     pub gamma: f64,
     /// The `sky_sphere`'s pigments.
     pub sky: Vec<blobtree_trace::Pigment>,
+    /// The fogs.
+    pub fog: Vec<blobtree_trace::Fog>,
     /// `noise_generator` (POV-Ray's default 2): the noise of patterns
     /// that name none, read after it.
     pub noise_generator: blobtree_field::noise::Generator,

@@ -346,7 +346,7 @@ pub(crate) fn colour_map(c: &mut Cursor) -> Result<Vec<(f64, [f64; 5])>> {
 }
 
 /// A colour with its filter and transmit, checked.
-fn rgbft(c: &mut Cursor) -> Result<[f64; 5]> {
+pub(crate) fn rgbft(c: &mut Cursor) -> Result<[f64; 5]> {
     let pos = c.pos();
     let v = c.colour_value()?;
     if !v.iter().all(|x| x.is_finite()) {
