@@ -122,11 +122,9 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
     for (name, m) in &s.materials {
         let p = format!("materials.{name}");
         any_colour(&format!("{p}.color"), m.color)?;
-        for (f, v) in [
-            ("ambient", m.ambient),
-            ("diffuse", m.diffuse),
-            ("specular", m.specular),
-        ] {
+        // A negative ambient darkens, as POV-Ray's does.
+        in_range(&format!("{p}.ambient"), m.ambient, -100.0, 100.0)?;
+        for (f, v) in [("diffuse", m.diffuse), ("specular", m.specular)] {
             in_range(&format!("{p}.{f}"), v, 0.0, 100.0)?;
         }
         if !(m.shininess.is_finite() && m.shininess > 0.0) {

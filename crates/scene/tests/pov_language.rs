@@ -85,6 +85,10 @@ fn macros_take_arguments_and_keep_locals() {
     assert_eq!(b.len(), 2);
     assert_eq!((b[0].0.x, b[0].1), (2.0, 1.0));
     assert_eq!((b[1].0.x, b[1].1), (-4.0, 3.0));
+    // Commas between arguments are optional, as POV-Ray's are: an object
+    // argument followed straight by a vector (incdemo/shapes.pov).
+    let s = ok("#macro At(O, V) sphere { V, 1 } #end\nAt(sphere { 0, 1 } -2*x)");
+    assert_eq!(spheres(&s)[0].0.x, -2.0);
     // A macro as a value, with locals that do not leak, and a #declare
     // inside it that reaches the global name.
     assert_eq!(

@@ -410,6 +410,11 @@ fn materials_entry_lists_and_negative_colours_are_read() {
         .materials
         .values()
         .any(|m| m.color == glam::DVec3::new(-1.0, 0.5, 2.0)));
+    // A negative ambient darkens (balcony.pov's water); other finish
+    // items stay >= 0.
+    let s = ok("sphere { 0, 1 finish { ambient -0.2 } }");
+    assert!(s.materials.values().any(|m| m.ambient == -0.2));
+    assert!(err("sphere { 0, 1 finish { diffuse -1 } }").contains("`diffuse` must be >= 0"));
     // uv_mapping is left out with a located warning, the pattern kept.
     let uv = "sphere { 0, 1 pigment { uv_mapping checker rgb 0 rgb 1 } }";
     assert!(

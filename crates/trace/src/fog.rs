@@ -138,10 +138,22 @@ mod tests {
     #[test]
     fn fog_keeps_what_its_distance_lets_through() {
         let f = fog(10.0);
-        let c = through(std::slice::from_ref(&f), DVec3::ZERO, DVec3::Z, 10.0, DVec3::ONE);
+        let c = through(
+            std::slice::from_ref(&f),
+            DVec3::ZERO,
+            DVec3::Z,
+            10.0,
+            DVec3::ONE,
+        );
         let k = (-1.0f64).exp();
         assert!((c - (DVec3::splat(k) + (1.0 - k) * f.color)).length() < 1e-12);
-        let far = through(std::slice::from_ref(&f), DVec3::ZERO, DVec3::Z, FAR, DVec3::ONE);
+        let far = through(
+            std::slice::from_ref(&f),
+            DVec3::ZERO,
+            DVec3::Z,
+            FAR,
+            DVec3::ONE,
+        );
         assert!((far - f.color).length() < 1e-12);
         let floor = Fog {
             transmit: 0.3,

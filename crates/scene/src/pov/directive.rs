@@ -513,9 +513,9 @@ impl Cursor {
                 if self.eat_punct(')') {
                     break;
                 }
-                if !self.eat_punct(',') {
-                    return self.expected("`,` or `)` after a macro argument");
-                }
+                // POV-Ray's commas are optional: an object argument may be
+                // followed straight by the next (`Align(Obj -y, 0)`).
+                self.eat_punct(',');
             }
         }
         if args.len() != def.params.len() {

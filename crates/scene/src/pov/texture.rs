@@ -403,7 +403,8 @@ pub(crate) fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {
             }
             _ => c.float()?,
         };
-        if v < 0.0 {
+        // A negative ambient darkens (POV-Ray's water in balcony.pov).
+        if v < 0.0 && w != "ambient" {
             return c.err(pos, format!("`{w}` must be >= 0, got {v}"));
         }
         match w.as_str() {
