@@ -451,3 +451,55 @@ fn fogs_and_colour_lists_are_read() {
         (glam::DVec3::ONE, glam::DVec3::splat(0.2))
     );
 }
+
+/// Variable reflection, value for value against POV-Ray 3.7's pixels
+/// (40x30, File_Gamma 1): `reflection { min, max fresnel }` by Fresnel's
+/// law at the interior's index, `falloff`, `metallic` with `exponent` (the
+/// reflected colour raised to 1 / exponent), over a plain background; and
+/// `conserve_energy` taking what a clear sheet mirrors from what it lets
+/// through.
+#[test]
+fn variable_reflection_and_conserve_energy_are_povrays() {
+    let head = "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n";
+    let strips = "camera { location <0, 3, -6> look_at <0, 0, 2> right x*4/3 }
+        background { rgb <1, 0.9, 0.8> }
+        #declare F = finish { ambient 0 diffuse 0 }
+        box { <-3, -1, -5>, <-1, 0, 20> pigment { rgb 0 }
+          finish { F reflection { 0.1, 0.9 fresnel on } } interior { ior 1.5 } }
+        box { <-1, -1, -5>, <1, 0, 20> pigment { rgb 0 } finish { F reflection { 0.1, 0.9 falloff 2 } } }
+        box { <1, -1, -5>, <3, 0, 20> pigment { rgb <1, 0.5, 0.2> }
+          finish { F reflection { 0.2, 0.8 metallic 1 exponent 2 } } }";
+    let s =
+        blobtree_scene::parse_pov_with(&format!("{head}{strips}"), "t.pov", &PovOptions::default())
+            .unwrap()
+            .scene;
+    let tracer = blobtree_trace::Tracer::new(&s.blob_tree()).unwrap();
+    let settings = blobtree_trace::RenderSettings {
+        width: 40,
+        height: 30,
+        ..Default::default()
+    };
+    let img = blobtree_trace::render(&tracer, &s.shading(), &settings)
+        .unwrap()
+        .rgb8(blobtree_trace::Encoding::Linear);
+    let px = |x: usize, y: usize| img[(y * 40 + x) * 3..][..3].to_vec();
+    for (y, want) in [
+        (18, [[51, 46, 40], [86, 77, 68], [255, 230, 204]]),
+        (24, [[40, 36, 32], [55, 50, 44], [118, 59, 25]]),
+        (29, [[37, 33, 29], [41, 37, 33], [102, 50, 21]]),
+    ] {
+        for (x, w) in [6, 20, 34].into_iter().zip(want) {
+            assert_eq!(px(x, y), w, "pixel ({x}, {y})");
+        }
+    }
+    let sheet = "camera { orthographic location <0, 10, 0> look_at 0 right x*2 up z*2 }
+        background { rgb 0 }
+        plane { y, 0 pigment { rgb 1 } finish { ambient 1 diffuse 0 } }
+        box { <-5, 1, -5>, <5, 2, 5> pigment { rgbf <1, 1, 1, 1> }
+          finish { ambient 0 diffuse 0 reflection 0.5 conserve_energy } }";
+    assert_eq!(render_linear(head, sheet, 10)[(5 * 10 + 5) * 3], 80);
+    assert!(
+        err("sphere { 0, 1 finish { reflection { 0.1, 1 exponent 0 } } }")
+            .contains("exponent must be > 0")
+    );
+}

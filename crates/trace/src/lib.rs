@@ -34,7 +34,7 @@ mod warp;
 
 pub use camera::{Camera, CameraBasis};
 pub use fog::{Fog, FogTurbulence, GroundFog};
-pub use material::{Light, Material, ReflectionRule, TextureMap};
+pub use material::{fresnel, Light, Material, ReflectionRule, TextureMap, VariableReflection};
 pub use normal::{BumpRule, Normal};
 pub use pattern::{Channel, Pattern, PatternContext, Placed, Wave};
 pub use pigment::{Pigment, Rgbft};

@@ -140,6 +140,90 @@ pub struct Material {
     /// through, lit by its own finish and normal.
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Vec::is_empty"))]
     pub layers: Vec<Material>,
+    /// A mirror whose strength changes with the angle (POV-Ray's
+    /// `reflection { min, max ... }`); `reflection` is then its greatest.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub variable_reflection: Option<VariableReflection>,
+    /// What a transparent surface mirrors is taken from what it lets
+    /// through (POV-Ray's `conserve_energy`).
+    pub conserve_energy: bool,
+}
+
+/// POV-Ray's variable reflection: from `min` facing the eye to the
+/// material's `reflection` at grazing angles, by `(1 − cos)^falloff` or by
+/// Fresnel's law at the interior's index, tinted towards the surface's
+/// colour by `metallic`; the reflected colour is raised to `exponent`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct VariableReflection {
+    /// The reflection facing the eye.
+    pub min: f64,
+    /// Fresnel's law instead of the falloff curve.
+    pub fresnel: bool,
+    /// The curve's exponent.
+    pub falloff: f64,
+    /// The power the reflected colour is raised to (POV-Ray's
+    /// 1 / `exponent`).
+    pub exponent: f64,
+    /// How much the reflection takes the surface's colour.
+    pub metallic: f64,
+}
+
+impl Default for VariableReflection {
+    fn default() -> Self {
+        VariableReflection {
+            min: 0.0,
+            fresnel: false,
+            falloff: 1.0,
+            exponent: 1.0,
+            metallic: 0.0,
+        }
+    }
+}
+
+impl VariableReflection {
+    /// The reflectivity, per channel, of a surface of colour `colour`
+    /// whose greatest reflection is `max`, seen at `cos` (the cosine
+    /// between the eye's ray and the normal facing it) across a change of
+    /// index `ior` (inside over outside, as the ray goes).
+    pub fn at(&self, max: f64, colour: DVec3, cos: f64, ior: f64) -> DVec3 {
+        let frac = if self.fresnel {
+            fresnel(cos, ior)
+        } else if self.falloff != 1.0 {
+            (1.0 - cos).powf(self.falloff)
+        } else {
+            1.0 - cos
+        };
+        let r = frac * max + (1.0 - frac) * self.min;
+        DVec3::splat(r) * metallic_tint(self.metallic, colour, cos)
+    }
+}
+
+/// The share of unpolarised light mirrored at incidence cosine `cos` into
+/// a medium of relative index `n` (Fresnel's equations; 1 past the
+/// critical angle).
+pub fn fresnel(cos: f64, n: f64) -> f64 {
+    let g2 = n * n + cos * cos - 1.0;
+    if g2 <= 0.0 {
+        return 1.0;
+    }
+    let g = g2.sqrt();
+    let a = (g - cos) / (g + cos);
+    let b = (cos * (g + cos) - 1.0) / (cos * (g - cos) + 1.0);
+    (0.5 * a * a * (1.0 + b * b)).clamp(0.0, 1.0)
+}
+
+/// POV-Ray's empirical metallic tint: 1 towards `colour` by `metallic`,
+/// less so at grazing angles (cosine `cos` between normal and light or
+/// eye).
+fn metallic_tint(metallic: f64, colour: DVec3, cos: f64) -> DVec3 {
+    if metallic <= 0.0 {
+        return DVec3::ONE;
+    }
+    let x = cos.clamp(-1.0, 1.0).acos().abs() / std::f64::consts::FRAC_PI_2;
+    let f = (0.014567225 / ((x - 1.12) * (x - 1.12)) - 0.011612903).clamp(0.0, 1.0);
+    DVec3::ONE + metallic * (1.0 - f) * (colour - DVec3::ONE)
 }
 
 /// POV-Ray's `texture_map`: a pattern's value picks a material from the
@@ -222,6 +306,8 @@ impl Default for Material {
             texture_map: None,
             no_shadow: false,
             layers: Vec::new(),
+            variable_reflection: None,
+            conserve_energy: false,
         }
     }
 }
@@ -237,6 +323,11 @@ impl Material {
                 .texture_map
                 .as_ref()
                 .is_some_and(|t| t.entries.iter().any(|(_, m)| m.may_let_through()))
+    }
+
+    /// Whether the surface mirrors anything (at some angle).
+    pub fn mirrors(&self) -> bool {
+        self.reflection > 0.0 || self.variable_reflection.is_some_and(|v| v.min > 0.0)
     }
 
     /// What light from behind comes through all the layers, per channel:
@@ -261,9 +352,7 @@ impl Material {
         if self.metallic <= 0.0 {
             return light;
         }
-        let x = cos.clamp(-1.0, 1.0).acos().abs() / std::f64::consts::FRAC_PI_2;
-        let f = (0.014567225 / ((x - 1.12) * (x - 1.12)) - 0.011612903).clamp(0.0, 1.0);
-        light * (DVec3::ONE + self.metallic * (1.0 - f) * (self.color - DVec3::ONE))
+        light * metallic_tint(self.metallic, self.color, cos)
     }
 
     /// glTF's metallic and roughness for this finish: the mirror
@@ -347,6 +436,8 @@ impl Material {
             reflection_rule: self.reflection_rule,
             texture_map: None,
             no_shadow: self.no_shadow,
+            variable_reflection: self.variable_reflection,
+            conserve_energy: self.conserve_energy,
             layers: if self.layers.is_empty() {
                 Vec::new()
             } else {
@@ -397,6 +488,8 @@ impl Material {
             texture_map: None,
             no_shadow: heaviest.is_some_and(|m| m.no_shadow),
             layers: heaviest.map_or(Vec::new(), |m| m.layers.clone()),
+            variable_reflection: heaviest.and_then(|m| m.variable_reflection),
+            conserve_energy: heaviest.is_some_and(|m| m.conserve_energy),
         };
         for (w, p) in parts {
             let w = w / total;

@@ -135,7 +135,28 @@ impl<'a> Shader<'a> {
         };
         let n = facing(&m);
         let start = p + n * self.eps;
+        let d = ray.dir.normalize();
+        // The relative index the ray meets, for Fresnel's law.
+        let ior = if d.dot(hit.normal) < 0.0 {
+            m.ior
+        } else {
+            1.0 / m.ior
+        };
+        // A variable mirror's reflectivity per channel (`None`: constant).
+        let variable = |layer: &Material, n: DVec3| {
+            layer
+                .variable_reflection
+                .map(|v| v.at(layer.reflection, layer.color, -d.dot(n), ior))
+        };
+        // conserve_energy: what a layer mirrors is not let through.
+        let conserve = |layer: &Material, n: DVec3, through: &mut DVec3| {
+            if layer.conserve_energy {
+                let k = variable(layer, n).unwrap_or(DVec3::splat(layer.reflection));
+                *through *= (DVec3::ONE - k).min(DVec3::ONE);
+            }
+        };
         let mut through = m.let_through();
+        conserve(&m, n, &mut through);
         let mut c;
         let mut mirrors = Vec::new();
         if m.layers.is_empty() {
@@ -152,15 +173,15 @@ impl<'a> Shader<'a> {
                 }
                 let ln = facing(layer);
                 c += self.lit(layer, ln, ray, start, &mut shadows) * through;
-                if layer.reflection > 0.0 {
+                if layer.mirrors() {
                     mirrors.push((layer, ln));
                 }
                 through *= layer.let_through();
+                conserve(layer, ln, &mut through);
             }
         }
         if through != DVec3::ZERO && depth < self.max_depth {
             // On through the surface, bent by the interior's index.
-            let d = ray.dir.normalize();
             let dir = refract(d, hit.normal, m.ior);
             let through_ray = Ray {
                 origin: p + dir * self.eps,
@@ -173,18 +194,32 @@ impl<'a> Shader<'a> {
         // Each layer's mirror adds at its own strength, as POV-Ray adds
         // them.
         for (layer, n) in std::iter::once((&m, n)).chain(mirrors) {
-            if layer.reflection > 0.0 && depth < self.max_depth {
-                let d = ray.dir.normalize();
-                let r = Ray {
-                    origin: start,
-                    dir: d - 2.0 * d.dot(n) * n,
-                };
-                let (rc, _) = self.trace(&r, depth + 1, in_air);
-                c = match layer.reflection_rule {
-                    ReflectionRule::Blend => c * (1.0 - layer.reflection) + rc * layer.reflection,
-                    ReflectionRule::Add => c + rc * layer.reflection,
-                };
+            if !layer.mirrors() || depth >= self.max_depth {
+                continue;
             }
+            let r = Ray {
+                origin: start,
+                dir: d - 2.0 * d.dot(n) * n,
+            };
+            let (rc, _) = self.trace(&r, depth + 1, in_air);
+            c = match (variable(layer, n), layer.reflection_rule) {
+                (None, ReflectionRule::Blend) => {
+                    c * (1.0 - layer.reflection) + rc * layer.reflection
+                }
+                (None, ReflectionRule::Add) => c + rc * layer.reflection,
+                (Some(k), rule) => {
+                    let e = layer.variable_reflection.map_or(1.0, |v| v.exponent);
+                    let rc = if e == 1.0 {
+                        rc
+                    } else {
+                        rc.max(DVec3::ZERO).powf(e)
+                    };
+                    match rule {
+                        ReflectionRule::Blend => c * (DVec3::ONE - k) + rc * k,
+                        ReflectionRule::Add => c + rc * k,
+                    }
+                }
+            };
         }
         (c, Some(hit))
     }

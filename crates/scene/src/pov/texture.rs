@@ -381,7 +381,12 @@ pub(crate) fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {
         let v = match w.as_str() {
             // A colour's mean stands for coloured ambient and reflection.
             "ambient" | "emission" | "reflection" if !c.is_punct('{') => mean_of(c)?,
-            "reflection" if c.is_punct('{') => reflection_block(c)?,
+            "reflection" if c.is_punct('{') => {
+                let (max, variable) = reflection_block(c)?;
+                f.reflection = Some(max.max(0.0));
+                f.variable_reflection = Some(variable);
+                continue;
+            }
             "metallic" => {
                 // `metallic` alone is metallic 1.
                 let v = c.optional_float()?.unwrap_or(1.0);
@@ -392,8 +397,8 @@ pub(crate) fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {
                 continue;
             }
             "conserve_energy" => {
-                // It changes only what a transparent surface lets through.
-                c.optional_bool()?;
+                // What a transparent surface mirrors, it does not let through.
+                f.conserve_energy = Some(c.optional_bool()?);
                 continue;
             }
             "irid" | "subsurface" => {
@@ -421,7 +426,11 @@ pub(crate) fn finish_body(c: &mut Cursor) -> Result<FinishSpec> {
             "roughness" if v > 0.0 => f.roughness = Some(v),
             "phong" => f.phong = Some(v),
             "phong_size" if v > 0.0 => f.phong_size = Some(v),
-            "reflection" => f.reflection = Some(v.min(1.0)),
+            "reflection" => {
+                // A plain reflection is the same at every angle.
+                f.reflection = Some(v.min(1.0));
+                f.variable_reflection = Some(None);
+            }
             "brilliance" => f.brilliance = Some(v),
             "crand" | "fresnel" => {
                 if w == "crand" && v > 0.0 {
@@ -458,15 +467,33 @@ fn mean_of(c: &mut Cursor) -> Result<f64> {
 
 /// `reflection { [min,] max [fresnel] [falloff f] [exponent f] [metallic f] }`:
 /// the largest reflection.
-fn reflection_block(c: &mut Cursor) -> Result<f64> {
+fn reflection_block(c: &mut Cursor) -> Result<(f64, Option<blobtree_trace::VariableReflection>)> {
     c.punct('{')?;
     let mut values = Vec::new();
+    let mut v = blobtree_trace::VariableReflection::default();
     while !c.eat_punct('}') {
+        let pos = c.pos();
         if let Some(w) = c.word() {
             if !is_colour_word(&w) && !matches!(c.lookup(&w), Some(Declared::Value(_))) {
                 c.next();
-                if !c.is_punct('}') && !matches!(c.peek(), Tok::Ident(_)) {
-                    c.optional_bool()?;
+                match w.as_str() {
+                    "fresnel" => v.fresnel = c.optional_bool()?,
+                    "falloff" => v.falloff = c.float()?,
+                    // POV-Ray raises the reflected colour to 1 / exponent.
+                    "exponent" => {
+                        let e = c.float()?;
+                        if !(e.is_finite() && e > 0.0) {
+                            return c.err(pos, format!("a reflection exponent must be > 0, got {e}"));
+                        }
+                        v.exponent = 1.0 / e;
+                    }
+                    "metallic" => v.metallic = c.optional_float()?.unwrap_or(1.0),
+                    _ => {
+                        return c.err(
+                            pos,
+                            format!("expected a reflection item (a colour, fresnel, falloff, exponent, metallic) or `}}`, found `{w}`"),
+                        )
+                    }
                 }
                 continue;
             }
@@ -475,7 +502,15 @@ fn reflection_block(c: &mut Cursor) -> Result<f64> {
         values.push((col.x + col.y + col.z) / 3.0);
         c.comma();
     }
-    Ok(values.into_iter().fold(0.0, f64::max))
+    // One value is both ends; two are min and max.
+    let (min, max) = match values[..] {
+        [] => (0.0, 0.0),
+        [m] => (m, m),
+        [a, b, ..] => (a, b),
+    };
+    v.min = min.min(1.0);
+    let constant = min == max && !v.fresnel && v.exponent == 1.0 && v.metallic == 0.0;
+    Ok((max.min(1.0), (!constant).then_some(v)))
 }
 
 /// `{ [Name] [pigment {..}] [finish {..}] }`; the name when it is a

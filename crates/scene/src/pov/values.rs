@@ -142,6 +142,10 @@ pub(crate) struct FinishSpec {
     pub(crate) reflection: Option<f64>,
     pub(crate) brilliance: Option<f64>,
     pub(crate) metallic: Option<f64>,
+    /// `reflection { min, max ... }`, where it varies with the angle
+    /// (`reflection` then holds the max).
+    pub(crate) variable_reflection: Option<Option<blobtree_trace::VariableReflection>>,
+    pub(crate) conserve_energy: Option<bool>,
 }
 
 impl FinishSpec {
@@ -150,8 +154,17 @@ impl FinishSpec {
             ($($f:ident),*) => { $( if o.$f.is_some() { self.$f = o.$f; } )* };
         }
         take!(
-            ambient, diffuse, specular, roughness, phong, phong_size, reflection, brilliance,
-            metallic
+            ambient,
+            diffuse,
+            specular,
+            roughness,
+            phong,
+            phong_size,
+            reflection,
+            brilliance,
+            metallic,
+            variable_reflection,
+            conserve_energy
         );
     }
 }
@@ -271,6 +284,8 @@ impl TexSpec {
             texture_map: None,
             no_shadow: false,
             layers: Vec::new(),
+            variable_reflection: f.variable_reflection.flatten(),
+            conserve_energy: f.conserve_energy.unwrap_or(false),
         }
     }
 }
