@@ -285,6 +285,14 @@ fn pov_fog_matches_povray() {
     check_pov("fog");
 }
 
+/// Interiors that fade the light inside them (fade_distance, fade_power
+/// 2 and 1001, fade_colour, a declared interior): POV-Ray 3.7's picture
+/// at 320x240.
+#[test]
+fn pov_interior_matches_povray() {
+    check_pov("interior");
+}
+
 /// TrueType text in two of POV-Ray's fonts, laid out and kerned as POV-Ray
 /// lays it out, and centred through min_extent/max_extent. The fonts come
 /// from povray-includes, so the scene lives apart from data/pov.

@@ -157,8 +157,8 @@ fn transparent_colours_and_interiors_are_read() {
     got.sort_by(|a, b| a.2.total_cmp(&b.2));
     assert_eq!(got, vec![(0.0, 0.8, 1.33), (0.3, 0.4, 1.5)]);
     assert!(
-        first_message("sphere { 0, 1 interior { ior 1.5 fade_distance 2 } }")
-            .contains("the interior item `fade_distance` is left out")
+        first_message("sphere { 0, 1 interior { ior 1.5 dispersion 1.1 } }")
+            .contains("the interior item `dispersion` is left out")
     );
     assert!(err("sphere { 0, 1 interior { ior 0 } }").contains("an ior must be > 0"));
     // A layered texture keeps its top layer's transparency and the layer
@@ -502,4 +502,23 @@ fn variable_reflection_and_conserve_energy_are_povrays() {
         err("sphere { 0, 1 finish { reflection { 0.1, 1 exponent 0 } } }")
             .contains("exponent must be > 0")
     );
+}
+
+/// Interiors: declared ones, their fading read into the material, and
+/// impossible fades refused where they are written.
+#[test]
+fn interiors_are_read_with_their_fading() {
+    let s = ok(
+        "#declare I = interior { ior 1.3 fade_distance 0.8 fade_power 2 fade_colour <0.2, 0.6, 1> }
+        sphere { 0, 1 pigment { rgbf <1, 1, 1, 0.9> } interior { I } }",
+    );
+    let m = s.materials.values().find(|m| m.ior == 1.3).unwrap();
+    let f = m.fade.unwrap();
+    assert_eq!(
+        (f.distance, f.power, f.colour),
+        (0.8, 2.0, glam::DVec3::new(0.2, 0.6, 1.0))
+    );
+    // At the fade distance, power 2: half of what the colour does not keep.
+    assert!((f.kept(0.8) - glam::DVec3::new(0.6, 0.8, 1.0)).length() < 1e-12);
+    assert!(err("sphere { 0, 1 interior { fade_power -1 } }").contains("fade_power must be >= 0"));
 }

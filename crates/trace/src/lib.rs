@@ -34,7 +34,9 @@ mod warp;
 
 pub use camera::{Camera, CameraBasis};
 pub use fog::{Fog, FogTurbulence, GroundFog};
-pub use material::{fresnel, Light, Material, ReflectionRule, TextureMap, VariableReflection};
+pub use material::{
+    fresnel, Fade, Light, Material, ReflectionRule, TextureMap, VariableReflection,
+};
 pub use normal::{BumpRule, Normal};
 pub use pattern::{Channel, Pattern, PatternContext, Placed, Wave};
 pub use pigment::{Pigment, Rgbft};

@@ -147,6 +147,37 @@ pub struct Material {
     /// What a transparent surface mirrors is taken from what it lets
     /// through (POV-Ray's `conserve_energy`).
     pub conserve_energy: bool,
+    /// How light fades on its way through the inside (POV-Ray's
+    /// `fade_distance` and `fade_power`).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub fade: Option<Fade>,
+}
+
+/// POV-Ray's interior fading: over a way of length w inside, light keeps
+/// `colour + (1 − colour) / (1 + (w / distance)^power)` per channel, or
+/// `exp(−(1 − colour) w / distance)` where `power` is 1000 or more.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct Fade {
+    /// The distance at which half the light is left (at power 1) (> 0).
+    pub distance: f64,
+    /// How fast it fades.
+    pub power: f64,
+    /// The colour that is never taken (`fade_colour`).
+    pub colour: DVec3,
+}
+
+impl Fade {
+    /// What is left, per channel, of light that went `width` inside.
+    pub fn kept(&self, width: f64) -> DVec3 {
+        let w = width / self.distance;
+        if self.power >= 1000.0 {
+            (-(DVec3::ONE - self.colour) * w).exp()
+        } else {
+            self.colour + (DVec3::ONE - self.colour) / (1.0 + w.powf(self.power))
+        }
+    }
 }
 
 /// POV-Ray's variable reflection: from `min` facing the eye to the
@@ -308,6 +339,7 @@ impl Default for Material {
             layers: Vec::new(),
             variable_reflection: None,
             conserve_energy: false,
+            fade: None,
         }
     }
 }
@@ -438,6 +470,7 @@ impl Material {
             no_shadow: self.no_shadow,
             variable_reflection: self.variable_reflection,
             conserve_energy: self.conserve_energy,
+            fade: self.fade,
             layers: if self.layers.is_empty() {
                 Vec::new()
             } else {
@@ -490,6 +523,7 @@ impl Material {
             layers: heaviest.map_or(Vec::new(), |m| m.layers.clone()),
             variable_reflection: heaviest.and_then(|m| m.variable_reflection),
             conserve_energy: heaviest.is_some_and(|m| m.conserve_energy),
+            fade: heaviest.and_then(|m| m.fade),
         };
         for (w, p) in parts {
             let w = w / total;

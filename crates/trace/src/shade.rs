@@ -187,9 +187,14 @@ impl<'a> Shader<'a> {
                 origin: p + dir * self.eps,
                 dir,
             };
-            // Leaving an object, the ray is in the air again.
-            let (behind, _) = self.trace(&through_ray, depth + 1, d.dot(hit.normal) > 0.0);
-            c += behind * through;
+            // Leaving an object, the ray is in the air again; what it
+            // brings from behind faded on its way inside.
+            let leaving = d.dot(hit.normal) > 0.0;
+            let (behind, _) = self.trace(&through_ray, depth + 1, leaving);
+            match m.fade.filter(|_| leaving) {
+                Some(f) => c += behind * through * f.kept(hit.t * ray.dir.length()),
+                None => c += behind * through,
+            }
         }
         // Each layer's mirror adds at its own strength, as POV-Ray adds
         // them.
@@ -362,6 +367,10 @@ impl Shader<'_> {
                 return DVec3::ZERO;
             } else {
                 k *= m.let_through_layers();
+                // Leaving the inside, the light faded on its way there.
+                if let Some(f) = m.fade.filter(|_| h.normal.dot(ray.dir) > 0.0) {
+                    k *= f.kept(h.t * ray.dir.length());
+                }
             }
             if k.max_element() < 1e-4 {
                 return DVec3::ZERO;

@@ -21,8 +21,7 @@ const MAX_ARRAY: usize = 1 << 20;
 fn is_block_keyword(w: &str) -> bool {
     matches!(
         w,
-        "interior"
-            | "media"
+        "media"
             | "density"
             | "spline"
             | "pigment_map"
@@ -62,6 +61,7 @@ impl Cursor {
             w.as_str(),
             "texture"
                 | "material"
+                | "interior"
                 | "pigment"
                 | "normal"
                 | "sky_sphere"
@@ -156,6 +156,7 @@ impl Cursor {
                 }
                 Declared::Texture(t, n.or(name.map(str::to_string)))
             }
+            "interior" => Declared::Interior(super::state::interior_body(self)?),
             "material" => {
                 let (t, n) = super::state::material_body(self)?;
                 Declared::Material(t, n.or(name.map(str::to_string)))

@@ -7,7 +7,7 @@ use super::cursor::{Cursor, Result};
 use super::lexer::Pos;
 use super::texture::{finish_body, pigment_body, texture_body};
 use super::transform::{is_transform, transform};
-use super::values::TexSpec;
+use super::values::{InteriorSpec, TexSpec};
 use blobtree_field::{Node, Transform};
 use blobtree_trace::{Light, Material};
 use glam::{DAffine3, DVec3};
@@ -74,12 +74,18 @@ fn is_look_block(w: &str) -> bool {
     matches!(w, "photons" | "radiosity" | "interior_texture")
 }
 
-/// `interior { ior ... }`: the index of refraction, if given; the rest
-/// (fading, dispersion, caustics, media) is left out with a warning.
-fn interior_body(c: &mut Cursor) -> Result<Option<f64>> {
+/// `interior { [declared] ior fade_distance fade_power fade_colour }`;
+/// dispersion, caustics and media are left out with a warning.
+pub(crate) fn interior_body(c: &mut Cursor) -> Result<InteriorSpec> {
     c.punct('{')?;
-    let open = c.pos();
-    let mut ior = None;
+    let mut i = InteriorSpec::default();
+    if let Some(w) = c.word() {
+        if let Some(super::values::Declared::Interior(d)) = c.lookup(&w).cloned() {
+            c.next();
+            c.used(&w);
+            i = d;
+        }
+    }
     while !c.eat_punct('}') {
         let pos = c.pos();
         match c.word().as_deref() {
@@ -89,19 +95,46 @@ fn interior_body(c: &mut Cursor) -> Result<Option<f64>> {
                 if v.is_nan() || v <= 0.0 {
                     return c.err(pos, format!("an ior must be > 0, got {v}"));
                 }
-                ior = Some(v);
+                i.ior = Some(v);
+            }
+            Some("fade_distance") => {
+                c.next();
+                let v = c.float()?;
+                if !(v.is_finite() && v >= 0.0) {
+                    return c.err(pos, format!("a fade_distance must be >= 0, got {v}"));
+                }
+                i.fade_distance = Some(v);
+            }
+            Some("fade_power") => {
+                c.next();
+                let v = c.float()?;
+                if !(v.is_finite() && v >= 0.0) {
+                    return c.err(pos, format!("a fade_power must be >= 0, got {v}"));
+                }
+                i.fade_power = Some(v);
+            }
+            Some("fade_color" | "fade_colour") => {
+                c.next();
+                i.fade_colour = Some(super::texture::colour(c)?);
+            }
+            Some(w @ ("dispersion" | "dispersion_samples" | "caustics")) => {
+                let w = w.to_string();
+                c.next();
+                c.float()?;
+                c.warn(pos, format!("the interior item `{w}` is left out"));
             }
             Some(w) => {
                 let w = w.to_string();
                 c.warn(pos, format!("the interior item `{w}` is left out"));
                 c.next();
-                c.skip_to_close(open)?;
-                return Ok(ior);
+                if c.is_punct('{') {
+                    c.skip_block()?;
+                }
             }
-            None => return c.expected("`ior` or `}` in an interior"),
+            None => return c.expected("an interior item or `}`"),
         }
     }
-    Ok(ior)
+    Ok(i)
 }
 
 /// `material { [declared] texture { }... interior { } transforms }`: the
@@ -157,9 +190,8 @@ pub(crate) fn material_body(c: &mut Cursor) -> Result<(TexSpec, Option<String>)>
             }
             Some("interior") => {
                 c.next();
-                if let Some(ior) = interior_body(c)? {
-                    t.ior = Some(ior);
-                }
+                let i = interior_body(c)?;
+                t.interior.merge(&i);
                 name = None;
             }
             Some(w) if is_transform(w) => {
@@ -309,8 +341,9 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
         }
         Some("interior") => {
             c.next();
-            if let Some(ior) = interior_body(c)? {
-                m.texture.ior = Some(ior);
+            let i = interior_body(c)?;
+            if i != InteriorSpec::default() {
+                m.texture.interior.merge(&i);
                 m.texture_name = None;
             }
         }

@@ -85,8 +85,10 @@ pub(crate) struct ArrayVal {
 pub(crate) enum Declared {
     Value(Val),
     Texture(TexSpec, Option<String>),
-    /// A material: its texture (with the interior's ior) and name.
+    /// A material: its texture (with the interior) and name.
     Material(TexSpec, Option<String>),
+    /// An interior.
+    Interior(InteriorSpec),
     Pigment(PigmentSpec),
     /// A normal (`None`: its pattern is left out).
     Normal(Option<Box<blobtree_trace::Normal>>),
@@ -115,6 +117,7 @@ impl Declared {
             Declared::Value(v) => v.kind(),
             Declared::Texture(..) => "texture",
             Declared::Material(..) => "material",
+            Declared::Interior(_) => "interior",
             Declared::Pigment(_) => "pigment",
             Declared::Normal(_) => "normal",
             Declared::ColourMap(_) => "colour map",
@@ -169,6 +172,37 @@ impl FinishSpec {
     }
 }
 
+/// An interior: its index of refraction and fading, each unset until
+/// given.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct InteriorSpec {
+    pub(crate) ior: Option<f64>,
+    pub(crate) fade_distance: Option<f64>,
+    pub(crate) fade_power: Option<f64>,
+    pub(crate) fade_colour: Option<DVec3>,
+}
+
+impl InteriorSpec {
+    /// `o`'s items over these.
+    pub(crate) fn merge(&mut self, o: &InteriorSpec) {
+        self.ior = o.ior.or(self.ior);
+        self.fade_distance = o.fade_distance.or(self.fade_distance);
+        self.fade_power = o.fade_power.or(self.fade_power);
+        self.fade_colour = o.fade_colour.or(self.fade_colour);
+    }
+
+    /// The fading, where a fade distance is given (POV-Ray's rule; power
+    /// 0 and colour black by default).
+    pub(crate) fn fade(&self) -> Option<blobtree_trace::Fade> {
+        let distance = self.fade_distance.filter(|d| d.abs() > 1e-10)?;
+        Some(blobtree_trace::Fade {
+            distance,
+            power: self.fade_power.unwrap_or(0.0),
+            colour: self.fade_colour.unwrap_or(DVec3::ZERO),
+        })
+    }
+}
+
 /// A pigment: a plain colour or a pattern.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum PigmentSpec {
@@ -191,8 +225,8 @@ impl PigmentSpec {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct TexSpec {
     pub(crate) pigment: Option<PigmentSpec>,
-    /// `interior { ior }`.
-    pub(crate) ior: Option<f64>,
+    /// `interior { }`.
+    pub(crate) interior: InteriorSpec,
     pub(crate) normal: Option<Box<blobtree_trace::Normal>>,
     pub(crate) finish: FinishSpec,
     /// A pattern choosing whole textures, which then decide the rest.
@@ -277,7 +311,8 @@ impl TexSpec {
                 Some(PigmentSpec::Plain(_, ft)) => ft[1],
                 _ => 0.0,
             },
-            ior: self.ior.or(default.ior).unwrap_or(1.0),
+            ior: self.interior.ior.or(default.interior.ior).unwrap_or(1.0),
+            fade: self.interior.fade().or_else(|| default.interior.fade()),
             ambient: f.ambient.unwrap_or(0.1),
             diffuse: f.diffuse.unwrap_or(0.6),
             reflection: f.reflection.unwrap_or(0.0),
