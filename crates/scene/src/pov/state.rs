@@ -97,21 +97,18 @@ pub(crate) fn interior_body(c: &mut Cursor) -> Result<InteriorSpec> {
                 }
                 i.ior = Some(v);
             }
-            Some("fade_distance") => {
+            Some(w @ ("fade_distance" | "fade_power")) => {
+                let w = w.to_string();
                 c.next();
                 let v = c.float()?;
                 if !(v.is_finite() && v >= 0.0) {
-                    return c.err(pos, format!("a fade_distance must be >= 0, got {v}"));
+                    return c.err(pos, format!("a {w} must be >= 0, got {v}"));
                 }
-                i.fade_distance = Some(v);
-            }
-            Some("fade_power") => {
-                c.next();
-                let v = c.float()?;
-                if !(v.is_finite() && v >= 0.0) {
-                    return c.err(pos, format!("a fade_power must be >= 0, got {v}"));
+                if w == "fade_distance" {
+                    i.fade_distance = Some(v);
+                } else {
+                    i.fade_power = Some(v);
                 }
-                i.fade_power = Some(v);
             }
             Some("fade_color" | "fade_colour") => {
                 c.next();
