@@ -4,7 +4,7 @@ compare them: how many render, and of those how many agree (silhouette
 mask differs on <= 1 % of pixels, mean absolute difference <= 6/255).
 
 Needs povray, the povray-examples and povray-includes packages, numpy and
-a release build of blobtree (cargo build --release). Scenes that need
+a release build of blobtree (cargo build --release -p blobtree-cli). Scenes that need
 image files or media are skipped, as issue 12 asks, but for height
 fields whose images POV-Ray's packages ship (the scene's folder or the
 include folder).

@@ -192,6 +192,7 @@ impl ExactBlend {
             if !v.is_empty() || b >= t1 {
                 return v;
             }
+            scratch.spare = v;
             a = b;
             w *= 2.0;
             last.get_or_insert_with(|| self.bounded.clip_ray(ray, t0, t1).map_or(t0, |r| r.1));
@@ -213,6 +214,7 @@ impl ExactBlend {
             pieces,
             cut,
             terms,
+            spare,
             ..
         } = scratch;
         entries.clear();
@@ -272,7 +274,8 @@ impl ExactBlend {
         // values; the index breaks ties for determinism.
         entries.sort_unstable_by_key(|e| (e.0.to_bits(), e.1));
         let pieces = &*pieces;
-        let mut out = Spans::new();
+        let mut out = std::mem::take(spare);
+        out.clear();
         let mut open: Option<End> = None;
         // Empty space is inside when iso < 0.
         let empty_inside = 0.0 > iso;
@@ -535,17 +538,24 @@ impl ExactBlend {
             return self.set_state(positive, ta, ray, active, pieces, open, out, first);
         }
         let rs = span_roots(poly);
-        let mut cuts = Vec::with_capacity(rs.len() + 2);
-        cuts.push(0.0);
-        cuts.extend(rs.iter().copied().filter(|&s| s > 0.0 && s < 1.0));
-        cuts.push(1.0);
-        for w in cuts.windows(2) {
-            let mid = 0.5 * (w[0] + w[1]);
-            let inside = inside_at(mid);
-            let t = ta + w[0] * len;
-            if self.set_state(inside, t, ray, active, pieces, open, out, first) {
+        // The states between 0, the roots inside (0, 1), and 1.
+        let mut from = 0.0;
+        let inner = rs.iter().copied().filter(|&s| s > 0.0 && s < 1.0);
+        for to in inner.chain(std::iter::once(1.0)) {
+            let inside = inside_at(0.5 * (from + to));
+            if self.set_state(
+                inside,
+                ta + from * len,
+                ray,
+                active,
+                pieces,
+                open,
+                out,
+                first,
+            ) {
                 return true;
             }
+            from = to;
         }
         false
     }
@@ -632,6 +642,9 @@ pub(crate) struct Scratch {
     cut: Vec<QuadraticPiece>,
     /// The terms of a span solved by bounds, and their groups.
     terms: (Vec<Term>, Vec<u32>),
+    /// A spans vector to fill next: a caller that has read the spans it
+    /// got hands the vector back here, so a ray allocates none.
+    pub(crate) spare: Spans,
 }
 
 /// Where `a t² + b t + c` is below 0 (with `c` already less the support's
@@ -725,18 +738,35 @@ fn mul_q(p: &[f64; MAX_DEGREE + 1], pd: usize, q: &[f64; 3]) -> [f64; MAX_DEGREE
 /// isolation on the Bernstein form (one sign change: one root, refined by
 /// safeguarded Newton) replaces Laguerre's complex iterations. Whatever
 /// neither settles goes to the Sturm-certified path.
-fn span_roots(poly: &[f64]) -> Vec<f64> {
+fn span_roots(poly: &[f64]) -> SpanRoots {
     if poly.len() > 5 {
         if let Some(rs) = roots::bernstein::isolate_unit(poly) {
-            return rs;
+            return SpanRoots::Many(rs);
         }
     } else {
-        let rs = roots::polished_roots(poly, 0.0, 1.0);
+        let rs = roots::polished_closed(poly, 0.0, 1.0);
         if rs.len() == bernstein_variations(poly) {
-            return rs;
+            return SpanRoots::Few(rs);
         }
     }
-    roots::real_roots(poly, 0.0, 1.0)
+    SpanRoots::Many(roots::real_roots(poly, 0.0, 1.0))
+}
+
+/// A span's roots: in place below degree 5 (the plain blend's every span),
+/// on the heap from Descartes or Sturm isolation.
+enum SpanRoots {
+    Few(roots::Roots),
+    Many(Vec<f64>),
+}
+
+impl std::ops::Deref for SpanRoots {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        match self {
+            SpanRoots::Few(r) => r,
+            SpanRoots::Many(v) => v,
+        }
+    }
 }
 
 #[cfg(test)]

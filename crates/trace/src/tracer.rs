@@ -209,9 +209,8 @@ impl Tracer {
         thread_local! {
             static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
         }
-        let spans =
-            SCRATCH.with(|s| spans(&self.root, ray, t0, t1, self.iso, true, &mut s.borrow_mut()));
-        let s = spans.first()?;
+        let s =
+            SCRATCH.with(|s| first_span(&self.root, ray, t0, t1, self.iso, &mut s.borrow_mut()))?;
         let t = s.enter.t;
         if !(t > t0 && t < t1) {
             return None;
@@ -261,10 +260,8 @@ impl Tracer {
                 s
             });
         }
-        let spans =
-            SCRATCH.with(|s| spans(&self.root, ray, t0, t1, self.iso, true, &mut s.borrow_mut()));
-        spans
-            .first()
+        SCRATCH
+            .with(|s| first_span(&self.root, ray, t0, t1, self.iso, &mut s.borrow_mut()))
             .is_some_and(|s| s.enter.t > t0 && s.enter.t < t1)
     }
 }
@@ -422,6 +419,14 @@ fn support(n: &TNode) -> Aabb {
         }
         TNode::Transform { support, .. } => *support,
     }
+}
+
+/// The first inside span, the vector it came in handed back to `s`.
+fn first_span(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, s: &mut Scratch) -> Option<Span> {
+    let v = spans(n, ray, t0, t1, iso, true, s);
+    let first = v.first().copied();
+    s.spare = v;
+    first
 }
 
 fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut Scratch) -> Spans {

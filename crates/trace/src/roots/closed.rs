@@ -19,7 +19,7 @@ impl Roots {
         self.n += 1;
     }
 
-    fn of(xs: &[f64]) -> Roots {
+    pub(crate) fn of(xs: &[f64]) -> Roots {
         let mut r = Roots::default();
         xs.iter().for_each(|&x| r.push(x));
         r
@@ -28,6 +28,28 @@ impl Roots {
     fn sorted(mut self) -> Roots {
         self.v[..self.n].sort_by(f64::total_cmp);
         self
+    }
+
+    /// Newton-polished, kept in `[a, b]`, ascending, with roots closer
+    /// than `tol` counted once: [`super::polished_roots`] without the heap.
+    pub(crate) fn polished(self, c: &[f64], a: f64, b: f64, tol: f64) -> Roots {
+        let mut out = Roots::default();
+        for r in self {
+            let r = super::newton_polish(c, r);
+            if r.is_finite() && r >= a && r <= b {
+                out.push(r);
+            }
+        }
+        let mut out = out.sorted();
+        let mut kept = 0;
+        for i in 0..out.n {
+            if kept == 0 || (out.v[i] - out.v[kept - 1]).abs() > tol {
+                out.v[kept] = out.v[i];
+                kept += 1;
+            }
+        }
+        out.n = kept;
+        out
     }
 }
 

@@ -100,27 +100,39 @@ pub fn real_roots(c: &[f64], a: f64, b: f64) -> Vec<f64> {
 pub fn polished_roots(c: &[f64], a: f64, b: f64) -> Vec<f64> {
     let n = degree(c);
     let c = &c[..=n];
-    if n == 0 {
-        return vec![];
+    if n <= 4 {
+        return polished_closed(c, a, b).to_vec();
     }
-    let mut roots: Vec<f64> = match n {
-        1 => vec![-c[0] / c[1]],
-        2 => quadratic(c).to_vec(),
-        3 => cubic(c).to_vec(),
-        4 => quartic(c).to_vec(),
-        _ => laguerre_all(c)
-            .into_iter()
-            .filter(|z| z.im.abs() <= 1e-7 * (1.0 + z.re.abs()))
-            .map(|z| z.re)
-            .collect(),
-    };
-    for r in roots.iter_mut() {
-        *r = newton_polish(c, *r);
-    }
+    let mut roots: Vec<f64> = laguerre_all(c)
+        .into_iter()
+        .filter(|z| z.im.abs() <= 1e-7 * (1.0 + z.re.abs()))
+        .map(|z| newton_polish(c, z.re))
+        .collect();
     roots.retain(|r| r.is_finite() && *r >= a && *r <= b);
     roots.sort_by(f64::total_cmp);
-    dedupe(&mut roots, (b - a).abs().max(a.abs()).max(b.abs()) * 1e-12);
+    dedupe(&mut roots, dedupe_tol(a, b));
     roots
+}
+
+/// [`polished_roots`] of a polynomial of degree at most 4, held in place
+/// (the span solver calls it once per span of every ray).
+pub fn polished_closed(c: &[f64], a: f64, b: f64) -> Roots {
+    let n = degree(c);
+    let c = &c[..=n];
+    let roots = match n {
+        0 => return Roots::default(),
+        1 => Roots::of(&[-c[0] / c[1]]),
+        2 => quadratic(c),
+        3 => cubic(c),
+        4 => quartic(c),
+        _ => panic!("polished_closed takes degree 4 at most, got {n}"),
+    };
+    roots.polished(c, a, b, dedupe_tol(a, b))
+}
+
+/// Roots of `[a, b]` closer than this are one root.
+fn dedupe_tol(a: f64, b: f64) -> f64 {
+    (b - a).abs().max(a.abs()).max(b.abs()) * 1e-12
 }
 
 fn dedupe(v: &mut Vec<f64>, tol: f64) {
