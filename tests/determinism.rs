@@ -66,8 +66,8 @@ fn run(path: &Path, threads: usize) -> (Vec<u8>, Vec<u32>, Vec<u8>) {
 fn every_data_scene_is_the_same_on_one_and_two_threads() {
     let all = scenes();
     // data/scenes (12), its variants (10), animated (3), function pairs
-    // (6), data/pov (25 scenes) and its animated one.
-    assert_eq!(all.len(), 58, "{all:?}");
+    // (6), data/pov (26 scenes) and its animated one.
+    assert_eq!(all.len(), 59, "{all:?}");
     for p in &all {
         let name = p.file_name().unwrap().to_string_lossy();
         let (a, b) = (run(p, 1), run(p, 2));

@@ -293,6 +293,14 @@ fn pov_interior_matches_povray() {
     check_pov("interior");
 }
 
+/// POV-Ray's cell patterns: crackle in its default form, with metric 1
+/// and 3, forms, an offset, turbulence, solid, as a normal and in a
+/// texture map, and cells: POV-Ray 3.7's picture at 320x240.
+#[test]
+fn pov_crackle_matches_povray() {
+    check_pov("crackle");
+}
+
 /// TrueType text in two of POV-Ray's fonts, laid out and kerned as POV-Ray
 /// lays it out, and centred through min_extent/max_extent. The fonts come
 /// from povray-includes, so the scene lives apart from data/pov.

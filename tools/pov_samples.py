@@ -144,9 +144,12 @@ def one(scene, examples, out, blobtree, timeout):
             r["status"] = "pov-failed"
             r["why"] = log.strip().splitlines()[-1:] if log.strip() else ["?"]
             return r
-        # The silhouette: the same scene with a transparent background.
+        # The silhouette: the same scene with a transparent background
+        # and sky (a later sky_sphere replaces the scene's: POV-Ray draws
+        # its sky opaque, which would count every miss as a hit).
         mask = d / "mask.pov"
-        mask.write_text(f'#include "{scene}"\nbackground {{ rgbt <0, 0, 0, 1> }}\n')
+        mask.write_text(f'#include "{scene}"\nbackground {{ rgbt <0, 0, 0, 1> }}\n'
+                        'sky_sphere { pigment { rgbt <0, 0, 0, 1> } }\n')
         masked = [c if not c.startswith("+I") else f"+I{mask}" for c in common]
         run(["povray", *masked, "+UA", f"+O{d / 'pov_alpha.png'}"], scene.parent, timeout)
     ours = d / "ours.png"

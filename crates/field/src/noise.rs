@@ -326,6 +326,15 @@ const fn hash_table() -> [u16; 8192] {
     h
 }
 
+/// POV-Ray's `Hash3d` of an integer cell: the hash table read three
+/// times, with each coordinate's low 12 bits (two's complement, as C's
+/// `& 0xfff` on an int). Its crackle and cells patterns pick their
+/// random numbers by it.
+pub fn hash3(a: i64, b: i64, c: i64) -> usize {
+    let h = |k: usize| HASH[k] as usize;
+    h(h(h((a & 0xFFF) as usize) ^ (b & 0xFFF) as usize) ^ (c & 0xFFF) as usize)
+}
+
 /// Which of POV-Ray's noise generators (`global_settings { noise_generator
 /// n }`): 1 is the original, clamped at ±0.5 around 0.5; 2 (POV-Ray 3.7's
 /// default) stretches its range to [0, 1]; 3 is Perlin's gradient noise.

@@ -15,6 +15,7 @@
 mod bounded;
 mod camera;
 mod cells;
+mod crackle;
 mod exact;
 mod fog;
 mod fractal;
@@ -33,6 +34,7 @@ mod tracer;
 mod warp;
 
 pub use camera::{Camera, CameraBasis};
+pub use crackle::Crackle;
 pub use fog::{Fog, FogTurbulence, GroundFog};
 pub use material::{
     fresnel, Fade, Light, Material, ReflectionRule, TextureMap, VariableReflection,

@@ -94,6 +94,11 @@ pub enum Pattern {
     },
     /// Hexagons in the xz plane: map entries 0, 1 and 2.
     Hexagon,
+    /// POV-Ray's `crackle`: the Voronoi cells of a random nucleus per
+    /// unit cube.
+    Crackle(crate::Crackle),
+    /// POV-Ray's `cells`: a random value per unit cube.
+    Cells,
     /// Bricks (entry 1) in mortar (entry 0).
     Brick {
         /// A brick's size (POV-Ray's default ⟨8, 3, 4.5⟩).
@@ -521,6 +526,8 @@ impl Pattern {
             Pattern::Spherical => clip_density(q.length()),
             Pattern::Boxed => clip_density(q.abs().max_element()),
             Pattern::Planar => clip_density(q.y.abs()),
+            Pattern::Crackle(k) => k.value(q, g),
+            Pattern::Cells => crate::crackle::cells(q),
             Pattern::Pigment { pigment, channel } => {
                 channel.of(&pigment.rgbft_at(q)).clamp(0.0, 1.0)
             }

@@ -16,10 +16,8 @@ use glam::{DAffine3, DVec3};
 pub(crate) fn is_other_pattern(w: &str) -> bool {
     matches!(
         w,
-        "crackle"
-            | "mandel"
+        "mandel"
             | "julia"
-            | "cells"
             | "facets"
             | "tiling"
             | "pavement"
@@ -232,7 +230,7 @@ pub(crate) fn default_map(pattern: &Pattern) -> Vec<(f64, DVec3)> {
 
 /// The patterns read here, for messages.
 pub(crate) const PATTERNS: &str =
-    "agate, boxed, bozo, brick, bumps, checker, cylindrical, dents, function, \
+    "agate, boxed, bozo, brick, bumps, cells, checker, crackle, cylindrical, dents, function, \
 gradient, granite, hexagon, leopard, marble, onion, planar, quilted, radial, ripples, spherical, \
 spiral1, spiral2, spotted, waves, wood, wrinkles";
 
@@ -332,6 +330,8 @@ pub(crate) fn pattern_head(c: &mut Cursor, list: &mut Vec<DVec3>) -> Result<Opti
                 "spherical" => Pattern::Spherical,
                 "boxed" => Pattern::Boxed,
                 "planar" => Pattern::Planar,
+                "crackle" => Pattern::Crackle(blobtree_trace::Crackle::default()),
+                "cells" => Pattern::Cells,
                 _ => return Ok(None),
             };
             c.next();
@@ -463,6 +463,27 @@ impl PatternMods {
                     } else {
                         *control1 = v;
                     }
+                }
+            }
+            "form" | "metric" | "offset" | "solid"
+                if matches!(pattern, Some(Pattern::Crackle(_))) =>
+            {
+                c.next();
+                let Some(Pattern::Crackle(k)) = pattern else {
+                    unreachable!("matched above");
+                };
+                match w.as_str() {
+                    "form" => k.form = c.vector()?,
+                    "metric" => {
+                        let m = c.float()?;
+                        if m <= 0.0 {
+                            return c
+                                .err(ipos, format!("a crackle metric must be positive, got {m}"));
+                        }
+                        k.metric = m;
+                    }
+                    "offset" => k.offset = c.float()?,
+                    _ => k.solid = true,
                 }
             }
             "brick_size" | "mortar" => {
