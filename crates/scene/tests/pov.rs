@@ -335,7 +335,7 @@ fn unsupported_constructs_are_named() {
         (
             3,
             25,
-            "the pigment `image_map` is not in the supported POV-Ray subset (a colour or one of the patterns agate, boxed, bozo, brick, bumps, checker, cylindrical, dents, function, gradient, granite, hexagon, leopard, marble, onion, planar, quilted, radial, ripples, spherical, spiral1, spiral2, spotted, waves, wood, wrinkles)".into()
+            "the pigment `image_map` is not in the supported POV-Ray subset (a colour or one of the patterns agate, boxed, bozo, brick, bumps, cells, checker, crackle, cylindrical, dents, function, gradient, granite, hexagon, leopard, marble, onion, planar, quilted, radial, ripples, spherical, spiral1, spiral2, spotted, waves, wood, wrinkles)".into()
         )
     );
     assert_eq!(
@@ -475,13 +475,32 @@ fn impossible_values_are_refused_where_they_are() {
     let text = "camera { location 0 look_at 0 }\nsphere { 0, 1 }";
     let e = parse(text, Format::Pov, "t.pov").unwrap_err().to_string();
     assert!(e.starts_with("t.pov:1:1: camera"), "{e}");
-    let e = parse("sphere { 0, 1 }", Format::Pov, "t.pov")
-        .unwrap_err()
-        .to_string();
-    assert_eq!(
-        e,
-        "t.pov:1:16: the scene has no camera: expected `camera { ... }`"
-    );
+}
+
+/// As in POV-Ray, a scene without a camera is seen from the origin along
+/// +z, and a scene without objects (one that only prints messages) is
+/// its background.
+#[test]
+fn no_camera_is_povrays_default_and_no_objects_is_the_background() {
+    let s = parse("sphere { <0, 0, 5>, 1 }", Format::Pov, "t.pov").unwrap();
+    assert_eq!(s.camera.position, glam::DVec3::ZERO);
+    let d = (s.camera.look_at - s.camera.position).normalize();
+    // POV-Ray's +z, which the left-handed scene's mirror turns to −z.
+    assert!((d - glam::DVec3::NEG_Z).length() < 1e-12, "{d}");
+    let s = parse("background { rgb <0.2, 0.3, 0.4> }", Format::Pov, "t.pov").unwrap();
+    let tracer = blobtree_trace::Tracer::new(&s.blob_tree()).unwrap();
+    let settings = blobtree_trace::RenderSettings {
+        width: 8,
+        height: 6,
+        samples: 1,
+        max_depth: 4,
+        threads: Some(1),
+        region: None,
+    };
+    let img = blobtree_trace::render(&tracer, &s.shading(), &settings).unwrap();
+    assert!(img.depth.iter().all(|d| !d.is_finite()));
+    let px = img.rgb8(blobtree_trace::Encoding::Linear);
+    assert_eq!(&px[..3], &[51, 77, 102]);
 }
 
 /// Nesting of any depth is a located error, not a stack overflow: 20000

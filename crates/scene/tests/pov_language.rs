@@ -564,13 +564,13 @@ fn pattern_pigments_move_with_their_objects() {
     // The mean stands for the colour of consumers without positions.
     assert_eq!(checker_material.color, DVec3::splat(0.5));
     let got = import(
-        "sphere { 0, 1 pigment { crackle color_map { [0 rgb 0] [1 rgb 1] } } }",
+        "sphere { 0, 1 pigment { cubic color_map { [0 rgb 0] [1 rgb 1] } } }",
         &PovOptions::default(),
     )
     .unwrap();
     assert!(got.messages[0]
         .message
-        .contains("the pattern `crackle` is left out"));
+        .contains("the pattern `cubic` is left out"));
 }
 
 /// POV-Ray shows an object's surface from inside it: a plane whose
@@ -631,12 +631,12 @@ fn warnings_of_declarations_come_with_their_use() {
             .map(|m| (m.line, m.message))
             .collect()
     };
-    let decl = "#declare T = texture { pigment { crackle } }\n";
+    let decl = "#declare T = texture { pigment { cubic } }\n";
     assert!(warnings(&format!("{decl}sphere {{ 0, 1 }}")).is_empty());
     let w = warnings(&format!("{decl}sphere {{ 0, 1 texture {{ T }} }}"));
     assert_eq!(w.len(), 1);
     assert!(
-        w[0].1.contains("the pattern `crackle` is left out") && w[0].0 == 3,
+        w[0].1.contains("the pattern `cubic` is left out") && w[0].0 == 3,
         "{w:?}"
     );
 }

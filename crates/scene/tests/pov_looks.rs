@@ -83,9 +83,6 @@ fn patterns_are_povrays() {
     let mut failures = Vec::new();
     let mut checked = 0;
     for (name, body) in patterns() {
-        if ["cells", "crackle"].contains(&name) {
-            continue;
-        }
         let s = ok(&format!("sphere {{ 0, 1 pigment {{ {body} }} }}"));
         let p = pattern_pigment(&s);
         for (q, w) in points().iter().zip(values(name)) {
@@ -218,13 +215,13 @@ fn normals_are_read_with_their_patterns() {
     let n = normal("sphere { 0, 1 normal { ripples 0.5 frequency 3 } }").unwrap();
     assert_eq!((n.rule, n.place.frequency), (BumpRule::Own, 3.0));
     let got = import(
-        "sphere { 0, 1 normal { crackle 0.5 } }",
+        "sphere { 0, 1 normal { cubic 0.5 } }",
         &PovOptions::default(),
     )
     .unwrap();
     assert!(got.messages[0]
         .message
-        .contains("the normal pattern `crackle` is left out"));
+        .contains("the normal pattern `cubic` is left out"));
     assert!(got.scene.materials.values().all(|m| m.normal.is_none()));
     assert!(err("sphere { 0, 1 normal { bumps accuracy 0 } }").contains("accuracy must be > 0"));
 }

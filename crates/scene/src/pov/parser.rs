@@ -29,9 +29,12 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
     }
     r?;
     let mut s = std::mem::take(&mut c.s);
-    let Some((cam, cam_pos)) = s.camera.take() else {
-        return c.err_here("the scene has no camera: expected `camera { ... }`");
-    };
+    // Without a camera POV-Ray looks from the origin along +z (`camera
+    // { }`).
+    let (cam, cam_pos) = s
+        .camera
+        .take()
+        .unwrap_or_else(|| (Default::default(), c.pos()));
     // POV-Ray shows each object's surface even from inside it (a room, a
     // sky, a mirror plane whose half-space holds the camera); as a solid
     // such an object would hide everything in it. Seen from inside, it is
@@ -57,7 +60,22 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
         };
     }
     let root = match s.objects.len() {
-        0 => return c.err_here("the scene has no objects"),
+        // POV-Ray draws the background (a scene may only print messages):
+        // nothing, as two half-spaces apart.
+        0 => {
+            let half = |normal: DVec3| {
+                Node::Shape(blobtree_field::ShapeLeaf {
+                    shape: blobtree_field::Shape::Plane {
+                        normal,
+                        offset: -1.0,
+                    },
+                    material: None,
+                })
+            };
+            Node::Intersection {
+                children: vec![half(DVec3::Y), half(DVec3::NEG_Y)],
+            }
+        }
         1 => s.objects.pop().expect("one object"),
         _ => Node::Union {
             children: std::mem::take(&mut s.objects),
