@@ -401,6 +401,14 @@ fn materials_entry_lists_and_negative_colours_are_read() {
     let p = pattern_pigment(&s);
     let at = |x: f64| p.colour_at(glam::DVec3::new(x, 0.0, 0.5));
     assert_eq!((at(0.5), at(1.5)), (glam::DVec3::X, glam::DVec3::Z));
+    // A listed colour keeps its filter and transmit: a cut-out checker.
+    let s = ok("plane { y, 0 pigment { checker rgb x rgbft <1, 1, 1, 1, 0.25> } }");
+    let p = pattern_pigment(&s);
+    let at = |x: f64| p.rgbft_at(glam::DVec3::new(x, 0.0, 0.5));
+    assert_eq!(
+        (at(0.5).filter, at(1.5).filter, at(1.5).transmit),
+        (0.0, 1.0, 0.25)
+    );
     let s = ok("light_source { <0, 9, 0> rgb -0.5 }\nsphere { 0, 1 pigment { rgb <-1, 0.5, 2> } }");
     assert!(s.lights.iter().any(|l| matches!(l, blobtree_trace::Light::Point { color, .. } if *color == glam::DVec3::splat(-0.5))));
     assert!(s

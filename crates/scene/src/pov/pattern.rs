@@ -4,7 +4,7 @@
 
 use super::cursor::{Cursor, Result};
 use super::lexer::{Pos, Tok};
-use super::texture::{colour, starts_colour};
+use super::texture::starts_colour;
 use super::transform::is_transform;
 use super::values::{Declared, FunctionSource};
 use blobtree_field::noise::Generator;
@@ -235,7 +235,9 @@ gradient, granite, hexagon, leopard, marble, onion, planar, quilted, radial, rip
 spiral1, spiral2, spotted, waves, wood, wrinkles";
 
 /// A pattern's name and arguments, for the patterns read here.
-pub(crate) fn pattern_head(c: &mut Cursor, list: &mut Vec<DVec3>) -> Result<Option<Pattern>> {
+/// `list` takes the colours (rgbft) written after checker, hexagon and
+/// brick.
+pub(crate) fn pattern_head(c: &mut Cursor, list: &mut Vec<[f64; 5]>) -> Result<Option<Pattern>> {
     let pos = c.pos();
     let Some(w) = c.word() else {
         return Ok(None);
@@ -246,7 +248,7 @@ pub(crate) fn pattern_head(c: &mut Cursor, list: &mut Vec<DVec3>) -> Result<Opti
             // Up to three colours follow (two for checker and brick).
             let most = if w == "hexagon" { 3 } else { 2 };
             while list.len() < most && starts_colour(c) {
-                list.push(colour(c)?);
+                list.push(super::texture::rgbft(c)?);
                 c.comma();
             }
             match w.as_str() {

@@ -78,7 +78,7 @@ fn pigment_items(c: &mut Cursor, close: char) -> Result<PigmentSpec> {
     // The pattern and its map, if any.
     let mut pattern: Option<Pattern> = None;
     let mut other: Option<String> = None;
-    let mut list: Vec<DVec3> = Vec::new();
+    let mut list: Vec<[f64; 5]> = Vec::new();
     if base.is_none() {
         pattern = pattern_head(c, &mut list)?;
         if pattern.is_none() {
@@ -180,7 +180,9 @@ fn pigment_items(c: &mut Cursor, close: char) -> Result<PigmentSpec> {
             if list.is_empty() {
                 vec![(0.0, DVec3::splat(0.5))]
             } else {
-                list.iter().map(|&col| (0.0, col)).collect()
+                list.iter()
+                    .map(|v| (0.0, DVec3::new(v[0], v[1], v[2])))
+                    .collect()
             }
         });
         let mean = m.iter().map(|e| e.1).sum::<DVec3>() / m.len().max(1) as f64;
@@ -210,11 +212,19 @@ fn pigment_items(c: &mut Cursor, close: char) -> Result<PigmentSpec> {
             plain => plain,
         });
     };
+    let mut transparency = transparency;
     let map = match (&pattern, map) {
         (Pattern::Checker | Pattern::Hexagon | Pattern::Brick { .. }, None) if !list.is_empty() => {
             let mut m = default_map(&pattern);
-            for (e, col) in m.iter_mut().zip(&list) {
-                e.1 = *col;
+            for (e, v) in m.iter_mut().zip(&list) {
+                e.1 = DVec3::new(v[0], v[1], v[2]);
+            }
+            // The listed colours' filter and transmit (the default ones
+            // left in the list are opaque).
+            if list.iter().any(|v| v[3] != 0.0 || v[4] != 0.0) {
+                transparency = (0..m.len())
+                    .map(|k| list.get(k).map_or([0.0; 2], |v| [v[3], v[4]]))
+                    .collect();
             }
             m
         }
