@@ -30,6 +30,8 @@ pub(crate) enum Nary {
     Blend,
     Union,
     Intersection,
+    /// An intersection whose first child's surface alone is drawn.
+    Clip,
     Difference,
     SmoothUnion(f64),
 }
@@ -238,7 +240,7 @@ impl Field {
             any |= match n.op {
                 Op::Shape(_) => true,
                 Op::Nary {
-                    kind: Nary::Union | Nary::Intersection | Nary::Difference,
+                    kind: Nary::Union | Nary::Intersection | Nary::Clip | Nary::Difference,
                     start,
                     end,
                     ..
@@ -369,6 +371,7 @@ impl Builder {
             Node::Blend { children } => nary(self, Nary::Blend, children),
             Node::Union { children } => nary(self, Nary::Union, children),
             Node::Intersection { children } => nary(self, Nary::Intersection, children),
+            Node::Clip { children } => nary(self, Nary::Clip, children),
             Node::Difference { children } => nary(self, Nary::Difference, children),
             Node::SmoothUnion { n, children } => nary(self, Nary::SmoothUnion(*n), children),
             Node::Transform { transform, child } => {
@@ -498,7 +501,7 @@ pub(crate) fn combine(kind: Nary, it: impl Iterator<Item = f64>, iso: f64) -> f6
     match kind {
         Nary::Blend => it.fold(0.0, |s, v| s + v),
         Nary::Union => ops::fold_max(it),
-        Nary::Intersection => ops::fold_min(it),
+        Nary::Intersection | Nary::Clip => ops::fold_min(it),
         Nary::Difference => ops::fold_difference(it, iso),
         Nary::SmoothUnion(n) => ops::smooth_union(it, n),
     }

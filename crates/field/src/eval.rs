@@ -163,7 +163,9 @@ impl Tape {
                             let z = out.iter_mut().zip(&tmp);
                             match kind {
                                 Nary::Union => z.for_each(|(o, v)| *o = o.max(*v)),
-                                Nary::Intersection => z.for_each(|(o, v)| *o = o.min(*v)),
+                                Nary::Intersection | Nary::Clip => {
+                                    z.for_each(|(o, v)| *o = o.min(*v))
+                                }
                                 _ => z.for_each(|(o, v)| *o = o.min(iso2 - v)),
                             }
                         }
@@ -245,7 +247,7 @@ impl Tape {
                 match kind {
                     Nary::Blend => it.fold(Interval::point(0.0), |s, v| s + v),
                     Nary::Union => ops::bound_max(it),
-                    Nary::Intersection => ops::bound_min(it),
+                    Nary::Intersection | Nary::Clip => ops::bound_min(it),
                     Nary::Difference => ops::bound_difference(it, self.iso),
                     Nary::SmoothUnion(n) => ops::bound_smooth_union(it, *n),
                 }
@@ -383,7 +385,7 @@ pub(crate) fn combine_gradient(kind: Nary, vg: &[(f64, DVec3)], iso: f64) -> (f6
     let v = combine(kind, vg.iter().map(|p| p.0), iso);
     let g = match kind {
         Nary::Blend => vg.iter().fold(DVec3::ZERO, |g, p| g + p.1),
-        Nary::Union | Nary::Intersection => {
+        Nary::Union | Nary::Intersection | Nary::Clip => {
             // The child that attains the max / min.
             vg.iter().find(|p| p.0 == v).map_or(DVec3::ZERO, |p| p.1)
         }

@@ -518,7 +518,7 @@ impl BlockField {
                     let at = slots.iter().position(Option::is_none).unwrap_or(0);
                     g = match kind {
                         Nary::Blend => g,
-                        Nary::Union | Nary::Intersection if v == inner => g,
+                        Nary::Union | Nary::Intersection | Nary::Clip if v == inner => g,
                         Nary::Difference if at == 0 && v == inner => g,
                         Nary::Difference if at > 0 && v == 2.0 * t.iso - inner => -g,
                         Nary::SmoothUnion(n) => {
@@ -600,7 +600,7 @@ fn fold_child(kind: Nary, first: bool, acc: f64, v: f64, iso: f64) -> f64 {
         Nary::SmoothUnion(n) => acc + ops::pow_n(v.max(0.0), n),
         _ if first => v,
         Nary::Union => acc.max(v),
-        Nary::Intersection => acc.min(v),
+        Nary::Intersection | Nary::Clip => acc.min(v),
         Nary::Difference => acc.min(2.0 * iso - v),
     }
 }

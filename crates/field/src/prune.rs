@@ -157,7 +157,7 @@ fn finish(kind: Nary, entries: Vec<(u32, Entry)>, iso: f64, b: &mut Builder) -> 
         }
         // Max and min are exactly associative and commutative: all the
         // constants fold into one.
-        Nary::Union | Nary::Intersection => {
+        Nary::Union | Nary::Intersection | Nary::Clip => {
             let cs = consts(&entries);
             let mut items = items_of(&entries);
             if items.is_empty() {
@@ -193,7 +193,7 @@ fn finish(kind: Nary, entries: Vec<(u32, Entry)>, iso: f64, b: &mut Builder) -> 
         }
     };
     // A lone node in a sum, max or min is that node.
-    if let (Nary::Blend | Nary::Union | Nary::Intersection, [Item::Node(n)]) =
+    if let (Nary::Blend | Nary::Union | Nary::Intersection | Nary::Clip, [Item::Node(n)]) =
         (kind, out.as_slice())
     {
         return Pruned::Node(*n);

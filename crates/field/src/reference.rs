@@ -46,7 +46,9 @@ fn value(n: &Node, x: DVec3, iso: f64) -> f64 {
         Node::Shape(s) => s.value(x, iso),
         Node::Blend { children } => children.iter().fold(0.0, |s, c| s + value(c, x, iso)),
         Node::Union { children } => ops::fold_max(children.iter().map(|c| value(c, x, iso))),
-        Node::Intersection { children } => ops::fold_min(children.iter().map(|c| value(c, x, iso))),
+        Node::Intersection { children } | Node::Clip { children } => {
+            ops::fold_min(children.iter().map(|c| value(c, x, iso)))
+        }
         Node::Difference { children } => {
             ops::fold_difference(children.iter().map(|c| value(c, x, iso)), iso)
         }
@@ -70,7 +72,7 @@ fn bound(n: &Node, b: &Aabb, iso: f64) -> Interval {
             .iter()
             .fold(Interval::point(0.0), |s, c| s + bound(c, b, iso)),
         Node::Union { children } => ops::bound_max(children.iter().map(|c| bound(c, b, iso))),
-        Node::Intersection { children } => {
+        Node::Intersection { children } | Node::Clip { children } => {
             ops::bound_min(children.iter().map(|c| bound(c, b, iso)))
         }
         Node::Difference { children } => {

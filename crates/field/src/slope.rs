@@ -277,7 +277,7 @@ fn combine_slopes(kind: Nary, parts: &[(Interval, Interval)], iso: f64) -> (Inte
             .fold((Interval::point(0.0), Interval::point(0.0)), |a, p| {
                 (a.0 + p.0, a.1 + p.1)
             }),
-        Nary::Union | Nary::Intersection | Nary::Difference => {
+        Nary::Union | Nary::Intersection | Nary::Clip | Nary::Difference => {
             // Each part as a term of a max or a min (a difference is the
             // min of the first child and 2 iso − the others).
             let term = |(k, p): (usize, &(Interval, Interval))| {

@@ -137,6 +137,14 @@ pub enum Node {
         /// Intersected children.
         children: Vec<Node>,
     },
+    /// The first child cut to the others, as POV-Ray's `clipped_by`: as a
+    /// field it is their intersection (the solid that meshing, CSG and
+    /// inside tests see), but a tracer draws only the first child's own
+    /// surface where it lies inside all the others, open, with no caps.
+    Clip {
+        /// The object, then the solids that clip it.
+        children: Vec<Node>,
+    },
     /// The first child minus the others: `min(F₀, 2·iso − Fᵢ …)`.
     Difference {
         /// The first child, then the parts removed from it.
@@ -181,6 +189,7 @@ impl Node {
             Node::Blend { .. } => "blend",
             Node::Union { .. } => "union",
             Node::Intersection { .. } => "intersection",
+            Node::Clip { .. } => "clip",
             Node::Difference { .. } => "difference",
             Node::SmoothUnion { .. } => "smooth-union",
             Node::Complement { .. } => "complement",
@@ -211,6 +220,7 @@ impl Node {
             Node::Blend { children }
             | Node::Union { children }
             | Node::Intersection { children }
+            | Node::Clip { children }
             | Node::Difference { children }
             | Node::SmoothUnion { children, .. } => children.iter().collect(),
             Node::Transform { child, .. } | Node::Warp { child, .. } => vec![child.as_ref()],
@@ -312,6 +322,7 @@ fn has_children(n: &Node) -> bool {
         Node::Blend { children }
         | Node::Union { children }
         | Node::Intersection { children }
+        | Node::Clip { children }
         | Node::Difference { children }
         | Node::SmoothUnion { children, .. } => !children.is_empty(),
         Node::Complement { .. } | Node::Transform { .. } | Node::Warp { .. } => true,
@@ -325,6 +336,7 @@ fn has_grandchildren(n: &Node) -> bool {
         Node::Blend { children }
         | Node::Union { children }
         | Node::Intersection { children }
+        | Node::Clip { children }
         | Node::Difference { children }
         | Node::SmoothUnion { children, .. } => children.iter().any(has_children),
         Node::Complement { child } => has_children(child),
@@ -338,6 +350,7 @@ fn take_children(n: &mut Node, out: &mut Vec<Node>) {
         Node::Blend { children }
         | Node::Union { children }
         | Node::Intersection { children }
+        | Node::Clip { children }
         | Node::Difference { children }
         | Node::SmoothUnion { children, .. } => out.append(children),
         Node::Complement { child } => out.push(std::mem::replace(&mut **child, EMPTY)),

@@ -193,6 +193,7 @@ fn validate_node(n: &Node, path: &str, depth: usize) -> Result<(), ModelError> {
         Node::Blend { children }
         | Node::Union { children }
         | Node::Intersection { children }
+        | Node::Clip { children }
         | Node::Difference { children }
         | Node::SmoothUnion { children, .. } => {
             if let Node::SmoothUnion { n: e, .. } = n {

@@ -21,6 +21,9 @@ pub enum Rule {
     Union,
     /// Their minimum.
     Intersection,
+    /// Their minimum, of which a tracer draws the first child's surface
+    /// only ([`crate::Node::Clip`]).
+    Clip,
     /// The first child with the others removed.
     Difference,
     /// Ricci's smooth union with this exponent.
@@ -89,6 +92,7 @@ impl Field {
                     Nary::Blend => Rule::Blend,
                     Nary::Union => Rule::Union,
                     Nary::Intersection => Rule::Intersection,
+                    Nary::Clip => Rule::Clip,
                     Nary::Difference => Rule::Difference,
                     Nary::SmoothUnion(n) => Rule::SmoothUnion(n),
                 },

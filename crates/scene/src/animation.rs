@@ -305,6 +305,7 @@ fn set_time(n: &mut Node, t: f64) {
         Node::Blend { children }
         | Node::Union { children }
         | Node::Intersection { children }
+        | Node::Clip { children }
         | Node::Difference { children }
         | Node::SmoothUnion { children, .. } => children.iter_mut().for_each(|c| set_time(c, t)),
         Node::Complement { child } => set_time(child, t),

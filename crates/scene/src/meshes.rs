@@ -57,6 +57,7 @@ fn load_in(
         Node::Blend { children }
         | Node::Union { children }
         | Node::Intersection { children }
+        | Node::Clip { children }
         | Node::Difference { children }
         | Node::SmoothUnion { children, .. } => {
             for (i, c) in children.iter_mut().enumerate() {
@@ -110,11 +111,13 @@ pub(crate) fn carry_over(to: &mut Node, from: &Node) {
             Node::Blend { children: a }
             | Node::Union { children: a }
             | Node::Intersection { children: a }
+            | Node::Clip { children: a }
             | Node::Difference { children: a }
             | Node::SmoothUnion { children: a, .. },
             Node::Blend { children: b }
             | Node::Union { children: b }
             | Node::Intersection { children: b }
+            | Node::Clip { children: b }
             | Node::Difference { children: b }
             | Node::SmoothUnion { children: b, .. },
         ) => a.iter_mut().zip(b).for_each(|(a, b)| carry_over(a, b)),

@@ -349,7 +349,7 @@ fn modifiers_that_only_change_looks_warn() {
 #[test]
 fn clipped_and_bounded_objects_are_cut() {
     let s = ok("sphere { 0, 2 clipped_by { box { -1, 1 } } bounded_by { sphere { 0, 3 } } }");
-    let Node::Intersection { children } = &s.tree else {
+    let Node::Clip { children } = &s.tree else {
         panic!("{:?}", s.tree)
     };
     assert_eq!(children.len(), 3);

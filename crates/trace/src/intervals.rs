@@ -140,6 +140,44 @@ pub fn clip(v: &mut Spans, t0: f64, t1: f64) {
     clean(v);
 }
 
+/// How thick, relative to 1 + |t|, a sheet is: ten times what [`clean`]
+/// drops as rounding noise, far below any feature a ray resolves.
+const SHEET: f64 = 1e-9;
+
+/// The open surface of `surface` inside `clip` (POV-Ray's `clipped_by`):
+/// each crossing of `surface`'s boundary strictly inside `(t0, t1)` that
+/// lies inside some span of `clip` becomes a sheet, a span of thickness
+/// [`SHEET`] whose entry normal faces the ray (an exit's outward normal
+/// turned round: the ray sees the inside of the cut surface). A sheet
+/// takes part in the set operations above as a very thin solid.
+pub fn sheets(surface: &[Span], clip: &[Span], t0: f64, t1: f64) -> Spans {
+    let mut out = Spans::new();
+    let mut k = 0;
+    let events = surface
+        .iter()
+        .flat_map(|s| [(s.enter.t, s.enter.normal), (s.exit.t, -s.exit.normal)]);
+    for (t, n) in events {
+        // The ends of the ray's range are no crossings.
+        if !(t > t0 && t < t1) {
+            continue;
+        }
+        while k < clip.len() && clip[k].exit.t <= t {
+            k += 1;
+        }
+        if k < clip.len() && clip[k].enter.t < t {
+            out.push(Span {
+                enter: End { t, normal: n },
+                exit: End {
+                    t: t + SHEET * (1.0 + t.abs()),
+                    normal: -n,
+                },
+            });
+        }
+    }
+    clean(&mut out);
+    out
+}
+
 #[cfg(test)]
 pub(crate) fn span(a: f64, b: f64) -> Span {
     Span {
@@ -172,6 +210,19 @@ mod tests {
     }
 
     proptest! {
+        /// A sheet stands at every end of `a` inside `b`, and nowhere else.
+        #[test]
+        fn sheets_are_the_ends_inside_the_clip(a in spans_strategy(), b in spans_strategy()) {
+            let s = sheets(&a, &b, -1.0, 101.0);
+            let ends: Vec<f64> = a.iter().flat_map(|x| [x.enter.t, x.exit.t]).collect();
+            let want: Vec<f64> = ends.iter().copied().filter(|&t| inside(&b, t)).collect();
+            let got: Vec<f64> = s.iter().map(|x| x.enter.t).collect();
+            prop_assert_eq!(got, want);
+            for x in &s {
+                prop_assert!(x.exit.t > x.enter.t && x.exit.t - x.enter.t < 1e-6);
+            }
+        }
+
         /// Set operations agree with point membership sampling.
         #[test]
         fn csg_matches_membership(a in spans_strategy(), b in spans_strategy(), probes in prop::collection::vec(0.0f64..100.0, 200)) {

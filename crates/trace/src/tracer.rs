@@ -22,6 +22,9 @@ enum TNode {
     Fractal(ShapeLeaf),
     Union(Vec<TNode>, Option<Tlas>),
     Intersection(Vec<TNode>),
+    /// The first child's open surface inside the others: sheets
+    /// ([`intervals::sheets`]).
+    Clip(Vec<TNode>),
     Difference(Vec<TNode>),
     /// A constant field: inside everywhere, or nowhere. A complement is
     /// the difference of its child from everywhere.
@@ -344,6 +347,7 @@ fn build(
                 TNode::Union(c, tlas)
             }
             Rule::Intersection => TNode::Intersection(kids(&children, memo)?),
+            Rule::Clip => TNode::Clip(kids(&children, memo)?),
             Rule::Difference => TNode::Difference(kids(&children, memo)?),
             Rule::SmoothUnion(e) => match smooth_sweep(f, &children) {
                 Some(prims) => TNode::Exact(ExactBlend::smooth(prims, e)),
@@ -414,7 +418,7 @@ fn support(n: &TNode) -> Aabb {
         TNode::Shape(l) | TNode::Fractal(l) => l.support(),
         TNode::Everywhere(true) => Aabb::INFINITE,
         TNode::Everywhere(false) => Aabb::EMPTY,
-        TNode::Union(c, _) | TNode::Intersection(c) | TNode::Difference(c) => {
+        TNode::Union(c, _) | TNode::Intersection(c) | TNode::Clip(c) | TNode::Difference(c) => {
             c.iter().fold(Aabb::EMPTY, |a, k| a.union(&support(k)))
         }
         TNode::Transform { support, .. } => *support,
@@ -488,6 +492,20 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
                 acc = intervals::union(&acc, &spans(&c[i as usize], ray, t0, t1, iso, first, s));
             }
             acc
+        }
+        TNode::Clip(c) => {
+            let surface = spans(&c[0], ray, t0, t1, iso, false, s);
+            if surface.is_empty() {
+                return surface;
+            }
+            let mut clip = spans(&c[1], ray, t0, t1, iso, false, s);
+            for k in &c[2..] {
+                if clip.is_empty() {
+                    break;
+                }
+                clip = intervals::intersection(&clip, &spans(k, ray, t0, t1, iso, false, s));
+            }
+            intervals::sheets(&surface, &clip, t0, t1)
         }
         TNode::Intersection(c) | TNode::Difference(c) => {
             // Both shrink the first child's intervals: stop once none are left.

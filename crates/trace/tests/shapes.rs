@@ -455,3 +455,76 @@ fn fractals_hit_where_a_dense_march_does() {
         );
     }
 }
+
+/// A clipped object is drawn open, as POV-Ray's `clipped_by` draws it: a
+/// ball cut to z > 0 shows its inside through the cut (the far half's
+/// surface, facing the ray) where the solid would show a cap at z = 0,
+/// and rays that meet its surface only outside the clip see nothing. As a
+/// field it stays the solid half-ball.
+#[test]
+fn clipped_objects_are_open_surfaces() {
+    let node = |shape| {
+        Node::Shape(ShapeLeaf {
+            shape,
+            material: None,
+        })
+    };
+    let ball = node(Shape::Sphere {
+        center: DVec3::ZERO,
+        radius: 1.0,
+    });
+    let upper = node(Shape::Box {
+        min: DVec3::new(-2.0, -2.0, 0.0),
+        max: DVec3::splat(2.0),
+    });
+    let clip = BlobTree {
+        root: Node::Clip {
+            children: vec![ball.clone(), upper.clone()],
+        },
+        iso: 0.5,
+    };
+    let solid = BlobTree {
+        root: Node::Intersection {
+            children: vec![ball, upper],
+        },
+        iso: 0.5,
+    };
+    let up = Ray {
+        origin: DVec3::new(0.3, 0.2, -10.0),
+        dir: DVec3::Z,
+    };
+    let far = (1.0f64 - 0.13).sqrt();
+    let open = Tracer::new(&clip).unwrap();
+    let hit = open.first_hit(&up, 0.0, 100.0).unwrap();
+    assert!((hit.t - (10.0 + far)).abs() < 1e-9, "{}", hit.t);
+    assert!(hit.normal.dot(up.dir) < 0.0, "{}", hit.normal);
+    let capped = Tracer::new(&solid)
+        .unwrap()
+        .first_hit(&up, 0.0, 100.0)
+        .unwrap();
+    assert!((capped.t - 10.0).abs() < 1e-9, "{}", capped.t);
+    // From above, the near half's outside, as the solid's.
+    let down = Ray {
+        origin: DVec3::new(0.3, 0.2, 10.0),
+        dir: DVec3::NEG_Z,
+    };
+    let hit = open.first_hit(&down, 0.0, 100.0).unwrap();
+    assert!((hit.t - (10.0 - far)).abs() < 1e-9, "{}", hit.t);
+    // Along the cut plane's far side: the surface is met only at z < 0.
+    let below = Ray {
+        origin: DVec3::new(-10.0, 0.0, -0.5),
+        dir: DVec3::X,
+    };
+    assert!(open.first_hit(&below, 0.0, 100.0).is_none());
+    assert!(open.blocked(&up, 0.0, 100.0) && !open.blocked(&below, 0.0, 100.0));
+    // The field is the solid half-ball's.
+    let f = blobtree_field::Field::compile(&clip).unwrap();
+    let g = blobtree_field::Field::compile(&solid).unwrap();
+    for p in [
+        DVec3::new(0.1, 0.2, 0.3),
+        DVec3::new(0.1, 0.2, -0.3),
+        DVec3::splat(0.7),
+    ] {
+        assert_eq!(f.value(p), g.value(p));
+    }
+}

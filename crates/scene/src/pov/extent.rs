@@ -21,7 +21,7 @@ pub(crate) fn extent(n: &Node) -> Aabb {
         Node::Blend { children }
         | Node::Union { children }
         | Node::SmoothUnion { children, .. } => all(children),
-        Node::Intersection { children } => children
+        Node::Intersection { children } | Node::Clip { children } => children
             .iter()
             .fold(Aabb::INFINITE, |a, k| a.intersection(&extent(k))),
         Node::Difference { children } => children.first().map_or(Aabb::EMPTY, extent),

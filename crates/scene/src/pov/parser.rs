@@ -48,8 +48,10 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
             root: std::mem::replace(o, Node::Union { children: vec![] }),
             iso,
         };
-        // One value: the tree walked once, not compiled.
-        let inside = tree.validate_at("tree").is_ok()
+        // One value: the tree walked once, not compiled. An open surface
+        // is seen from both sides as it is.
+        let inside = !is_open(&tree.root)
+            && tree.validate_at("tree").is_ok()
             && blobtree_field::Reference::new(&tree).value(eye) > iso;
         *o = if inside {
             Node::Complement {
@@ -228,4 +230,13 @@ pub(crate) fn is_keyword(w: &str) -> bool {
             w,
             "x" | "y" | "z" | "pi" | "camera" | "light_source" | "texture" | "pigment" | "finish"
         )
+}
+
+/// Whether `n` is an open surface (a clipped object, however placed).
+fn is_open(n: &Node) -> bool {
+    match n {
+        Node::Clip { .. } => true,
+        Node::Transform { child, .. } => is_open(child),
+        _ => false,
+    }
 }

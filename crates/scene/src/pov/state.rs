@@ -378,9 +378,11 @@ pub(crate) fn finish_object(c: &mut Cursor, mut node: Node, mods: Mods) -> Node 
         shadowless(&mut c.s, &mut node);
     }
     if !mods.clip.is_empty() {
+        // Drawn open, as POV-Ray draws it: the object's surface inside the
+        // clip, with no caps.
         let mut children = vec![node];
         children.extend(mods.clip);
-        node = Node::Intersection { children };
+        node = Node::Clip { children };
     }
     if mods.inverse {
         node = Node::Complement {
@@ -463,6 +465,7 @@ fn walk_materials(s: &mut State, n: &mut Node, f: &mut dyn FnMut(&mut State, &mu
         Node::Blend { children }
         | Node::Union { children }
         | Node::Intersection { children }
+        | Node::Clip { children }
         | Node::Difference { children }
         | Node::SmoothUnion { children, .. } => {
             children.iter_mut().for_each(|c| walk_materials(s, c, f))
