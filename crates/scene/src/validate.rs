@@ -73,7 +73,9 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
     for (i, l) in s.lights.iter().enumerate() {
         let p = format!("lights[{i}]");
         match l {
-            Light::Point { position, color } => {
+            Light::Point {
+                position, color, ..
+            } => {
                 finite3(&format!("{p}.position"), *position)?;
                 any_colour(&format!("{p}.color"), *color)?;
             }
@@ -84,6 +86,7 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
                 falloff,
                 tightness,
                 color,
+                ..
             } => {
                 finite3(&format!("{p}.position"), *position)?;
                 finite3(&format!("{p}.point_at"), *point_at)?;
@@ -107,7 +110,9 @@ pub(crate) fn validate(s: &Scene) -> Result<(), ModelError> {
                 }
                 any_colour(&format!("{p}.color"), *color)?;
             }
-            Light::Directional { direction, color } => {
+            Light::Directional {
+                direction, color, ..
+            } => {
                 finite3(&format!("{p}.direction"), *direction)?;
                 if direction.length_squared() == 0.0 {
                     return Err(bad(

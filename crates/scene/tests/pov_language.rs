@@ -349,10 +349,19 @@ fn modifiers_that_only_change_looks_warn() {
 #[test]
 fn clipped_and_bounded_objects_are_cut() {
     let s = ok("sphere { 0, 2 clipped_by { box { -1, 1 } } bounded_by { sphere { 0, 3 } } }");
+    // The clip is open; the finite sphere's bound is left out.
     let Node::Clip { children } = &s.tree else {
         panic!("{:?}", s.tree)
     };
-    assert_eq!(children.len(), 3);
+    assert_eq!(children.len(), 2);
+    assert!(matches!(&children[0], Node::Shape(_)));
+    // An infinite object's bound is open, as a clip.
+    let s = ok("plane { y, 0 bounded_by { sphere { 0, 3 } } }");
+    assert!(
+        matches!(&s.tree, Node::Clip { children } if children.len() == 2),
+        "{:?}",
+        s.tree
+    );
 }
 
 #[test]

@@ -527,3 +527,17 @@ fn interiors_are_read_with_their_fading() {
     assert!((f.kept(0.8) - glam::DVec3::new(0.6, 0.8, 1.0)).length() < 1e-12);
     assert!(err("sphere { 0, 1 interior { fade_power -1 } }").contains("fade_power must be >= 0"));
 }
+
+/// A `shadowless` light lights the floor under a ball that shadows the
+/// same light without it.
+#[test]
+fn shadowless_lights_cast_no_shadows() {
+    let head = "camera { location <0, 0.5, -6> look_at 0 }\n\
+        plane { y, 0 pigment { rgb 1 } finish { ambient 0 diffuse 1 } }\n\
+        sphere { <0, 2, 0>, 1 pigment { rgb 1 } }\n";
+    let centre = |light: &str| render_linear(head, light, 9)[(4 * 9 + 4) * 3];
+    let shadowed = centre("light_source { <0, 10, 0> rgb 1 }");
+    let lit = centre("light_source { <0, 10, 0> rgb 1 shadowless }");
+    assert_eq!(shadowed, 0);
+    assert!(lit > 200, "{lit}");
+}

@@ -14,6 +14,10 @@ pub enum Light {
         /// Linear RGB intensity.
         #[cfg_attr(feature = "serde", serde(default = "white"))]
         color: DVec3,
+        /// Casts no shadows (POV-Ray's `shadowless`): it lights every
+        /// point it faces.
+        #[cfg_attr(feature = "serde", serde(default))]
+        shadowless: bool,
     },
     /// A spotlight: a point light shining in a cone, full within
     /// `radius` degrees of its axis, fading smoothly to nothing at
@@ -33,6 +37,10 @@ pub enum Light {
         /// Linear RGB intensity.
         #[cfg_attr(feature = "serde", serde(default = "white"))]
         color: DVec3,
+        /// Casts no shadows (POV-Ray's `shadowless`): it lights every
+        /// point it faces.
+        #[cfg_attr(feature = "serde", serde(default))]
+        shadowless: bool,
     },
     /// A light at infinity.
     Directional {
@@ -41,6 +49,10 @@ pub enum Light {
         /// Linear RGB intensity.
         #[cfg_attr(feature = "serde", serde(default = "white"))]
         color: DVec3,
+        /// Casts no shadows (POV-Ray's `shadowless`): it lights every
+        /// point it faces.
+        #[cfg_attr(feature = "serde", serde(default))]
+        shadowless: bool,
     },
 }
 
@@ -50,6 +62,15 @@ fn white() -> DVec3 {
 }
 
 impl Light {
+    /// Whether the light casts no shadows.
+    pub fn shadowless(&self) -> bool {
+        match self {
+            Light::Point { shadowless, .. }
+            | Light::Spot { shadowless, .. }
+            | Light::Directional { shadowless, .. } => *shadowless,
+        }
+    }
+
     /// The share of a spotlight at `position` reaching along the unit
     /// direction `to_point` (from the light to the point): 1 for other
     /// lights.
@@ -557,6 +578,7 @@ mod tests {
             falloff: 40.0,
             tightness: 0.0,
             color: DVec3::ONE,
+            shadowless: false,
         };
         let at = |deg: f64| {
             let a = deg.to_radians();
@@ -570,6 +592,7 @@ mod tests {
         let point = Light::Point {
             position: DVec3::ZERO,
             color: DVec3::ONE,
+            shadowless: false,
         };
         assert_eq!(point.spot_factor(DVec3::X), 1.0);
     }

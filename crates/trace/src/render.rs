@@ -140,6 +140,7 @@ impl Default for Shading {
             lights: vec![Light::Point {
                 position: DVec3::new(-10.0, 15.0, -15.0),
                 color: DVec3::ONE,
+                shadowless: false,
             }],
             materials: BTreeMap::new(),
             default_material: Material::default(),

@@ -120,18 +120,17 @@ impl<'a> Shader<'a> {
         };
         let p = ray.at(hit.t);
         let m = self.material_at(p, hit.normal);
-        // Bumps tilt the outward normal, which then faces the eye (as
-        // POV-Ray orders them); each layer has its own.
-        let facing = |layer: &Material| {
-            let n = match &layer.normal {
-                Some(b) => b.perturb(p, hit.normal),
-                None => hit.normal,
-            };
-            if n.dot(ray.dir) > 0.0 {
-                -n
-            } else {
-                n
-            }
+        // The normal turns to face the eye, then bumps tilt it (POV-Ray's
+        // order: a surface seen from inside is tilted as seen); each layer
+        // has its own.
+        let raw = if hit.normal.dot(ray.dir) > 0.0 {
+            -hit.normal
+        } else {
+            hit.normal
+        };
+        let facing = |layer: &Material| match &layer.normal {
+            Some(b) => b.perturb(p, raw),
+            None => raw,
         };
         let n = facing(&m);
         let start = p + n * self.eps;
@@ -252,7 +251,9 @@ impl<'a> Shader<'a> {
         }
         for (i, light) in self.shading.lights.iter().enumerate() {
             let (l, dist, lc) = match light {
-                Light::Point { position, color } => {
+                Light::Point {
+                    position, color, ..
+                } => {
                     let v = *position - start;
                     (v.normalize(), v.length(), *color)
                 }
@@ -266,15 +267,16 @@ impl<'a> Shader<'a> {
                     }
                     (v.normalize(), v.length(), *color * k)
                 }
-                Light::Directional { direction, color } => {
-                    (-direction.normalize(), f64::INFINITY, *color)
-                }
+                Light::Directional {
+                    direction, color, ..
+                } => (-direction.normalize(), f64::INFINITY, *color),
             };
             let ndl = n.dot(l);
             if ndl <= 0.0 {
                 continue;
             }
             let lc = match shadows.get_mut(i) {
+                _ if light.shadowless() => Some(lc),
                 None => self.light_through(start, l, dist, lc),
                 Some(Some(k)) => *k,
                 Some(slot) => *slot.insert(self.light_through(start, l, dist, lc)),

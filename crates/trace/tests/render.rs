@@ -78,10 +78,12 @@ fn molecule() -> (BlobTree, Shading) {
             Light::Point {
                 position: DVec3::new(3.0, 5.0, 4.0),
                 color: DVec3::ONE,
+                shadowless: false,
             },
             Light::Directional {
                 direction: DVec3::new(0.0, -1.0, -1.0),
                 color: DVec3::splat(0.2),
+                shadowless: false,
             },
         ],
         materials,

@@ -182,10 +182,12 @@ pub fn forest(count: usize, flat: bool) -> Scene {
             Light::Directional {
                 direction: DVec3::new(-0.4, -1.0, -0.5),
                 color: DVec3::splat(0.9),
+                shadowless: false,
             },
             Light::Directional {
                 direction: DVec3::new(0.6, -0.5, 0.3),
                 color: DVec3::splat(0.25),
+                shadowless: false,
             },
         ],
         materials,

@@ -225,6 +225,7 @@ pub(crate) fn light(c: &mut Cursor) -> Result<Light> {
     // origin by default, as in POV-Ray.
     let mut spot: Option<(f64, f64, f64)> = None;
     let mut point_at = DVec3::ZERO;
+    let mut shadowless = false;
     while !c.eat_punct('}') {
         let pos = c.pos();
         let Some(w) = c.word() else {
@@ -264,7 +265,7 @@ pub(crate) fn light(c: &mut Cursor) -> Result<Light> {
             // Softer shadows and fading change how the light looks, not
             // where it is.
             "area_light" | "jitter" | "adaptive" | "circular" | "orient" | "fade_distance"
-            | "fade_power" | "media_interaction" | "media_attenuation" | "shadowless"
+            | "fade_power" | "media_interaction" | "media_attenuation"
             | "looks_like" | "photons" | "parallel" | "area_illumination" => {
                 c.next();
                 if w == "area_light" {
@@ -284,6 +285,10 @@ pub(crate) fn light(c: &mut Cursor) -> Result<Light> {
                     c.optional_bool()?;
                 }
                 c.warn(pos, format!("the light item `{w}` is left out: the light is a point light"));
+            }
+            "shadowless" => {
+                c.next();
+                shadowless = true;
             }
             "cylinder" => {
                 return c.err(
@@ -308,7 +313,12 @@ pub(crate) fn light(c: &mut Cursor) -> Result<Light> {
             falloff: falloff.clamp(0.0, 180.0),
             tightness: tightness.max(0.0),
             color,
+            shadowless,
         },
-        None => Light::Point { position, color },
+        None => Light::Point {
+            position,
+            color,
+            shadowless,
+        },
     })
 }

@@ -43,8 +43,10 @@ pub(crate) struct Mods {
     pub texture: TexSpec,
     pub texture_name: Option<String>,
     pub inverse: bool,
-    /// `bounded_by` and `clipped_by` objects: the object is cut to them.
-    pub clip: Vec<Node>,
+    /// `bounded_by` and `clipped_by` objects, each with whether it is a
+    /// clip (else a bound): the object is cut to them (see
+    /// [`finish_object`]).
+    pub clip: Vec<(Node, bool)>,
     /// The transforms after the texture: a pattern moves with these only.
     pub since_texture: DAffine3,
     /// Whether a `texture { }` was read: a second one is a layer on top.
@@ -236,7 +238,8 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
             m.transform = Some(t * m.transform.unwrap_or(DAffine3::IDENTITY));
             m.since_texture = t * m.since_texture;
         }
-        Some("bounded_by" | "clipped_by") => {
+        Some(kind @ ("bounded_by" | "clipped_by")) => {
+            let is_clip = kind == "clipped_by";
             c.next();
             c.punct('{')?;
             while !c.eat_punct('}') {
@@ -261,7 +264,7 @@ pub(crate) fn modifier(c: &mut Cursor, m: &mut Mods) -> Result<bool> {
                     Some(t) if t.matrix3.determinant() != 0.0 => transformed(o, &t.inverse()),
                     _ => o,
                 };
-                m.clip.push(o);
+                m.clip.push((o, is_clip));
             }
         }
         Some("sturm") => {
@@ -378,11 +381,23 @@ pub(crate) fn finish_object(c: &mut Cursor, mut node: Node, mods: Mods) -> Node 
         shadowless(&mut c.s, &mut node);
     }
     if !mods.clip.is_empty() {
-        // Drawn open, as POV-Ray draws it: the object's surface inside the
-        // clip, with no caps.
-        let mut children = vec![node];
-        children.extend(mods.clip);
-        node = Node::Clip { children };
+        // A clip is drawn open, as POV-Ray draws it: the object's surface
+        // inside the clip, with no caps. So is a bound of an infinite
+        // object (POV-Ray's quartics and polys keep the surface inside
+        // it). A finite object's bound only speeds POV-Ray up: it is left
+        // out (cutting by it would give its faces where they meet the
+        // object's, and its texture).
+        let open = !super::extent::extent(&node).is_finite();
+        let clips: Vec<_> = mods
+            .clip
+            .into_iter()
+            .filter(|(_, is_clip)| *is_clip || open)
+            .collect();
+        if !clips.is_empty() {
+            let mut children = vec![node];
+            children.extend(clips.into_iter().map(|b| b.0));
+            node = Node::Clip { children };
+        }
     }
     if mods.inverse {
         node = Node::Complement {
