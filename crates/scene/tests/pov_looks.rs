@@ -541,3 +541,26 @@ fn shadowless_lights_cast_no_shadows() {
     assert_eq!(shadowed, 0);
     assert!(lit > 200, "{lit}");
 }
+
+/// POV-Ray draws a height field's top only: seen from the side, below
+/// its terrain (a ramp, 0.5 high at the middle), the wall that closes
+/// the solid is not there and the background shows; seen from above,
+/// the terrain is.
+#[test]
+fn height_fields_show_their_top_only() {
+    let head = "background { rgb <0, 0, 1> }\n\
+        light_source { <0, 10, -10> rgb 1 }\n\
+        height_field { function 9, 9 { x } pigment { rgb 1 } finish { ambient 1 diffuse 0 } \
+        translate <-0.5, 0, -0.5> scale <4, 1, 4> }\n";
+    let centre = |camera: &str| {
+        let px = render_linear(head, camera, 9);
+        let k = (4 * 9 + 4) * 3;
+        [px[k], px[k + 1], px[k + 2]]
+    };
+    // A flat camera's ray at height 0.25: under the top, into the side.
+    let side =
+        centre("camera { orthographic location <0, 0.25, -5> look_at <0, 0.25, 0> right x up y }");
+    let above = centre("camera { location <0, 5, -0.1> look_at 0 }");
+    assert_eq!(side, [0, 0, 255], "no wall: {side:?}");
+    assert_eq!(above, [255, 255, 255], "the top: {above:?}");
+}

@@ -28,7 +28,7 @@
 use super::cursor::{Cursor, Result};
 use super::lexer::{Pos, Tok};
 use super::mesh::Soup;
-use blobtree_field::Node;
+use blobtree_field::{Node, Shape, ShapeLeaf};
 use glam::DVec3;
 use std::path::Path;
 
@@ -172,7 +172,7 @@ fn function_heights(c: &mut Cursor) -> Result<Heights> {
 }
 
 /// The solid: the top surface (with vertex normals when `smooth`), walls
-/// and a floor.
+/// and a floor, drawn open as POV-Ray draws it (the top only).
 fn surface(c: &mut Cursor, hf: &Heights, smooth: bool, water: f64, pos: Pos) -> Result<Node> {
     let (w, h) = (hf.w, hf.h);
     let (sx, sz) = (1.0 / (w - 1) as f64, 1.0 / (h - 1) as f64);
@@ -238,7 +238,24 @@ fn surface(c: &mut Cursor, hf: &Heights, smooth: bool, water: f64, pos: Pos) -> 
         let f = [centre, down(pa), down(pb)];
         soup.push(f, shade(f));
     }
-    soup.leaf(c, "height_field", true, pos)
+    // POV-Ray draws only the top: the walls and floor that close the
+    // solid are left open, by a clip just inside them (the solid stays
+    // whole for CSG, inside tests and meshing).
+    let solid = soup.leaf(c, "height_field", true, pos)?;
+    let d = 1e-9;
+    let inner = Shape::Box {
+        min: DVec3::new(d, floor + 0.5e-3, d),
+        max: DVec3::new(1.0 - d, 2.0, 1.0 - d),
+    };
+    Ok(Node::Clip {
+        children: vec![
+            solid,
+            Node::Shape(ShapeLeaf {
+                shape: inner,
+                material: None,
+            }),
+        ],
+    })
 }
 
 /// The part of a triangle at or above `y = water`, as POV-Ray draws it (it
