@@ -12,15 +12,13 @@ include folder).
     tools/pov_samples.py --out /tmp/samples [-j 2] [--only objects/blob.pov]
 
 Writes OUT/report.json and OUT/report.md, and each scene's pictures under
-OUT/<dir>/<name>/ (pov.png, ours.png, pov_alpha.png, ours_black.png,
-ours_white.png).
+OUT/<dir>/<name>/ (pov.png, ours.png, pov_alpha.png, ours_alpha.png).
 
-The silhouette is where something other than the background shows: for
-POV-Ray, its alpha channel over a transparent background and sky (+UA);
-for blobtree, where the picture over a black background and sky differs
-from the one over a white one by less than the whole range (a fully clear
-surface, such as a CSG cut by a `Clear` solid, shows the background and
-is no part of either silhouette).
+The silhouette is where something hides the background, by each
+renderer's own alpha: POV-Ray's over a transparent background and sky
+(+UA), blobtree's `render --alpha` (the same rule: a fully clear surface,
+such as a CSG cut by a `Clear` solid, hides nothing; a mirror hides what
+is behind it whatever it shows).
 """
 
 import argparse
@@ -156,7 +154,7 @@ def one(scene, examples, out, blobtree, timeout):
         run(["povray", *masked, "+UA", f"+O{d / 'pov_alpha.png'}"], scene.parent, timeout)
     ours = d / "ours.png"
     ourcmd = [blobtree, "render", "--size", f"{w}x{h}", "--linear",
-              "-L", str(scene.parent)]
+              "-L", str(scene.parent), "--alpha", str(d / "ours_alpha.png")]
     rc, log = run([*ourcmd, str(scene), "-o", str(ours)], scene.parent, timeout)
     (d / "ours.log").write_text(log)
     if rc != 0:
@@ -166,25 +164,10 @@ def one(scene, examples, out, blobtree, timeout):
         return r
     r["warnings"] = sum(1 for l in log.splitlines() if ": warning: " in l)
     import numpy as np
-    # Our silhouette: the same scene over a black and over a white
-    # background and sky.
-    over = {}
-    for name, v in (("black", 0), ("white", 1)):
-        m = d / f"ours_{name}.pov"
-        m.write_text(f'#include "{scene}"\nbackground {{ rgb {v} }}\n'
-                     f'sky_sphere {{ pigment {{ rgb {v} }} }}\n')
-        out = d / f"ours_{name}.png"
-        run([*ourcmd, str(m), "-o", str(out)], scene.parent, timeout)
-        over[name] = pixels(out).astype(np.int32)[..., :3] if out.exists() else None
     a = pixels(pov).astype(np.int32)[..., :3]
     b = pixels(ours).astype(np.int32)[..., :3]
-    alpha = pixels(d / "pov_alpha.png")[..., -1]
-    pov_hit = alpha > 0
-    if over["black"] is None or over["white"] is None:
-        r["status"] = "error"
-        r["why"] = "the silhouette renders failed"
-        return r
-    our_hit = (over["white"] - over["black"]).mean(axis=2) < 254.5
+    pov_hit = pixels(d / "pov_alpha.png")[..., -1] > 0
+    our_hit = pixels(d / "ours_alpha.png")[..., 0] > 0
     r["mask"] = float((pov_hit != our_hit).mean())
     r["mad"] = float(np.abs(a - b).mean())
     r["status"] = "agrees" if r["mask"] <= MASK_LIMIT and r["mad"] <= MAD_LIMIT else "differs"

@@ -34,6 +34,10 @@ pub(crate) struct Args {
     /// Also write a normal image here.
     #[arg(long)]
     normals: Option<PathBuf>,
+    /// Also write the coverage (alpha) as a 16-bit grey image here: 0
+    /// where the background shows, as POV-Ray's +UA.
+    #[arg(long)]
+    alpha: Option<PathBuf>,
     /// Reflection depth limit.
     #[arg(long, default_value_t = 4)]
     max_depth: u32,
@@ -115,7 +119,11 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
     };
     let Some(frames) = a.frame.frames else {
         let (name, scene) = crate::load_scene(a.scene.as_deref())?;
-        for p in std::iter::once(&a.output).chain(&a.depth).chain(&a.normals) {
+        for p in std::iter::once(&a.output)
+            .chain(&a.depth)
+            .chain(&a.normals)
+            .chain(&a.alpha)
+        {
             check_writable(p)?;
         }
         let start = Instant::now();
@@ -141,8 +149,8 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
             a.output.display()
         );
     }
-    if a.depth.is_some() || a.normals.is_some() {
-        bail!("--depth and --normals write one image: leave them out with --frames");
+    if a.depth.is_some() || a.normals.is_some() || a.alpha.is_some() {
+        bail!("--depth, --normals and --alpha write one image: leave them out with --frames");
     }
     let todo: Vec<u64> = chosen
         .iter()
@@ -213,6 +221,9 @@ fn one(
     }
     if let Some(p) = &a.normals {
         image.write_normal_png(p)?;
+    }
+    if let Some(p) = &a.alpha {
+        image.write_alpha_png(p)?;
     }
     Ok(())
 }

@@ -141,6 +141,8 @@ pub enum Node {
     /// field it is their intersection (the solid that meshing, CSG and
     /// inside tests see), but a tracer draws only the first child's own
     /// surface where it lies inside all the others, open, with no caps.
+    /// With no others, the whole surface is drawn open: a sheet that
+    /// hides nothing behind or inside it.
     Clip {
         /// The object, then the solids that clip it.
         children: Vec<Node>,

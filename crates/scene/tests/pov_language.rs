@@ -583,7 +583,7 @@ fn pattern_pigments_move_with_their_objects() {
 }
 
 /// POV-Ray shows an object's surface from inside it: a plane whose
-/// half-space holds the camera becomes its complement, so that it does
+/// half-space holds the camera becomes its open surface, so that it does
 /// not swallow the scene (objects not holding the camera stay as they are).
 #[test]
 fn objects_holding_the_camera_are_seen_from_inside() {
@@ -591,9 +591,10 @@ fn objects_holding_the_camera_are_seen_from_inside() {
     let Node::Union { children } = &s.tree else {
         panic!("{:?}", s.tree)
     };
-    assert!(matches!(&children[0], Node::Complement { .. }));
+    let open = |n: &Node| matches!(n, Node::Clip { children } if children.len() == 1);
+    assert!(open(&children[0]));
     assert!(matches!(&children[1], Node::Shape(_)));
-    assert!(matches!(&children[2], Node::Complement { .. }));
+    assert!(open(&children[2]));
     // From the camera the sphere is the first thing straight ahead.
     let tracer = blobtree_trace::Tracer::new(&s.blob_tree()).unwrap();
     let ray = blobtree_field::Ray {

@@ -564,3 +564,77 @@ fn height_fields_show_their_top_only() {
     assert_eq!(side, [0, 0, 255], "no wall: {side:?}");
     assert_eq!(above, [255, 255, 255], "the top: {above:?}");
 }
+
+/// Renders `src` at `w` × `w`: the image.
+fn render_image(src: &str, w: u32) -> blobtree_trace::Image {
+    let s = blobtree_scene::parse_pov_with(src, "t.pov", &PovOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scene;
+    let tracer = blobtree_trace::Tracer::new(&s.blob_tree()).unwrap();
+    let settings = blobtree_trace::RenderSettings {
+        width: w,
+        height: w,
+        ..Default::default()
+    };
+    blobtree_trace::render(&tracer, &s.shading(), &settings).unwrap()
+}
+
+/// Coverage is POV-Ray's +UA alpha: a mirror hides the background it
+/// shows, a clear ball hides nothing, half a transmit hides half, and a
+/// miss nothing.
+#[test]
+fn alpha_is_what_hides_the_background() {
+    let centre = |body: &str| {
+        let src = format!(
+            "camera {{ location <0, 0, -5> look_at 0 angle 40 }}\n\
+             light_source {{ <0, 5, -5> rgb 1 }}\n{body}"
+        );
+        let img = render_image(&src, 9);
+        (img.alpha[4 * 9 + 4], img.alpha[0])
+    };
+    let mirror = centre("sphere { 0, 1 pigment { rgb 1 } finish { reflection 1 } }");
+    assert_eq!(mirror, (1.0, 0.0), "a mirror, then a miss in the corner");
+    let clear = centre("sphere { 0, 1 pigment { rgbt 1 } }");
+    assert_eq!(clear.0, 0.0, "a clear ball");
+    let half = centre("sphere { 0, 1 pigment { rgbt <1, 1, 1, 0.5> } }");
+    assert!(
+        (half.0 - 0.75).abs() < 1e-6,
+        "in and out at half: {}",
+        half.0
+    );
+}
+
+/// A small ball around the camera is seen from inside as a surface, and
+/// hides nothing beyond it (POV-Ray's lens trick); a union's clip cuts
+/// each part's own surface, so parts inside others show (a merge's does
+/// not).
+#[test]
+fn open_surfaces_hide_nothing_beyond_them() {
+    let red = "finish { ambient 1 diffuse 0 } pigment { rgb <1, 0, 0> }";
+    let centre = |body: &str| {
+        let src = format!(
+            "camera {{ location <0, 0, -5> look_at 0 angle 20 }}\n\
+             light_source {{ <0, 5, -5> rgb 1 }}\n{body}"
+        );
+        render_image(&src, 9).color[4 * 9 + 4]
+    };
+    let lens = centre(&format!(
+        "sphere {{ 0, 1 {red} }}\n\
+         sphere {{ <0, 0, -5>, 0.01 hollow pigment {{ rgbt <0, 0, 0, 1> }} finish {{ ambient 0 diffuse 0 }} }}"
+    ));
+    assert_eq!(lens, [1.0, 0.0, 0.0], "the red ball through the lens");
+    // A green shell around a red ball, cut open at the front: the union
+    // shows the inside of the red ball; the merge, of the shell.
+    let shell = |kind: &str| {
+        centre(&format!(
+            "{kind} {{ sphere {{ 0, 2 pigment {{ rgb <0, 1, 0> }} finish {{ ambient 1 diffuse 0 }} }} \
+             sphere {{ 0, 1 {red} }} clipped_by {{ plane {{ -z, 0 }} }} }}"
+        ))
+    };
+    assert_eq!(shell("union"), [1.0, 0.0, 0.0], "the ball inside the union");
+    assert_eq!(
+        shell("merge"),
+        [0.0, 1.0, 0.0],
+        "the inside of the merged shell"
+    );
+}

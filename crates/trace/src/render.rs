@@ -162,6 +162,10 @@ pub struct Image {
     pub height: u32,
     /// Linear RGB per pixel, row-major from the top left.
     pub color: Vec<[f32; 3]>,
+    /// Coverage per pixel, as POV-Ray's +UA alpha: 0 where the pixel's
+    /// rays see the background (past nothing, or straight through clear
+    /// surfaces), 1 where they meet what hides it; a mirror hides it.
+    pub alpha: Vec<f32>,
     /// Distance along the primary ray of the pixel centre.
     pub depth: Vec<f32>,
     /// Unit outward normal at the pixel centre's hit.
@@ -300,6 +304,7 @@ fn render_tiles(
         width: w,
         height: h,
         color: vec![[0.0; 3]; n],
+        alpha: vec![0.0; n],
         depth: vec![f32::INFINITY; n],
         normal: vec![[0.0; 3]; n],
         part: s.region.map(|region| Part {
@@ -314,16 +319,18 @@ fn render_tiles(
     let band = (TILE * w) as usize;
     img.color
         .par_chunks_mut(band)
+        .zip(img.alpha.par_chunks_mut(band))
         .zip(img.depth.par_chunks_mut(band))
         .zip(img.normal.par_chunks_mut(band))
         .enumerate()
-        .for_each(|(b, ((color, depth), normal))| {
+        .for_each(|(b, (((color, alpha), depth), normal))| {
             if stop() {
                 return;
             }
             let y0 = b as u32 * TILE;
-            for (k, ((c, d), nm)) in color
+            for (k, (((c, a), d), nm)) in color
                 .iter_mut()
+                .zip(alpha.iter_mut())
                 .zip(depth.iter_mut())
                 .zip(normal.iter_mut())
                 .enumerate()
@@ -331,6 +338,7 @@ fn render_tiles(
                 let (x, y) = (r.x0 + k as u32 % w, r.y0 + y0 + k as u32 / w);
                 let p = sh.pixel(x, y, fw, fh, s.samples);
                 *c = p.color.as_vec3().to_array();
+                *a = p.alpha as f32;
                 *d = p.depth as f32;
                 *nm = p.normal.as_vec3().to_array();
             }
@@ -522,6 +530,17 @@ impl Image {
             .depth_grey16()
             .iter()
             .flat_map(|v| v.to_be_bytes())
+            .collect();
+        self.save_png(path, &bytes, crate::png::Pixels::Grey16)
+    }
+
+    /// Writes coverage ([`Image::alpha`]) as a 16-bit grey PNG, atomically:
+    /// a matte for compositing, as POV-Ray's +UA alpha channel.
+    pub fn write_alpha_png(&self, path: &Path) -> Result<(), RenderError> {
+        let bytes: Vec<u8> = self
+            .alpha
+            .iter()
+            .flat_map(|a| ((a.clamp(0.0, 1.0) * 65535.0).round() as u16).to_be_bytes())
             .collect();
         self.save_png(path, &bytes, crate::png::Pixels::Grey16)
     }

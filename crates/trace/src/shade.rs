@@ -8,9 +8,11 @@ use crate::tracer::Tracer;
 use blobtree_field::{Hit, Ray};
 use glam::DVec3;
 
-/// A pixel's shaded colour and its centre ray's depth and normal.
+/// A pixel's shaded colour, its coverage, and its centre ray's depth and
+/// normal.
 pub(crate) struct Pixel {
     pub(crate) color: DVec3,
+    pub(crate) alpha: f64,
     pub(crate) depth: f64,
     pub(crate) normal: DVec3,
 }
@@ -66,14 +68,17 @@ impl<'a> Shader<'a> {
     pub(crate) fn pixel(&self, x: u32, y: u32, w: u32, h: u32, samples: u32) -> Pixel {
         let cam = &self.camera;
         let centre = cam.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
-        let (c0, hit) = self.trace(&centre, 0, true);
+        let (c0, clear0, hit) = self.trace(&centre, 0, true);
         let mut color = c0;
+        let mut clear = clear0;
         for i in 1..samples {
             // R2 low-discrepancy offsets: deterministic and well spread.
             let fx = (0.5 + f64::from(i) * 0.754_877_666_246_692_7).fract();
             let fy = (0.5 + f64::from(i) * 0.569_840_290_998_053_2).fract();
             let r = cam.ray(f64::from(x) + fx, f64::from(y) + fy, w, h);
-            color += self.trace(&r, 0, true).0;
+            let (c, k, _) = self.trace(&r, 0, true);
+            color += c;
+            clear += k;
         }
         color /= f64::from(samples);
         let g = self.shading.working_gamma;
@@ -83,6 +88,7 @@ impl<'a> Shader<'a> {
         let (depth, normal) = hit.map_or((f64::INFINITY, DVec3::ZERO), |h| (h.t, h.normal));
         Pixel {
             color,
+            alpha: 1.0 - clear / f64::from(samples),
             depth,
             normal,
         }
@@ -96,27 +102,32 @@ impl<'a> Shader<'a> {
     }
 
     /// The colour `ray` sees, `in_air` where it travels outside objects
-    /// (where the scene's fog is), and what it meets.
-    fn trace(&self, ray: &Ray, depth: u32, in_air: bool) -> (DVec3, Option<Hit>) {
-        let (c, hit) = self.surface(ray, depth, in_air);
+    /// (where the scene's fog is), how clear its way to the background is
+    /// (see [`Shader::surface`]), and what it meets.
+    fn trace(&self, ray: &Ray, depth: u32, in_air: bool) -> (DVec3, f64, Option<Hit>) {
+        let (c, clear, hit) = self.surface(ray, depth, in_air);
         if !in_air || self.shading.fog.is_empty() {
-            return (c, hit);
+            return (c, clear, hit);
         }
         let len = ray.dir.length();
         let width = hit.map_or(crate::fog::FAR, |h| h.t * len);
         let c = crate::fog::through(&self.shading.fog, ray.origin, ray.dir / len, width, c);
-        (c, hit)
+        (c, clear, hit)
     }
 
-    /// The colour of what `ray` meets (the sky where it meets nothing).
-    fn surface(&self, ray: &Ray, depth: u32, in_air: bool) -> (DVec3, Option<Hit>) {
+    /// The colour of what `ray` meets (the sky where it meets nothing),
+    /// and how much of the background it sees straight through what it
+    /// meets: 1 on a miss, the share let through times what lies behind
+    /// at a surface, 0 past the depth limit. What mirrors show does not
+    /// count: this is POV-Ray's +UA alpha, where a mirror is opaque.
+    fn surface(&self, ray: &Ray, depth: u32, in_air: bool) -> (DVec3, f64, Option<Hit>) {
         let hit = if self.transparent {
             self.tracer.next_crossing(ray, 0.0, f64::INFINITY)
         } else {
             self.tracer.first_hit(ray, 0.0, f64::INFINITY)
         };
         let Some(hit) = hit else {
-            return (self.shading.sky_colour(ray.dir), None);
+            return (self.shading.sky_colour(ray.dir), 1.0, None);
         };
         let p = ray.at(hit.t);
         let m = self.material_at(p, hit.normal);
@@ -179,6 +190,7 @@ impl<'a> Shader<'a> {
                 conserve(layer, ln, &mut through);
             }
         }
+        let mut clear = 0.0;
         if through != DVec3::ZERO && depth < self.max_depth {
             // On through the surface, bent by the interior's index.
             let dir = refract(d, hit.normal, m.ior);
@@ -189,11 +201,19 @@ impl<'a> Shader<'a> {
             // Leaving an object, the ray is in the air again; what it
             // brings from behind faded on its way inside.
             let leaving = d.dot(hit.normal) > 0.0;
-            let (behind, _) = self.trace(&through_ray, depth + 1, leaving);
-            match m.fade.filter(|_| leaving) {
-                Some(f) => c += behind * through * f.kept(hit.t * ray.dir.length()),
-                None => c += behind * through,
-            }
+            let (behind, clear_behind, _) = self.trace(&through_ray, depth + 1, leaving);
+            let kept = match m.fade.filter(|_| leaving) {
+                Some(f) => {
+                    let k = f.kept(hit.t * ray.dir.length());
+                    c += behind * through * k;
+                    through * k
+                }
+                None => {
+                    c += behind * through;
+                    through
+                }
+            };
+            clear = clear_behind * kept.element_sum() / 3.0;
         }
         // Each layer's mirror adds at its own strength, as POV-Ray adds
         // them.
@@ -205,7 +225,7 @@ impl<'a> Shader<'a> {
                 origin: start,
                 dir: d - 2.0 * d.dot(n) * n,
             };
-            let (rc, _) = self.trace(&r, depth + 1, in_air);
+            let (rc, _, _) = self.trace(&r, depth + 1, in_air);
             c = match (variable(layer, n), layer.reflection_rule) {
                 (None, ReflectionRule::Blend) => {
                     c * (1.0 - layer.reflection) + rc * layer.reflection
@@ -225,14 +245,14 @@ impl<'a> Shader<'a> {
                 }
             };
         }
-        (c, Some(hit))
+        (c, clear, Some(hit))
     }
 
     /// One layer's own light at a surface point of eye-facing normal `n`:
     /// its ambient, and each light's diffuse light and highlights, through
     /// what blocks or filters the way from `start`. What the layer lets
     /// through takes its share of the ambient and diffuse light (POV-Ray's
-    /// rule; highlights stay). `shadows` (empty, or one per light) keeps
+    /// rule, past 1 too; highlights stay). `shadows` (empty, or one per light) keeps
     /// each light's shadow for the next layer at the same point.
     #[inline(always)]
     fn lit(
@@ -244,7 +264,10 @@ impl<'a> Shader<'a> {
         shadows: &mut [Option<Option<DVec3>>],
     ) -> DVec3 {
         let clear = m.filter + m.transmit;
-        let opacity = (1.0 - clear).clamp(0.0, 1.0);
+        // Not clamped: POV-Ray lets a transmit above 1 take away more
+        // than the surface's own light (a lens of transmit 100 and
+        // ambient 0.5 before the camera stretches the contrast).
+        let opacity = (1.0 - clear).min(1.0);
         let mut c = m.color * m.ambient;
         if clear > 0.0 {
             c *= opacity;

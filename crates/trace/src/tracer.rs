@@ -5,13 +5,13 @@
 use crate::bounded::MAX_GROUPS;
 use crate::cells::Cells;
 use crate::exact::{ExactBlend, PolyPrim, Scratch};
-use crate::intervals::{self, Span, Spans};
+use crate::intervals::{self, End, Span, Spans};
 use crate::robust;
 use blobtree_field::{
     split_outliers, Aabb, BlobTree, Bvh, Child, CompileError, Field, Hit, Node, NodeId, NodeView,
     Ray, RaySurface, Rule, Shape, ShapeLeaf, Split,
 };
-use glam::{DAffine3, DMat3};
+use glam::{DAffine3, DMat3, DVec3};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -498,7 +498,21 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
             if surface.is_empty() {
                 return surface;
             }
-            let mut clip = spans(&c[1], ray, t0, t1, iso, false, s);
+            let Some(first) = c.get(1) else {
+                // No clip: the whole surface, open.
+                let everywhere = Span {
+                    enter: End {
+                        t: f64::NEG_INFINITY,
+                        normal: DVec3::ZERO,
+                    },
+                    exit: End {
+                        t: f64::INFINITY,
+                        normal: DVec3::ZERO,
+                    },
+                };
+                return intervals::sheets(&surface, &[everywhere], t0, t1);
+            };
+            let mut clip = spans(first, ray, t0, t1, iso, false, s);
             for k in &c[2..] {
                 if clip.is_empty() {
                     break;

@@ -118,6 +118,7 @@ fn object_body(c: &mut Cursor, kind: &str, pos: Pos) -> Result<Node> {
         "sphere_sweep" => super::sphere_sweep::sphere_sweep(c, pos)?,
         "parametric" => super::parametric::parametric(c, pos)?,
         "union" | "merge" | "intersection" | "difference" => {
+            mods.union = kind == "union";
             let mut children = Vec::new();
             loop {
                 if c.is_punct('}') {

@@ -38,7 +38,9 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
     // POV-Ray shows each object's surface even from inside it (a room, a
     // sky, a mirror plane whose half-space holds the camera); as a solid
     // such an object would hide everything in it. Seen from inside, it is
-    // its complement: the same surface, and the rest of the scene outside.
+    // its open surface: a sheet that hides nothing in it or beyond it (its
+    // complement would swallow what lies outside it, such as the scene
+    // around a small lens about the camera).
     let eye = cam.resolve().0.position;
     let iso = s.iso.unwrap_or(0.5);
     for o in &mut s.objects {
@@ -54,8 +56,8 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
             && tree.validate_at("tree").is_ok()
             && blobtree_field::Reference::new(&tree).value(eye) > iso;
         *o = if inside {
-            Node::Complement {
-                child: Box::new(tree.root),
+            Node::Clip {
+                children: vec![tree.root],
             }
         } else {
             tree.root

@@ -53,6 +53,9 @@ pub(crate) struct Mods {
     pub textured: bool,
     /// `no_shadow`: the object casts no shadow.
     pub no_shadow: bool,
+    /// A `union` (not a `merge`): each part keeps its own surface, so a
+    /// clip cuts each part's.
+    pub union: bool,
 }
 
 impl Default for Mods {
@@ -66,6 +69,7 @@ impl Default for Mods {
             since_texture: DAffine3::IDENTITY,
             textured: false,
             no_shadow: false,
+            union: false,
         }
     }
 }
@@ -394,9 +398,21 @@ pub(crate) fn finish_object(c: &mut Cursor, mut node: Node, mods: Mods) -> Node 
             .filter(|(_, is_clip)| *is_clip || open)
             .collect();
         if !clips.is_empty() {
-            let mut children = vec![node];
-            children.extend(clips.into_iter().map(|b| b.0));
-            node = Node::Clip { children };
+            let clips: Vec<Node> = clips.into_iter().map(|b| b.0).collect();
+            let clip = |part: Node| {
+                let mut children = vec![part];
+                children.extend(clips.iter().cloned());
+                Node::Clip { children }
+            };
+            // POV-Ray's union shows each part's surface inside the clip,
+            // the parts' insides too (a merge shows the outside of the
+            // whole).
+            node = match &mut node {
+                Node::Union { children } if mods.union => Node::Union {
+                    children: std::mem::take(children).into_iter().map(clip).collect(),
+                },
+                _ => clip(node),
+            };
         }
     }
     if mods.inverse {

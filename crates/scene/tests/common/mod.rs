@@ -56,6 +56,7 @@ pub fn spheres(s: &Scene) -> Vec<(glam::DVec3, f64)> {
             Node::Union { children }
             | Node::Intersection { children }
             | Node::Difference { children }
+            | Node::Clip { children }
             | Node::Blend { children } => children.iter().for_each(|c| walk(c, out)),
             Node::Transform { child, .. } => walk(child, out),
             Node::Complement { child } => walk(child, out),
