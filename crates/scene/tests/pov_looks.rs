@@ -638,3 +638,39 @@ fn open_surfaces_hide_nothing_beyond_them() {
         "the inside of the merged shell"
     );
 }
+
+/// As in POV-Ray, a scene without a camera is seen from the origin along
+/// +z, and a scene without objects (one that only prints messages) is
+/// its background.
+#[test]
+fn no_camera_is_povrays_default_and_no_objects_is_the_background() {
+    let s = blobtree_scene::parse(
+        "sphere { <0, 0, 5>, 1 }",
+        blobtree_scene::Format::Pov,
+        "t.pov",
+    )
+    .unwrap();
+    assert_eq!(s.camera.position, glam::DVec3::ZERO);
+    let d = (s.camera.look_at - s.camera.position).normalize();
+    // POV-Ray's +z, which the left-handed scene's mirror turns to −z.
+    assert!((d - glam::DVec3::NEG_Z).length() < 1e-12, "{d}");
+    let s = blobtree_scene::parse(
+        "background { rgb <0.2, 0.3, 0.4> }",
+        blobtree_scene::Format::Pov,
+        "t.pov",
+    )
+    .unwrap();
+    let tracer = blobtree_trace::Tracer::new(&s.blob_tree()).unwrap();
+    let settings = blobtree_trace::RenderSettings {
+        width: 8,
+        height: 6,
+        samples: 1,
+        max_depth: 4,
+        threads: Some(1),
+        region: None,
+    };
+    let img = blobtree_trace::render(&tracer, &s.shading(), &settings).unwrap();
+    assert!(img.depth.iter().all(|d| !d.is_finite()));
+    let px = img.rgb8(blobtree_trace::Encoding::Linear);
+    assert_eq!(&px[..3], &[51, 77, 102]);
+}
