@@ -38,9 +38,10 @@ pub(crate) struct Args {
     /// where the background shows, as POV-Ray's +UA.
     #[arg(long)]
     alpha: Option<PathBuf>,
-    /// Reflection depth limit.
-    #[arg(long, default_value_t = 4)]
-    max_depth: u32,
+    /// Reflection depth limit [default: the scene's, a .pov file's
+    /// max_trace_level - 1, else 4].
+    #[arg(long)]
+    max_depth: Option<u32>,
     #[command(flatten)]
     frame: crate::frames::FrameArgs,
     /// Only pixels X0..X1 × Y0..Y1 of the frame, as X0,Y0,X1,Y1 (ends
@@ -107,7 +108,7 @@ pub(crate) fn run(a: Args) -> anyhow::Result<()> {
         width: a.size.0,
         height: a.size.1,
         samples: a.samples,
-        max_depth: a.max_depth,
+        max_depth: a.max_depth.unwrap_or(4),
         threads: a.threads,
         region: a.region,
     };
@@ -211,6 +212,11 @@ fn one(
         ProgressStyle::with_template("{spinner} rendering {bar:40} {percent}% ({eta})")
             .expect("a valid template"),
     );
+    // The scene's own depth limit, unless one is asked for.
+    let settings = &RenderSettings {
+        max_depth: a.max_depth.unwrap_or(scene.max_depth()),
+        ..settings.clone()
+    };
     let image = render_with_progress(&tracer, &scene.shading(), settings, &|n| {
         bar.set_position(n as u64)
     })?;

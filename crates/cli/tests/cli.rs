@@ -89,6 +89,7 @@ fn render_writes_a_png_of_the_default_scene() {
     let out = dir.join("default.png");
     let depth = dir.join("depth.png");
     let normals = dir.join("normals.png");
+    let alpha = dir.join("alpha.png");
     let (code, stdout, err) = blobtree(&[
         "render",
         "-o",
@@ -103,13 +104,15 @@ fn render_writes_a_png_of_the_default_scene() {
         depth.to_str().unwrap(),
         "--normals",
         normals.to_str().unwrap(),
+        "--alpha",
+        alpha.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(
         stdout.contains("rendered <builtin:default> at 64x48"),
         "{stdout}"
     );
-    for p in [&out, &depth, &normals] {
+    for p in [&out, &depth, &normals, &alpha] {
         let bytes = std::fs::read(p).unwrap();
         assert_eq!(&bytes[1..4], b"PNG", "{}", p.display());
     }
@@ -118,7 +121,7 @@ fn render_writes_a_png_of_the_default_scene() {
         .unwrap()
         .map(|e| e.unwrap().file_name())
         .collect();
-    assert_eq!(left.len(), 3, "{left:?}");
+    assert_eq!(left.len(), 4, "{left:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -499,5 +502,48 @@ fn a_pov_scene_reads_the_render_size() {
         let (code, _, err) = blobtree(&args);
         assert_eq!(code, 0, "{frames:?}: {err}");
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The centre pixel of an 8-bit RGB PNG.
+fn centre_rgb(path: &std::path::Path) -> [u8; 3] {
+    let d = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut r = d.read_info().unwrap();
+    let mut buf = vec![0; r.output_buffer_size().unwrap()];
+    let info = r.next_frame(&mut buf).unwrap();
+    let k = 3 * (info.width * (info.height / 2) + info.width / 2) as usize;
+    [buf[k], buf[k + 1], buf[k + 2]]
+}
+
+/// A .pov scene's `max_trace_level` is the depth limit unless
+/// `--max-depth` says otherwise: a mirror ball before a red wall shows the
+/// wall at 2 levels and nothing (black) at 1.
+#[test]
+fn a_pov_scenes_max_trace_level_limits_the_depth() {
+    let dir = std::env::temp_dir().join(format!("blobtree-levels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pov = dir.join("levels.pov");
+    let png = dir.join("levels.png");
+    let render = |levels: u32, more: &[&str]| {
+        std::fs::write(
+            &pov,
+            format!(
+                "global_settings {{ max_trace_level {levels} }}\n\
+                 camera {{ location <0, 0, -5> look_at 0 angle 20 }}\n\
+                 plane {{ z, -10 pigment {{ rgb <1, 0, 0> }} finish {{ ambient 1 diffuse 0 }} }}\n\
+                 sphere {{ 0, 1 pigment {{ rgb 0 }} finish {{ ambient 0 diffuse 0 reflection 1 }} }}\n"
+            ),
+        )
+        .unwrap();
+        let mut args = vec!["render", pov.to_str().unwrap(), "--size", "9x9", "--linear"];
+        args.extend_from_slice(more);
+        args.extend_from_slice(&["-o", png.to_str().unwrap()]);
+        let (code, _, err) = blobtree(&args);
+        assert_eq!(code, 0, "{err}");
+        centre_rgb(&png)
+    };
+    assert_eq!(render(2, &[]), [255, 0, 0], "the wall in the mirror");
+    assert_eq!(render(1, &[]), [0, 0, 0], "no reflection at one level");
+    assert_eq!(render(1, &["--max-depth", "1"]), [255, 0, 0], "asked for");
     std::fs::remove_dir_all(&dir).ok();
 }

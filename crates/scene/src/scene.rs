@@ -46,6 +46,20 @@ pub struct Scene {
     /// Fogs in the air (POV-Ray's `fog`; see [`blobtree_trace::Fog`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub fog: Vec<blobtree_trace::Fog>,
+    /// How many surfaces a path of reflected and transmitted rays meets at
+    /// most (POV-Ray's `max_trace_level`); `None`: the renderer's own
+    /// limit. See [`Scene::max_depth`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_trace_level: Option<u32>,
+    /// The share of a pixel under which a reflected or transmitted ray is
+    /// not traced (POV-Ray's `adc_bailout`; see
+    /// [`blobtree_trace::Shading::adc_bailout`]); 0: all are.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub adc_bailout: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 fn one() -> f64 {
@@ -61,6 +75,13 @@ fn default_background() -> DVec3 {
 }
 
 impl Scene {
+    /// The [`blobtree_trace::RenderSettings::max_depth`] the scene asks
+    /// for: its `max_trace_level` surfaces are the first and this many
+    /// more; 4 (POV-Ray's default of 5 levels) when it asks nothing.
+    pub fn max_depth(&self) -> u32 {
+        self.max_trace_level.map_or(4, |l| l.saturating_sub(1))
+    }
+
     /// The model as a [`BlobTree`] (a copy of the tree and iso).
     pub fn blob_tree(&self) -> BlobTree {
         BlobTree {
@@ -88,6 +109,7 @@ impl Scene {
             sky: self.sky.clone(),
             working_gamma: self.working_gamma,
             fog: self.fog.clone(),
+            adc_bailout: self.adc_bailout,
         }
     }
 

@@ -580,8 +580,8 @@ fn render_image(src: &str, w: u32) -> blobtree_trace::Image {
 }
 
 /// Coverage is POV-Ray's +UA alpha: a mirror hides the background it
-/// shows, a clear ball hides nothing, half a transmit hides half, and a
-/// miss nothing.
+/// shows, a clear ball hides nothing, half a transmit hides half, a miss
+/// nothing, and a thick fog all.
 #[test]
 fn alpha_is_what_hides_the_background() {
     let centre = |body: &str| {
@@ -602,6 +602,8 @@ fn alpha_is_what_hides_the_background() {
         "in and out at half: {}",
         half.0
     );
+    let fogged = centre("fog { distance 1 rgb 1 }\nsphere { 0, 1 pigment { rgbt 1 } }");
+    assert_eq!(fogged, (1.0, 1.0), "a thick fog hides the background");
 }
 
 /// A small ball around the camera is seen from inside as a surface, and
@@ -673,4 +675,39 @@ fn no_camera_is_povrays_default_and_no_objects_is_the_background() {
     assert!(img.depth.iter().all(|d| !d.is_finite()));
     let px = img.rgb8(blobtree_trace::Encoding::Linear);
     assert_eq!(&px[..3], &[51, 77, 102]);
+}
+
+/// `max_trace_level` is the scene's depth limit: that many surfaces on a
+/// path, the first and `max_depth` more; POV-Ray's default is 5. Outside
+/// POV-Ray's 1 to 256 it is a located error.
+#[test]
+fn max_trace_level_is_the_scenes_depth() {
+    let depth = |g: &str| ok(&format!("global_settings {{ {g} }}\nsphere {{ 0, 1 }}")).max_depth();
+    assert_eq!(depth("max_trace_level 12"), 11);
+    assert_eq!(depth("max_trace_level 1"), 0);
+    assert_eq!(depth("assumed_gamma 1"), 4);
+    let e = err("global_settings { max_trace_level 0 }");
+    assert!(e.contains("max_trace_level from 1 to 256, got 0"), "{e}");
+}
+
+/// `adc_bailout`: a ray that would add less than that share of the pixel
+/// is not traced and adds black (POV-Ray's default 1/255); a mirror of
+/// reflection 0.5 shows the red wall behind the camera at a bailout of
+/// 0.4, not at 0.6. Outside [0, 1] it is a located error.
+#[test]
+fn adc_bailout_drops_faint_rays() {
+    let centre = |adc: f64| {
+        let src = format!(
+            "global_settings {{ adc_bailout {adc} }}\n\
+             camera {{ location <0, 0, -5> look_at 0 angle 20 }}\n\
+             plane {{ z, -10 pigment {{ rgb <1, 0, 0> }} finish {{ ambient 1 diffuse 0 }} }}\n\
+             sphere {{ 0, 1 pigment {{ rgb 0 }} finish {{ ambient 0 diffuse 0 reflection 0.5 }} }}\n"
+        );
+        render_image(&src, 9).color[4 * 9 + 4]
+    };
+    assert_eq!(centre(0.4), [0.5, 0.0, 0.0]);
+    assert_eq!(centre(0.6), [0.0, 0.0, 0.0]);
+    assert_eq!(ok("sphere { 0, 1 }").adc_bailout, 1.0 / 255.0);
+    let e = err("global_settings { adc_bailout 2 }");
+    assert!(e.contains("adc_bailout in [0, 1], got 2"), "{e}");
 }

@@ -65,8 +65,14 @@ pub const FAR: f64 = 2.0e10;
 
 /// `colour`, seen from `origin` along the unit `dir` over `width`, through
 /// every fog in turn (POV-Ray sums them: each takes its share of what
-/// comes through and adds its own colour).
-pub fn through(fogs: &[Fog], origin: DVec3, dir: DVec3, width: f64, colour: DVec3) -> DVec3 {
+/// comes through and adds its own colour), and the share of it kept.
+pub fn through(
+    fogs: &[Fog],
+    origin: DVec3,
+    dir: DVec3,
+    width: f64,
+    colour: DVec3,
+) -> (DVec3, DVec3) {
     let mut kept = DVec3::ONE;
     let mut added = DVec3::ZERO;
     for f in fogs {
@@ -74,7 +80,7 @@ pub fn through(fogs: &[Fog], origin: DVec3, dir: DVec3, width: f64, colour: DVec
         kept *= att * ((1.0 - f.filter) + f.filter * f.color);
         added += (1.0 - att) * f.color;
     }
-    added + kept * colour
+    (added + kept * colour, kept)
 }
 
 impl Fog {
@@ -138,7 +144,7 @@ mod tests {
     #[test]
     fn fog_keeps_what_its_distance_lets_through() {
         let f = fog(10.0);
-        let c = through(
+        let (c, kept) = through(
             std::slice::from_ref(&f),
             DVec3::ZERO,
             DVec3::Z,
@@ -147,7 +153,8 @@ mod tests {
         );
         let k = (-1.0f64).exp();
         assert!((c - (DVec3::splat(k) + (1.0 - k) * f.color)).length() < 1e-12);
-        let far = through(
+        assert!((kept - DVec3::splat(k)).length() < 1e-12);
+        let (far, none) = through(
             std::slice::from_ref(&f),
             DVec3::ZERO,
             DVec3::Z,
@@ -155,11 +162,12 @@ mod tests {
             DVec3::ONE,
         );
         assert!((far - f.color).length() < 1e-12);
+        assert_eq!(none, DVec3::ZERO, "a far background is hidden");
         let floor = Fog {
             transmit: 0.3,
             ..f.clone()
         };
-        let c = through(&[floor], DVec3::ZERO, DVec3::Z, FAR, DVec3::ONE);
+        let (c, _) = through(&[floor], DVec3::ZERO, DVec3::Z, FAR, DVec3::ONE);
         assert!((c - (DVec3::splat(0.3) + 0.7 * f.color)).length() < 1e-12);
         let ground = Fog {
             ground: Some(GroundFog {

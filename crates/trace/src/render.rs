@@ -119,6 +119,12 @@ pub struct Shading {
     /// Fogs in the air between the eye and what it sees (POV-Ray's
     /// `fog`); shadow rays pass them unchanged, as POV-Ray's do.
     pub fog: Vec<crate::Fog>,
+    /// A reflected or transmitted ray that would add less than this share
+    /// of a pixel is not traced and adds black (POV-Ray's `adc_bailout`,
+    /// 1/255 by default there): it bounds the rays of deep glass paths,
+    /// each surface of which both reflects and refracts. 0: every ray to
+    /// the depth limit.
+    pub adc_bailout: f64,
 }
 
 /// How 8-bit colour values encode the linear ones.
@@ -148,6 +154,7 @@ impl Default for Shading {
             sky: Vec::new(),
             working_gamma: 1.0,
             fog: Vec::new(),
+            adc_bailout: 0.0,
         }
     }
 }

@@ -68,7 +68,7 @@ impl<'a> Shader<'a> {
     pub(crate) fn pixel(&self, x: u32, y: u32, w: u32, h: u32, samples: u32) -> Pixel {
         let cam = &self.camera;
         let centre = cam.ray(f64::from(x) + 0.5, f64::from(y) + 0.5, w, h);
-        let (c0, clear0, hit) = self.trace(&centre, 0, true);
+        let (c0, clear0, hit) = self.trace(&centre, 0, 1.0, true);
         let mut color = c0;
         let mut clear = clear0;
         for i in 1..samples {
@@ -76,7 +76,7 @@ impl<'a> Shader<'a> {
             let fx = (0.5 + f64::from(i) * 0.754_877_666_246_692_7).fract();
             let fy = (0.5 + f64::from(i) * 0.569_840_290_998_053_2).fract();
             let r = cam.ray(f64::from(x) + fx, f64::from(y) + fy, w, h);
-            let (c, k, _) = self.trace(&r, 0, true);
+            let (c, k, _) = self.trace(&r, 0, 1.0, true);
             color += c;
             clear += k;
         }
@@ -104,15 +104,16 @@ impl<'a> Shader<'a> {
     /// The colour `ray` sees, `in_air` where it travels outside objects
     /// (where the scene's fog is), how clear its way to the background is
     /// (see [`Shader::surface`]), and what it meets.
-    fn trace(&self, ray: &Ray, depth: u32, in_air: bool) -> (DVec3, f64, Option<Hit>) {
-        let (c, clear, hit) = self.surface(ray, depth, in_air);
+    fn trace(&self, ray: &Ray, depth: u32, weight: f64, in_air: bool) -> (DVec3, f64, Option<Hit>) {
+        let (c, clear, hit) = self.surface(ray, depth, weight, in_air);
         if !in_air || self.shading.fog.is_empty() {
             return (c, clear, hit);
         }
         let len = ray.dir.length();
         let width = hit.map_or(crate::fog::FAR, |h| h.t * len);
-        let c = crate::fog::through(&self.shading.fog, ray.origin, ray.dir / len, width, c);
-        (c, clear, hit)
+        let (c, kept) = crate::fog::through(&self.shading.fog, ray.origin, ray.dir / len, width, c);
+        // Fog hides the background as much as it hides the colour.
+        (c, clear * kept.element_sum() / 3.0, hit)
     }
 
     /// The colour of what `ray` meets (the sky where it meets nothing),
@@ -120,7 +121,14 @@ impl<'a> Shader<'a> {
     /// meets: 1 on a miss, the share let through times what lies behind
     /// at a surface, 0 past the depth limit. What mirrors show does not
     /// count: this is POV-Ray's +UA alpha, where a mirror is opaque.
-    fn surface(&self, ray: &Ray, depth: u32, in_air: bool) -> (DVec3, f64, Option<Hit>) {
+    /// `weight` is the share of the pixel this ray's colour makes.
+    fn surface(
+        &self,
+        ray: &Ray,
+        depth: u32,
+        weight: f64,
+        in_air: bool,
+    ) -> (DVec3, f64, Option<Hit>) {
         let hit = if self.transparent {
             self.tracer.next_crossing(ray, 0.0, f64::INFINITY)
         } else {
@@ -191,7 +199,9 @@ impl<'a> Shader<'a> {
             }
         }
         let mut clear = 0.0;
-        if through != DVec3::ZERO && depth < self.max_depth {
+        let adc = self.shading.adc_bailout;
+        let through_weight = weight * through.max_element();
+        if through != DVec3::ZERO && depth < self.max_depth && through_weight >= adc {
             // On through the surface, bent by the interior's index.
             let dir = refract(d, hit.normal, m.ior);
             let through_ray = Ray {
@@ -201,7 +211,8 @@ impl<'a> Shader<'a> {
             // Leaving an object, the ray is in the air again; what it
             // brings from behind faded on its way inside.
             let leaving = d.dot(hit.normal) > 0.0;
-            let (behind, clear_behind, _) = self.trace(&through_ray, depth + 1, leaving);
+            let (behind, clear_behind, _) =
+                self.trace(&through_ray, depth + 1, through_weight, leaving);
             let kept = match m.fade.filter(|_| leaving) {
                 Some(f) => {
                     let k = f.kept(hit.t * ray.dir.length());
@@ -225,8 +236,15 @@ impl<'a> Shader<'a> {
                 origin: start,
                 dir: d - 2.0 * d.dot(n) * n,
             };
-            let (rc, _, _) = self.trace(&r, depth + 1, in_air);
-            c = match (variable(layer, n), layer.reflection_rule) {
+            let var = variable(layer, n);
+            let k = var.unwrap_or(DVec3::splat(layer.reflection));
+            let mirror_weight = weight * k.max_element();
+            let rc = if mirror_weight >= adc {
+                self.trace(&r, depth + 1, mirror_weight, in_air).0
+            } else {
+                DVec3::ZERO
+            };
+            c = match (var, layer.reflection_rule) {
                 (None, ReflectionRule::Blend) => {
                     c * (1.0 - layer.reflection) + rc * layer.reflection
                 }

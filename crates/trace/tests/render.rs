@@ -92,6 +92,7 @@ fn molecule() -> (BlobTree, Shading) {
         sky: Vec::new(),
         fog: Vec::new(),
         working_gamma: 1.0,
+        adc_bailout: 0.0,
     };
     (tree, shading)
 }

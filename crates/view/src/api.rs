@@ -348,7 +348,7 @@ fn frame(shared: &Shared, q: &BTreeMap<String, String>) -> Result<Reply, Refusal
         height: h.div_ceil(scale),
         samples,
         camera: cam,
-        max_depth: 4,
+        max_depth: f.scene.max_depth(),
     };
     let stop = || turn.cancelled(g.generation);
     let pic = views::draw(

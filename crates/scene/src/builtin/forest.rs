@@ -207,5 +207,7 @@ pub fn forest(count: usize, flat: bool) -> Scene {
         sky: Vec::new(),
         fog: Vec::new(),
         working_gamma: 1.0,
+        max_trace_level: None,
+        adc_bailout: 0.0,
     }
 }

@@ -29,8 +29,9 @@ pub(crate) fn noise_generator(c: &mut Cursor) -> Result<blobtree_field::noise::G
     }
 }
 
-/// `global_settings`: gamma and trace depth change nothing here; the
-/// lighting models (radiosity, photons, ...) are left out with a warning.
+/// `global_settings`: the working gamma, the noise generator and the
+/// trace depth are read; the lighting models (radiosity, photons, ...)
+/// are left out with a warning.
 pub(crate) fn global_settings(c: &mut Cursor) -> Result<()> {
     c.punct('{')?;
     while !c.eat_punct('}') {
@@ -51,8 +52,24 @@ pub(crate) fn global_settings(c: &mut Cursor) -> Result<()> {
                 c.s.gamma = g;
             }
             "noise_generator" => c.s.noise_generator = noise_generator(c)?,
-            "max_trace_level" | "adc_bailout" | "number_of_waves" | "max_intersections"
-            | "charset" | "hf_gray_16" => {
+            "max_trace_level" => {
+                let l = c.float()?;
+                if !(1.0..=256.0).contains(&l) {
+                    return c.err(
+                        pos,
+                        format!("expected a max_trace_level from 1 to 256, got {l}"),
+                    );
+                }
+                c.s.max_trace_level = Some(l as u32);
+            }
+            "adc_bailout" => {
+                let b = c.float()?;
+                if !(0.0..=1.0).contains(&b) {
+                    return c.err(pos, format!("expected an adc_bailout in [0, 1], got {b}"));
+                }
+                c.s.adc_bailout = Some(b);
+            }
+            "number_of_waves" | "max_intersections" | "charset" | "hf_gray_16" => {
                 if !matches!(c.peek(), Tok::Punct('}')) && !matches!(c.peek(), Tok::Ident(_)) {
                     c.float()?;
                 } else if w == "charset" {

@@ -146,6 +146,10 @@ pub(crate) fn parse(c: &mut Cursor, builtins: &[(&str, f64)]) -> Result<(Scene, 
         sky: s.sky,
         working_gamma,
         fog: s.fog,
+        max_trace_level: s.max_trace_level,
+        // POV-Ray's default: what would change a pixel by less than one
+        // step of 255.
+        adc_bailout: s.adc_bailout.unwrap_or(1.0 / 255.0),
     };
     Ok((scene, cam_pos))
 }

@@ -28,6 +28,10 @@ pub(crate) struct State {
     pub default: TexSpec,
     /// `assumed_gamma` (0 until given, which means 1).
     pub gamma: f64,
+    /// `max_trace_level`, when given.
+    pub max_trace_level: Option<u32>,
+    /// `adc_bailout`, when given.
+    pub adc_bailout: Option<f64>,
     /// The `sky_sphere`'s pigments.
     pub sky: Vec<blobtree_trace::Pigment>,
     /// The fogs.
