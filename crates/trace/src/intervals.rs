@@ -147,7 +147,7 @@ const SHEET: f64 = 1e-9;
 /// The open surface of `surface` inside `clip` (POV-Ray's `clipped_by`):
 /// each crossing of `surface`'s boundary strictly inside `(t0, t1)` that
 /// lies inside some span of `clip` becomes a sheet, a span of thickness
-/// [`SHEET`] whose entry normal faces the ray (an exit's outward normal
+/// `SHEET` (1e-9 of 1 + |t|) whose entry normal faces the ray (an exit's outward normal
 /// turned round: the ray sees the inside of the cut surface). A sheet
 /// takes part in the set operations above as a very thin solid.
 pub fn sheets(surface: &[Span], clip: &[Span], t0: f64, t1: f64) -> Spans {
