@@ -57,5 +57,5 @@ fn the_crashes_found_stay_fixed() {
         n += 1;
     }
     std::fs::remove_dir_all(&scratch).ok();
-    assert_eq!(n, 16);
+    assert_eq!(n, 17);
 }

@@ -69,8 +69,13 @@ impl Mesh {
                     triangulate: true,
                     ..Default::default()
                 };
-                let (models, _) =
-                    tobj::load_obj(path, &opts).map_err(|e| bad(path, obj_message(&e)))?;
+                // tobj 4 resolves a relative index before the first
+                // vertex (`f 1//-200` with fewer normals) to a huge one and
+                // multiplies it, overflowing (a panic in debug builds; found
+                // by fuzzing): any panic in there becomes an error.
+                let loaded = std::panic::catch_unwind(|| tobj::load_obj(path, &opts))
+                    .map_err(|_| bad(path, "a damaged OBJ file (the tobj crate failed on it)"))?;
+                let (models, _) = loaded.map_err(|e| bad(path, obj_message(&e)))?;
                 Ok(join_obj_models(models))
             }
             Format::Ply => read_ply(path, &std::fs::read(path)?),
