@@ -228,18 +228,7 @@ fn normals_are_read_with_their_patterns() {
 
 /// Renders `body` after `head` at `w` × `w` (linear values).
 fn render_linear(head: &str, body: &str, w: u32) -> Vec<u8> {
-    let s =
-        blobtree_scene::parse_pov_with(&format!("{head}{body}"), "t.pov", &PovOptions::default())
-            .unwrap_or_else(|e| panic!("{e}"))
-            .scene;
-    let tracer = blobtree_trace::Tracer::new(&s.blob_tree()).unwrap();
-    let settings = blobtree_trace::RenderSettings {
-        width: w,
-        height: w,
-        ..Default::default()
-    };
-    let img = blobtree_trace::render(&tracer, &s.shading(), &settings).unwrap();
-    img.rgb8(blobtree_trace::Encoding::Linear)
+    render_image(&format!("{head}{body}"), w).rgb8(blobtree_trace::Encoding::Linear)
 }
 
 /// The slope pattern on a ball seen head-on (orthographic, 111 pixels
