@@ -593,6 +593,11 @@ fn alpha_is_what_hides_the_background() {
     );
     let fogged = centre("fog { distance 1 rgb 1 }\nsphere { 0, 1 pigment { rgbt 1 } }");
     assert_eq!(fogged, (1.0, 1.0), "a thick fog hides the background");
+    let lens = centre("sphere { 0, 1 pigment { rgbt <0.5, 0.5, 0.5, 100> } }");
+    assert_eq!(
+        lens.0, 0.0,
+        "a transmit past 1 shows all the background, no more"
+    );
 }
 
 /// A small ball around the camera is seen from inside as a surface, and

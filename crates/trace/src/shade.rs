@@ -224,7 +224,8 @@ impl<'a> Shader<'a> {
                     through
                 }
             };
-            clear = clear_behind * kept.element_sum() / 3.0;
+            // A share, whatever a transmit past 1 lets through.
+            clear = (clear_behind * kept.element_sum() / 3.0).clamp(0.0, 1.0);
         }
         // Each layer's mirror adds at its own strength, as POV-Ray adds
         // them.

@@ -425,6 +425,18 @@ fn support(n: &TNode) -> Aabb {
     }
 }
 
+/// The whole of `[t0, t1]` as one span, without normals.
+fn whole(t0: f64, t1: f64) -> Span {
+    let end = |t| End {
+        t,
+        normal: DVec3::ZERO,
+    };
+    Span {
+        enter: end(t0),
+        exit: end(t1),
+    }
+}
+
 /// The first inside span, the vector it came in handed back to `s`.
 fn first_span(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, s: &mut Scratch) -> Option<Span> {
     let v = spans(n, ray, t0, t1, iso, true, s);
@@ -467,16 +479,7 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
         TNode::Shape(l) => crate::shapes::spans(l, ray, t0, t1).unwrap_or_default(),
         TNode::Fractal(l) => crate::fractal::spans(l, ray, t0, t1, first, !s.skip_normals),
         TNode::Everywhere(inside) => match inside {
-            true => vec![Span {
-                enter: intervals::End {
-                    t: t0,
-                    normal: glam::DVec3::ZERO,
-                },
-                exit: intervals::End {
-                    t: t1,
-                    normal: glam::DVec3::ZERO,
-                },
-            }],
+            true => vec![whole(t0, t1)],
             false => vec![],
         },
         TNode::Union(c, None) => c.iter().fold(Spans::new(), |acc, k| {
@@ -500,17 +503,7 @@ fn spans(n: &TNode, ray: &Ray, t0: f64, t1: f64, iso: f64, first: bool, s: &mut 
             }
             let Some(first) = c.get(1) else {
                 // No clip: the whole surface, open.
-                let everywhere = Span {
-                    enter: End {
-                        t: f64::NEG_INFINITY,
-                        normal: DVec3::ZERO,
-                    },
-                    exit: End {
-                        t: f64::INFINITY,
-                        normal: DVec3::ZERO,
-                    },
-                };
-                return intervals::sheets(&surface, &[everywhere], t0, t1);
+                return intervals::sheets(&surface, &[whole(t0, t1)], t0, t1);
             };
             let mut clip = spans(first, ray, t0, t1, iso, false, s);
             for k in &c[2..] {
